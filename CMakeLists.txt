@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.16)
+project(primer VERSION 0.1.0 LANGUAGES CXX)
+
+include(GNUInstallDirs)
+option(PRIMER_BUILD_TESTS "Build the Catch2 tests" ON)
+option(PRIMER_BUILD_EXAMPLES "Build the examples" ON)
+option(PRIMER_BUILD_BENCH "Build the Google Benchmark suite" OFF)
+option(PRIMER_WERROR "Treat warnings of primer's own targets as errors" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+
+# The library: headers only.
+add_library(primer INTERFACE)
+add_library(primer::primer ALIAS primer)
+target_include_directories(primer INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(primer INTERFACE cxx_std_17)
+target_link_libraries(primer INTERFACE Eigen3::Eigen urdfdom::urdfdom_model)
+target_compile_definitions(primer INTERFACE
+  $<BUILD_INTERFACE:PRIMER_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models">
+  $<INSTALL_INTERFACE:PRIMER_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/primer/models">)
+
+# Warning flags for primer's own executables (tests, examples, benchmarks).
+add_library(primer_warnings INTERFACE)
+target_compile_options(primer_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${PRIMER_WERROR}>:-Werror>)
+
+install(TARGETS primer EXPORT primerTargets)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/primer/models)
+install(EXPORT primerTargets NAMESPACE primer:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/primer)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/primerConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/primerConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/primer)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/primerConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/primerConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/primerConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/primer)
+
+if(PRIMER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PRIMER_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(PRIMER_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,72 @@
+#pragma once
+// Error types of primer. Every failure that a caller can cause (bad files, bad states,
+// singular matrices) is reported as one of these, with a message naming the cause.
+#include <stdexcept>
+#include <string>
+
+namespace primer {
+
+/// Base class of every exception primer throws.
+struct Error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// A URDF or gait file that cannot be turned into a model: the message names the file and element.
+struct ModelError : Error {
+  using Error::Error;
+};
+
+/// A numerical input that cannot be used (NaN, Inf, wrong size).
+struct InputError : Error {
+  using Error::Error;
+};
+
+}  // namespace primer
+
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/AutoDiff>
+
+namespace primer {
+
+/// Outcome of a numerical routine that can fail for reasons of the state, not of the code.
+/// Hot-path routines return a Status instead of throwing, so a controller can react in real time.
+enum class Status {
+  Ok,
+  NonFiniteInput,      ///< NaN or Inf in a state, input or parameter
+  SingularMassMatrix,  ///< D restricted to the stance coordinates is not positive definite
+  SingularDecoupling,  ///< L_g L_f h is singular or ill-conditioned
+  LostTransversality,  ///< α of eq 9 (eq 5) vanished on the manifold
+  Infeasible,          ///< no admissible primer value: the constraint stack cannot be satisfied
+  Diverged,            ///< a simulated state left its finite, bounded range
+};
+
+inline const char* toString(Status s) {
+  switch (s) {
+    case Status::Ok: return "ok";
+    case Status::NonFiniteInput: return "non-finite input (NaN or Inf)";
+    case Status::SingularMassMatrix: return "singular stance mass matrix";
+    case Status::SingularDecoupling: return "singular decoupling matrix L_g L_f h";
+    case Status::LostTransversality: return "lost transversality (alpha = 0, eq 5)";
+    case Status::Infeasible: return "infeasible constraint set (no admissible primer)";
+    case Status::Diverged: return "simulation diverged";
+  }
+  return "unknown status";
+}
+
+namespace detail {
+inline bool isFinite(double x) { return std::isfinite(x); }
+template <class T>
+bool isFinite(const Eigen::AutoDiffScalar<T>& x) {
+  return std::isfinite(x.value());
+}
+template <class Derived>
+bool allFinite(const Eigen::MatrixBase<Derived>& x) {
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    if (!isFinite(x(i))) return false;
+  return true;
+}
+}  // namespace detail
+
+}  // namespace primer

@@ -1,0 +1,125 @@
+#pragma once
+// The immutable description of a robot in stance (Pinocchio-style Model): a kinematic tree rooted
+// at the stance contact, with the paper's coordinates q_s = [q_rest; p_1; q_n] (eq 8).
+// Build one with loadModel() (urdf_loader.hpp); algorithms are free functions taking a Model and
+// a Data<Scalar> workspace (data.hpp).
+#include <map>
+#include <string>
+#include <vector>
+
+#include "primer/model/errors.hpp"
+#include "primer/model/spatial.hpp"
+
+namespace primer {
+
+enum class JointType { Revolute, Prismatic };
+
+/// One degree of freedom between a body and its parent:
+/// X_parent_body(q) = pre * Motion(axis, q) * post. A URDF joint traversed from its parent link
+/// has post = identity; one traversed backwards (re-rooting at the stance link) has pre = identity,
+/// the axis negated and post = origin^-1, so the URDF joint value keeps its meaning.
+struct Joint {
+  std::string name;
+  JointType type = JointType::Revolute;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  Transform pre, post;
+  int q_index = -1;         ///< index of this joint's coordinate in q
+  bool is_virtual = false;  ///< true for the stance coordinates p_1 and the planar stance pitch
+  bool reversed = false;    ///< traversed child-to-parent relative to the URDF
+};
+
+/// A rigid body of the tree: one joint to its parent, inertia in its own frame (URDF link frame).
+struct Body {
+  std::string name;
+  int parent = -1;  ///< index into Model::bodies, -1 for the world
+  Joint joint;
+  double mass = 0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 6, 6> spatial_inertia = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> S = Eigen::Matrix<double, 6, 1>::Zero();  ///< motion subspace, body frame
+};
+
+/// A URDF link's frame located in the body it was merged into (fixed joints are merged).
+struct Frame {
+  std::string name;
+  int body = -1;
+  Transform in_body;
+};
+
+/// A point on the robot, in the coordinates of a body frame.
+struct BodyPoint {
+  int body = -1;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+};
+
+/// A thruster: a force of magnitude u_thrust along `direction` (unit, body frame) applied at `at`.
+struct Thruster {
+  std::string name;
+  BodyPoint at;
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
+  double max_thrust = 0;  ///< thrust bounds are [0, max_thrust] unless reversible
+  bool reversible = false;
+};
+
+/// Actuated joint: a coordinate driven by a joint motor with symmetric effort limit.
+struct Actuator {
+  std::string name;
+  int q_index = -1;
+  double effort_limit = 0;
+};
+
+/// Planar models move in the world x-z plane (p_1 = [x, z], q_n = stance-link pitch about y);
+/// spatial models have p_1 = [x, y, z] and their phase coordinate is a named URDF joint.
+enum class StanceKind { Planar, Spatial };
+
+struct Model {
+  std::string source;  ///< file the model came from (for messages)
+  std::vector<Body> bodies;
+  std::vector<Frame> frames;
+  std::vector<std::string> coordinate_names;
+  std::vector<double> lower, upper;  ///< joint ranges (±inf where none)
+  std::vector<Actuator> actuators;
+  std::vector<Thruster> thrusters;
+  StanceKind stance = StanceKind::Planar;
+  BodyPoint contact;                 ///< stance contact point, located at p_1
+  std::vector<int> p1;               ///< indices of p_1 in q (2 planar, 3 spatial)
+  int qn = -1;                       ///< index of the unactuated phase coordinate q_n (last)
+  Eigen::Vector3d gravity{0, 0, -9.81};
+  int nq = 0;
+
+  int nu() const { return int(actuators.size() + thrusters.size()); }
+  int nc() const { return int(p1.size()); }
+  double totalMass() const {
+    double m = 0;
+    for (const auto& b : bodies) m += b.mass;
+    return m;
+  }
+  int coordinate(const std::string& name) const {
+    for (int i = 0; i < nq; ++i)
+      if (coordinate_names[i] == name) return i;
+    throw ModelError(source + ": no coordinate named '" + name + "'");
+  }
+  const Frame& frame(const std::string& name) const {
+    for (const auto& f : frames)
+      if (f.name == name) return f;
+    throw ModelError(source + ": no link named '" + name + "'");
+  }
+  /// A point given in a URDF link's frame, re-expressed in the body that carries that link.
+  BodyPoint point(const std::string& link, const Eigen::Vector3d& p) const {
+    const Frame& f = frame(link);
+    return {f.body, f.in_body.apply(p)};
+  }
+  /// Indices of the coordinates that are neither p_1 nor q_n, in order.
+  std::vector<int> shapeCoordinates() const {
+    std::vector<int> out;
+    for (int i = 0; i < nq; ++i) {
+      bool skip = i == qn;
+      for (int k : p1) skip = skip || k == i;
+      if (!skip) out.push_back(i);
+    }
+    return out;
+  }
+};
+
+}  // namespace primer

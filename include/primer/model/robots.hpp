@@ -1,0 +1,40 @@
+#pragma once
+// The three models shipped in models/: stance options that name their contact point and phase.
+#include "primer/model/urdf_loader.hpp"
+
+#ifndef PRIMER_MODEL_DIR
+#define PRIMER_MODEL_DIR "models"
+#endif
+
+namespace primer {
+
+/// Path of a file shipped in primer's models/ folder (build tree or install prefix).
+inline std::string modelPath(const std::string& file) { return std::string(PRIMER_MODEL_DIR) + "/" + file; }
+
+/// RABBIT-like five-link biped standing on its left tibia's point foot.
+/// q = [left_knee, left_hip, right_hip, right_knee, p1_x, p1_z, stance_pitch].
+inline Model fiveLinkBiped(const std::string& urdf = modelPath("five_link_biped.urdf")) {
+  StanceOptions o;
+  o.contact_link = "left_tibia";
+  o.contact_point = Eigen::Vector3d(0, 0, -0.4);
+  return loadModel(urdf, o);
+}
+
+/// Grizzle-Abba-Plestan three-link biped on its left leg. q = [left_hip, right_hip, p1_x, p1_z, stance_pitch].
+inline Model threeLinkBiped(const std::string& urdf = modelPath("three_link_biped.urdf")) {
+  StanceOptions o;
+  o.contact_link = "left_leg";
+  o.contact_point = Eigen::Vector3d(0, 0, -1.0);
+  return loadModel(urdf, o);
+}
+
+/// 3D VLIP with thrusters. q = [pendulum, leg, p1_x, p1_y, p1_z, heading].
+inline Model vlip(const std::string& urdf = modelPath("vlip_thrusters.urdf")) {
+  StanceOptions o;
+  o.contact_link = "foot";
+  o.kind = StanceKind::Spatial;
+  o.phase_joint = "heading";
+  return loadModel(urdf, o);
+}
+
+}  // namespace primer

@@ -1,0 +1,7 @@
+#pragma once
+// Umbrella header: everything primer offers.
+#include "primer/model/dynamics.hpp"
+#include "primer/model/robots.hpp"
+#include "primer/model/stance.hpp"
+#include "primer/model/urdf_loader.hpp"
+#include "primer/sim/rk4.hpp"

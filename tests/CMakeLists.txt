@@ -1,0 +1,16 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(primer_catch_main STATIC catch_main.cpp)
+target_link_libraries(primer_catch_main PUBLIC Catch2::Catch2)
+
+# primer_add_test(name sources... [LIBS libs...])
+function(primer_add_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE primer::primer primer_catch_main primer_warnings ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE PRIMER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+endfunction()
+
+primer_add_test(test_model test_model.cpp)
