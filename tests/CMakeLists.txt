@@ -14,3 +14,4 @@ function(primer_add_test name)
 endfunction()
 
 primer_add_test(test_model test_model.cpp)
+primer_add_test(test_hzd test_hzd.cpp)

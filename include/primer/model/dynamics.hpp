@@ -113,6 +113,21 @@ S potentialEnergy(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q) {
   return -S(m.totalMass()) * m.gravity.cast<S>().dot(centerOfMass(m, d));
 }
 
+/// Total angular momentum about a world point, in world coordinates.
+template <class S, class D1, class D2>
+Vec3<S> angularMomentum(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q,
+                        const Eigen::MatrixBase<D2>& qd, const Vec3<S>& about) {
+  forwardKinematics(m, d, q);
+  forwardVelocities(m, d, qd);
+  Vec3<S> L = Vec3<S>::Zero();
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    const Vec6<S> h = m.bodies[i].spatial_inertia.cast<S>() * d.v[i];  // about body origin
+    const Vec3<S> f = d.R[i] * h.template tail<3>();
+    L += d.R[i] * h.template head<3>() + (d.p[i] - about).cross(f);
+  }
+  return L;
+}
+
 /// Christoffel symbols of the first kind, Γ[k](i, j) = ½(∂D_kj/∂q_i + ∂D_ki/∂q_j − ∂D_ij/∂q_k),
 /// so that (C(q, qd) qd)_k = qdᵀ Γ[k] qd (eq 10's Q_k). Uses forward-mode AutoDiff of D.
 inline std::vector<Eigen::MatrixXd> christoffelSymbols(const Model& m, const Eigen::VectorXd& q) {

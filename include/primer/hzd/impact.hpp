@@ -1,0 +1,139 @@
+#pragma once
+// Rigid impact map and leg relabelling for planar bipeds, and the touchdown map of the VLIP.
+//
+// Impact (Westervelt et al. 2007, ch. 3; Hurmuzlu-Marghitu): over the full coordinates q (p_1 is
+// a coordinate, so this is the "extended" model), the swing foot hits the ground inelastically
+// and without slip while the old stance foot lifts off:
+//   D(q) (q̇⁺ − q̇⁻) = J_2ᵀ F_imp,   J_2 q̇⁺ = 0,
+// solved as one linear system. Then the legs are relabelled so the new stance leg occupies the
+// stance slots of the same model.
+#include <string>
+#include <utility>
+
+#include "primer/model/dynamics.hpp"
+
+namespace primer {
+
+/// How to swap the legs at impact: the swing contact point and pairs of coordinates that trade
+/// values (left/right joints of a symmetric robot). Planar models only.
+struct Relabeling {
+  BodyPoint swing;        ///< the swing foot contact point
+  std::vector<int> perm;  ///< q_new(i) = q_old(perm[i]) for joint coordinates (identity elsewhere)
+
+  /// Builds the relabelling from coordinate-name pairs and the swing contact link/point.
+  static Relabeling make(const Model& m, const std::vector<std::pair<std::string, std::string>>& swaps,
+                         const std::string& swing_link, const Eigen::Vector3d& swing_point) {
+    if (m.stance != StanceKind::Planar)
+      throw ModelError(m.source + ": leg relabelling is defined for planar models");
+    Relabeling r;
+    r.swing = m.point(swing_link, swing_point);
+    r.perm.resize(m.nq);
+    for (int i = 0; i < m.nq; ++i) r.perm[i] = i;
+    for (const auto& [a, b] : swaps) {
+      const int ia = m.coordinate(a), ib = m.coordinate(b);
+      r.perm[ia] = ib;
+      r.perm[ib] = ia;
+    }
+    return r;
+  }
+};
+
+/// Result of an impact: post-impact velocity (old labels) and the impulsive GRF on the new
+/// stance foot (world [x, z], N·s).
+struct ImpactResult {
+  Eigen::VectorXd dq_plus;
+  Eigen::VectorXd impulse;
+  Status status = Status::Ok;
+  /// |F_t| / F_n of the impulse; the impact is admissible when F_n > 0 and this is ≤ μ.
+  double frictionRatio() const { return std::abs(impulse(0)) / impulse(impulse.size() - 1); }
+};
+
+/// Rigid impact at the swing foot (planar: [x, z] components of the contact).
+inline ImpactResult impactMap(const Model& m, Data<double>& d, const Relabeling& rl,
+                              const Eigen::VectorXd& q, const Eigen::VectorXd& dq_minus) {
+  ImpactResult res;
+  if (!q.allFinite() || !dq_minus.allFinite()) {
+    res.status = Status::NonFiniteInput;
+    return res;
+  }
+  massMatrix(m, d, q);
+  pointJacobian(m, d, rl.swing, d.J);
+  const int nq = m.nq;
+  std::vector<int> rows;  // contact directions: planar x and z
+  rows = m.stance == StanceKind::Planar ? std::vector<int>{0, 2} : std::vector<int>{0, 1, 2};
+  const int nc = int(rows.size());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nq + nc, nq + nc);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(nq + nc);
+  A.topLeftCorner(nq, nq) = d.D;
+  for (int c = 0; c < nc; ++c) {
+    A.block(0, nq + c, nq, 1) = -d.J.row(rows[c]).transpose();
+    A.block(nq + c, 0, 1, nq) = d.J.row(rows[c]);
+  }
+  b.head(nq) = d.D * dq_minus;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
+  if (!lu.isInvertible()) {
+    res.status = Status::SingularMassMatrix;
+    return res;
+  }
+  const Eigen::VectorXd x = lu.solve(b);
+  res.dq_plus = x.head(nq);
+  res.impulse = x.tail(nc);
+  return res;
+}
+
+/// Swaps the legs: the swing foot becomes the stance foot at p_1, q_n becomes the pitch of the
+/// new stance link, joint coordinates are permuted. Relabelling twice is the identity.
+inline void relabel(const Model& m, Data<double>& d, const Relabeling& rl, const Eigen::VectorXd& q,
+                    const Eigen::VectorXd& dq, Eigen::VectorXd& q_new, Eigen::VectorXd& dq_new) {
+  forwardKinematics(m, d, q);
+  forwardVelocities(m, d, dq);
+  const Eigen::Vector3d p2 = pointPosition(d, rl.swing);
+  const Eigen::Vector3d v2 = pointVelocity(d, rl.swing);
+  const Eigen::Matrix3d R2 = d.R[rl.swing.body];
+  const Eigen::Vector3d w2 = R2 * d.v[rl.swing.body].head<3>();
+  q_new.resize(m.nq);
+  dq_new.resize(m.nq);
+  for (int i = 0; i < m.nq; ++i) {
+    q_new(i) = q(rl.perm[i]);
+    dq_new(i) = dq(rl.perm[i]);
+  }
+  q_new(m.p1[0]) = p2.x();
+  q_new(m.p1[1]) = p2.z();
+  dq_new(m.p1[0]) = v2.x();
+  dq_new(m.p1[1]) = v2.z();
+  // The stance body's world rotation is Rot_y(q_n); the new stance link is the old swing link.
+  q_new(m.qn) = std::atan2(R2(0, 2), R2(0, 0));
+  dq_new(m.qn) = w2.y();
+}
+
+/// VLIP touchdown: the massless leg is placed at a new foot point; the point mass keeps its
+/// position and velocity (a massless leg carries no momentum), so the new (θ, L, φ) and their
+/// rates follow from spherical coordinates of the mass about the new foot. Coordinates are the
+/// shipped VLIP's q = [pendulum θ, leg L, p1_x, p1_y, p1_z, heading φ].
+inline void vlipTouchdown(const Model& m, Data<double>& d, const Eigen::VectorXd& q,
+                          const Eigen::VectorXd& dq, const Eigen::Vector3d& new_foot,
+                          Eigen::VectorXd& q_new, Eigen::VectorXd& dq_new) {
+  const int ith = m.coordinate("pendulum"), il = m.coordinate("leg"), iph = m.qn;
+  const BodyPoint mass{m.frame("body").body, Eigen::Vector3d::Zero()};
+  forwardKinematics(m, d, q);
+  forwardVelocities(m, d, dq);
+  const Eigen::Vector3d p = pointPosition(d, mass) - new_foot;
+  const Eigen::Vector3d v = pointVelocity(d, mass);
+  const double L = p.norm(), th = std::acos(std::clamp(p.z() / L, -1.0, 1.0));
+  const double ph = std::atan2(p.y(), p.x());
+  q_new = q;
+  q_new(ith) = th;
+  q_new(il) = L;
+  q_new(iph) = ph;
+  for (int k = 0; k < 3; ++k) q_new(m.p1[k]) = new_foot(k);
+  // Rates: v = e_r L̇ + e_θ L θ̇ + e_φ L sinθ φ̇.
+  const Eigen::Vector3d er = p / L;
+  const Eigen::Vector3d eth(std::cos(th) * std::cos(ph), std::cos(th) * std::sin(ph), -std::sin(th));
+  const Eigen::Vector3d eph(-std::sin(ph), std::cos(ph), 0);
+  dq_new = Eigen::VectorXd::Zero(m.nq);
+  dq_new(il) = er.dot(v);
+  dq_new(ith) = eth.dot(v) / L;
+  dq_new(iph) = eph.dot(v) / (L * std::sin(th));
+}
+
+}  // namespace primer

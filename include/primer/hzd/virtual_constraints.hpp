@@ -1,0 +1,148 @@
+#pragma once
+// Virtual constraints (eq 3) and the input-output linearising controller (eqs 6-7).
+//
+//   y = h(q) = H q − r(s),   s = (θ − θ⁺) / (θ⁻ − θ⁺),   θ = cᵀ q   (eq 3)
+// H selects the output coordinates, r is a Bezier polynomial (bezier.hpp) in the normalised phase
+// s, θ a monotone phase variable (by default the unactuated coordinate q_n, c = e_qn), θ⁺ and θ⁻
+// its values at the start and the end of a step.
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "primer/hzd/bezier.hpp"
+#include "primer/model/stance.hpp"
+
+namespace primer {
+
+struct VirtualConstraints {
+  std::vector<int> outputs;  ///< coordinate indices of H q (one per output)
+  Eigen::VectorXd phase;     ///< c with θ = cᵀ q (size nq); zero on p_1
+  double theta_plus = 0;     ///< θ at the start of the step (s = 0)
+  double theta_minus = 1;    ///< θ at the end of the step (s = 1)
+  Eigen::MatrixXd alpha;     ///< Bezier coefficients, n_out × (M+1): row i is output i
+
+  int size() const { return int(outputs.size()); }
+  double dtheta() const { return theta_minus - theta_plus; }
+
+  /// Throws ModelError naming the field if the constraints do not fit the model.
+  void validate(const Model& m) const {
+    const std::string w = m.source + ": virtual constraints: ";
+    if (outputs.empty()) throw ModelError(w + "no outputs");
+    if (int(outputs.size()) != m.nq - m.nc() - 1)
+      throw ModelError(w + "need one output per coordinate other than p_1 and q_n (" +
+                       std::to_string(m.nq - m.nc() - 1) + "), got " + std::to_string(outputs.size()));
+    for (int o : outputs) {
+      if (o < 0 || o >= m.nq) throw ModelError(w + "output index out of range");
+      if (o == m.qn) throw ModelError(w + "q_n cannot be an output");
+      for (int k : m.p1)
+        if (o == k) throw ModelError(w + "p_1 cannot be an output");
+    }
+    if (phase.size() != m.nq) throw ModelError(w + "phase vector must have size nq");
+    if (!phase.allFinite()) throw ModelError(w + "phase vector is not finite");
+    for (int k : m.p1)
+      if (phase(k) != 0) throw ModelError(w + "phase must not depend on p_1");
+    if (phase(m.qn) == 0) throw ModelError(w + "phase must depend on q_n");
+    if (!std::isfinite(theta_plus) || !std::isfinite(theta_minus) || theta_plus == theta_minus)
+      throw ModelError(w + "theta_plus and theta_minus must be finite and distinct");
+    if (alpha.rows() != int(outputs.size()) || alpha.cols() < 2)
+      throw ModelError(w + "alpha must be n_out x (M+1) with M >= 1");
+    if (!alpha.allFinite()) throw ModelError(w + "alpha is not finite");
+  }
+};
+
+/// Gains and input split of the IO-linearising controller.
+struct ControllerGains {
+  Eigen::MatrixXd Kp, Kd;           ///< n_out × n_out, positive definite
+  std::vector<int> control_inputs;  ///< indices into u that drive the outputs (n_out of them)
+  double min_rcond = 1e-9;          ///< below this reciprocal condition number L_gL_fh is singular
+};
+
+/// Workspace of the HZD algorithms, sized once (no allocation in the control tick).
+struct HzdData {
+  Data<double> model;
+  // Outputs.
+  Eigen::VectorXd r, dr, ddr;  ///< r(s), dr/ds, d²r/ds²
+  Eigen::VectorXd y, dy;       ///< y and ẏ
+  Eigen::MatrixXd Jy;          ///< ∂h/∂q (n_out × nq)
+  double theta = 0, dtheta = 0, s = 0;
+  // Controller.
+  Eigen::MatrixXd LgLfh;       ///< decoupling matrix (n_out × n_out)
+  Eigen::VectorXd Lf2h, v, u;  ///< drift, commanded ÿ, full input
+  Eigen::PartialPivLU<Eigen::MatrixXd> LgLfh_lu;
+  Eigen::VectorXd tmp_q, tmp_o;
+  // Zero dynamics on the manifold.
+  Eigen::VectorXd q, dq, ddq, nu, dnu;  ///< manifold configuration, q̇ = ν θ̇, q̈ = ν θ̈ + ν' θ̇²
+  Eigen::MatrixXd Bc;                   ///< control-input columns on the pinned rows
+  Eigen::MatrixXd BtB;
+  Eigen::LLT<Eigen::MatrixXd> BtB_llt;
+  Eigen::VectorXd bstar;                ///< B* of eqs 5, 9-10 over the pinned rows
+  Eigen::VectorXd rhs_p, w_o;
+  Eigen::VectorXd F;                    ///< GRF on the manifold
+
+  HzdData(const Model& m, int n_out)
+      : model(m), r(n_out), dr(n_out), ddr(n_out), y(n_out), dy(n_out), Jy(n_out, m.nq),
+        LgLfh(n_out, n_out), Lf2h(n_out), v(n_out), u(m.nu()), LgLfh_lu(n_out), tmp_q(m.nq),
+        tmp_o(n_out), q(m.nq), dq(m.nq), ddq(m.nq), nu(m.nq), dnu(m.nq),
+        Bc(m.nq - m.nc(), n_out), BtB(n_out, n_out), BtB_llt(n_out), bstar(m.nq - m.nc()),
+        rhs_p(m.nq - m.nc()), w_o(n_out), F(m.nc()) {
+    u.setZero();
+    q.setZero();
+  }
+};
+
+/// Outputs y, ẏ and ∂h/∂q for state (q, dq) into ws (eq 3).
+template <class D1, class D2>
+void evaluateOutputs(const VirtualConstraints& vc, HzdData& ws, const Eigen::MatrixBase<D1>& q,
+                     const Eigen::MatrixBase<D2>& dq) {
+  const double Dth = vc.dtheta();
+  ws.theta = vc.phase.dot(q);
+  ws.dtheta = vc.phase.dot(dq);
+  ws.s = (ws.theta - vc.theta_plus) / Dth;
+  bezier(vc.alpha, ws.s, ws.r, ws.dr, ws.ddr);
+  const int n = vc.size();
+  ws.Jy.noalias() = -(ws.dr / Dth) * vc.phase.transpose();
+  for (int i = 0; i < n; ++i) {
+    ws.Jy(i, vc.outputs[i]) += 1.0;
+    ws.y(i) = q(vc.outputs[i]) - ws.r(i);
+  }
+  ws.dy.noalias() = ws.Jy * dq;
+}
+
+/// The IO-linearising controller of Section 3 with the primer ω entering as in eq 7:
+///   u_c = (L_g L_f h)^{-1} (−L_f² h − K_p y − K_d (ẏ + ω)).
+/// (The paper prints −L_gL_fh(...); the inverse is meant.) Inputs of u not in control_inputs
+/// (thrusters in their window) are taken from u_free and treated as known. Result in ws.u.
+/// Returns SingularDecoupling when L_g L_f h is singular or ill-conditioned, never NaN.
+template <class D1, class D2, class D3, class D4>
+Status ioLinearizingControl(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                            HzdData& ws, const Eigen::MatrixBase<D1>& q,
+                            const Eigen::MatrixBase<D2>& dq, const Eigen::MatrixBase<D3>& omega,
+                            const Eigen::MatrixBase<D4>& u_free) {
+  if (!detail::allFinite(omega) || !detail::allFinite(u_free)) return Status::NonFiniteInput;
+  const Status st = stanceDynamics(m, ws.model, q, dq);
+  if (st != Status::Ok) return st;
+  evaluateOutputs(vc, ws, q, dq);
+  const Data<double>& d = ws.model;
+  ws.u = u_free;
+  for (int k : g.control_inputs) ws.u(k) = 0.0;
+  // q̈ = qdd0 + qdd_u u: split into the control columns and the known (free) inputs.
+  ws.tmp_q = d.qdd0;
+  ws.tmp_q.noalias() += d.qdd_u * ws.u;
+  const double Dth = vc.dtheta();
+  ws.Lf2h.noalias() = ws.Jy * ws.tmp_q;
+  ws.Lf2h -= ws.ddr * (ws.dtheta * ws.dtheta / (Dth * Dth));  // (d/dt ∂h/∂q) q̇
+  const int n = vc.size();
+  for (int j = 0; j < n; ++j) ws.LgLfh.col(j).noalias() = ws.Jy * d.qdd_u.col(g.control_inputs[j]);
+  ws.v.noalias() = -g.Kp * ws.y;
+  ws.tmp_o = ws.dy + omega;
+  ws.v.noalias() -= g.Kd * ws.tmp_o;
+  ws.LgLfh_lu.compute(ws.LgLfh);
+  if (!(ws.LgLfh_lu.rcond() > g.min_rcond)) return Status::SingularDecoupling;
+  ws.tmp_o = ws.v - ws.Lf2h;
+  ws.w_o = ws.LgLfh_lu.solve(ws.tmp_o);
+  for (int j = 0; j < n; ++j) ws.u(g.control_inputs[j]) = ws.w_o(j);
+  if (!ws.u.allFinite()) return Status::SingularDecoupling;
+  return Status::Ok;
+}
+
+}  // namespace primer
