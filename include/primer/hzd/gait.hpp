@@ -1,0 +1,329 @@
+#pragma once
+// Gait files: a designed HZD gait in a human-readable `key: value` format (docs/theory.md,
+// "Gait files"). One field per line, `#` starts a comment, names are the model's coordinate,
+// actuator and thruster names:
+//
+//   model: five_link_biped.urdf           # file name of the URDF the gait was designed for
+//   outputs: left_knee left_hip right_hip right_knee   # H q of eq 3, in this order
+//   phase: stance_pitch 1 left_knee -0.5  # θ = cᵀq as (coordinate, coefficient) pairs
+//   theta_plus: -0.21                     # θ at s = 0 (start of step)
+//   theta_minus: 0.21                     # θ at s = 1 (impact); s = (θ − θ⁺)/(θ⁻ − θ⁺)
+//   degree: 5                             # Bezier degree M
+//   alpha left_knee: a0 a1 ... aM         # one line per output: its M+1 Bezier coefficients
+//   kp: 400                               # 1 value (× I), n_out values (diagonal) or n_out²
+//   kd: 40
+//   control_inputs: left_knee left_hip right_hip right_knee   # inputs that drive the outputs
+//   swap: left_hip right_hip              # relabelling pairs (one line each)
+//   swing_link: right_tibia               # swing foot: link and point in the link frame
+//   swing_point: 0 0 -0.4
+//   dtheta_plus: 1.23                     # θ̇⁺ of the periodic orbit (fixed point)
+//   info speed: 0.7                       # optional numbers for humans (design results)
+//
+// Bad files raise ModelError naming the file, the line and the field.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "primer/hzd/impact.hpp"
+#include "primer/hzd/virtual_constraints.hpp"
+
+namespace primer {
+
+struct Gait {
+  std::string model_file;
+  VirtualConstraints vc;
+  ControllerGains gains;
+  Relabeling relabeling;
+  std::vector<std::pair<std::string, std::string>> swaps;
+  std::string swing_link;
+  Eigen::Vector3d swing_point = Eigen::Vector3d::Zero();
+  double dtheta_plus = 0;              ///< θ̇⁺ of the fixed point
+  std::map<std::string, double> info;  ///< `info <name>: value` lines
+};
+
+namespace detail {
+
+inline std::string baseName(const std::string& p) {
+  const auto k = p.find_last_of('/');
+  return k == std::string::npos ? p : p.substr(k + 1);
+}
+
+struct GaitField {
+  std::string value;
+  int line = 0;
+};
+
+class GaitParser {
+ public:
+  GaitParser(const std::string& path, const std::string& text) : path_(path) {
+    std::istringstream in(text);
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      const auto hash = line.find('#');
+      if (hash != std::string::npos) line.erase(hash);
+      if (trim(line).empty()) continue;
+      const auto colon = line.find(':');
+      if (colon == std::string::npos)
+        throw ModelError(path_ + ":" + std::to_string(n) + ": expected 'key: value', got '" + trim(line) + "'");
+      std::string key = squeeze(line.substr(0, colon));
+      const std::string value = trim(line.substr(colon + 1));
+      if (key.empty()) throw ModelError(path_ + ":" + std::to_string(n) + ": empty field name");
+      if (key == "swap") {
+        swaps_.push_back({value, n});
+        continue;
+      }
+      if (fields_.count(key))
+        throw ModelError(path_ + ":" + std::to_string(n) + ": field '" + key + "' given twice (first on line " +
+                         std::to_string(fields_[key].line) + ")");
+      fields_[key] = {value, n};
+      order_.push_back(key);
+    }
+  }
+
+  std::string where(const std::string& key) const {
+    auto it = fields_.find(key);
+    return path_ + (it != fields_.end() ? ":" + std::to_string(it->second.line) : std::string()) +
+           ": field '" + key + "'";
+  }
+  bool has(const std::string& key) const { return fields_.count(key) > 0; }
+  const std::string& get(const std::string& key) {
+    auto it = fields_.find(key);
+    if (it == fields_.end()) throw ModelError(path_ + ": missing field '" + key + "'");
+    used_.insert(key);
+    return it->second.value;
+  }
+  std::vector<std::string> words(const std::string& key) {
+    std::istringstream in(get(key));
+    std::vector<std::string> w;
+    for (std::string s; in >> s;) w.push_back(s);
+    if (w.empty()) throw ModelError(where(key) + ": no value");
+    return w;
+  }
+  double number(const std::string& key, const std::string& text) const {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
+      throw ModelError(where(key) + ": '" + text + "' is not a finite number");
+    return v;
+  }
+  std::vector<double> numbers(const std::string& key) {
+    std::vector<double> v;
+    for (const auto& w : words(key)) v.push_back(number(key, w));
+    return v;
+  }
+  std::vector<double> numbers(const std::string& key, std::size_t count) {
+    auto v = numbers(key);
+    if (v.size() != count)
+      throw ModelError(where(key) + ": expected " + std::to_string(count) + " numbers, got " +
+                       std::to_string(v.size()));
+    return v;
+  }
+  double scalar(const std::string& key) { return numbers(key, 1)[0]; }
+  /// Fields never read (typos, or outputs that are not listed).
+  void rejectUnused() const {
+    for (const auto& k : order_)
+      if (!used_.count(k)) throw ModelError(where(k) + ": unknown field");
+  }
+  const std::vector<GaitField>& swaps() const { return swaps_; }
+  const std::vector<std::string>& keys() const { return order_; }
+  void markUsed(const std::string& k) { used_.insert(k); }
+  const std::string& path() const { return path_; }
+
+  static std::string trim(const std::string& s) {
+    const auto a = s.find_first_not_of(" \t\r");
+    if (a == std::string::npos) return {};
+    const auto b = s.find_last_not_of(" \t\r");
+    return s.substr(a, b - a + 1);
+  }
+  static std::string squeeze(const std::string& s) {  // trims and collapses inner blanks
+    std::istringstream in(s);
+    std::string out, w;
+    while (in >> w) out += (out.empty() ? "" : " ") + w;
+    return out;
+  }
+
+ private:
+  std::string path_;
+  std::map<std::string, GaitField> fields_;
+  std::vector<std::string> order_;
+  std::set<std::string> used_;
+  std::vector<GaitField> swaps_;
+};
+
+inline int inputIndex(const Model& m, const std::string& name) {
+  for (std::size_t k = 0; k < m.actuators.size(); ++k)
+    if (m.actuators[k].name == name) return int(k);
+  for (std::size_t k = 0; k < m.thrusters.size(); ++k)
+    if (m.thrusters[k].name == name) return int(m.actuators.size() + k);
+  return -1;
+}
+
+inline int coordinateIndex(const Model& m, const std::string& name) {
+  for (int i = 0; i < m.nq; ++i)
+    if (m.coordinate_names[i] == name) return i;
+  return -1;
+}
+
+inline Eigen::MatrixXd gainMatrix(GaitParser& p, const std::string& key, int n) {
+  const auto v = p.numbers(key);
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
+  if (v.size() == 1) K.diagonal().setConstant(v[0]);
+  else if (int(v.size()) == n) for (int i = 0; i < n; ++i) K(i, i) = v[i];
+  else if (int(v.size()) == n * n) for (int i = 0; i < n * n; ++i) K(i / n, i % n) = v[i];
+  else
+    throw ModelError(p.where(key) + ": expected 1, " + std::to_string(n) + " or " + std::to_string(n * n) +
+                     " numbers, got " + std::to_string(v.size()));
+  const Eigen::MatrixXd Ks = 0.5 * (K + K.transpose());
+  if (!(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ks).eigenvalues().minCoeff() > 0))
+    throw ModelError(p.where(key) + ": gain matrix must be positive definite");
+  return K;
+}
+
+}  // namespace detail
+
+/// Parses gait text for `model`; `path` names the source in error messages.
+inline Gait parseGait(const std::string& text, const Model& model, const std::string& path = "<string>") {
+  detail::GaitParser p(path, text);
+  Gait g;
+  const Model& m = model;
+  g.model_file = p.get("model");
+  if (detail::baseName(g.model_file) != detail::baseName(m.source))
+    throw ModelError(p.where("model") + ": gait is for '" + g.model_file + "', the model was loaded from '" +
+                     m.source + "'");
+  auto coord = [&](const std::string& key, const std::string& name) {
+    const int i = detail::coordinateIndex(m, name);
+    if (i < 0) throw ModelError(p.where(key) + ": unknown coordinate '" + name + "' in model " + m.source);
+    return i;
+  };
+  const auto out_names = p.words("outputs");
+  for (const auto& n : out_names) g.vc.outputs.push_back(coord("outputs", n));
+  const int n_out = int(out_names.size());
+  if (n_out != m.nq - m.nc() - 1)
+    throw ModelError(p.where("outputs") + ": expected " + std::to_string(m.nq - m.nc() - 1) +
+                     " outputs (coordinates other than p_1 and q_n), got " + std::to_string(n_out));
+  for (int i = 0; i < n_out; ++i)
+    for (int j = 0; j < i; ++j)
+      if (g.vc.outputs[i] == g.vc.outputs[j])
+        throw ModelError(p.where("outputs") + ": '" + out_names[i] + "' listed twice");
+  const auto ph = p.words("phase");
+  if (ph.size() % 2 != 0)
+    throw ModelError(p.where("phase") + ": expected (coordinate, coefficient) pairs, got " +
+                     std::to_string(ph.size()) + " words");
+  g.vc.phase = Eigen::VectorXd::Zero(m.nq);
+  for (std::size_t k = 0; k < ph.size(); k += 2) g.vc.phase(coord("phase", ph[k])) += p.number("phase", ph[k + 1]);
+  g.vc.theta_plus = p.scalar("theta_plus");
+  g.vc.theta_minus = p.scalar("theta_minus");
+  const double deg = p.scalar("degree");
+  if (deg != std::floor(deg) || deg < 1 || deg > 20)
+    throw ModelError(p.where("degree") + ": must be an integer between 1 and 20");
+  const int M = int(deg);
+  g.vc.alpha.resize(n_out, M + 1);
+  for (int i = 0; i < n_out; ++i) {
+    const std::string key = "alpha " + out_names[i];
+    const auto a = p.numbers(key, std::size_t(M + 1));
+    for (int k = 0; k <= M; ++k) g.vc.alpha(i, k) = a[k];
+  }
+  g.gains.Kp = detail::gainMatrix(p, "kp", n_out);
+  g.gains.Kd = detail::gainMatrix(p, "kd", n_out);
+  const auto ci = p.words("control_inputs");
+  if (int(ci.size()) != n_out)
+    throw ModelError(p.where("control_inputs") + ": expected " + std::to_string(n_out) + " inputs, got " +
+                     std::to_string(ci.size()));
+  for (const auto& n : ci) {
+    const int k = detail::inputIndex(m, n);
+    if (k < 0) throw ModelError(p.where("control_inputs") + ": unknown input '" + n + "' in model " + m.source);
+    g.gains.control_inputs.push_back(k);
+  }
+  for (const auto& s : p.swaps()) {
+    std::istringstream in(s.value);
+    std::string a, b, extra;
+    const std::string w = p.path() + ":" + std::to_string(s.line) + ": field 'swap'";
+    if (!(in >> a >> b) || (in >> extra)) throw ModelError(w + ": expected two coordinate names");
+    if (detail::coordinateIndex(m, a) < 0) throw ModelError(w + ": unknown coordinate '" + a + "'");
+    if (detail::coordinateIndex(m, b) < 0) throw ModelError(w + ": unknown coordinate '" + b + "'");
+    g.swaps.push_back({a, b});
+  }
+  g.swing_link = p.get("swing_link");
+  const auto sp = p.numbers("swing_point", 3);
+  g.swing_point = Eigen::Vector3d(sp[0], sp[1], sp[2]);
+  try {
+    g.relabeling = Relabeling::make(m, g.swaps, g.swing_link, g.swing_point);
+  } catch (const ModelError& e) {
+    throw ModelError(p.where("swing_link") + ": " + e.what());
+  }
+  g.dtheta_plus = p.scalar("dtheta_plus");
+  for (const auto& k : p.keys())
+    if (k.rfind("info ", 0) == 0) {
+      g.info[k.substr(5)] = p.scalar(k);
+    }
+  p.rejectUnused();
+  try {
+    g.vc.validate(m);
+  } catch (const ModelError& e) {
+    throw ModelError(path + ": " + e.what());
+  }
+  return g;
+}
+
+/// Loads a gait file for `model` (throws ModelError naming the file and field).
+inline Gait loadGait(const std::string& path, const Model& model) {
+  std::ifstream in(path);
+  if (!in) throw ModelError(path + ": cannot open gait file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseGait(ss.str(), model, path);
+}
+
+/// Writes a gait in the format above (numbers with 17 significant digits: lossless).
+inline void saveGait(const std::string& path, const Gait& g, const Model& m,
+                     const std::string& header_comment = "") {
+  std::ofstream out(path);
+  if (!out) throw Error(path + ": cannot open for writing");
+  auto num = [](double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  std::istringstream hc(header_comment);
+  for (std::string l; std::getline(hc, l);) out << "# " << l << "\n";
+  out << "model: " << detail::baseName(g.model_file.empty() ? m.source : g.model_file) << "\n";
+  out << "outputs:";
+  for (int k : g.vc.outputs) out << " " << m.coordinate_names[k];
+  out << "\nphase:";
+  for (int i = 0; i < m.nq; ++i)
+    if (g.vc.phase(i) != 0) out << " " << m.coordinate_names[i] << " " << num(g.vc.phase(i));
+  out << "\ntheta_plus: " << num(g.vc.theta_plus) << "\ntheta_minus: " << num(g.vc.theta_minus)
+      << "\ndegree: " << g.vc.alpha.cols() - 1 << "\n";
+  for (int i = 0; i < g.vc.size(); ++i) {
+    out << "alpha " << m.coordinate_names[g.vc.outputs[i]] << ":";
+    for (int k = 0; k < g.vc.alpha.cols(); ++k) out << " " << num(g.vc.alpha(i, k));
+    out << "\n";
+  }
+  auto gain = [&](const char* key, const Eigen::MatrixXd& K) {
+    out << key << ":";
+    const bool diag = (K - Eigen::MatrixXd(K.diagonal().asDiagonal())).norm() == 0;
+    if (diag) for (int i = 0; i < K.rows(); ++i) out << " " << num(K(i, i));
+    else for (int i = 0; i < K.size(); ++i) out << " " << num(K(i / K.cols(), i % K.cols()));
+    out << "\n";
+  };
+  gain("kp", g.gains.Kp);
+  gain("kd", g.gains.Kd);
+  out << "control_inputs:";
+  for (int k : g.gains.control_inputs)
+    out << " " << (k < int(m.actuators.size()) ? m.actuators[k].name : m.thrusters[k - m.actuators.size()].name);
+  out << "\n";
+  for (const auto& [a, b] : g.swaps) out << "swap: " << a << " " << b << "\n";
+  out << "swing_link: " << g.swing_link << "\nswing_point: " << num(g.swing_point.x()) << " "
+      << num(g.swing_point.y()) << " " << num(g.swing_point.z()) << "\n";
+  out << "dtheta_plus: " << num(g.dtheta_plus) << "\n";
+  for (const auto& [k, v] : g.info) out << "info " << k << ": " << num(v) << "\n";
+}
+
+}  // namespace primer

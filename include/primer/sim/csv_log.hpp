@@ -1,0 +1,77 @@
+#pragma once
+// Minimal CSV writer for simulation logs: one header row, then rows of doubles. A row is built
+// from any mix of doubles and Eigen vectors (t, state, inputs, GRF, ...); its width must match
+// the header, so a mislabelled column fails loudly instead of shifting the file.
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "primer/model/errors.hpp"
+
+namespace primer {
+
+class CsvLog {
+ public:
+  CsvLog() = default;
+  CsvLog(const std::string& path, const std::vector<std::string>& header) { open(path, header); }
+
+  void open(const std::string& path, const std::vector<std::string>& header) {
+    out_.open(path);
+    if (!out_) throw Error(path + ": cannot open for writing");
+    path_ = path;
+    width_ = header.size();
+    for (std::size_t i = 0; i < header.size(); ++i) out_ << (i ? "," : "") << header[i];
+    out_ << '\n';
+  }
+  bool isOpen() const { return out_.is_open(); }
+  std::size_t width() const { return width_; }
+
+  /// Appends a row from doubles and Eigen vectors, in order.
+  template <class... Parts>
+  void row(const Parts&... parts) {
+    if (!out_.is_open()) throw Error("CsvLog: row() before open()");
+    n_ = 0;
+    (put(parts), ...);
+    out_ << '\n';
+    if (n_ != width_)
+      throw InputError(path_ + ": row has " + std::to_string(n_) + " values, header has " +
+                       std::to_string(width_));
+  }
+
+  /// Header names "prefix[name]" for a list of names (e.g. coordinate names).
+  static std::vector<std::string> names(const std::string& prefix, const std::vector<std::string>& n) {
+    std::vector<std::string> out;
+    for (const auto& s : n) out.push_back(prefix + s);
+    return out;
+  }
+
+ private:
+  void value(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    out_ << (n_ ? "," : "") << buf;
+    ++n_;
+  }
+  void put(double v) { value(v); }
+  void put(int v) { value(double(v)); }
+  template <class Derived>
+  void put(const Eigen::MatrixBase<Derived>& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) value(double(v(i)));
+  }
+
+  std::ofstream out_;
+  std::string path_;
+  std::size_t width_ = 0, n_ = 0;
+};
+
+/// Concatenates header pieces.
+inline std::vector<std::string> concatNames(std::initializer_list<std::vector<std::string>> parts) {
+  std::vector<std::string> out;
+  for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
+}  // namespace primer
