@@ -15,3 +15,9 @@ endfunction()
 
 primer_add_test(test_model test_model.cpp)
 primer_add_test(test_hzd test_hzd.cpp)
+
+# Physics tests of the model layer, and the comparison with KDL (an independent implementation).
+primer_add_test(test_dynamics test_dynamics.cpp)
+find_package(orocos_kdl REQUIRED)
+primer_add_test(test_kdl test_kdl.cpp LIBS ${orocos_kdl_LIBRARIES})
+target_include_directories(test_kdl SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})

@@ -1,0 +1,344 @@
+// primer's rigid-body dynamics against KDL (orocos-kdl), an independent implementation.
+//
+// The KDL tree is built here directly from the urdfdom model (no kdl_parser / ROS), re-rooted at
+// the stance contact link by hand, in primer's stance coordinates (urdf_loader.hpp):
+//   world (massless dummy root: KDL ignores the root's inertia) -> prismatic p1_x -> [p1_y] ->
+//   prismatic p1_z -> [revolute stance_pitch about world y through the contact point, planar]
+//   -> stance link -> ... every other URDF link, joints traversed backwards where the walk from the
+//   stance link goes from a URDF child to its parent (rotation/translation -q about the same axis,
+//   segment tip = inverse of the joint origin).
+// KDL's joint order is mapped to primer's coordinate order by joint name. D, H and G are compared
+// with KDL's tree recursive Newton-Euler (D column by column: D e_i = ID(q, 0, e_i) without gravity)
+// and with ChainDynParam (JntToMass, JntToCoriolis, JntToGravity) along a chain through all moving
+// joints, to 1e-9 relative to the entries' scale, on random states.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <kdl/chain.hpp>
+#include <kdl/chaindynparam.hpp>
+#include <kdl/jntarray.hpp>
+#include <kdl/jntspaceinertiamatrix.hpp>
+#include <kdl/tree.hpp>
+#include <kdl/treefksolverpos_recursive.hpp>
+#include <kdl/treeidsolver_recursive_newton_euler.hpp>
+#include <urdf_parser/urdf_parser.h>
+
+#include "primer/model/dynamics.hpp"
+#include "primer/model/robots.hpp"
+
+using namespace primer;
+using Eigen::MatrixXd;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// ---- urdfdom -> KDL -----------------------------------------------------------------------
+
+KDL::Vector toKdl(const urdf::Vector3& v) { return KDL::Vector(v.x, v.y, v.z); }
+KDL::Vector toKdl(const Vector3d& v) { return KDL::Vector(v.x(), v.y(), v.z()); }
+
+KDL::Frame toKdl(const urdf::Pose& p) {
+  return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
+                    toKdl(p.position));
+}
+
+/// A link's inertia in its own frame (the KDL segment's tip frame).
+KDL::RigidBodyInertia inertiaOf(const urdf::ModelInterface& u, const std::string& link) {
+  const urdf::LinkConstSharedPtr l = u.getLink(link);
+  if (!l || !l->inertial) return KDL::RigidBodyInertia::Zero();
+  const urdf::Inertial& in = *l->inertial;
+  const KDL::RotationalInertia Ic(in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz);  // about the COM
+  // Inertia in the <inertial> frame (COM at its origin), re-expressed in the link frame.
+  return toKdl(in.origin) * KDL::RigidBodyInertia(in.mass, KDL::Vector::Zero(), Ic);
+}
+
+struct StanceTree {
+  KDL::Tree tree{"world"};
+  std::vector<std::string> links;  ///< URDF links in the order they were added
+};
+
+/// The stance tree, built from the URDF alone (see the file comment).
+StanceTree buildStanceTree(const urdf::ModelInterface& u, const std::string& contact_link,
+                           const Vector3d& contact_point, bool planar) {
+  StanceTree st;
+  KDL::Tree& tree = st.tree;
+  auto add = [&](const KDL::Segment& s, const std::string& hook) {
+    if (!tree.addSegment(s, hook)) throw std::runtime_error("KDL rejected segment " + s.getName());
+  };
+  add(KDL::Segment("p1_x_link", KDL::Joint("p1_x", KDL::Joint::TransX)), "world");
+  std::string hook = "p1_x_link";
+  if (!planar) {
+    add(KDL::Segment("p1_y_link", KDL::Joint("p1_y", KDL::Joint::TransY)), hook);
+    hook = "p1_y_link";
+  }
+  // The stance link: its contact point sits at the origin of the last virtual joint.
+  const KDL::Frame to_link(-toKdl(contact_point));
+  if (planar) {
+    add(KDL::Segment("p1_z_link", KDL::Joint("p1_z", KDL::Joint::TransZ)), hook);
+    add(KDL::Segment(contact_link, KDL::Joint("stance_pitch", KDL::Joint::RotY), to_link,
+                     inertiaOf(u, contact_link)),
+        "p1_z_link");
+  } else {
+    add(KDL::Segment(contact_link, KDL::Joint("p1_z", KDL::Joint::TransZ), to_link,
+                     inertiaOf(u, contact_link)),
+        hook);
+  }
+  st.links.push_back(contact_link);
+
+  // Depth-first walk of the URDF joint graph from the stance link.
+  std::function<void(const std::string&, const std::string&)> expand = [&](const std::string& link,
+                                                                            const std::string& via) {
+    for (const auto& [jname, j] : u.joints_) {
+      if (jname == via) continue;
+      const bool fwd = j->parent_link_name == link, rev = j->child_link_name == link;
+      if (!fwd && !rev) continue;
+      const std::string next = fwd ? j->child_link_name : j->parent_link_name;
+      const KDL::Frame T = toKdl(j->parent_to_joint_origin_transform);  // parent link -> child link at 0
+      KDL::Vector a = toKdl(j->axis);
+      a.Normalize();
+      const bool fixed = j->type == urdf::Joint::FIXED;
+      const KDL::Joint::JointType type =
+          j->type == urdf::Joint::PRISMATIC ? KDL::Joint::TransAxis : KDL::Joint::RotAxis;
+      KDL::Segment seg;
+      if (fwd) {
+        // As kdl_parser does: the joint at the child's origin, axis in parent coordinates.
+        const KDL::Joint kj = fixed ? KDL::Joint(jname, KDL::Joint::Fixed) : KDL::Joint(jname, T.p, T.M * a, type);
+        seg = KDL::Segment(next, kj, T, inertiaOf(u, next));
+      } else {
+        // Backwards: the URDF parent is reached from the child through M(a, q)^-1 = M(-a, q)
+        // about the child's origin, then the inverse of the joint origin.
+        const KDL::Joint kj = fixed ? KDL::Joint(jname, KDL::Joint::Fixed)
+                                    : KDL::Joint(jname, KDL::Vector::Zero(), -a, type);
+        seg = KDL::Segment(next, kj, T.Inverse(), inertiaOf(u, next));
+      }
+      add(seg, link);
+      st.links.push_back(next);
+      expand(next, jname);
+    }
+  };
+  expand(contact_link, "");
+  return st;
+}
+
+/// For each KDL joint index, the primer coordinate index (by joint name).
+std::vector<int> kdlToPrimer(const Model& m, const KDL::Tree& tree) {
+  std::vector<int> map(tree.getNrOfJoints(), -1);
+  for (const auto& [name, el] : tree.getSegments()) {
+    const KDL::Joint& j = GetTreeElementSegment(el).getJoint();
+    if (j.getType() == KDL::Joint::Fixed) continue;
+    map.at(GetTreeElementQNr(el)) = m.coordinate(j.getName());
+  }
+  for (int k : map) REQUIRE(k >= 0);
+  return map;
+}
+
+std::vector<int> chainToPrimer(const Model& m, const KDL::Chain& chain) {
+  std::vector<int> map;
+  for (const auto& s : chain.segments)
+    if (s.getJoint().getType() != KDL::Joint::Fixed) map.push_back(m.coordinate(s.getJoint().getName()));
+  return map;
+}
+
+/// A chain from the world to `tip` through every moving joint. Subtrees hanging off the path by
+/// fixed joints only (e.g. the three-link biped's hip mass) are lumped into the path segment they
+/// hang from, with KDL's own inertia transformations.
+KDL::Chain lumpedChain(const KDL::Tree& tree, const std::string& tip) {
+  KDL::Chain path;
+  REQUIRE(tree.getChain("world", tip, path));
+  std::vector<std::string> on_path{"world"};
+  for (const auto& s : path.segments) on_path.push_back(s.getName());
+  const auto& segs = tree.getSegments();
+  // Inertia of the fixed-only subtree below `el`, in the frame of el's tip.
+  std::function<KDL::RigidBodyInertia(const KDL::TreeElement&)> fixedSubtree =
+      [&](const KDL::TreeElement& el) {
+        KDL::RigidBodyInertia I = KDL::RigidBodyInertia::Zero();
+        for (const auto& c : GetTreeElementChildren(el)) {
+          const KDL::Segment& cs = GetTreeElementSegment(c->second);
+          if (std::find(on_path.begin(), on_path.end(), cs.getName()) != on_path.end()) continue;
+          REQUIRE(cs.getJoint().getType() == KDL::Joint::Fixed);  // the chain must hold all moving joints
+          I = I + cs.pose(0) * (cs.getInertia() + fixedSubtree(c->second));
+        }
+        return I;
+      };
+  KDL::Chain chain;
+  for (const auto& s : path.segments) {
+    const KDL::RigidBodyInertia extra = fixedSubtree(segs.at(s.getName()));
+    chain.addSegment(KDL::Segment(s.getName(), s.getJoint(), s.getFrameToTip(), s.getInertia() + extra));
+  }
+  return chain;
+}
+
+// ---- comparisons --------------------------------------------------------------------------
+
+double maxAbs(const MatrixXd& A) { return A.size() ? A.cwiseAbs().maxCoeff() : 0.0; }
+double scaleOf(const MatrixXd& A) { return std::max(1.0, maxAbs(A)); }
+
+double uniform(std::mt19937& rng, double a, double b) {
+  return std::uniform_real_distribution<double>(a, b)(rng);
+}
+
+VectorXd randomConfiguration(const Model& m, std::mt19937& rng) {
+  VectorXd q(m.nq);
+  for (int i = 0; i < m.nq; ++i) {
+    if (std::isfinite(m.lower[i]) && std::isfinite(m.upper[i])) q(i) = uniform(rng, m.lower[i], m.upper[i]);
+    else q(i) = uniform(rng, -kPi, kPi);
+  }
+  return q;
+}
+
+VectorXd randomVector(int n, std::mt19937& rng, double scale) {
+  VectorXd v(n);
+  for (int i = 0; i < n; ++i) v(i) = uniform(rng, -scale, scale);
+  return v;
+}
+
+KDL::JntArray toKdl(const VectorXd& v, const std::vector<int>& map) {
+  KDL::JntArray a(static_cast<unsigned int>(map.size()));
+  for (std::size_t k = 0; k < map.size(); ++k) a(static_cast<unsigned int>(k)) = v(map[k]);
+  return a;
+}
+
+VectorXd fromKdl(const KDL::JntArray& a, const std::vector<int>& map, int nq) {
+  VectorXd v = VectorXd::Zero(nq);
+  for (std::size_t k = 0; k < map.size(); ++k) v(map[k]) = a(static_cast<unsigned int>(k));
+  return v;
+}
+
+MatrixXd fromKdl(const KDL::JntSpaceInertiaMatrix& M, const std::vector<int>& map, int nq) {
+  MatrixXd D = MatrixXd::Zero(nq, nq);
+  for (std::size_t r = 0; r < map.size(); ++r)
+    for (std::size_t c = 0; c < map.size(); ++c)
+      D(map[r], map[c]) = M(static_cast<unsigned int>(r), static_cast<unsigned int>(c));
+  return D;
+}
+
+struct Case {
+  std::string name;
+  Model model;
+  std::string urdf;
+  std::string contact_link;
+  Vector3d contact_point;
+  bool planar;
+  std::string chain_tip;  ///< far end of a chain through every moving joint
+};
+
+std::vector<Case> cases() {
+  return {
+      {"five_link_biped", fiveLinkBiped(), modelPath("five_link_biped.urdf"), "left_tibia",
+       Vector3d(0, 0, -0.4), true, "right_tibia"},
+      {"three_link_biped", threeLinkBiped(), modelPath("three_link_biped.urdf"), "left_leg",
+       Vector3d(0, 0, -1.0), true, "right_leg"},
+      {"vlip", vlip(), modelPath("vlip_thrusters.urdf"), "foot", Vector3d::Zero(), false, "body"},
+  };
+}
+
+}  // namespace
+
+TEST_CASE("KDL agrees with primer: kinematics, D, H, G and inverse dynamics", "[kdl]") {
+  std::mt19937 rng(424242);
+  for (const Case& c : cases()) {
+    INFO(c.name);
+    const Model& m = c.model;
+    const int n = m.nq;
+    const urdf::ModelInterfaceSharedPtr u = urdf::parseURDFFile(c.urdf);
+    REQUIRE(u);
+    const StanceTree st = buildStanceTree(*u, c.contact_link, c.contact_point, c.planar);
+    const KDL::Tree& tree = st.tree;
+    REQUIRE(int(tree.getNrOfJoints()) == n);
+    const std::vector<int> tmap = kdlToPrimer(m, tree);
+
+    const KDL::Vector grav = toKdl(m.gravity);
+    KDL::TreeIdSolver_RNE id(tree, grav);
+    KDL::TreeIdSolver_RNE id0(tree, KDL::Vector::Zero());
+    KDL::TreeFkSolverPos_recursive fk(tree);
+
+    const KDL::Chain chain = lumpedChain(tree, c.chain_tip);
+    REQUIRE(int(chain.getNrOfJoints()) == n);
+    const std::vector<int> cmap = chainToPrimer(m, chain);
+    KDL::ChainDynParam dyn(chain, grav);
+
+    // Same total mass on both sides (nothing dropped at the root, nothing lost by lumping).
+    double kdl_mass = 0, chain_mass = 0;
+    for (const auto& [name, el] : tree.getSegments())
+      if (name != "world") kdl_mass += GetTreeElementSegment(el).getInertia().getMass();
+    for (const auto& s : chain.segments) chain_mass += s.getInertia().getMass();
+    CHECK(kdl_mass == Approx(m.totalMass()).epsilon(1e-12));
+    CHECK(chain_mass == Approx(m.totalMass()).epsilon(1e-12));
+
+    Data<double> d(m);
+    const KDL::WrenchMap no_wrench;
+    const KDL::JntArray zero(static_cast<unsigned int>(n));
+    for (int s = 0; s < 200; ++s) {
+      const VectorXd q = randomConfiguration(m, rng);
+      const VectorXd qd = randomVector(n, rng, 2.0);
+      const VectorXd qdd = randomVector(n, rng, 5.0);
+      INFO("q = " << q.transpose() << "\nqd = " << qd.transpose());
+      const KDL::JntArray kq = toKdl(q, tmap), kqd = toKdl(qd, tmap), kqdd = toKdl(qdd, tmap);
+      KDL::JntArray tau(static_cast<unsigned int>(n));
+
+      // Kinematics: every URDF link's world pose.
+      forwardKinematics(m, d, q);
+      for (const std::string& link : st.links) {
+        KDL::Frame F;
+        REQUIRE(fk.JntToCart(kq, F, link) >= 0);
+        const Frame& fr = m.frame(link);
+        const Eigen::Matrix3d R = d.R[fr.body] * fr.in_body.R;
+        const Vector3d p = d.R[fr.body] * fr.in_body.p + d.p[fr.body];
+        Eigen::Matrix3d Rk;
+        for (int r = 0; r < 3; ++r)
+          for (int k = 0; k < 3; ++k) Rk(r, k) = F.M(r, k);
+        INFO("link " << link);
+        REQUIRE(maxAbs(R - Rk) <= 1e-12);
+        REQUIRE((p - Vector3d(F.p.x(), F.p.y(), F.p.z())).norm() <= 1e-12);
+      }
+
+      // D: tree RNE with unit accelerations, no velocity, no gravity; and ChainDynParam.
+      const MatrixXd D = massMatrix(m, d, q);
+      MatrixXd Dk(n, n);
+      for (int i = 0; i < n; ++i) {
+        KDL::JntArray e(static_cast<unsigned int>(n));
+        for (int k = 0; k < n; ++k)
+          if (tmap[k] == i) e(static_cast<unsigned int>(k)) = 1.0;
+        REQUIRE(id0.CartToJnt(kq, zero, e, no_wrench, tau) >= 0);
+        Dk.col(i) = fromKdl(tau, tmap, n);
+      }
+      INFO("D primer\n" << D << "\nD KDL tree\n" << Dk);
+      REQUIRE(maxAbs(D - Dk) <= 1e-9 * scaleOf(D));
+      KDL::JntSpaceInertiaMatrix Mk(static_cast<unsigned int>(n));
+      REQUIRE(dyn.JntToMass(toKdl(q, cmap), Mk) >= 0);
+      REQUIRE(maxAbs(D - fromKdl(Mk, cmap, n)) <= 1e-9 * scaleOf(D));
+
+      // G: tree RNE at rest with gravity; JntToGravity.
+      const VectorXd G = gravityVector(m, d, q);
+      REQUIRE(id.CartToJnt(kq, zero, zero, no_wrench, tau) >= 0);
+      REQUIRE(maxAbs(G - fromKdl(tau, tmap, n)) <= 1e-9 * scaleOf(G));
+      KDL::JntArray gk(static_cast<unsigned int>(n)), ck(static_cast<unsigned int>(n));
+      REQUIRE(dyn.JntToGravity(toKdl(q, cmap), gk) >= 0);
+      REQUIRE(maxAbs(G - fromKdl(gk, cmap, n)) <= 1e-9 * scaleOf(G));
+
+      // H = C q̇ + G: tree RNE with q̇ and gravity; JntToCoriolis + JntToGravity.
+      const VectorXd H = nonlinearEffects(m, d, q, qd);
+      REQUIRE(id.CartToJnt(kq, kqd, zero, no_wrench, tau) >= 0);
+      INFO("H primer " << H.transpose() << "\nH KDL    " << fromKdl(tau, tmap, n).transpose());
+      REQUIRE(maxAbs(H - fromKdl(tau, tmap, n)) <= 1e-9 * scaleOf(H));
+      REQUIRE(dyn.JntToCoriolis(toKdl(q, cmap), toKdl(qd, cmap), ck) >= 0);
+      const VectorXd Hc = fromKdl(ck, cmap, n) + fromKdl(gk, cmap, n);
+      REQUIRE(maxAbs(H - Hc) <= 1e-9 * scaleOf(H));
+
+      // Full inverse dynamics with accelerations.
+      const VectorXd t = rnea(m, d, q, qd, qdd);
+      REQUIRE(id.CartToJnt(kq, kqd, kqdd, no_wrench, tau) >= 0);
+      REQUIRE(maxAbs(t - fromKdl(tau, tmap, n)) <= 1e-9 * scaleOf(t));
+    }
+  }
+}
