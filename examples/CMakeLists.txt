@@ -1,1 +1,21 @@
 # Example executables; each writes CSV and PNG files into its working directory's out/ folder.
+
+# three_link_walk / five_link_walk [OUT_DIR]: 20 steps on the shipped HZD gaits, CSV + PNG.
+foreach(ex three_link_walk five_link_walk)
+  add_executable(${ex} ${ex}.cpp)
+  target_link_libraries(${ex} PRIVATE primer::primer primer_warnings)
+  if(PRIMER_BUILD_TESTS)
+    add_test(NAME example_${ex} COMMAND ${ex} ${CMAKE_CURRENT_BINARY_DIR}/out)
+  endif()
+endforeach()
+
+# design_gait [three|five|all] [OUT_DIR]: offline gait design (tools/design_gait.cpp), needs NLopt.
+find_library(PRIMER_NLOPT_LIBRARY nlopt)
+find_path(PRIMER_NLOPT_INCLUDE nlopt.hpp)
+if(PRIMER_NLOPT_LIBRARY AND PRIMER_NLOPT_INCLUDE)
+  add_executable(design_gait ${PROJECT_SOURCE_DIR}/tools/design_gait.cpp)
+  target_include_directories(design_gait PRIVATE ${PRIMER_NLOPT_INCLUDE})
+  target_link_libraries(design_gait PRIVATE primer::primer primer_warnings ${PRIMER_NLOPT_LIBRARY})
+else()
+  message(STATUS "NLopt not found: design_gait is not built")
+endif()

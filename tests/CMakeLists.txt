@@ -21,3 +21,9 @@ primer_add_test(test_dynamics test_dynamics.cpp)
 find_package(orocos_kdl REQUIRED)
 primer_add_test(test_kdl test_kdl.cpp LIBS ${orocos_kdl_LIBRARIES})
 target_include_directories(test_kdl SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+
+# HZD walking of the planar bipeds: hybrid simulator, gait files (data in tests/data/gait_*.txt),
+# impact invariants, transversality and Section 3 deformations, Poincaré maps, 50-step walks.
+primer_add_test(test_hybrid_sim test_hybrid_sim.cpp)
+primer_add_test(test_gait test_gait.cpp)
+primer_add_test(test_walking test_walking.cpp)

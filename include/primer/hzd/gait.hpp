@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Cholesky>
 
 #include "primer/hzd/impact.hpp"
 #include "primer/hzd/virtual_constraints.hpp"
@@ -181,7 +181,7 @@ inline Eigen::MatrixXd gainMatrix(GaitParser& p, const std::string& key, int n) 
     throw ModelError(p.where(key) + ": expected 1, " + std::to_string(n) + " or " + std::to_string(n * n) +
                      " numbers, got " + std::to_string(v.size()));
   const Eigen::MatrixXd Ks = 0.5 * (K + K.transpose());
-  if (!(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ks).eigenvalues().minCoeff() > 0))
+  if (Eigen::LLT<Eigen::MatrixXd>(Ks).info() != Eigen::Success)
     throw ModelError(p.where(key) + ": gain matrix must be positive definite");
   return K;
 }

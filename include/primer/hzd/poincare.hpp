@@ -14,6 +14,7 @@
 //  * FullStatePoincare: the closed loop's map from one post-impact state to the next,
 //    simulated with HybridSimulator, its finite-difference Jacobian and fixed point.
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <string>
 #include <vector>
@@ -34,6 +35,7 @@ struct ManifoldImpact {
   double delta = 0;                   ///< θ̇⁺ = δ θ̇⁻
   double swing_height = 0;            ///< swing-foot height at q⁻ (0 on a gait)
   double liftoff_velocity = 0;        ///< old stance foot's vertical velocity after impact
+  double swing_vz = 0;                ///< swing foot's vertical velocity just before impact
   double step_length = 0;             ///< swing-foot x − stance-foot x at q⁻
   double invariance_error = 0;        ///< distance of (q⁺, q̇⁺) from the manifold at s = 0
 };
@@ -52,6 +54,8 @@ inline ManifoldImpact manifoldImpact(const Model& m, const VirtualConstraints& v
   const Eigen::Vector3d p2 = pointPosition(d, rl.swing);
   r.swing_height = p2.z();
   r.step_length = p2.x();
+  forwardVelocities(m, d, r.nu_minus);
+  r.swing_vz = pointVelocity(d, rl.swing).z();
   const ImpactResult imp = impactMap(m, d, rl, r.q_minus, r.nu_minus);
   r.status = imp.status;
   if (imp.status != Status::Ok) return r;
@@ -138,9 +142,9 @@ struct ZeroDynamicsMap {
   double stepTime(double dtheta_plus) const {
     const double zp = 0.5 * dtheta_plus * dtheta_plus;
     double T = 0;
-    for (std::size_t i = 1; i < theta.size(); ++i) {
-      const double v0 = std::sqrt(2 * (a_i[i - 1] * zp + b_i[i - 1]));
-      const double v1 = std::sqrt(2 * (a_i[i] * zp + b_i[i]));
+    for (std::size_t i = 1; i < theta.size(); ++i) {  // clamped so a stalling orbit stays finite
+      const double v0 = std::sqrt(std::max(1e-12, 2 * (a_i[i - 1] * zp + b_i[i - 1])));
+      const double v1 = std::sqrt(std::max(1e-12, 2 * (a_i[i] * zp + b_i[i])));
       T += 0.5 * std::abs(theta[i] - theta[i - 1]) * (1 / v0 + 1 / v1);
     }
     return T;
@@ -220,6 +224,7 @@ struct GaitReport {
   double joint_limit_margin = std::numeric_limits<double>::infinity();  ///< min distance to a range end
   double invariance_error = 0;
   double min_zeta = 0;                   ///< min ½θ̇² along the step
+  double effort = 0;                     ///< ∫ |u_act|² dt / step length (N² m s)
 };
 
 inline GaitReport gaitReport(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
@@ -251,6 +256,7 @@ inline GaitReport gaitReport(const Model& m, const VirtualConstraints& vc, const
   Data<double> d(m);
   const Eigen::VectorXd sigma = Eigen::VectorXd::Zero(vc.size()), uf = Eigen::VectorXd::Zero(m.nu());
   const int nodes = int(zd.theta.size());
+  double prev_u2 = 0, prev_dth = 0;
   for (int k = 0; k <= samples; ++k) {
     const double s = double(k) / samples;
     const double th = vc.theta_plus + s * vc.dtheta();
@@ -269,6 +275,12 @@ inline GaitReport gaitReport(const Model& m, const VirtualConstraints& vc, const
     const double Fx = ws.F(0), Fz = ws.F(ws.F.size() - 1);
     r.min_normal_force = std::min(r.min_normal_force, Fz);
     r.max_friction_ratio = std::max(r.max_friction_ratio, Fz > 0 ? std::abs(Fx) / Fz : 1e9);
+    const double u2 = ws.u.head(int(m.actuators.size())).squaredNorm();
+    if (k > 0)  // trapezoid of |u|² over dt = dθ / θ̇
+      r.effort += 0.5 * (u2 + prev_u2) * 0.5 * (1 / std::max(1e-6, std::abs(dth)) + 1 / std::max(1e-6, std::abs(prev_dth))) *
+                  std::abs(vc.dtheta()) / samples;
+    prev_u2 = u2;
+    prev_dth = dth;
     for (std::size_t a = 0; a < m.actuators.size(); ++a) {
       r.max_abs_torque = std::max(r.max_abs_torque, std::abs(ws.u(int(a))));
       r.max_torque_ratio = std::max(r.max_torque_ratio, std::abs(ws.u(int(a))) / m.actuators[a].effort_limit);
@@ -282,7 +294,43 @@ inline GaitReport gaitReport(const Model& m, const VirtualConstraints& vc, const
       r.min_swing_height = std::min(r.min_swing_height, pointPosition(d, rl.swing).z());
     }
   }
+  r.effort /= std::max(1e-9, std::abs(r.step_length));
   return r;
+}
+
+/// Eigenvalues of a small real matrix. Householder reduction to Hessenberg form here, then
+/// Eigen's real Schur iteration: Eigen's own HessenbergDecomposition instantiates a block
+/// Householder product that GCC 12 flags with a false -Wmaybe-uninitialized (fatal under -Werror).
+inline Eigen::VectorXcd eigenvaluesOf(const Eigen::MatrixXd& J) {
+  const int n = int(J.rows());
+  Eigen::MatrixXd H = J;
+  for (int k = 0; k + 2 < n; ++k) {
+    Eigen::VectorXd v = H.col(k).tail(n - k - 1);
+    double a = v.norm();
+    if (a == 0) continue;
+    if (v(0) > 0) a = -a;
+    v(0) -= a;
+    v.normalize();
+    H.bottomRows(n - k - 1) -= 2.0 * v * (v.transpose() * H.bottomRows(n - k - 1));
+    H.rightCols(n - k - 1) -= 2.0 * (H.rightCols(n - k - 1) * v) * v.transpose();
+  }
+  Eigen::RealSchur<Eigen::MatrixXd> rs(n);
+  rs.computeFromHessenberg(H, Eigen::MatrixXd::Identity(n, n), false);
+  const Eigen::MatrixXd& T = rs.matrixT();
+  Eigen::VectorXcd ev(n);
+  for (int i = 0; i < n; ++i) {
+    if (i + 1 < n && T(i + 1, i) != 0) {  // 2x2 block: complex pair
+      const double p = 0.5 * (T(i, i) + T(i + 1, i + 1));
+      const double det = T(i, i) * T(i + 1, i + 1) - T(i, i + 1) * T(i + 1, i);
+      const std::complex<double> d = std::sqrt(std::complex<double>(p * p - det));
+      ev(i) = p + d;
+      ev(i + 1) = p - d;
+      ++i;
+    } else {
+      ev(i) = T(i, i);
+    }
+  }
+  return ev;
 }
 
 /// The closed loop's Poincaré map on the post-impact section, in the coordinates
@@ -372,9 +420,7 @@ class FullStatePoincare {
     return residual < 1e3 * tol ? Status::Ok : Status::Diverged;
   }
 
-  static Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& J) {
-    return Eigen::EigenSolver<Eigen::MatrixXd>(J, false).eigenvalues();
-  }
+  static Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& J) { return eigenvaluesOf(J); }
 
   WalkingBiped& system() { return sys_; }
   double max_step_time = 5.0;  ///< a step longer than this counts as a failure

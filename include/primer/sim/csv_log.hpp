@@ -4,6 +4,7 @@
 // the header, so a mislabelled column fails loudly instead of shifting the file.
 #include <cstdio>
 #include <fstream>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -34,11 +35,13 @@ class CsvLog {
   void row(const Parts&... parts) {
     if (!out_.is_open()) throw Error("CsvLog: row() before open()");
     n_ = 0;
+    buf_.clear();
     (put(parts), ...);
-    out_ << '\n';
-    if (n_ != width_)
+    if (n_ != width_)  // nothing written: the file stays well-formed
       throw InputError(path_ + ": row has " + std::to_string(n_) + " values, header has " +
                        std::to_string(width_));
+    buf_ += '\n';
+    out_ << buf_;
   }
 
   /// Header names "prefix[name]" for a list of names (e.g. coordinate names).
@@ -52,7 +55,8 @@ class CsvLog {
   void value(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.10g", v);
-    out_ << (n_ ? "," : "") << buf;
+    if (n_) buf_ += ',';
+    buf_ += buf;
     ++n_;
   }
   void put(double v) { value(v); }
@@ -63,7 +67,7 @@ class CsvLog {
   }
 
   std::ofstream out_;
-  std::string path_;
+  std::string path_, buf_;
   std::size_t width_ = 0, n_ = 0;
 };
 
