@@ -106,6 +106,27 @@ inline void relabel(const Model& m, Data<double>& d, const Relabeling& rl, const
   dq_new(m.qn) = w2.y();
 }
 
+namespace detail {
+/// VLIP coordinates (θ, L, φ) and rates of a mass at `rel` from the foot with velocity v:
+/// v = e_r L̇ + e_θ L θ̇ + e_φ L sinθ φ̇. Other coordinates keep q's values, rates of p_1 are zero.
+inline void vlipFromMass(const Model& m, const Eigen::Vector3d& rel, const Eigen::Vector3d& v,
+                         Eigen::VectorXd& q, Eigen::VectorXd& dq) {
+  const int ith = m.coordinate("pendulum"), il = m.coordinate("leg"), iph = m.qn;
+  const double L = rel.norm(), th = std::acos(std::clamp(rel.z() / L, -1.0, 1.0));
+  const double ph = std::atan2(rel.y(), rel.x());
+  q(ith) = th;
+  q(il) = L;
+  q(iph) = ph;
+  const Eigen::Vector3d er = rel / L;
+  const Eigen::Vector3d eth(std::cos(th) * std::cos(ph), std::cos(th) * std::sin(ph), -std::sin(th));
+  const Eigen::Vector3d eph(-std::sin(ph), std::cos(ph), 0);
+  dq = Eigen::VectorXd::Zero(m.nq);
+  dq(il) = er.dot(v);
+  dq(ith) = eth.dot(v) / L;
+  dq(iph) = eph.dot(v) / (L * std::sin(th));
+}
+}  // namespace detail
+
 /// VLIP touchdown: the massless leg is placed at a new foot point; the point mass keeps its
 /// position and velocity (a massless leg carries no momentum), so the new (θ, L, φ) and their
 /// rates follow from spherical coordinates of the mass about the new foot. Coordinates are the
@@ -113,27 +134,32 @@ inline void relabel(const Model& m, Data<double>& d, const Relabeling& rl, const
 inline void vlipTouchdown(const Model& m, Data<double>& d, const Eigen::VectorXd& q,
                           const Eigen::VectorXd& dq, const Eigen::Vector3d& new_foot,
                           Eigen::VectorXd& q_new, Eigen::VectorXd& dq_new) {
-  const int ith = m.coordinate("pendulum"), il = m.coordinate("leg"), iph = m.qn;
   const BodyPoint mass{m.frame("body").body, Eigen::Vector3d::Zero()};
   forwardKinematics(m, d, q);
   forwardVelocities(m, d, dq);
-  const Eigen::Vector3d p = pointPosition(d, mass) - new_foot;
-  const Eigen::Vector3d v = pointVelocity(d, mass);
-  const double L = p.norm(), th = std::acos(std::clamp(p.z() / L, -1.0, 1.0));
-  const double ph = std::atan2(p.y(), p.x());
   q_new = q;
-  q_new(ith) = th;
-  q_new(il) = L;
-  q_new(iph) = ph;
   for (int k = 0; k < 3; ++k) q_new(m.p1[k]) = new_foot(k);
-  // Rates: v = e_r L̇ + e_θ L θ̇ + e_φ L sinθ φ̇.
-  const Eigen::Vector3d er = p / L;
-  const Eigen::Vector3d eth(std::cos(th) * std::cos(ph), std::cos(th) * std::sin(ph), -std::sin(th));
-  const Eigen::Vector3d eph(-std::sin(ph), std::cos(ph), 0);
-  dq_new = Eigen::VectorXd::Zero(m.nq);
-  dq_new(il) = er.dot(v);
-  dq_new(ith) = eth.dot(v) / L;
-  dq_new(iph) = eph.dot(v) / (L * std::sin(th));
+  detail::vlipFromMass(m, pointPosition(d, mass) - new_foot, pointVelocity(d, mass), q_new, dq_new);
+}
+
+/// VLIP touchdown for alternating feet, expressed in the mirrored stance frame so that every step
+/// looks like the first: the new foot is placed on the ground at the mirror image of the mass's
+/// horizontal offset (relative position (x, y) -> (−x, −y)), then the world is reflected y -> −y.
+/// The mass's position and velocity are continuous (massless leg); in the new frame the foot is
+/// at the origin, φ -> π − φ, θ and L are unchanged, and the velocity is reflected.
+inline void vlipMirroredTouchdown(const Model& m, Data<double>& d, const Eigen::VectorXd& q,
+                                  const Eigen::VectorXd& dq, Eigen::VectorXd& q_new,
+                                  Eigen::VectorXd& dq_new) {
+  const BodyPoint mass{m.frame("body").body, Eigen::Vector3d::Zero()};
+  forwardKinematics(m, d, q);
+  forwardVelocities(m, d, dq);
+  const Eigen::Vector3d foot(q(m.p1[0]), q(m.p1[1]), q(m.p1[2]));
+  const Eigen::Vector3d rel = pointPosition(d, mass) - foot;
+  const Eigen::Vector3d v = pointVelocity(d, mass);
+  q_new = q;
+  for (int k = 0; k < 3; ++k) q_new(m.p1[k]) = 0.0;
+  detail::vlipFromMass(m, Eigen::Vector3d(-rel.x(), rel.y(), rel.z()), Eigen::Vector3d(v.x(), -v.y(), v.z()),
+                       q_new, dq_new);
 }
 
 }  // namespace primer

@@ -65,6 +65,11 @@ struct HzdData {
   Eigen::VectorXd y, dy;       ///< y and ẏ
   Eigen::MatrixXd Jy;          ///< ∂h/∂q (n_out × nq)
   double theta = 0, dtheta = 0, s = 0;
+  // Post-impact transition (Morris and Grizzle 2009): a cubic c(s) added to r(s) on
+  // [s_0, s_end] so that the state right after an impact lies on the (deformed) manifold; it
+  // vanishes with its slope at s_end. Inactive when transition_end <= s.
+  Eigen::MatrixXd transition;  ///< n_out × 4 coefficients in (s − s_0)
+  double transition_begin = 0, transition_end = -1;
   // Controller.
   Eigen::MatrixXd LgLfh;       ///< decoupling matrix (n_out × n_out)
   Eigen::VectorXd Lf2h, v, u;  ///< drift, commanded ÿ, full input
@@ -81,6 +86,7 @@ struct HzdData {
 
   HzdData(const Model& m, int n_out)
       : model(m), r(n_out), dr(n_out), ddr(n_out), y(n_out), dy(n_out), Jy(n_out, m.nq),
+        transition(Eigen::MatrixXd::Zero(n_out, 4)),
         LgLfh(n_out, n_out), Lf2h(n_out), v(n_out), u(m.nu()), LgLfh_lu(n_out), tmp_q(m.nq),
         tmp_o(n_out), q(m.nq), dq(m.nq), ddq(m.nq), nu(m.nq), dnu(m.nq),
         Bc(m.nq - m.nc(), n_out), BtB(n_out, n_out), BtB_llt(n_out), bstar(m.nq - m.nc()),
@@ -99,6 +105,13 @@ void evaluateOutputs(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
   ws.dtheta = vc.phase.dot(dq);
   ws.s = (ws.theta - vc.theta_plus) / Dth;
   bezier(vc.alpha, ws.s, ws.r, ws.dr, ws.ddr);
+  if (ws.s < ws.transition_end) {
+    const double x = std::max(0.0, ws.s - ws.transition_begin);
+    const auto& c = ws.transition;
+    ws.r += c.col(0) + x * (c.col(1) + x * (c.col(2) + x * c.col(3)));
+    ws.dr += c.col(1) + x * (2 * c.col(2) + 3 * x * c.col(3));
+    ws.ddr += 2 * c.col(2) + 6 * x * c.col(3);
+  }
   const int n = vc.size();
   ws.Jy.noalias() = -(ws.dr / Dth) * vc.phase.transpose();
   for (int i = 0; i < n; ++i) {
@@ -106,6 +119,29 @@ void evaluateOutputs(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
     ws.y(i) = q(vc.outputs[i]) - ws.r(i);
   }
   ws.dy.noalias() = ws.Jy * dq;
+}
+
+/// Starts a post-impact transition at state (q, dq): the output reference becomes
+/// r(s) + c(s) with c(s_0) and c'(s_0) chosen so that y = σ and ẏ = 0 right now, and c = c' = 0
+/// at s_0 + length. Allocation-free; call it once after each impact.
+template <class D1, class D2, class D3>
+void beginTransition(const VirtualConstraints& vc, HzdData& ws, const Eigen::MatrixBase<D1>& q,
+                     const Eigen::MatrixBase<D2>& dq, const Eigen::MatrixBase<D3>& sigma, double length) {
+  ws.transition_end = -1;
+  evaluateOutputs(vc, ws, q, dq);
+  const double sd = ws.dtheta / vc.dtheta();  // ds/dt
+  if (!(length > 0) || !(std::abs(sd) > 1e-9)) return;
+  const double L = length;
+  for (int i = 0; i < vc.size(); ++i) {
+    const double e = ws.y(i) - sigma(i), de = ws.dy(i) / sd;  // error and its s-derivative
+    // Cubic with c(0) = e, c'(0) = de, c(L) = 0, c'(L) = 0.
+    ws.transition(i, 0) = e;
+    ws.transition(i, 1) = de;
+    ws.transition(i, 2) = (-3 * e - 2 * de * L) / (L * L);
+    ws.transition(i, 3) = (2 * e + de * L) / (L * L * L);
+  }
+  ws.transition_begin = ws.s;
+  ws.transition_end = ws.s + length;
 }
 
 /// The IO-linearising controller of Section 3 with the primer ω entering as in eq 7:

@@ -1,0 +1,180 @@
+#pragma once
+// The constraint stack C_ineq(x, u, F) ≥ 0 (eq 4), evaluated on v = [q; q̇; u; F].
+// Built-in constraints are linear in v (friction cones are split into their two faces), each has
+// a name so logs and plots can say which one is active; users add their own with a gradient.
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "primer/model/model.hpp"
+
+namespace primer {
+
+/// Where a custom constraint writes ∂c/∂v (a row of the stack's gradient matrix).
+using GradientRef = Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>>;
+
+/// Positions of q, q̇, u and F inside the constraint argument v.
+struct ConstraintLayout {
+  int nq = 0, nu = 0, nc = 0;
+  int q(int i) const { return i; }
+  int dq(int i) const { return nq + i; }
+  int u(int i) const { return 2 * nq + i; }
+  int F(int i) const { return 2 * nq + nu + i; }
+  int size() const { return 2 * nq + nu + nc; }
+};
+
+/// One scalar constraint c(v) ≥ 0.
+struct Constraint {
+  enum class Kind { Linear, Friction, Custom };
+  std::string name;
+  Kind kind = Kind::Linear;
+  std::vector<std::pair<int, double>> terms;  ///< Linear: c = Σ coeff·v[index] + offset
+  double offset = 0;
+  int normal = -1, tangent = -1;  ///< Friction: c = μ F_n + sign·F_t (a face of the cone)
+  double sign = 1;
+  /// Custom: returns c(v) and writes ∂c/∂v into grad (size of v).
+  std::function<double(const Eigen::VectorXd& v, GradientRef grad)> custom;
+};
+
+class ConstraintStack {
+ public:
+  explicit ConstraintStack(const Model& m) : model_(&m) {
+    layout_.nq = m.nq;
+    layout_.nu = m.nu();
+    layout_.nc = m.nc();
+  }
+
+  /// q[coordinate] ≥ lower (e.g. the VLIP pendulum angle ≥ 5°).
+  ConstraintStack& minCoordinate(const std::string& coordinate, double lower, std::string name = "") {
+    const int i = model_->coordinate(coordinate);
+    return linear(name.empty() ? coordinate + " >= min" : name, {{layout_.q(i), 1.0}}, -lower);
+  }
+  ConstraintStack& maxCoordinate(const std::string& coordinate, double upper, std::string name = "") {
+    const int i = model_->coordinate(coordinate);
+    return linear(name.empty() ? coordinate + " <= max" : name, {{layout_.q(i), -1.0}}, upper);
+  }
+  /// Every finite joint range of the URDF.
+  ConstraintStack& jointRanges() {
+    for (int i = 0; i < model_->nq; ++i) {
+      const std::string& n = model_->coordinate_names[i];
+      if (std::isfinite(model_->lower[i])) minCoordinate(n, model_->lower[i], n + " range low");
+      if (std::isfinite(model_->upper[i])) maxCoordinate(n, model_->upper[i], n + " range high");
+    }
+    return *this;
+  }
+  /// |u_act| ≤ effort limit for every joint actuator.
+  ConstraintStack& actuatorLimits(double scale = 1.0) {
+    for (std::size_t k = 0; k < model_->actuators.size(); ++k) {
+      const auto& a = model_->actuators[k];
+      const double lim = scale * a.effort_limit;
+      linear(a.name + " torque high", {{layout_.u(int(k)), -1.0}}, lim);
+      linear(a.name + " torque low", {{layout_.u(int(k)), 1.0}}, lim);
+    }
+    return *this;
+  }
+  /// 0 ≤ T ≤ max (or |T| ≤ max when reversible) for every thruster.
+  ConstraintStack& thrustLimits() {
+    const int na = int(model_->actuators.size());
+    for (std::size_t k = 0; k < model_->thrusters.size(); ++k) {
+      const auto& t = model_->thrusters[k];
+      const int iu = layout_.u(na + int(k));
+      linear(t.name + " thrust high", {{iu, -1.0}}, t.max_thrust);
+      linear(t.name + " thrust low", {{iu, 1.0}}, t.reversible ? t.max_thrust : 0.0);
+    }
+    return *this;
+  }
+  /// Friction cone |F_t| ≤ μ F_n per tangential direction: x (planar) or x and y (spatial).
+  ConstraintStack& frictionCone(double mu) {
+    mu_ = mu;
+    const int nc = layout_.nc, n = layout_.F(nc - 1);
+    const char* axes[2] = {"x", "y"};
+    for (int t = 0; t + 1 < nc; ++t)
+      for (double sgn : {1.0, -1.0}) {
+        Constraint c;
+        c.name = std::string("friction ") + axes[t] + (sgn > 0 ? " +" : " -");
+        c.kind = Constraint::Kind::Friction;
+        c.normal = n;
+        c.tangent = layout_.F(t);
+        c.sign = sgn;
+        items_.push_back(c);
+      }
+    return *this;
+  }
+  /// F_n ≥ f_min (keeps the stance foot on the ground).
+  ConstraintStack& minNormalForce(double f_min) {
+    return linear("normal force", {{layout_.F(layout_.nc - 1), 1.0}}, -f_min);
+  }
+  ConstraintStack& linear(const std::string& name, std::vector<std::pair<int, double>> terms, double offset) {
+    Constraint c;
+    c.name = name;
+    c.terms = std::move(terms);
+    c.offset = offset;
+    items_.push_back(std::move(c));
+    return *this;
+  }
+  /// A user constraint c(v) ≥ 0 with its gradient ∂c/∂v.
+  ConstraintStack& add(const std::string& name,
+                       std::function<double(const Eigen::VectorXd&, GradientRef)> f) {
+    Constraint c;
+    c.name = name;
+    c.kind = Constraint::Kind::Custom;
+    c.custom = std::move(f);
+    items_.push_back(std::move(c));
+    return *this;
+  }
+
+  /// Friction coefficient of the ground under the stance foot (may change at run time).
+  void setFriction(double mu) { mu_ = mu; }
+  double friction() const { return mu_; }
+
+  int size() const { return int(items_.size()); }
+  const Constraint& operator[](int i) const { return items_[i]; }
+  const ConstraintLayout& layout() const { return layout_; }
+  int index(const std::string& name) const {
+    for (int i = 0; i < size(); ++i)
+      if (items_[i].name == name) return i;
+    throw Error("no constraint named '" + name + "'");
+  }
+
+  /// c = C(v); if grad is non-null, its rows are ∂c_i/∂v. No allocation for built-in constraints.
+  void evaluate(const Eigen::VectorXd& v, Eigen::VectorXd& c, Eigen::MatrixXd* grad) const {
+    if (grad) grad->setZero();
+    for (int i = 0; i < size(); ++i) {
+      const Constraint& k = items_[i];
+      switch (k.kind) {
+        case Constraint::Kind::Linear: {
+          double s = k.offset;
+          for (const auto& [j, a] : k.terms) {
+            s += a * v(j);
+            if (grad) (*grad)(i, j) = a;
+          }
+          c(i) = s;
+          break;
+        }
+        case Constraint::Kind::Friction:
+          c(i) = mu_ * v(k.normal) + k.sign * v(k.tangent);
+          if (grad) {
+            (*grad)(i, k.normal) = mu_;
+            (*grad)(i, k.tangent) = k.sign;
+          }
+          break;
+        case Constraint::Kind::Custom:
+          if (grad) c(i) = k.custom(v, grad->row(i));
+          else {
+            Eigen::RowVectorXd g(v.size());
+            c(i) = k.custom(v, g);
+          }
+          break;
+      }
+    }
+  }
+
+ private:
+  const Model* model_;
+  ConstraintLayout layout_;
+  std::vector<Constraint> items_;
+  double mu_ = 1.0;
+};
+
+}  // namespace primer

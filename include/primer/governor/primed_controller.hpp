@@ -1,0 +1,56 @@
+#pragma once
+// The full control tick: thruster window, IO-linearising law with the primer ω (eq 7), and the
+// primer update (governor). One immutable PrimedController, one PrimedControllerData per thread.
+#include "primer/governor/primer_governor.hpp"
+#include "primer/governor/thruster_window.hpp"
+
+namespace primer {
+
+struct PrimedController {
+  const Model* model;
+  VirtualConstraints vc;
+  ControllerGains gains;
+  PrimerGovernor governor;
+  ThrusterWindow window;
+  bool primer_enabled = true;
+  bool window_enabled = true;
+};
+
+struct PrimedControllerData {
+  HzdData ctrl;       ///< controller workspace (outputs, decoupling matrix, u)
+  HzdData thrust_ws;  ///< thruster-window scratch
+  PrimerData primer;
+  Eigen::VectorXd u_free, omega;
+  Status status = Status::Ok;
+
+  explicit PrimedControllerData(const PrimedController& c)
+      : ctrl(*c.model, c.vc.size()), thrust_ws(*c.model, c.vc.size()), primer(*c.model, c.vc, c.governor),
+        u_free(Eigen::VectorXd::Zero(c.model->nu())), omega(Eigen::VectorXd::Zero(c.vc.size())) {}
+};
+
+/// One control tick at the measured stance state: writes the input into d.ctrl.u and advances the
+/// primer by dt. Never allocates for the built-in constraints; failures come back as a Status
+/// (the input is then the last valid one and the primer holds its value).
+template <class D1, class D2>
+Status controlTick(const PrimedController& c, PrimedControllerData& d, const Eigen::MatrixBase<D1>& q,
+                   const Eigen::MatrixBase<D2>& dq, double dt) {
+  const Model& m = *c.model;
+  if (!detail::allFinite(q) || !detail::allFinite(dq) || !std::isfinite(dt)) return d.status = Status::NonFiniteInput;
+  Status st = Status::Ok;
+  if (c.window_enabled) {
+    const double th = c.vc.phase.dot(q), thd = c.vc.phase.dot(dq);
+    st = windowThrust(m, c.vc, c.gains, c.window, d.thrust_ws, th, thd, d.primer.sigma, d.u_free);
+    if (st != Status::Ok) return d.status = st;
+  }
+  d.omega.noalias() = c.governor.deformation.omega_of_sigma * d.primer.sigma;  // eq 11 inverted
+  st = ioLinearizingControl(m, c.vc, c.gains, d.ctrl, q, dq, d.omega, d.u_free);
+  if (st != Status::Ok) return d.status = st;
+  if (c.primer_enabled) {
+    const Status ps = primerUpdate(m, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
+    if (ps != Status::Ok && ps != Status::Infeasible) return d.status = ps;
+    return d.status = ps;
+  }
+  return d.status = Status::Ok;
+}
+
+}  // namespace primer

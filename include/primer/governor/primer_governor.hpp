@@ -1,0 +1,263 @@
+#pragma once
+// The primer update law: an optimization-free explicit reference governor (ERG; Nicotra and
+// Garone) acting on the manifold offset σ (eq 11), as laid out in docs/primer.md.
+//
+//   σ̇ = σ̇_max · Δ(x, σ) · ρ(σ) / max(1, ‖ρ‖)   (no violation predicted)
+//   σ̇ = σ̇_max · ρ / ‖ρ‖                        (a steady-state violation is predicted: recover)
+//
+// - Prediction: the internal state (θ, θ̇) is propagated along the restriction dynamics (eq 9) on
+//   Γ_σ over a short horizon; the constraints are evaluated on those steady-state points
+//   (inputs and GRF are algebraic there), transients ignored, as in Section 4 of the paper.
+// - Dynamic safety margin Δ = clamp(κ (1 − V / min_i Γ_i), 0, 1): V = z̃ᵀ P z̃ is a Lyapunov function of the
+//   output-error dynamics z̃ = (y − σ, ẏ), ż̃ = A z̃, A = [[0, I], [−K_p, −K_d]]; Γ_i the largest
+//   level set inside state constraint i linearised at the current steady state.
+// - Navigation field ρ: attraction to the target σ_r = 0 (the undeformed gait) plus repulsion from
+//   each predicted constraint boundary within the influence margin ζ, along its σ-gradient.
+// - The "extra condition" for convergence to Γ_σ with time-varying σ is the rate bound σ̇_max: the
+//   outputs follow σ through the stable filter K_p/(s² + K_d s + K_p), so the tracking error stays
+//   below ‖K_d K_p⁻¹‖ σ̇_max (scalar gains: k_d/k_p · σ̇_max) once transients decay (tested).
+#include <limits>
+
+#include "primer/governor/constraints.hpp"
+#include "primer/governor/deformation.hpp"
+#include "primer/hzd/zero_dynamics.hpp"
+
+namespace primer {
+
+struct PrimerParams {
+  double horizon = 0.08;    ///< s, prediction of the internal state
+  int horizon_points = 8;   ///< evaluation points over the horizon
+  double max_rate = 1.5;    ///< σ̇_max, output units per second (the "extra condition")
+  double kappa = 5.0;       ///< DSM gain: full rate until V reaches (1 − 1/κ) Γ
+  double impact_velocity_ratio = std::numeric_limits<double>::quiet_NaN();  ///< θ̇⁺/θ̇⁻ of the
+      ///< gait's phase reset; when set, the prediction continues into the next step
+  double eta = 0.01;        ///< attraction smoothing radius (σ units)
+  double zeta = 0.06;       ///< influence margin of the repulsion (σ units)
+  double delta = 0.01;      ///< static safety margin (σ units)
+  double fd_step = 1e-5;    ///< finite-difference step for ∂c/∂σ
+  double max_offset = 0.5;  ///< box bound on each |σ_i|
+  double impact_taper = 0.1;  ///< phase interval before the impact over which σ̇_max tapers to 0:
+      ///< the deformed manifold is impact-invariant only if σ does not move through the impact
+};
+
+/// Immutable governor description: constraints, parameters and the Lyapunov matrix P.
+struct PrimerGovernor {
+  ConstraintStack constraints;
+  PrimerParams params;
+  Deformation deformation;
+  Eigen::MatrixXd P, Pinv;  ///< AᵀP + PA = −I for the output-error dynamics
+
+  PrimerGovernor(ConstraintStack c, const ControllerGains& g, PrimerParams p = {})
+      : constraints(std::move(c)), params(p), deformation(g.Kp, g.Kd) {
+    const int n = int(g.Kp.rows());
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+    A.topRightCorner(n, n).setIdentity();
+    A.bottomLeftCorner(n, n) = -g.Kp;
+    A.bottomRightCorner(n, n) = -g.Kd;
+    // Lyapunov equation by Kronecker products: (I⊗Aᵀ + Aᵀ⊗I) vec(P) = −vec(I).
+    const int N = 2 * n;
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(N * N, N * N);
+    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(N, N);
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) {
+        K.block(i * N, j * N, N, N) += I(i, j) * A.transpose();
+        K.block(i * N, j * N, N, N) += A(j, i) * I;
+      }
+    const Eigen::VectorXd vecP = K.fullPivLu().solve(-Eigen::Map<const Eigen::VectorXd>(I.data(), N * N));
+    P = Eigen::Map<const Eigen::MatrixXd>(vecP.data(), N, N);
+    P = 0.5 * (P + P.transpose());
+    Pinv = P.inverse();
+  }
+};
+
+/// What the governor decided in one tick, for logs and plots.
+struct PrimerReport {
+  Status status = Status::Ok;
+  bool recovering = false;  ///< a steady-state violation was predicted
+  int critical = -1;        ///< constraint with the smallest normalised margin
+  double margin = std::numeric_limits<double>::infinity();  ///< its margin in σ units
+  double dsm = 0;           ///< Δ
+  double lyapunov = 0;      ///< V
+  double phase_at_fault = 0;  ///< θ where a fault (e.g. lost transversality) was found
+};
+
+/// Workspace of the governor (one per controller/thread).
+struct PrimerData {
+  HzdData hzd;                 ///< restriction-dynamics scratch
+  Eigen::VectorXd sigma;       ///< applied offset σ (state of the governor)
+  Eigen::VectorXd v, c, cmin;  ///< constraint argument, values, horizon minima
+  Eigen::MatrixXd C0, C1;      ///< constraint values along the nominal / perturbed prediction
+  std::vector<int> kmin;       ///< horizon index of each constraint's minimum
+  Eigen::VectorXd v0;          ///< v at the current internal state
+  Eigen::MatrixXd dcds;        ///< ∂c_i/∂σ at those points (rows)
+  Eigen::MatrixXd grad_v;      ///< ∂c/∂v at the current point
+  Eigen::VectorXd c0, sig_tmp, rho, z, Pz, gz, Pgz, tmp_n;
+  PrimerReport report;
+
+  PrimerData(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov)
+      : hzd(m, vc.size()), sigma(Eigen::VectorXd::Zero(vc.size())),
+        v(Eigen::VectorXd::Zero(gov.constraints.layout().size())), c(gov.constraints.size()),
+        cmin(gov.constraints.size()),
+        C0(std::max(1, gov.params.horizon_points), gov.constraints.size()),
+        C1(std::max(1, gov.params.horizon_points), gov.constraints.size()), kmin(gov.constraints.size()),
+        v0(gov.constraints.layout().size()),
+        dcds(gov.constraints.size(), vc.size()),
+        grad_v(gov.constraints.size(), gov.constraints.layout().size()), c0(gov.constraints.size()),
+        sig_tmp(vc.size()), rho(vc.size()), z(2 * vc.size()), Pz(2 * vc.size()), gz(2 * vc.size()),
+        Pgz(2 * vc.size()), tmp_n(vc.size()) {}
+};
+
+namespace detail {
+/// Fills v = [q; q̇; u; F] from the restriction-dynamics workspace.
+inline void packManifold(const Model& m, const HzdData& ws, Eigen::VectorXd& v) {
+  v.segment(0, m.nq) = ws.q;
+  v.segment(m.nq, m.nq) = ws.dq;
+  v.segment(2 * m.nq, m.nu()) = ws.u;
+  v.segment(2 * m.nq + m.nu(), m.nc()) = ws.F;
+}
+}  // namespace detail
+
+/// Steady-state constraint values on Γ_σ at (θ, θ̇) into pd.c (v packed into pd.v).
+template <class D1, class D2>
+Status steadyStateConstraints(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                              const PrimerGovernor& gov, PrimerData& pd, double theta, double dtheta,
+                              const Eigen::MatrixBase<D1>& sigma, const Eigen::MatrixBase<D2>& u_free,
+                              ManifoldPoint& mp) {
+  const Status st = restrictionDynamics(m, vc, g, pd.hzd, theta, dtheta, sigma, u_free, mp);
+  if (st != Status::Ok) return st;
+  detail::packManifold(m, pd.hzd, pd.v);
+  gov.constraints.evaluate(pd.v, pd.c, nullptr);
+  return Status::Ok;
+}
+
+namespace detail {
+/// Propagates (θ, θ̇) along eq 9 on Γ_σ from the measured internal state and stores every
+/// horizon point's constraint values as a row of C. Returns the number of points, or −1 on a
+/// fault (status and phase in the report).
+template <class D1, class D2>
+int predictConstraints(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                       const PrimerGovernor& gov, PrimerData& pd, double th, double thd,
+                       const Eigen::MatrixBase<D1>& sigma, const Eigen::MatrixBase<D2>& u_free,
+                       Eigen::MatrixXd& C) {
+  const PrimerParams& P = gov.params;
+  const double h = P.horizon / std::max(1, P.horizon_points - 1);
+  const double dir = vc.dtheta() > 0 ? 1.0 : -1.0;
+  ManifoldPoint mp;
+  int k = 0;
+  for (; k < P.horizon_points; ++k) {
+    const Status st = steadyStateConstraints(m, vc, g, gov, pd, th, thd, sigma, u_free, mp);
+    if (st != Status::Ok) {
+      pd.report.status = st;
+      pd.report.phase_at_fault = th;
+      return -1;
+    }
+    C.row(k) = pd.c.transpose();
+    if (k == 0) pd.v0 = pd.v;
+    thd += mp.ddtheta * h;  // semi-implicit Euler along eq 9
+    th += thd * h;
+    if (dir * (th - vc.theta_minus) > 0) {  // the step ends: continue into the next one, if known
+      if (!std::isfinite(P.impact_velocity_ratio)) return k + 1;
+      th = vc.theta_plus + (th - vc.theta_minus);
+      thd *= P.impact_velocity_ratio;
+    }
+  }
+  return k;
+}
+}  // namespace detail
+
+/// One governor tick of length dt at the measured state. `ctrl` is the controller workspace of
+/// this tick (after ioLinearizingControl at the same state), used for the internal state, the
+/// output error and the DSM gradients. Updates pd.sigma and pd.report; returns the status.
+template <class D1>
+Status primerUpdate(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                    const PrimerGovernor& gov, PrimerData& pd, const HzdData& ctrl,
+                    const Eigen::MatrixBase<D1>& u_free, double dt) {
+  const PrimerParams& P = gov.params;
+  const int nC = gov.constraints.size(), n = vc.size();
+  PrimerReport& rep = pd.report;
+  rep = PrimerReport{};
+  // 1. Nominal prediction on Γ_σ: each constraint's minimum over the horizon and where it occurs.
+  const int K = detail::predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0);
+  if (K < 0) return rep.status;
+  pd.c0 = pd.C0.row(0).transpose();
+  for (int i = 0; i < nC; ++i) {
+    int kmin = 0;
+    pd.cmin(i) = pd.C0.col(i).head(K).minCoeff(&kmin);
+    pd.kmin[i] = kmin;
+  }
+  // 2. Sensitivities dc_i/dσ of the predicted minima, by finite differences of the whole
+  //    prediction: σ moves the steady state *and* the internal state's path along eq 9.
+  for (int j = 0; j < n; ++j) {
+    pd.sig_tmp = pd.sigma;
+    pd.sig_tmp(j) += P.fd_step;
+    const int Kj = detail::predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sig_tmp, u_free, pd.C1);
+    if (Kj < 0) return rep.status;
+    for (int i = 0; i < nC; ++i) {
+      const int k = std::min(pd.kmin[i], Kj - 1);
+      pd.dcds(i, j) = (pd.C1(k, i) - pd.C0(k, i)) / P.fd_step;
+    }
+  }
+  // 3. Navigation field: attraction to σ_r = 0 plus repulsion from near boundaries.
+  const double dist = pd.sigma.norm();
+  pd.rho = -pd.sigma / std::max(dist, P.eta);
+  bool violated = false, conflict = false;
+  for (int i = 0; i < nC; ++i) {
+    const double gn = pd.dcds.row(i).norm();
+    if (!(gn > 1e-9)) continue;  // σ cannot influence this constraint
+    const double ct = pd.cmin(i) / gn;  // distance to the boundary in σ units
+    if (ct < rep.margin) {
+      rep.margin = ct;
+      rep.critical = i;
+    }
+    if (ct < P.zeta) pd.rho += ((P.zeta - ct) / (P.zeta - P.delta)) * (pd.dcds.row(i).transpose() / gn);
+    if (pd.cmin(i) < 0) violated = true;
+  }
+  if (violated)
+    for (int i = 0; i < nC; ++i)
+      if (pd.cmin(i) < 0 && pd.dcds.row(i).dot(pd.rho) <= 0) conflict = true;
+  // 4. Dynamic safety margin from the Lyapunov level sets of the output error.
+  for (int i = 0; i < n; ++i) {
+    pd.z(i) = ctrl.y(i) - pd.sigma(i);
+    pd.z(n + i) = ctrl.dy(i);
+  }
+  pd.Pz.noalias() = gov.P * pd.z;
+  rep.lyapunov = pd.z.dot(pd.Pz);
+  // Γ_i for the state constraints (those on q and q̇ only). Input and GRF constraints are
+  // evaluated on the steady state alone, transients ignored, as the paper prescribes (Section 4):
+  // through the IO-linearising law they react to the output error with gains K_p, K_d, so their
+  // linearised level sets say nothing useful about the transient of a moving gait.
+  double gamma = std::numeric_limits<double>::infinity();
+  const ConstraintLayout& L = gov.constraints.layout();
+  gov.constraints.evaluate(pd.v0, pd.c, &pd.grad_v);
+  for (int i = 0; i < nC; ++i) {
+    if (pd.grad_v.row(i).segment(L.u(0), m.nu() + m.nc()).squaredNorm() > 0) continue;
+    pd.gz.setZero();
+    for (int j = 0; j < n; ++j) {
+      pd.gz(j) = pd.grad_v(i, L.q(vc.outputs[j]));
+      pd.gz(n + j) = pd.grad_v(i, L.dq(vc.outputs[j]));
+    }
+    pd.Pgz.noalias() = gov.Pinv * pd.gz;
+    const double gPg = pd.gz.dot(pd.Pgz);
+    if (!(gPg > 1e-12)) continue;
+    gamma = std::min(gamma, pd.c0(i) < 0 ? 0.0 : pd.c0(i) * pd.c0(i) / gPg);
+  }
+  rep.dsm = !std::isfinite(gamma) ? 1.0 : gamma <= 0 ? 0.0 : std::clamp(P.kappa * (1.0 - rep.lyapunov / gamma), 0.0, 1.0);
+  // 5. Update σ (explicit Euler at the control rate), the rate tapering to zero at the impact.
+  const double rn = pd.rho.norm();
+  const double s_now = (ctrl.theta - vc.theta_plus) / vc.dtheta();
+  const double rate = P.impact_taper > 0 ? P.max_rate * std::clamp((1.0 - s_now) / P.impact_taper, 0.0, 1.0) : P.max_rate;
+  rep.recovering = violated;
+  if (violated) {
+    if (rn > 1e-12) pd.sigma += (rate * dt / rn) * pd.rho;
+  } else {
+    pd.tmp_n = (rate * rep.dsm / std::max(1.0, rn)) * pd.rho;
+    // Do not overshoot the target when attraction alone acts.
+    if (pd.tmp_n.norm() * dt > dist && rep.margin > P.zeta) pd.sigma.setZero();
+    else pd.sigma += dt * pd.tmp_n;
+  }
+  pd.sigma = pd.sigma.cwiseMax(-P.max_offset).cwiseMin(P.max_offset);
+  rep.status = conflict ? Status::Infeasible : Status::Ok;
+  return rep.status;
+}
+
+}  // namespace primer

@@ -1,0 +1,100 @@
+#pragma once
+// Thrusters restore hybrid invariance (Section 1, "thruster actions during a small part of a gait
+// cycle"): during a window s ∈ [s_begin, s_end] of each step they drive the internal state
+// (θ, θ̇) back to the target periodic orbit θ̇*(θ), so that a gait the primer has deformed
+// returns to the same step-to-step fixed point.
+//
+// On the manifold, eq 9 with thrust reads α θ̈ = −β_1 θ̇² − β_2 + b_T T, b_T = B* B_T. The window
+// law asks θ̈ = θ̈*(θ) + k (θ̇*(θ) − θ̇) and solves for T (least norm over the window's thrusters),
+// saturated at the thrust limits.
+#include <vector>
+
+#include "primer/hzd/zero_dynamics.hpp"
+
+namespace primer {
+
+/// θ̇*(θ) of the undeformed orbit, tabulated on a uniform θ grid from θ⁺ to θ⁻.
+/// Built from ξ = θ̇²/2, which obeys the linear ODE dξ/dθ = −(2β_1/α) ξ − β_2/α along eq 9.
+struct OrbitTable {
+  double theta0 = 0, step = 1;
+  std::vector<double> xi;  ///< θ̇²/2 at the grid points
+
+  template <class D>
+  static OrbitTable build(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                          double dtheta_plus, const Eigen::MatrixBase<D>& u_free, int points = 400) {
+    OrbitTable t;
+    t.theta0 = vc.theta_plus;
+    t.step = vc.dtheta() / (points - 1);
+    t.xi.resize(points);
+    HzdData ws(m, vc.size());
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(vc.size());
+    auto f = [&](double th, double xi) {
+      ManifoldPoint p;
+      const Status st = restrictionDynamics(m, vc, g, ws, th, 1.0, zero, u_free, p);
+      if (st != Status::Ok) throw Error(std::string("orbit table: ") + toString(st) + " at theta = " + std::to_string(th));
+      return (-2.0 * p.beta1 * xi - p.beta2) / p.alpha;
+    };
+    double xi = 0.5 * dtheta_plus * dtheta_plus;
+    for (int k = 0; k < points; ++k) {
+      t.xi[k] = xi;
+      const double th = t.theta0 + k * t.step, h = t.step;
+      const double k1 = f(th, xi), k2 = f(th + h / 2, xi + h / 2 * k1), k3 = f(th + h / 2, xi + h / 2 * k2),
+                   k4 = f(th + h, xi + h * k3);
+      xi += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      if (xi <= 0) throw Error("orbit table: the target orbit stalls (theta_dot reaches 0) at theta = " + std::to_string(th));
+    }
+    return t;
+  }
+  /// θ̇* and dθ̇*/dθ at θ (clamped to the table), with the sign of the step direction.
+  void at(double theta, double& dtheta, double& slope) const {
+    const double x = std::clamp((theta - theta0) / step, 0.0, double(xi.size() - 1));
+    const int k = std::min(int(x), int(xi.size()) - 2);
+    const double a = x - k;
+    const double e = (1 - a) * xi[k] + a * xi[k + 1];
+    const double dir = step > 0 ? 1.0 : -1.0;
+    dtheta = dir * std::sqrt(2.0 * std::max(e, 0.0));
+    slope = (xi[k + 1] - xi[k]) / step / std::max(std::abs(dtheta), 1e-6) * dir;
+  }
+};
+
+struct ThrusterWindow {
+  double s_begin = 0.05, s_end = 0.4;  ///< window in the normalised phase s
+  double gain = 15.0;                  ///< k, 1/s
+  std::vector<int> thrusters;          ///< indices into u of the thrusters that act in the window
+  OrbitTable orbit;
+};
+
+/// Thrust for the window (written into the thruster entries of u_free, others untouched).
+/// Outside the window the thrusters are off. Returns the status of the manifold evaluation.
+template <class D>
+Status windowThrust(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                    const ThrusterWindow& w, HzdData& ws, double theta, double dtheta,
+                    const Eigen::MatrixBase<D>& sigma, Eigen::VectorXd& u_free) {
+  for (int k : w.thrusters) u_free(k) = 0.0;
+  const double s = (theta - vc.theta_plus) / vc.dtheta();
+  if (w.thrusters.empty() || s < w.s_begin || s > w.s_end) return Status::Ok;
+  ManifoldPoint p;
+  const Status st = restrictionDynamics(m, vc, g, ws, theta, dtheta, sigma, u_free, p);
+  if (st != Status::Ok) return st;
+  double target, slope;
+  w.orbit.at(theta, target, slope);
+  const double dd_des = slope * dtheta + w.gain * (target - dtheta);  // θ̈* = (dθ̇*/dθ) θ̇
+  const double need = p.alpha * dd_des + p.beta1 * dtheta * dtheta + p.beta2 - p.thrust;
+  // b_T for each window thruster: B* B_T (pinned rows), least-norm split.
+  const Data<double>& d = ws.model;
+  double bb = 0;
+  for (int k : w.thrusters) {
+    const double b = ws.bstar.dot(d.B(d.pinned, k));
+    bb += b * b;
+  }
+  if (!(bb > 1e-12)) return Status::Ok;  // the thrusters cannot act on θ here
+  const int na = int(m.actuators.size());
+  for (int k : w.thrusters) {
+    const double b = ws.bstar.dot(d.B(d.pinned, k));
+    const Thruster& t = m.thrusters[k - na];
+    u_free(k) = std::clamp(need * b / bb, t.reversible ? -t.max_thrust : 0.0, t.max_thrust);
+  }
+  return Status::Ok;
+}
+
+}  // namespace primer

@@ -1,0 +1,102 @@
+#pragma once
+// The 3D VLIP walking under the primed controller, as a hybrid system for simulate()
+// (hybrid_simulator.hpp): stance flow with the input held over each control period (1 kHz
+// digital control), step end when the phase reaches θ⁻, mirrored touchdown.
+#include <functional>
+
+#include "primer/governor/primed_controller.hpp"
+#include "primer/hzd/impact.hpp"
+
+namespace primer {
+
+class VlipWalker {
+ public:
+  /// friction(t): the ground's friction coefficient under the foot at time t (known to the
+  /// governor, which keeps its friction constraints on the current ground).
+  VlipWalker(PrimedController& c, std::function<double(double)> friction = {})
+      : c_(c), d_(c), dyn_(*c.model), truth_(c.governor.constraints), friction_(std::move(friction)),
+        u_(Eigen::VectorXd::Zero(c.model->nu())), v_(truth_.layout().size()), values_(truth_.size()) {}
+
+  void flow(double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
+    const int nq = c_.model->nq;
+    dx.resize(2 * nq);
+    status_ = stanceDynamics(*c_.model, dyn_, x.head(nq), x.tail(nq));
+    dx.head(nq) = x.tail(nq);
+    dx.tail(nq) = dyn_.qdd0 + dyn_.qdd_u * u_;
+  }
+  double guard(double, const Eigen::VectorXd& x) const {
+    return 1.0 - (c_.vc.phase.dot(x.head(c_.model->nq)) - c_.vc.theta_plus) / c_.vc.dtheta();
+  }
+  void reset(double t, Eigen::VectorXd& x) {
+    const int nq = c_.model->nq;
+    Eigen::VectorXd q, dq;
+    const Eigen::VectorXd q0 = x.head(nq), dq0 = x.tail(nq);
+    vlipMirroredTouchdown(*c_.model, dyn_, q0, dq0, q, dq);
+    // World bookkeeping for plots: the new foot is at the mirror image of the mass's offset.
+    forwardKinematics(*c_.model, dyn_, q0);
+    const Eigen::Vector3d rel = pointPosition(dyn_, {c_.model->frame("body").body, Eigen::Vector3d::Zero()});
+    foot_world_ += Eigen::Vector3d(2 * rel.x(), parity_ * 2 * rel.y(), 0);
+    parity_ = -parity_;
+    x << q, dq;
+    ++steps_;
+    if (transition_ > 0) beginTransition(c_.vc, d_.ctrl, q, dq, d_.primer.sigma, transition_);
+    control(t, x);
+  }
+  void afterStep(double t, const Eigen::VectorXd& x) { control(t, x); }
+  Status status() const { return status_; }
+  std::string message() const { return std::string("VLIP walker: ") + toString(status_); }
+
+  /// Runs the control tick at (t, x): sets the held input and evaluates the true constraints.
+  void control(double t, const Eigen::VectorXd& x) {
+    const int nq = c_.model->nq;
+    if (friction_) {
+      const double mu = friction_(t);
+      c_.governor.constraints.setFriction(mu);
+      truth_.setFriction(mu);
+    }
+    const Status st = controlTick(c_, d_, x.head(nq), x.tail(nq), dt_);
+    if (st != Status::Ok && st != Status::Infeasible) {
+      status_ = st;
+      return;
+    }
+    u_ = d_.ctrl.u;
+    // True constraint values at the actual state and input (not the steady state).
+    const Data<double>& dd = d_.ctrl.model;
+    v_ << x.head(nq), x.tail(nq), u_, dd.F0 + dd.Lambda * u_;
+    truth_.evaluate(v_, values_, nullptr);
+  }
+
+  void setControlPeriod(double dt) { dt_ = dt; }
+  /// Length (in s) of the post-touchdown transition that removes the output error the touchdown
+  /// of a deformed gait leaves (0 disables it).
+  void setTransition(double length) { transition_ = length; }
+  const PrimedControllerData& data() const { return d_; }
+  const Eigen::VectorXd& input() const { return u_; }
+  const Eigen::VectorXd& constraintValues() const { return values_; }
+  const Eigen::VectorXd& constraintArgument() const { return v_; }
+  const ConstraintStack& constraints() const { return truth_; }
+  int steps() const { return steps_; }
+  /// World position of the mass for state x (undoing the mirrored frames).
+  Eigen::Vector3d massWorld(const Eigen::VectorXd& x) {
+    forwardKinematics(*c_.model, dyn_, x.head(c_.model->nq));
+    const Eigen::Vector3d rel = pointPosition(dyn_, {c_.model->frame("body").body, Eigen::Vector3d::Zero()});
+    return foot_world_ + Eigen::Vector3d(rel.x(), parity_ * rel.y(), rel.z());
+  }
+  const Eigen::Vector3d& footWorld() const { return foot_world_; }
+
+ private:
+  PrimedController& c_;
+  PrimedControllerData d_;
+  Data<double> dyn_;
+  ConstraintStack truth_;
+  std::function<double(double)> friction_;
+  Eigen::VectorXd u_, v_, values_;
+  Status status_ = Status::Ok;
+  double dt_ = 1e-3;
+  double transition_ = 0.2;
+  int steps_ = 0;
+  double parity_ = 1;
+  Eigen::Vector3d foot_world_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace primer
