@@ -124,7 +124,7 @@ inline int walk(const std::string& name, const primer::Model& m, const std::stri
     << "set title '" << name << ": one step, 10 snapshots (shifted 0.5 m apart)'\n"
     << "set xlabel 'x (m)'\nset ylabel 'z (m)'\nunset key\n"
     << "plot '" << (out / (name + "_stick.csv")).string()
-    << "' using 3:4 every ::1 with linespoints lw 2 pt 7 ps 0.6, 0 with lines lc rgb 'black'\n";
+    << "' using 3:4 with linespoints lw 2 pt 7 ps 0.6, 0 with lines lc rgb 'black'\n";
   s.close();
   runGnuplot(gp, name + " plots");
   return 0;
