@@ -20,7 +20,7 @@ target_compile_features(primer INTERFACE cxx_std_17)
 target_link_libraries(primer INTERFACE Eigen3::Eigen urdfdom::urdfdom_model)
 target_compile_definitions(primer INTERFACE
   $<BUILD_INTERFACE:PRIMER_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models">
-  $<INSTALL_INTERFACE:PRIMER_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/primer/models">)
+  $<INSTALL_INTERFACE:PRIMER_MODEL_DIR="$<INSTALL_PREFIX>/${CMAKE_INSTALL_DATADIR}/primer/models">)
 
 # Warning flags for primer's own executables (tests, examples, benchmarks).
 add_library(primer_warnings INTERFACE)

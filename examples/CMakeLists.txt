@@ -1,5 +1,12 @@
 # Example executables; each writes CSV and PNG files into its working directory's out/ folder.
 
+# model_tour [OUT_DIR]: the three shipped models and a passive fall of the three-link biped.
+add_executable(model_tour model_tour.cpp)
+target_link_libraries(model_tour PRIVATE primer::primer primer_warnings)
+if(PRIMER_BUILD_TESTS)
+  add_test(NAME example_model_tour COMMAND model_tour ${CMAKE_CURRENT_BINARY_DIR}/out)
+endif()
+
 # three_link_walk / five_link_walk [OUT_DIR]: 20 steps on the shipped HZD gaits, CSV + PNG.
 foreach(ex three_link_walk five_link_walk)
   add_executable(${ex} ${ex}.cpp)

@@ -16,6 +16,21 @@ endfunction()
 primer_add_test(test_model test_model.cpp)
 primer_add_test(test_hzd test_hzd.cpp)
 
+# URDF bad-input and user-model tests (data files in tests/data/).
+primer_add_test(test_urdf_errors test_urdf_errors.cpp)
+
+# Export test: install this build to a scratch prefix and build tests/consumer against it.
+add_test(NAME consumer_export
+  COMMAND ${CMAKE_COMMAND}
+    -DPRIMER_BUILD=${CMAKE_BINARY_DIR}
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_export
+    -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DCXX=${CMAKE_CXX_COMPILER}
+    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+    -DBUILD_TYPE=$<CONFIG>
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+set_tests_properties(consumer_export PROPERTIES TIMEOUT 600)
+
 # Physics tests of the model layer, and the comparison with KDL (an independent implementation).
 primer_add_test(test_dynamics test_dynamics.cpp)
 find_package(orocos_kdl REQUIRED)

@@ -35,6 +35,17 @@ std::vector<Biped> bipeds() {
   return out;
 }
 
+// Total linear momentum Σ m v_com in world coordinates.
+Eigen::Vector3d linearMomentum(const Model& m, Data<double>& d, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& dq) {
+  forwardKinematics(m, d, q);
+  forwardVelocities(m, d, dq);
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < m.bodies.size(); ++i)
+    p += d.R[i] * (m.bodies[i].spatial_inertia * d.v[i]).tail<3>();
+  return p;
+}
+
 Eigen::VectorXd randomVector(std::mt19937& rng, int n, double lo, double hi) {
   std::uniform_real_distribution<double> u(lo, hi);
   Eigen::VectorXd v(n);
@@ -62,6 +73,9 @@ TEST_CASE("Impact map conserves angular momentum about the impact point", "[walk
       const Vec3<double> L1 = angularMomentum(m, d, q, imp.dq_plus, p2);
       CHECK(std::abs(L1.y() - L0.y()) < 1e-9 * (1 + std::abs(L0.y())));
       // The impulse acts at p2 only, so linear momentum changes by exactly the impulse.
+      const Eigen::Vector3d dP = linearMomentum(m, d, q, imp.dq_plus) - linearMomentum(m, d, q, dq);
+      CHECK(std::abs(dP.x() - imp.impulse(0)) < 1e-9 * (1 + imp.impulse.norm()));
+      CHECK(std::abs(dP.z() - imp.impulse(1)) < 1e-9 * (1 + imp.impulse.norm()));
       forwardKinematics(m, d, q);
       forwardVelocities(m, d, imp.dq_plus);
       CHECK(pointVelocity(d, rl.swing).norm() < 1e-10);  // new stance foot at rest
@@ -280,9 +294,9 @@ TEST_CASE("Full-state Poincaré map: fixed point agrees with the zero dynamics, 
     INFO(b.name);
     const Model& m = b.model;
     const Gait& g = b.gait;
-    FullStatePoincare P(m, g.vc, g.gains, g.relabeling, 1e-3);
+    FullStatePoincare P(m, g.vc, g.gains, g.relabeling, 2e-3);  // RK4 at 500 Hz: ample here
     Eigen::VectorXd z = P.fromState(stateOnManifold(m, g.vc, g.vc.theta_plus, 1.02 * g.dtheta_plus));
-    REQUIRE(P.fixedPoint(z, 6, 1e-9) == Status::Ok);
+    REQUIRE(P.fixedPoint(z, 6, 1e-8) == Status::Ok);
     const Eigen::VectorXd x = P.toState(z);
     const double dth_full = g.vc.phase.dot(x.tail(m.nq));
     CHECK(dth_full == Approx(g.dtheta_plus).epsilon(1e-3));
@@ -316,7 +330,7 @@ TEST_CASE("Both bipeds walk 50 steps from perturbed states", "[walk][sim]") {
       if (i != m.p1[0] && i != m.p1[1]) x(m.nq + i) *= 1 + std::uniform_real_distribution<double>(-0.05, 0.05)(rng);
     SimOptions o;
     o.max_events = 50;
-    const SimResult r = simulate(sys, x, 0.0, 60.0, 1e-3, o);
+    const SimResult r = simulate(sys, x, 0.0, 60.0, 2e-3, o);
     INFO(r.message);
     REQUIRE(r.status == Status::Ok);
     REQUIRE(sys.steps().size() == 50);

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -115,6 +116,75 @@ inline Transform originOf(const std::string& source, const TiXmlElement* e,
   return T;
 }
 
+/// After a TinyXML parse error: finds the element left open or closed by the wrong tag, so the
+/// message can name it ("link 'shin' opened at line 5 is not closed ..."). Empty if none found.
+inline std::string xmlErrorContext(const std::string& xml) {
+  struct Open {
+    std::string label;
+    std::string name;
+    int line;
+  };
+  std::vector<Open> stack;
+  int line = 1;
+  std::size_t i = 0;
+  auto skipTo = [&](const char* end) {
+    const std::size_t k = xml.find(end, i);
+    const std::size_t stop = k == std::string::npos ? xml.size() : k + std::string(end).size();
+    line += int(std::count(xml.begin() + std::ptrdiff_t(i), xml.begin() + std::ptrdiff_t(stop), '\n'));
+    i = stop;
+  };
+  while (i < xml.size()) {
+    if (xml[i] != '<') {
+      line += xml[i] == '\n';
+      ++i;
+    } else if (xml.compare(i, 4, "<!--") == 0) {
+      skipTo("-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      skipTo("]]>");
+    } else if (i + 1 < xml.size() && (xml[i + 1] == '?' || xml[i + 1] == '!')) {
+      skipTo(">");
+    } else {
+      const int start = line;
+      std::size_t j = i + 1;
+      char quote = 0;
+      for (; j < xml.size() && (quote || xml[j] != '>'); ++j) {
+        line += xml[j] == '\n';
+        if (quote && xml[j] == quote) quote = 0;
+        else if (!quote && (xml[j] == '"' || xml[j] == '\'')) quote = xml[j];
+      }
+      if (j >= xml.size()) return "tag opened at line " + std::to_string(start) + " is not terminated";
+      const std::string tag = xml.substr(i + 1, j - i - 1);
+      i = j + 1;
+      const bool closing = !tag.empty() && tag[0] == '/';
+      const bool empty = !tag.empty() && tag.back() == '/';
+      const std::size_t b = closing ? 1 : 0;
+      const std::size_t e = tag.find_first_of(" \t\r\n/", b);
+      const std::string name = tag.substr(b, e == std::string::npos ? std::string::npos : e - b);
+      std::string label = name;
+      for (const char* key : {" name=\"", " name='", "\tname=\"", "\nname=\""}) {
+        const std::size_t k = tag.find(key);
+        if (k == std::string::npos) continue;
+        const std::size_t v = k + std::string(key).size();
+        label += " '" + tag.substr(v, tag.find_first_of("\"'", v) - v) + "'";
+        break;
+      }
+      if (closing) {
+        if (stack.empty())
+          return "closing tag </" + name + "> at line " + std::to_string(start) + " has no opening tag";
+        if (stack.back().name != name)
+          return stack.back().label + " opened at line " + std::to_string(stack.back().line) +
+                 " is not closed (found </" + name + "> at line " + std::to_string(start) + ")";
+        stack.pop_back();
+      } else if (!empty) {
+        stack.push_back({label, name, start});
+      }
+    }
+  }
+  if (!stack.empty())
+    return stack.back().label + " opened at line " + std::to_string(stack.back().line) + " is not closed";
+  return "";
+}
+
 /// Checks on the raw XML that urdfdom would otherwise only log, so that every rejection names the
 /// file and element. Returns the thruster declarations.
 inline std::vector<std::pair<std::string, const TiXmlElement*>> precheck(
@@ -126,6 +196,8 @@ inline std::vector<std::pair<std::string, const TiXmlElement*>> precheck(
     if (!links.insert(n).second) throw ModelError(source + ": duplicate link '" + std::string(n) + "'");
   }
   if (links.empty()) throw ModelError(source + ": <robot> has no <link>");
+  if (!robot->Attribute("name")) throw ModelError(source + ": <robot> has no name attribute");
+  std::map<std::string, std::string> parent_joint;  // child link -> joint
   for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
     const char* n = j->Attribute("name");
     const char* t = j->Attribute("type");
@@ -143,6 +215,13 @@ inline std::vector<std::pair<std::string, const TiXmlElement*>> precheck(
       if (!links.count(l))
         throw ModelError(source + ": " + what + " names unknown " + role + " link '" + l + "'");
     }
+    const std::string child = j->FirstChildElement("child")->Attribute("link");
+    if (child == j->FirstChildElement("parent")->Attribute("link"))
+      throw ModelError(source + ": " + what + " connects link '" + child + "' to itself");
+    if (parent_joint.count(child))
+      throw ModelError(source + ": link '" + child + "' is the child of two joints, '" +
+                       parent_joint[child] + "' and '" + n + "' (the links must form a tree)");
+    parent_joint[child] = n;
     if (type == "revolute" || type == "prismatic") {
       const TiXmlElement* lim = j->FirstChildElement("limit");
       if (!lim) throw ModelError(source + ": " + what + " (" + type + ") needs a <limit>");
@@ -158,6 +237,13 @@ inline std::vector<std::pair<std::string, const TiXmlElement*>> precheck(
     if (type != "fixed" && a.norm() < 1e-12) throw ModelError(source + ": " + what + " has a zero axis");
     originOf(source, j, what);
   }
+  std::vector<std::string> roots;
+  for (const std::string& l : links)
+    if (!parent_joint.count(l)) roots.push_back(l);
+  if (roots.empty()) throw ModelError(source + ": no root link: the joints form a loop");
+  if (roots.size() > 1)
+    throw ModelError(source + ": links '" + roots[0] + "' and '" + roots[1] +
+                     "' are not connected (both are the child of no joint; the links must form a tree)");
   for (const TiXmlElement* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
     const std::string what = "link '" + std::string(l->Attribute("name")) + "'";
     const TiXmlElement* in = l->FirstChildElement("inertial");
@@ -196,16 +282,18 @@ inline Model loadModelFromString(const std::string& xml, const StanceOptions& op
                                  const std::string& source = "<string>") {
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
-  if (doc.Error())
+  if (doc.Error()) {
+    const std::string context = detail::xmlErrorContext(xml);
     throw ModelError(source + ": malformed XML at line " + std::to_string(doc.ErrorRow()) + ": " +
-                     doc.ErrorDesc());
+                     doc.ErrorDesc() + (context.empty() ? "" : " (" + context + ")"));
+  }
   const TiXmlElement* robot = doc.RootElement();
   if (!robot || std::string(robot->Value()) != "robot")
     throw ModelError(source + ": root element is not <robot>");
   const auto thruster_xml = detail::precheck(source, robot);
 
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
-  if (!urdf) throw ModelError(source + ": urdfdom rejected the model (a link graph that is not a tree?)");
+  if (!urdf) throw ModelError(source + ": urdfdom rejected the model (it logs the cause on stderr)");
   if (!urdf->getLink(opt.contact_link))
     throw ModelError(source + ": unknown stance contact link '" + opt.contact_link + "'");
   if (!opt.contact_point.allFinite())
@@ -334,9 +422,13 @@ inline Model loadModelFromString(const std::string& xml, const StanceOptions& op
                          j->limits ? j->limits->effort : 0.0});
     }
   }
-  if (visited.size() != urdf->links_.size())
-    throw ModelError(source + ": some links are not connected to the stance link '" +
+  if (visited.size() != urdf->links_.size()) {
+    std::string loose;
+    for (const auto& kv : urdf->links_)
+      if (!visited.count(kv.first)) loose = kv.first;
+    throw ModelError(source + ": link '" + loose + "' is not connected to the stance link '" +
                      opt.contact_link + "'");
+  }
 
   // Coordinate indices: [joints (tree order) except the phase joint; p_1; q_n].
   int phase_body = -1;

@@ -27,7 +27,6 @@
 #include <Eigen/Dense>
 
 #include "primer/model/errors.hpp"
-#include "primer/model/stance.hpp"  // Status
 #include "primer/sim/rk4.hpp"
 
 namespace primer {

@@ -1,0 +1,10 @@
+# A downstream project that uses an installed primer exactly as a user would.
+# Built and run by tests/consumer_test.cmake against a fresh install of the current build.
+cmake_minimum_required(VERSION 3.16)
+project(primer_consumer LANGUAGES CXX)
+
+find_package(primer CONFIG REQUIRED)
+message(STATUS "primer ${primer_VERSION} from ${primer_DIR}")
+
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE primer::primer)

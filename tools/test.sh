@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds primer and runs every test. Exit status = test result.
+#   tools/test.sh              Release build in build/            (or $PRIMER_BUILD_DIR)
+#   tools/test.sh --sanitize   ASan + UBSan build in build-asan/  (or $PRIMER_BUILD_DIR)
+#   tools/test.sh --tsan       ThreadSanitizer build in build-tsan/ (or $PRIMER_BUILD_DIR)
+# Extra arguments after `--` go to ctest (e.g. tools/test.sh -- -R urdf -j2).
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+
+mode=release
+ctest_args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --sanitize) mode=asan ;;
+    --tsan) mode=tsan ;;
+    --) shift; ctest_args=("$@"); break ;;
+    -h|--help) sed -n '2,7p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) primer_log "unknown argument '$1' (try --help)"; exit 2 ;;
+  esac
+  shift
+done
+
+case "$mode" in
+  release)
+    dir="${PRIMER_BUILD_DIR:-$PRIMER_ROOT/build}"
+    type=Release
+    flags="" ;;
+  asan)
+    dir="${PRIMER_BUILD_DIR:-$PRIMER_ROOT/build-asan}"
+    type=RelWithDebInfo
+    flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all"
+    export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1}"
+    export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}" ;;
+  tsan)
+    dir="${PRIMER_BUILD_DIR:-$PRIMER_ROOT/build-tsan}"
+    type=RelWithDebInfo
+    flags="-fsanitize=thread -fno-omit-frame-pointer"
+    export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}" ;;
+esac
+
+primer_install_packages
+primer_log "build: $dir ($type${flags:+, $flags})"
+primer_configure_build "$dir" "$type" "$flags"
+cd "$dir"
+ctest --output-on-failure "${ctest_args[@]+"${ctest_args[@]}"}"
