@@ -6,6 +6,9 @@ target_link_libraries(model_tour PRIVATE primer::primer primer_warnings)
 if(PRIMER_BUILD_TESTS)
   add_test(NAME example_model_tour COMMAND model_tour ${CMAKE_CURRENT_BINARY_DIR}/out)
 endif()
+# vlip_primer [OUT_DIR]: the paper's simulation, unprimed and primed (the main demo).
+add_executable(vlip_primer vlip_primer.cpp)
+target_link_libraries(vlip_primer PRIVATE primer::primer primer_warnings)
 
 # three_link_walk / five_link_walk [OUT_DIR]: 20 steps on the shipped HZD gaits, CSV + PNG.
 foreach(ex three_link_walk five_link_walk)

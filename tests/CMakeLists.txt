@@ -42,3 +42,7 @@ target_include_directories(test_kdl SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 primer_add_test(test_hybrid_sim test_hybrid_sim.cpp)
 primer_add_test(test_gait test_gait.cpp)
 primer_add_test(test_walking test_walking.cpp)
+
+# The primer layer: deformation, constraints, governor, thruster window, the paper's VLIP scenario.
+primer_add_test(test_primer test_primer.cpp)
+target_include_directories(test_primer PRIVATE ${PROJECT_SOURCE_DIR}/examples)

@@ -124,6 +124,9 @@ class ConstraintStack {
     return *this;
   }
 
+  /// Moves the bound of linear constraint i (c = a·v + offset), e.g. a requirement that changes.
+  void setOffset(int i, double offset) { items_.at(i).offset = offset; }
+
   /// Friction coefficient of the ground under the stance foot (may change at run time).
   void setFriction(double mu) { mu_ = mu; }
   double friction() const { return mu_; }

@@ -36,6 +36,8 @@ struct PrimerParams {
   double delta = 0.01;      ///< static safety margin (σ units)
   double fd_step = 1e-5;    ///< finite-difference step for ∂c/∂σ
   double max_offset = 0.5;  ///< box bound on each |σ_i|
+  double max_accel = std::numeric_limits<double>::infinity();  ///< bound on ‖σ̈‖: limits the
+      ///< output accelerations (and so the inputs) a moving deformation demands
   double impact_taper = 0.1;  ///< phase interval before the impact over which σ̇_max tapers to 0:
       ///< the deformed manifold is impact-invariant only if σ does not move through the impact
 };
@@ -85,6 +87,7 @@ struct PrimerReport {
 struct PrimerData {
   HzdData hzd;                 ///< restriction-dynamics scratch
   Eigen::VectorXd sigma;       ///< applied offset σ (state of the governor)
+  Eigen::VectorXd sigma_rate;  ///< σ̇ of the last tick
   Eigen::VectorXd v, c, cmin;  ///< constraint argument, values, horizon minima
   Eigen::MatrixXd C0, C1;      ///< constraint values along the nominal / perturbed prediction
   std::vector<int> kmin;       ///< horizon index of each constraint's minimum
@@ -95,7 +98,7 @@ struct PrimerData {
   PrimerReport report;
 
   PrimerData(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov)
-      : hzd(m, vc.size()), sigma(Eigen::VectorXd::Zero(vc.size())),
+      : hzd(m, vc.size()), sigma(Eigen::VectorXd::Zero(vc.size())), sigma_rate(Eigen::VectorXd::Zero(vc.size())),
         v(Eigen::VectorXd::Zero(gov.constraints.layout().size())), c(gov.constraints.size()),
         cmin(gov.constraints.size()),
         C0(std::max(1, gov.params.horizon_points), gov.constraints.size()),
@@ -247,13 +250,19 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
   const double s_now = (ctrl.theta - vc.theta_plus) / vc.dtheta();
   const double rate = P.impact_taper > 0 ? P.max_rate * std::clamp((1.0 - s_now) / P.impact_taper, 0.0, 1.0) : P.max_rate;
   rep.recovering = violated;
-  if (violated) {
-    if (rn > 1e-12) pd.sigma += (rate * dt / rn) * pd.rho;
+  if (violated && rn > 1e-12) pd.tmp_n = (rate / rn) * pd.rho;
+  else if (violated) pd.tmp_n.setZero();
+  else pd.tmp_n = (rate * rep.dsm / std::max(1.0, rn)) * pd.rho;
+  // The rate may change by at most max_accel·dt per tick.
+  pd.sig_tmp = pd.tmp_n - pd.sigma_rate;
+  const double jump = pd.sig_tmp.norm(), allowed = P.max_accel * dt;
+  if (jump > allowed) pd.tmp_n = pd.sigma_rate + (allowed / jump) * pd.sig_tmp;
+  if (!violated && rep.margin > P.zeta && dist <= rate * dt) {
+    pd.sigma.setZero();  // attraction alone acts and reaches the target within this tick
+    pd.sigma_rate.setZero();
   } else {
-    pd.tmp_n = (rate * rep.dsm / std::max(1.0, rn)) * pd.rho;
-    // Do not overshoot the target when attraction alone acts.
-    if (pd.tmp_n.norm() * dt > dist && rep.margin > P.zeta) pd.sigma.setZero();
-    else pd.sigma += dt * pd.tmp_n;
+    pd.sigma += dt * pd.tmp_n;
+    pd.sigma_rate = pd.tmp_n;
   }
   pd.sigma = pd.sigma.cwiseMax(-P.max_offset).cwiseMin(P.max_offset);
   rep.status = conflict ? Status::Infeasible : Status::Ok;

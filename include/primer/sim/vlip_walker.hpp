@@ -11,10 +11,11 @@ namespace primer {
 
 class VlipWalker {
  public:
-  /// friction(t): the ground's friction coefficient under the foot at time t (known to the
-  /// governor, which keeps its friction constraints on the current ground).
-  VlipWalker(PrimedController& c, std::function<double(double)> friction = {})
-      : c_(c), d_(c), dyn_(*c.model), truth_(c.governor.constraints), friction_(std::move(friction)),
+  /// world(t, constraints): what the world asks at time t (e.g. the friction coefficient of the
+  /// ground under the foot), applied to the governor's constraints and to the true ones alike.
+  using World = std::function<void(double, ConstraintStack&)>;
+  VlipWalker(PrimedController& c, World world = {})
+      : c_(c), d_(c), dyn_(*c.model), truth_(c.governor.constraints), world_(std::move(world)),
         u_(Eigen::VectorXd::Zero(c.model->nu())), v_(truth_.layout().size()), values_(truth_.size()) {}
 
   void flow(double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
@@ -49,10 +50,9 @@ class VlipWalker {
   /// Runs the control tick at (t, x): sets the held input and evaluates the true constraints.
   void control(double t, const Eigen::VectorXd& x) {
     const int nq = c_.model->nq;
-    if (friction_) {
-      const double mu = friction_(t);
-      c_.governor.constraints.setFriction(mu);
-      truth_.setFriction(mu);
+    if (world_) {
+      world_(t, c_.governor.constraints);
+      world_(t, truth_);
     }
     const Status st = controlTick(c_, d_, x.head(nq), x.tail(nq), dt_);
     if (st != Status::Ok && st != Status::Infeasible) {
@@ -89,7 +89,7 @@ class VlipWalker {
   PrimedControllerData d_;
   Data<double> dyn_;
   ConstraintStack truth_;
-  std::function<double(double)> friction_;
+  World world_;
   Eigen::VectorXd u_, v_, values_;
   Status status_ = Status::Ok;
   double dt_ = 1e-3;

@@ -1,0 +1,145 @@
+#pragma once
+// The paper's simulation scenario (Section 5), shared by the vlip_primer example and its test:
+// the 3D VLIP with thrusters walks a LIP target gait designed for good ground (μ = 0.7); at
+// t = 0.4 s it reaches a low-friction patch (μ = 0.25). The target gait also passes the foot
+// closer than the 5° pendulum-angle bound and unloads the leg below 20 N in places, so unprimed
+// it violates all four constraints of the paper; primed, the governor deforms it.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "primer/hzd/vlip_gait.hpp"
+#include "primer/primer.hpp"
+#include "primer/sim/hybrid_simulator.hpp"
+#include "primer/sim/vlip_walker.hpp"
+
+namespace vlip_scenario {
+
+struct Config {
+  double t_end = 3.0;          ///< s
+  double patch_start = 0.4;    ///< s, when the low-friction patch begins
+  double patch_end = 1e9;      ///< s, when it ends
+  double mu_good = 0.7, mu_patch = 0.25;
+  double min_pendulum_deg = 5.0, min_normal_force = 20.0;
+  double wn = 40.0;            ///< output PD bandwidth, rad/s (Kp = wn², Kd = 2 wn)
+  double control_dt = 1e-3;    ///< 1 kHz control, RK4 at the same step
+  double transition = 0.2;     ///< post-touchdown transition length in s (0: none)
+  bool window = true;          ///< thruster window on
+  primer::VlipGaitSpec gait;   ///< LIP target: z = 0.8 m, w = 0.06 m, 1 m/s, 0.4 s steps
+  primer::PrimerParams params = defaultParams();
+
+  static primer::PrimerParams defaultParams() {
+    primer::PrimerParams p;
+    p.horizon = 0.12;
+    p.horizon_points = 10;
+    p.impact_velocity_ratio = 1.0;  // the mirrored touchdown keeps φ̇
+    return p;
+  }
+  double friction(double t) const { return t >= patch_start && t < patch_end ? mu_patch : mu_good; }
+  /// Optional change of the pendulum-angle bound over time (degrees), e.g. a stricter requirement
+  /// for a while; empty: constant min_pendulum_deg.
+  std::function<double(double)> pendulum_bound_deg;
+};
+
+/// One logged control tick.
+struct Sample {
+  double t;
+  Eigen::VectorXd q, dq, sigma, u, F, c;
+  Eigen::Vector3d mass_world;
+  double mu, theta_target, L_target;  ///< undeformed reference r(φ)
+  bool recovering;
+};
+
+struct Summary {
+  long samples = 0, violating = 0;
+  double max_violation = 0;      ///< largest −min_i c_i over the samples (0 if none)
+  double longest_episode = 0;    ///< s, longest run of consecutive violating samples
+  int steps = 0;
+  primer::Status status = primer::Status::Ok;
+  std::string message;
+  double violationFraction() const { return samples ? double(violating) / samples : 1.0; }
+};
+
+struct Result {
+  Summary summary;
+  std::vector<Sample> samples;
+  std::vector<std::string> constraint_names;
+};
+
+/// The constraint stack of the paper: pendulum angle ≥ 5°, friction cone in x and y, F_n ≥ 20 N.
+inline primer::ConstraintStack paperConstraints(const primer::Model& m, const Config& cfg) {
+  primer::ConstraintStack cs(m);
+  cs.minCoordinate("pendulum", cfg.min_pendulum_deg * M_PI / 180, "pendulum angle")
+      .frictionCone(cfg.mu_good)
+      .minNormalForce(cfg.min_normal_force);
+  return cs;
+}
+
+inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true) {
+  using namespace primer;
+  const Model m = vlip();
+  const VlipGait gait = designVlipGait(m, cfg.gait);
+  ControllerGains g;
+  g.Kp = cfg.wn * cfg.wn * Eigen::MatrixXd::Identity(2, 2);
+  g.Kd = 2 * cfg.wn * Eigen::MatrixXd::Identity(2, 2);
+  g.control_inputs = {0, 1};  // leg force drives L, the pitch thruster drives θ
+  PrimedController c{&m, gait.vc, g, PrimerGovernor(paperConstraints(m, cfg), g, cfg.params), ThrusterWindow{}, primed, cfg.window};
+  c.window.thrusters = {2};  // the yaw thruster restores the orbit's φ̇ in the window
+  c.window.orbit = OrbitTable::build(m, gait.vc, g, gait.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
+  VlipWalker walker(c, [&](double t, ConstraintStack& cs) {
+    cs.setFriction(cfg.friction(t));
+    if (cfg.pendulum_bound_deg) cs.setOffset(cs.index("pendulum angle"), -cfg.pendulum_bound_deg(t) * M_PI / 180);
+  });
+  walker.setControlPeriod(cfg.control_dt);
+  walker.setTransition(cfg.transition);
+
+  HzdData ws(m, 2);
+  manifoldState(m, gait.vc, ws, gait.vc.theta_plus, gait.dtheta_plus, Eigen::VectorXd::Zero(2));
+  Eigen::VectorXd x0(2 * m.nq);
+  x0 << ws.q, ws.dq;
+  walker.control(0.0, x0);
+
+  Result res;
+  for (int i = 0; i < walker.constraints().size(); ++i) res.constraint_names.push_back(walker.constraints()[i].name);
+  Summary& sum = res.summary;
+  double episode_start = -1;
+  Eigen::VectorXd r(2), dr(2), ddr(2);
+  struct System {
+    VlipWalker& w;
+    std::function<void(double, const Eigen::VectorXd&)> record;
+    void flow(double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { w.flow(t, x, dx); }
+    double guard(double t, const Eigen::VectorXd& x) const { return w.guard(t, x); }
+    void reset(double t, Eigen::VectorXd& x) { w.reset(t, x); }
+    void afterStep(double t, const Eigen::VectorXd& x) {
+      w.afterStep(t, x);
+      record(t, x);
+    }
+    Status status() const { return w.status(); }
+    std::string message() const { return w.message(); }
+  } sys{walker, [&](double t, const Eigen::VectorXd& x) {
+          const double cmin = walker.constraintValues().minCoeff();
+          ++sum.samples;
+          if (cmin < -1e-6) {
+            ++sum.violating;
+            sum.max_violation = std::max(sum.max_violation, -cmin);
+            if (episode_start < 0) episode_start = t;
+            sum.longest_episode = std::max(sum.longest_episode, t - episode_start + cfg.control_dt);
+          } else {
+            episode_start = -1;
+          }
+          if (!keep_samples) return;
+          const double s = (x(m.qn) - gait.vc.theta_plus) / gait.vc.dtheta();
+          bezier(gait.vc.alpha, s, r, dr, ddr);
+          const Eigen::VectorXd& v = walker.constraintArgument();
+          res.samples.push_back({t, x.head(m.nq), x.tail(m.nq), walker.data().primer.sigma, walker.input(),
+                                 v.tail(m.nc()), walker.constraintValues(), walker.massWorld(x), cfg.friction(t),
+                                 r(0), r(1), walker.data().primer.report.recovering});
+        }};
+  const SimResult sr = simulate(sys, x0, 0.0, cfg.t_end, cfg.control_dt);
+  sum.status = sr.status;
+  sum.message = sr.message;
+  sum.steps = walker.steps();
+  return res;
+}
+
+}  // namespace vlip_scenario
