@@ -1,4 +1,4 @@
-// Tests of the primer layer: deformation (eqs 7, 11-13), constraint stack, governor update law,
+// Tests of the primer layer: deformation (eqs 6, 7, 11-13), constraint stack, governor update law,
 // thruster window, and the paper's VLIP scenario under RK4.
 #include <catch2/catch.hpp>
 

@@ -1,8 +1,8 @@
 #pragma once
-// The primer's deformation of the zero-dynamics manifold (Section 3, eqs 7, 11-13).
+// The primer's deformation of the zero-dynamics manifold (Section 3, eqs 6, 7, 11-13).
 //
-// The primer ω enters the output dynamics like a disturbance (eq 7): the PD part of the
-// IO-linearising law acts on ẏ + ω, so the closed-loop outputs obey
+// The primer ω enters the output dynamics like a disturbance (eq 6): the PD part of the
+// IO-linearising law (eq 7) acts on ẏ + ω, so the closed-loop outputs obey
 //     ÿ = −K_p y − K_d (ẏ + ω).
 // For constant ω the unique equilibrium is y_ω = −K_p⁻¹ K_d ω with ẏ_ω = 0: the manifold is shifted,
 //     Γ_ω = {q_out = r(s) + σ, q̇_out = r' ṡ},  σ = −K_p⁻¹ K_d ω                           (eq 11)
@@ -17,7 +17,7 @@
 
 namespace primer {
 
-/// Maps between the primer ω of eq 7 and the manifold offset σ of eq 11 for given PD gains.
+/// Maps between the primer ω of eq 6 and the manifold offset σ of eq 11 for given PD gains.
 struct Deformation {
   Eigen::MatrixXd Kp, Kd;
   Eigen::MatrixXd sigma_of_omega;  ///< −K_p⁻¹ K_d   (eq 11-12)

@@ -1,5 +1,5 @@
 #pragma once
-// The full control tick: thruster window, IO-linearising law with the primer ω (eq 7), and the
+// The full control tick: thruster window, IO-linearising law (eq 7) with the primer ω (eq 6), and the
 // primer update (governor). One immutable PrimedController, one PrimedControllerData per thread.
 #include "primer/governor/primer_governor.hpp"
 #include "primer/governor/thruster_window.hpp"

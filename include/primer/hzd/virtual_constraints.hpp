@@ -144,7 +144,7 @@ void beginTransition(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
   ws.transition_end = ws.s + length;
 }
 
-/// The IO-linearising controller of Section 3 with the primer ω entering as in eq 7:
+/// The IO-linearising controller of Section 3 (eq 7) with the primer ω entering as in eq 6:
 ///   u_c = (L_g L_f h)^{-1} (−L_f² h − K_p y − K_d (ẏ + ω)).
 /// (The paper prints −L_gL_fh(...); the inverse is meant.) Inputs of u not in control_inputs
 /// (thrusters in their window) are taken from u_free and treated as known. Result in ws.u.
