@@ -3,16 +3,19 @@
 #   tools/test.sh              Release build in build/            (or $PRIMER_BUILD_DIR)
 #   tools/test.sh --sanitize   ASan + UBSan build in build-asan/  (or $PRIMER_BUILD_DIR)
 #   tools/test.sh --tsan       ThreadSanitizer build in build-tsan/ (or $PRIMER_BUILD_DIR)
+#   tools/test.sh --clang      the same with clang++ (build-clang/, build-clang-asan/, build-clang-tsan/)
 # Extra arguments after `--` go to ctest (e.g. tools/test.sh -- -R urdf -j2).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 
 mode=release
+compiler=default
 ctest_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --sanitize) mode=asan ;;
     --tsan) mode=tsan ;;
+    --clang) compiler=clang ;;
     --) shift; ctest_args=("$@"); break ;;
     -h|--help) sed -n '2,7p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) primer_log "unknown argument '$1' (try --help)"; exit 2 ;;
@@ -22,24 +25,33 @@ done
 
 case "$mode" in
   release)
-    dir="${PRIMER_BUILD_DIR:-$PRIMER_ROOT/build}"
+    suffix=""
     type=Release
     flags="" ;;
   asan)
-    dir="${PRIMER_BUILD_DIR:-$PRIMER_ROOT/build-asan}"
+    suffix="-asan"
     type=RelWithDebInfo
     flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all"
     export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1}"
     export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}" ;;
   tsan)
-    dir="${PRIMER_BUILD_DIR:-$PRIMER_ROOT/build-tsan}"
+    suffix="-tsan"
     type=RelWithDebInfo
     flags="-fsanitize=thread -fno-omit-frame-pointer"
     export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}" ;;
 esac
 
+extra=()
+if [ "$compiler" = clang ]; then
+  PRIMER_PACKAGES+=(clang)
+  dir="${PRIMER_BUILD_DIR:-$PRIMER_ROOT/build-clang$suffix}"
+  extra=(-DCMAKE_CXX_COMPILER=clang++)
+else
+  dir="${PRIMER_BUILD_DIR:-$PRIMER_ROOT/build$suffix}"
+fi
+
 primer_install_packages
-primer_log "build: $dir ($type${flags:+, $flags})"
-primer_configure_build "$dir" "$type" "$flags"
+primer_log "build: $dir ($type${flags:+, $flags}${extra[*]:+, ${extra[*]}})"
+primer_configure_build "$dir" "$type" "$flags" "${extra[@]+"${extra[@]}"}"
 cd "$dir"
 ctest --output-on-failure "${ctest_args[@]+"${ctest_args[@]}"}"
