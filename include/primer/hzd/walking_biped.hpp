@@ -42,7 +42,67 @@ struct WalkStats {
   double max_torque_ratio = 0;    ///< max |u_k| / effort_limit_k over joint actuators
   double max_abs_torque = 0;      ///< max |u_k| over joint actuators (N m)
   double max_output_error = 0;    ///< max |y_i|
+
+  /// Accounts for one accepted sample: joint torques u (actuators first), GRF F ([x, z] on the
+  /// robot at p_1) and output errors y.
+  template <class D1, class D2, class D3>
+  void add(const Model& m, const Eigen::MatrixBase<D1>& u, const Eigen::MatrixBase<D2>& F,
+           const Eigen::MatrixBase<D3>& y) {
+    const double Fz = F(F.size() - 1), Fx = F(0);
+    min_normal_force = std::min(min_normal_force, Fz);
+    max_friction_ratio =
+        std::max(max_friction_ratio, Fz > 0 ? std::abs(Fx) / Fz : std::numeric_limits<double>::infinity());
+    for (std::size_t k = 0; k < m.actuators.size(); ++k) {
+      max_abs_torque = std::max(max_abs_torque, std::abs(u(int(k))));
+      if (m.actuators[k].effort_limit > 0)
+        max_torque_ratio = std::max(max_torque_ratio, std::abs(u(int(k))) / m.actuators[k].effort_limit);
+    }
+    if (y.size()) max_output_error = std::max(max_output_error, y.cwiseAbs().maxCoeff());
+  }
 };
+
+/// Guard of a planar biped (shared by WalkingBiped and sim/biped_walker.hpp): the swing-foot
+/// height above the ground while armed (phase s > arm_phase and the swing foot moving down),
+/// else +1, so lift-off and mid-step scuffing do not trigger an impact.
+inline double swingFootGuard(const Model& m, const VirtualConstraints& vc, const Relabeling& rl,
+                             Data<double>& d, const Eigen::VectorXd& x, double arm_phase,
+                             double ground_height) {
+  const int n = m.nq;
+  const double s = (vc.phase.dot(x.head(n)) - vc.theta_plus) / vc.dtheta();
+  if (!(s > arm_phase)) return 1.0;
+  forwardKinematics(m, d, x.head(n));
+  forwardVelocities(m, d, x.tail(n));
+  if (!(pointVelocity(d, rl.swing).z() < 0)) return 1.0;
+  return pointPosition(d, rl.swing).z() - ground_height;
+}
+
+/// Reset map of a planar biped (shared by WalkingBiped and sim/biped_walker.hpp): rigid impact
+/// (impactMap) then relabelling (relabel), in place on x = [q; q̇]. Fills the step record r
+/// (index and t_start are the caller's); on failure x is left unchanged and r.status says why.
+inline Status impactReset(const Model& m, const VirtualConstraints& vc, const Relabeling& rl,
+                          Data<double>& d, double t, Eigen::VectorXd& x, StepRecord& r) {
+  const int n = m.nq;
+  const Eigen::VectorXd q = x.head(n), dq = x.tail(n);
+  r.t_impact = t;
+  r.period = t - r.t_start;
+  r.s_minus = (vc.phase.dot(q) - vc.theta_plus) / vc.dtheta();
+  r.x_minus = x;
+  const ImpactResult imp = impactMap(m, d, rl, q, dq);
+  r.status = imp.status;
+  if (imp.status != Status::Ok) return imp.status;
+  r.impulse = imp.impulse;
+  r.friction_ratio = imp.frictionRatio();
+  forwardKinematics(m, d, q);
+  forwardVelocities(m, d, imp.dq_plus);
+  r.liftoff_velocity = pointVelocity(d, m.contact).z();
+  Eigen::VectorXd qn, dqn;
+  relabel(m, d, rl, q, imp.dq_plus, qn, dqn);
+  r.step_length = qn(m.p1[0]) - q(m.p1[0]);
+  x.head(n) = qn;
+  x.tail(n) = dqn;
+  r.x_plus = x;
+  return Status::Ok;
+}
 
 /// Configuration and velocity [q; q̇] on the manifold Γ_σ at (θ, θ̇), p_1 = 0.
 inline Eigen::VectorXd stateOnManifold(const Model& m, const VirtualConstraints& vc, double theta,
@@ -62,7 +122,7 @@ class WalkingBiped {
   WalkingBiped(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                const Relabeling& rl)
       : omega(Eigen::VectorXd::Zero(vc.size())), u_free(Eigen::VectorXd::Zero(m.nu())),
-        m_(m), vc_(vc), g_(g), rl_(rl), ws_(m, vc.size()), dg_(m), di_(m), q_(m.nq), dq_(m.nq), qn_(m.nq), dqn_(m.nq), u_(Eigen::VectorXd::Zero(m.nu())),
+        m_(m), vc_(vc), g_(g), rl_(rl), ws_(m, vc.size()), dg_(m), di_(m), u_(Eigen::VectorXd::Zero(m.nu())),
         F_(Eigen::VectorXd::Zero(m.nc())), y_(Eigen::VectorXd::Zero(vc.size())) {
     vc.validate(m);
   }
@@ -75,7 +135,7 @@ class WalkingBiped {
 
   double ground_height = 0;  ///< z of the flat ground
   double arm_phase = 0.5;    ///< the guard is armed for s > arm_phase
-  Eigen::VectorXd omega;     ///< primer input ω of eq 7 (zero: the designed gait)
+  Eigen::VectorXd omega;     ///< primer input ω of eq 6 (zero: the designed gait)
   Eigen::VectorXd u_free;    ///< inputs outside control_inputs (thrusters), held
   /// Called at the end of afterStep (after u, F, y are updated): logging, control-rate logic.
   std::function<void(double, const Eigen::VectorXd&, const WalkingBiped&)> on_step;
@@ -97,44 +157,19 @@ class WalkingBiped {
 
   /// Swing-foot height while armed (s > arm_phase and the foot moving down), else +1.
   double guard(double, const Eigen::VectorXd& x) {
-    const int n = m_.nq;
-    const double s = (vc_.phase.dot(x.head(n)) - vc_.theta_plus) / vc_.dtheta();
-    if (!(s > arm_phase)) return 1.0;
-    forwardKinematics(m_, dg_, x.head(n));
-    forwardVelocities(m_, dg_, x.tail(n));
-    if (!(pointVelocity(dg_, rl_.swing).z() < 0)) return 1.0;
-    return pointPosition(dg_, rl_.swing).z() - ground_height;
+    return swingFootGuard(m_, vc_, rl_, dg_, x, arm_phase, ground_height);
   }
 
   void reset(double t, Eigen::VectorXd& x) {
-    const int n = m_.nq;
-    q_ = x.head(n);
-    dq_ = x.tail(n);
     StepRecord r;
     r.index = int(steps_.size());
     r.t_start = t_step_start_;
-    r.t_impact = t;
-    r.period = t - t_step_start_;
-    r.s_minus = (vc_.phase.dot(q_) - vc_.theta_plus) / vc_.dtheta();
-    r.x_minus = x;
-    const ImpactResult imp = impactMap(m_, di_, rl_, q_, dq_);
-    r.status = imp.status;
-    if (imp.status != Status::Ok) {
-      steps_.push_back(r);
-      fail(imp.status, "impact map failed");
+    const Status st = impactReset(m_, vc_, rl_, di_, t, x, r);
+    steps_.push_back(r);
+    if (st != Status::Ok) {
+      fail(st, "impact map failed");
       return;
     }
-    r.impulse = imp.impulse;
-    r.friction_ratio = imp.frictionRatio();
-    forwardKinematics(m_, di_, q_);
-    forwardVelocities(m_, di_, imp.dq_plus);
-    r.liftoff_velocity = pointVelocity(di_, m_.contact).z();
-    relabel(m_, di_, rl_, q_, imp.dq_plus, qn_, dqn_);
-    r.step_length = qn_(m_.p1[0]) - q_(m_.p1[0]);
-    x.head(n) = qn_;
-    x.tail(n) = dqn_;
-    r.x_plus = x;
-    steps_.push_back(r);
     t_step_start_ = t;
   }
 
@@ -151,17 +186,7 @@ class WalkingBiped {
     F_.noalias() += ws_.model.Lambda * u_;
     y_ = ws_.y;
     s_ = ws_.s;
-    const double Fz = F_(F_.size() - 1), Fx = F_(0);
-    stats_.min_normal_force = std::min(stats_.min_normal_force, Fz);
-    stats_.max_friction_ratio = std::max(stats_.max_friction_ratio, Fz > 0 ? std::abs(Fx) / Fz
-                                                                           : std::numeric_limits<double>::infinity());
-    for (std::size_t k = 0; k < m_.actuators.size(); ++k) {
-      stats_.max_abs_torque = std::max(stats_.max_abs_torque, std::abs(u_(int(k))));
-      if (m_.actuators[k].effort_limit > 0)
-        stats_.max_torque_ratio =
-            std::max(stats_.max_torque_ratio, std::abs(u_(int(k))) / m_.actuators[k].effort_limit);
-    }
-    stats_.max_output_error = std::max(stats_.max_output_error, y_.cwiseAbs().maxCoeff());
+    stats_.add(m_, u_, F_, y_);
     if (on_step) on_step(t, x, *this);
   }
 
@@ -199,7 +224,7 @@ class WalkingBiped {
   Relabeling rl_;
   HzdData ws_;
   Data<double> dg_, di_;
-  Eigen::VectorXd q_, dq_, qn_, dqn_, u_, F_, y_;
+  Eigen::VectorXd u_, F_, y_;
   double s_ = 0;
   double t_step_start_ = 0;
   std::vector<StepRecord> steps_;

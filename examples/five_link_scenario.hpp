@@ -1,0 +1,194 @@
+#pragma once
+// The five-link primer scenario, shared by the five_link_primer example and its test
+// (tests/test_five_link_primer.cpp): the RABBIT-like five-link biped with a torso thruster walks
+// its shipped HZD gait (models/five_link_gait.txt, designed for |F_t|/F_n <= 0.5) and at
+// t = patch_start reaches a low-friction patch. Constraints (true values on the actual state,
+// input and GRF, and steady-state values for the governor): friction cone, minimum normal force,
+// joint torque limits, thrust limits. Unprimed: the same controller with primer_enabled = false.
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "primer/hzd/gait.hpp"
+#include "primer/model/robots.hpp"
+#include "primer/primer.hpp"
+#include "primer/sim/biped_walker.hpp"
+#include "primer/sim/hybrid_simulator.hpp"
+
+namespace five_link_scenario {
+
+struct Config {
+  double t_end = 6.0;          ///< s
+  double patch_start = 1.0;    ///< s, when the low-friction patch begins
+  double patch_end = 1e9;      ///< s, when it ends (good ground again)
+  double mu_good = 0.7, mu_patch = 0.3;
+  double torque_limit = 150.0;     ///< N m, |u| bound of every joint (the URDF effort is 150)
+  double min_normal_force = 136.0;  ///< N: the VLIP's 20 N for 4.7 kg scaled to 32 kg
+  double max_knee = 0.95;      ///< rad, knee flexion bound of both knees (a state constraint)
+  double wn = 35.0;            ///< output PD bandwidth, rad/s (Kp = wn², Kd = 2 wn)
+  double control_dt = 1e-3;    ///< 1 kHz control, RK4 at the same step
+  double transition = 0.35;    ///< post-impact transition length (phase s)
+  bool primer = true;          ///< run the governor (false: the target gait, unprimed)
+  bool window = true;          ///< thruster window on
+  double window_begin = 0.05, window_end = 0.4, window_gain = 15.0;
+  double dtheta0_scale = 1.0;  ///< initial θ̇ as a multiple of the fixed point's θ̇⁺
+  primer::PrimerParams params = defaultParams();
+  /// Optional: a fixed deformation σ(s) imposed every step instead of the governor's (used by
+  /// the hybrid-invariance test; the governor is then off).
+  std::function<void(double s, Eigen::VectorXd& sigma)> forced_sigma;
+
+  static primer::PrimerParams defaultParams() {
+    primer::PrimerParams p;
+    p.horizon = 0.12;
+    p.horizon_points = 10;
+    return p;  // impact_velocity_ratio is set from the gait's zero dynamics in run()
+  }
+  double friction(double t) const { return t >= patch_start && t < patch_end ? mu_patch : mu_good; }
+};
+
+/// One logged control tick.
+struct Sample {
+  double t, s;
+  Eigen::VectorXd q, dq, sigma, u, F, c, r;  ///< r: undeformed reference r(s) of the outputs
+  double mu;
+  bool recovering;
+};
+
+struct Summary {
+  long samples = 0, violating = 0;
+  double max_violation = 0;      ///< largest −min_i c_i over the samples (0 if none)
+  double longest_episode = 0;    ///< s, longest run of consecutive violating samples
+  int steps = 0;
+  long positive_normal = 0;      ///< samples with F_n > 0
+  double max_abs_sigma = 0;
+  double min_clearance = 1e9;    ///< m, lowest swing-foot height over mid-swing (0.2 <= s <= 0.8)
+  primer::Status status = primer::Status::Ok;
+  std::string message;
+  double t_final = 0;
+  double violationFraction() const { return samples ? double(violating) / samples : 1.0; }
+};
+
+struct Result {
+  Summary summary;
+  std::vector<Sample> samples;
+  std::vector<primer::StepRecord> steps;
+  std::vector<std::string> constraint_names, coordinate_names, input_names, output_names;
+  std::vector<double> episodes;  ///< length (s) of every violation episode
+};
+
+/// Friction cone (μ set at run time), F_n ≥ f_min, |u_joint| ≤ limit, thrust limits.
+inline primer::ConstraintStack constraints(const primer::Model& m, const Config& cfg) {
+  primer::ConstraintStack cs(m);
+  cs.frictionCone(cfg.mu_good).minNormalForce(cfg.min_normal_force);
+  cs.actuatorLimits(cfg.torque_limit / m.actuators.front().effort_limit);
+  cs.thrustLimits();
+  if (cfg.max_knee < 1e8) {
+    cs.maxCoordinate("left_knee", cfg.max_knee, "left_knee flexion");
+    cs.maxCoordinate("right_knee", cfg.max_knee, "right_knee flexion");
+  }
+  return cs;
+}
+
+/// θ̇⁺/θ̇⁻ of the gait's zero dynamics (the phase-velocity reset of the fixed point).
+inline double impactVelocityRatio(const primer::Model& m, const primer::Gait& g) {
+  const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(m.nu());
+  const primer::OrbitTable t = primer::OrbitTable::build(m, g.vc, g.gains, g.dtheta_plus, u0);
+  double dth, slope;
+  t.at(g.vc.theta_minus, dth, slope);
+  return g.dtheta_plus / dth;
+}
+
+inline Result run(const Config& cfg = {}, bool keep_samples = true) {
+  using namespace primer;
+  const Model m = fiveLinkBiped();
+  const Gait gait = loadGait(modelPath("five_link_gait.txt"), m);
+  const int n = gait.vc.size();
+  ControllerGains g = gait.gains;
+  g.Kp = cfg.wn * cfg.wn * Eigen::MatrixXd::Identity(n, n);
+  g.Kd = 2 * cfg.wn * Eigen::MatrixXd::Identity(n, n);
+  PrimerParams pp = cfg.params;
+  if (!std::isfinite(pp.impact_velocity_ratio)) pp.impact_velocity_ratio = impactVelocityRatio(m, gait);
+  PrimedController c{&m, gait.vc, g, PrimerGovernor(constraints(m, cfg), g, pp), ThrusterWindow{},
+                     cfg.primer && !cfg.forced_sigma, cfg.window};
+  c.window.s_begin = cfg.window_begin;
+  c.window.s_end = cfg.window_end;
+  c.window.gain = cfg.window_gain;
+  c.window.thrusters = {int(m.actuators.size())};  // the torso thruster (input index 4)
+  c.window.orbit = OrbitTable::build(m, gait.vc, g, gait.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
+  BipedWalker walker(c, gait.relabeling, BipedWalker::friction([&](double t) { return cfg.friction(t); }));
+  walker.setControlPeriod(cfg.control_dt);
+  walker.setTransition(cfg.transition);
+
+  Eigen::VectorXd x0 = stateOnManifold(m, gait.vc, gait.vc.theta_plus, cfg.dtheta0_scale * gait.dtheta_plus);
+  Result res;
+  for (int i = 0; i < walker.constraints().size(); ++i) res.constraint_names.push_back(walker.constraints()[i].name);
+  res.coordinate_names = m.coordinate_names;
+  for (const auto& a : m.actuators) res.input_names.push_back(a.name);
+  for (const auto& t : m.thrusters) res.input_names.push_back(t.name);
+  for (int k : gait.vc.outputs) res.output_names.push_back(m.coordinate_names[k]);
+  Summary& sum = res.summary;
+  double episode_start = -1, last_t = 0;
+  Eigen::VectorXd r(n), dr(n), ddr(n);
+  Data<double> dk(m);
+  auto close_episode = [&](double t_end) {
+    if (episode_start >= 0) res.episodes.push_back(t_end - episode_start);
+    episode_start = -1;
+  };
+  struct System {
+    BipedWalker& w;
+    const Config& cfg;
+    std::function<void(double, const Eigen::VectorXd&)> record;
+    void flow(double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { w.flow(t, x, dx); }
+    double guard(double t, const Eigen::VectorXd& x) { return w.guard(t, x); }
+    void reset(double t, Eigen::VectorXd& x) {
+      if (cfg.forced_sigma) cfg.forced_sigma(0.0, w.data().primer.sigma);  // the new step's σ(0)
+      w.reset(t, x);
+    }
+    void afterStep(double t, const Eigen::VectorXd& x) {
+      if (cfg.forced_sigma) {  // imposed deformation (governor off)
+        const auto& vc = w.controller().vc;
+        cfg.forced_sigma((vc.phase.dot(x.head(vc.phase.size())) - vc.theta_plus) / vc.dtheta(), w.data().primer.sigma);
+      }
+      w.afterStep(t, x);
+      record(t, x);
+    }
+    Status status() const { return w.status(); }
+    std::string message() const { return w.message(); }
+  } sys{walker, cfg, [&](double t, const Eigen::VectorXd& x) {
+          const Eigen::VectorXd& cv = walker.constraintValues();
+          const double cmin = cv.minCoeff();
+          ++sum.samples;
+          last_t = t;
+          if (walker.grf()(m.nc() - 1) > 0) ++sum.positive_normal;
+          sum.max_abs_sigma = std::max(sum.max_abs_sigma, walker.data().primer.sigma.cwiseAbs().maxCoeff());
+          if (cmin < -1e-6) {
+            ++sum.violating;
+            sum.max_violation = std::max(sum.max_violation, -cmin);
+            if (episode_start < 0) episode_start = t;
+            sum.longest_episode = std::max(sum.longest_episode, t - episode_start + cfg.control_dt);
+          } else {
+            close_episode(t);
+          }
+          const double s = (gait.vc.phase.dot(x.head(m.nq)) - gait.vc.theta_plus) / gait.vc.dtheta();
+          if (s >= 0.2 && s <= 0.8) {
+            forwardKinematics(m, dk, x.head(m.nq));
+            sum.min_clearance = std::min(sum.min_clearance, pointPosition(dk, gait.relabeling.swing).z());
+          }
+          if (!keep_samples) return;
+          bezier(gait.vc.alpha, s, r, dr, ddr);
+          res.samples.push_back({t, s, x.head(m.nq), x.tail(m.nq), walker.data().primer.sigma, walker.input(),
+                                 walker.grf(), cv, r, cfg.friction(t), walker.data().primer.report.recovering});
+        }};
+  const SimResult sr = simulate(sys, x0, 0.0, cfg.t_end, cfg.control_dt);
+  close_episode(last_t + cfg.control_dt);
+  sum.status = sr.status;
+  sum.message = sr.message;
+  sum.t_final = sr.t;
+  sum.steps = int(walker.steps().size());
+  res.steps = walker.steps();
+  return res;
+}
+
+}  // namespace five_link_scenario

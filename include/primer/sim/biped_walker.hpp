@@ -1,0 +1,156 @@
+#pragma once
+// A planar biped (three- or five-link) walking under the primed controller, as a hybrid system
+// for simulate() (hybrid_simulator.hpp); the planar counterpart of VlipWalker.
+//
+//   flow       stance dynamics q̈ = qdd0 + qdd_u u with the input u held over each control
+//              period (zero-order hold: digital control at the integration step);
+//   guard      swing-foot height, armed past mid-step while the foot moves down
+//              (swingFootGuard, hzd/walking_biped.hpp);
+//   reset      rigid impact and relabelling (impactReset, hzd/walking_biped.hpp), then a
+//              post-impact transition (beginTransition) so that the output error a deformed gait
+//              leaves at the impact does not produce torque and force spikes;
+//   afterStep  one control tick (controlTick, governor/primed_controller.hpp): thruster window,
+//              IO-linearising law with the primer, primer update; then the true constraint
+//              values at the actual state, input and GRF (not the governor's steady state).
+// A World callback says what the ground asks at time t (e.g. its friction coefficient under the
+// stance foot, BipedWalker::friction); it is applied to the governor's constraints and to the
+// true ones alike, as in VlipWalker.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "primer/governor/primed_controller.hpp"
+#include "primer/hzd/walking_biped.hpp"
+
+namespace primer {
+
+class BipedWalker {
+ public:
+  /// world(t, constraints): what the world asks at time t, applied to both constraint stacks.
+  using World = std::function<void(double, ConstraintStack&)>;
+  /// The World of a ground whose friction coefficient under the stance foot is mu(t).
+  static World friction(std::function<double(double)> mu) {
+    return [mu = std::move(mu)](double t, ConstraintStack& cs) { cs.setFriction(mu(t)); };
+  }
+
+  BipedWalker(PrimedController& c, const Relabeling& rl, World world = {})
+      : c_(c), rl_(rl), d_(c), dyn_(*c.model), dg_(*c.model), di_(*c.model), truth_(c.governor.constraints),
+        world_(std::move(world)), u_(Eigen::VectorXd::Zero(c.model->nu())),
+        F_(Eigen::VectorXd::Zero(c.model->nc())), v_(truth_.layout().size()), values_(truth_.size()) {
+    c.vc.validate(*c.model);
+    if (c.model->stance != StanceKind::Planar) throw ModelError("BipedWalker: planar models only");
+  }
+
+  double ground_height = 0;  ///< z of the flat ground
+  double arm_phase = 0.5;    ///< the guard is armed for s > arm_phase
+
+  int stateSize() const { return 2 * c_.model->nq; }
+
+  void flow(double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
+    const int nq = c_.model->nq;
+    dx.resize(2 * nq);
+    const Status st = stanceDynamics(*c_.model, dyn_, x.head(nq), x.tail(nq));
+    if (st != Status::Ok) {
+      fail(st, "stance dynamics failed in flow");
+      dx.setZero();
+      return;
+    }
+    dx.head(nq) = x.tail(nq);
+    dx.tail(nq) = dyn_.qdd0;
+    dx.tail(nq).noalias() += dyn_.qdd_u * u_;
+  }
+
+  double guard(double, const Eigen::VectorXd& x) {
+    return swingFootGuard(*c_.model, c_.vc, rl_, dg_, x, arm_phase, ground_height);
+  }
+
+  void reset(double t, Eigen::VectorXd& x) {
+    StepRecord r;
+    r.index = int(steps_.size());
+    r.t_start = t_step_start_;
+    const Status st = impactReset(*c_.model, c_.vc, rl_, di_, t, x, r);
+    steps_.push_back(r);
+    if (st != Status::Ok) {
+      fail(st, "impact map failed");
+      return;
+    }
+    t_step_start_ = t;
+    const int nq = c_.model->nq;
+    if (transition_ > 0) beginTransition(c_.vc, d_.ctrl, x.head(nq), x.tail(nq), d_.primer.sigma, transition_);
+    control(t, x);
+  }
+
+  void afterStep(double t, const Eigen::VectorXd& x) { control(t, x); }
+
+  Status status() const { return status_; }
+  std::string message() const { return "biped walker: " + message_; }
+
+  /// One control tick at (t, x): sets the held input, then evaluates the true constraints.
+  void control(double t, const Eigen::VectorXd& x) {
+    const Model& m = *c_.model;
+    const int nq = m.nq;
+    if (world_) {
+      world_(t, c_.governor.constraints);
+      world_(t, truth_);
+    }
+    const Status st = controlTick(c_, d_, x.head(nq), x.tail(nq), dt_);
+    if (st != Status::Ok && st != Status::Infeasible) {
+      fail(st, "control tick failed");
+      return;
+    }
+    infeasible_ticks_ += st == Status::Infeasible;
+    u_ = d_.ctrl.u;
+    const Data<double>& dd = d_.ctrl.model;  // stance dynamics at x, from the controller
+    F_ = dd.F0;
+    F_.noalias() += dd.Lambda * u_;
+    v_ << x.head(nq), x.tail(nq), u_, F_;
+    truth_.evaluate(v_, values_, nullptr);
+    stats_.add(m, u_, F_, d_.ctrl.y);
+  }
+
+  /// Control period (s): the input is computed once per accepted integration step and held.
+  void setControlPeriod(double dt) { dt_ = dt; }
+  /// Length of the post-impact transition in phase s (0 disables it).
+  void setTransition(double length) { transition_ = length; }
+
+  const PrimedController& controller() const { return c_; }
+  const PrimedControllerData& data() const { return d_; }
+  /// Mutable controller state (e.g. to impose a deformation σ while the governor is off).
+  PrimedControllerData& data() { return d_; }
+  const Eigen::VectorXd& input() const { return u_; }
+  /// GRF on the robot at p_1, world [x, z], at the last control tick.
+  const Eigen::VectorXd& grf() const { return F_; }
+  /// True constraint values c(v) ≥ 0 at the last tick, v = [q; q̇; u; F] (constraintArgument).
+  const Eigen::VectorXd& constraintValues() const { return values_; }
+  const Eigen::VectorXd& constraintArgument() const { return v_; }
+  const ConstraintStack& constraints() const { return truth_; }
+  const std::vector<StepRecord>& steps() const { return steps_; }
+  const WalkStats& stats() const { return stats_; }
+  /// Control ticks in which the governor found no admissible direction (Status::Infeasible).
+  long infeasibleTicks() const { return infeasible_ticks_; }
+
+ private:
+  void fail(Status st, const std::string& what) {
+    if (status_ != Status::Ok) return;
+    status_ = st;
+    message_ = what + " at phase s = " + std::to_string(d_.ctrl.s) + ": " + toString(st);
+  }
+
+  PrimedController& c_;
+  Relabeling rl_;
+  PrimedControllerData d_;
+  Data<double> dyn_, dg_, di_;
+  ConstraintStack truth_;
+  World world_;
+  Eigen::VectorXd u_, F_, v_, values_;
+  std::vector<StepRecord> steps_;
+  WalkStats stats_;
+  Status status_ = Status::Ok;
+  std::string message_ = "ok";
+  double dt_ = 1e-3;
+  double transition_ = 0.2;
+  double t_step_start_ = 0;
+  long infeasible_ticks_ = 0;
+};
+
+}  // namespace primer
