@@ -29,3 +29,8 @@ if(PRIMER_NLOPT_LIBRARY AND PRIMER_NLOPT_INCLUDE)
 else()
   message(STATUS "NLopt not found: design_gait is not built")
 endif()
+
+# five_link_primer [OUT_DIR]: the primer on the five-link biped (five_link_scenario.hpp), unprimed
+# and primed on a low-friction patch under a knee-flexion bound; CSV + PNG and a summary line.
+add_executable(five_link_primer five_link_primer.cpp)
+target_link_libraries(five_link_primer PRIVATE primer::primer primer_warnings)

@@ -1,0 +1,173 @@
+// five_link_primer [OUT_DIR]: the primer on the full five-link biped (five_link_scenario.hpp).
+// The shipped HZD gait, designed for good friction, walks onto a low-friction patch (μ 0.7 →
+// 0.3 at t = 1 s) under a knee-flexion bound, a minimum normal force, torque and thrust limits;
+// run unprimed (the same controller, primer off) and primed. Writes
+//   OUT/five_link_primer_{unprimed,primed}.csv        t, s, μ, q, q̇, σ, r(s), u, GRF, every
+//                                                     constraint value c[name], recovering flag
+//   OUT/five_link_primer_steps_{unprimed,primed}.csv  one row per impact
+//   OUT/five_link_primer_joints.png       output joints primed vs unprimed, the deformation σ
+//   OUT/five_link_primer_grf.png          |F_x|/F_n against μ(t), and F_n with its bound
+//   OUT/five_link_primer_constraints.png  every constraint value, primed (top) and unprimed
+// and prints one final line with the violation statistics.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "five_link_scenario.hpp"
+#include "primer/sim/csv_log.hpp"
+#include "walk_common.hpp"
+
+namespace fs = std::filesystem;
+using five_link_scenario::Result;
+
+namespace {
+
+/// Column layout of the sample CSV (1-based gnuplot column numbers are derived from it).
+struct Columns {
+  std::vector<std::string> header;
+  int q0 = 0, sigma0 = 0, r0 = 0, u0 = 0, F0 = 0, c0 = 0, mu = 3;
+};
+
+Columns columns(const Result& r) {
+  using primer::CsvLog;
+  Columns c;
+  auto& h = c.header;
+  h = {"t", "s", "mu"};
+  c.q0 = int(h.size()) + 1;
+  for (const auto& n : r.coordinate_names) h.push_back("q_" + n);
+  for (const auto& n : r.coordinate_names) h.push_back("dq_" + n);
+  c.sigma0 = int(h.size()) + 1;
+  for (const auto& n : r.output_names) h.push_back("sigma_" + n);
+  c.r0 = int(h.size()) + 1;
+  for (const auto& n : r.output_names) h.push_back("r_" + n);
+  c.u0 = int(h.size()) + 1;
+  for (const auto& n : r.input_names) h.push_back("u_" + n);
+  c.F0 = int(h.size()) + 1;
+  h.push_back("F_x");
+  h.push_back("F_n");
+  h.push_back("recovering");
+  c.c0 = int(h.size()) + 1;
+  for (const auto& n : r.constraint_names) h.push_back("c[" + n + "]");
+  return c;
+}
+
+void writeCsv(const fs::path& file, const Result& r) {
+  primer::CsvLog log(file.string(), columns(r).header);
+  for (const auto& s : r.samples) log.row(s.t, s.s, s.mu, s.q, s.dq, s.sigma, s.r, s.u, s.F, double(s.recovering), s.c);
+}
+
+void writeSteps(const fs::path& file, const Result& r) {
+  primer::CsvLog log(file.string(), {"step", "t_impact", "period", "step_length", "speed", "s_minus", "impulse_x",
+                                     "impulse_z", "impact_friction_ratio"});
+  for (const auto& s : r.steps)
+    log.row(double(s.index), s.t_impact, s.period, s.step_length, s.step_length / s.period, s.s_minus, s.impulse,
+            s.friction_ratio);
+}
+
+/// A divisor that brings each constraint to a comparable scale for the plot.
+double plotScale(const std::string& name, double weight, double torque_limit, double max_thrust) {
+  if (name.rfind("friction", 0) == 0 || name == "normal force") return weight;
+  if (name.find("torque") != std::string::npos) return torque_limit;
+  if (name.find("thrust") != std::string::npos) return max_thrust;
+  return 1.0;  // state constraints (rad)
+}
+
+void plot(const fs::path& out, const Result& primed, const five_link_scenario::Config& cfg, double weight,
+          double max_thrust) {
+  const Columns c = columns(primed);
+  const std::string P = (out / "five_link_primer_primed.csv").string(),
+                    U = (out / "five_link_primer_unprimed.csv").string();
+  const fs::path script = out / "five_link_primer.gp";
+  std::ofstream g(script);
+  g << "set datafile separator ','\nset terminal pngcairo size 1200,1100 noenhanced\nset key outside right\n"
+    << "set grid\nP='" << P << "'\nU='" << U << "'\n";
+  // Output joints, primed vs unprimed, and the deformation σ.
+  const int n = int(primed.output_names.size());
+  g << "set output '" << (out / "five_link_primer_joints.png").string() << "'\nset multiplot layout " << n + 1
+    << ",1\n";
+  for (int i = 0; i < n; ++i) {
+    const std::string& name = primed.output_names[i];
+    int qi = 0;
+    for (std::size_t k = 0; k < primed.coordinate_names.size(); ++k)
+      if (primed.coordinate_names[k] == name) qi = int(k);
+    g << "set ylabel '" << name << " [rad]'\nplot U u 1:" << c.q0 + qi << " w l t 'unprimed', P u 1:" << c.q0 + qi
+      << " w l t 'primed', P u 1:($" << c.r0 + i << "+$" << c.sigma0 + i << ") w l dt 2 t 'primed reference r(s)+sigma'";
+    if (name.find("knee") != std::string::npos) g << ", " << cfg.max_knee << " w l lw 2 lc 'red' t 'knee bound'";
+    g << "\n";
+  }
+  g << "set ylabel 'sigma [rad]'\nset xlabel 't [s]'\nplot ";
+  for (int i = 0; i < n; ++i)
+    g << (i ? ", " : "") << "P u 1:" << c.sigma0 + i << " w l t 'sigma " << primed.output_names[i] << "'";
+  g << "\nunset multiplot\nunset xlabel\n";
+  // GRF against the friction cone, and the normal force.
+  g << "set terminal pngcairo size 1200,800 noenhanced\nset output '" << (out / "five_link_primer_grf.png").string()
+    << "'\nset multiplot layout 2,1\nset ylabel '|F_x|/F_n'\nset yrange [0:0.8]\nplot U u 1:(abs($" << c.F0
+    << ")/$" << c.F0 + 1 << ") w l t 'unprimed', P u 1:(abs($" << c.F0 << ")/$" << c.F0 + 1
+    << ") w l t 'primed', P u 1:" << c.mu << " w l lw 2 lc 'red' t 'mu(t)'\n"
+    << "set autoscale y\nset ylabel 'F_n [N]'\nset xlabel 't [s]'\nplot U u 1:" << c.F0 + 1
+    << " w l t 'unprimed', P u 1:" << c.F0 + 1 << " w l t 'primed', " << cfg.min_normal_force
+    << " w l lw 2 lc 'red' t 'min normal force'\nunset multiplot\nunset xlabel\n";
+  // Every constraint, primed (top) and unprimed (bottom), each divided by a scale.
+  g << "set terminal pngcairo size 1200,1000 noenhanced\nset output '"
+    << (out / "five_link_primer_constraints.png").string() << "'\nset multiplot layout 2,1\n";
+  for (const char* which : {"P", "U"}) {
+    g << "set title '" << (which[0] == 'P' ? "primed" : "unprimed")
+      << ": constraint / scale (GRF: m g, torque: limit, thrust: max thrust, knee: 1 rad)'\n"
+      << "set ylabel 'c / scale'\nset yrange [-0.3:1.2]\nplot ";
+    for (std::size_t i = 0; i < primed.constraint_names.size(); ++i) {
+      const std::string& name = primed.constraint_names[i];
+      g << (i ? ", " : "") << which << " u 1:($" << c.c0 + int(i) << "/"
+        << plotScale(name, weight, cfg.torque_limit, max_thrust) << ") w l t '" << name << "'";
+    }
+    g << ", 0 w l lw 2 lc 'black' t ''\n";
+  }
+  g << "unset multiplot\n";
+  g.close();
+  walk_example::runGnuplot(script, "the five_link_primer plots");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const fs::path out = argc > 1 ? fs::path(argv[1]) : fs::path("out");
+    fs::create_directories(out);
+    five_link_scenario::Config cfg;
+    cfg.primer = false;
+    const Result unprimed = five_link_scenario::run(cfg);
+    cfg.primer = true;
+    const Result primed = five_link_scenario::run(cfg);
+    for (const auto* r : {&unprimed, &primed})
+      if (r->summary.status != primer::Status::Ok) {
+        std::cerr << "five_link_primer: simulation failed: " << r->summary.message << "\n";
+        return 1;
+      }
+    writeCsv(out / "five_link_primer_unprimed.csv", unprimed);
+    writeCsv(out / "five_link_primer_primed.csv", primed);
+    writeSteps(out / "five_link_primer_steps_unprimed.csv", unprimed);
+    writeSteps(out / "five_link_primer_steps_primed.csv", primed);
+    const primer::Model m = primer::fiveLinkBiped();
+    plot(out, primed, cfg, m.totalMass() * 9.81, m.thrusters.front().max_thrust);
+    for (const auto* r : {&unprimed, &primed}) {
+      double max_u = 0, max_T = 0, min_Fn = 1e9;
+      for (const auto& s : r->samples) {
+        max_u = std::max(max_u, s.u.head(4).cwiseAbs().maxCoeff());
+        max_T = std::max(max_T, std::abs(s.u(4)));
+        min_Fn = std::min(min_Fn, s.F(1));
+      }
+      std::printf("%s: %d steps in %.1f s, max |u_joint| %.1f N m, max |thrust| %.1f N, min F_n %.1f N, "
+                  "max |sigma| %.3f rad, mid-swing clearance >= %.3f m\n",
+                  r == &primed ? "primed" : "unprimed", r->summary.steps, r->summary.t_final, max_u, max_T, min_Fn,
+                  r->summary.max_abs_sigma, r->summary.min_clearance);
+    }
+    std::printf("five_link_primer: unprimed_violation_fraction=%.4f primed_violation_fraction=%.4f "
+                "primed_max_violation=%.4g primed_recovery_ms=%.0f samples=%ld\n",
+                unprimed.summary.violationFraction(), primed.summary.violationFraction(),
+                primed.summary.max_violation, 1e3 * primed.summary.longest_episode, primed.summary.samples);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "five_link_primer: " << e.what() << "\n";
+    return 2;
+  }
+}
