@@ -46,3 +46,8 @@ primer_add_test(test_walking test_walking.cpp)
 # The primer layer: deformation, constraints, governor, thruster window, the paper's VLIP scenario.
 primer_add_test(test_primer test_primer.cpp)
 target_include_directories(test_primer PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+
+# The primer on the five-link biped: the five_link_primer scenario (examples/five_link_scenario.hpp),
+# feasible target, return to zero, and the thruster window's hybrid invariance.
+primer_add_test(test_five_link_primer test_five_link_primer.cpp)
+target_include_directories(test_five_link_primer PRIVATE ${PROJECT_SOURCE_DIR}/examples)
