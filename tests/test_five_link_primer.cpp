@@ -70,6 +70,13 @@ TEST_CASE("Five-link scenario: primed stays feasible and walks, unprimed violate
     CHECK(st.period < 0.8);
     CHECK(st.step_length > 0.2);  // forward steps
   }
+  // On the patch the primed gait settles to a periodic (deformed) gait: the last six step periods
+  // stay within 5 ms of their mean.
+  REQUIRE(primed.steps.size() >= 8);
+  double mean = 0;
+  for (std::size_t k = primed.steps.size() - 6; k < primed.steps.size(); ++k) mean += primed.steps[k].period / 6;
+  for (std::size_t k = primed.steps.size() - 6; k < primed.steps.size(); ++k)
+    CHECK(std::abs(primed.steps[k].period - mean) < 5e-3);
   CHECK(double(P.positive_normal) / double(P.samples) >= 0.99);
   CHECK(P.min_clearance > 0.0);  // the swing foot stays above the ground in mid-swing
   for (const auto& s : primed.samples) {
