@@ -154,7 +154,7 @@ TEST_CASE("Constraint stack: names, values and gradients", "[primer][constraints
   CHECK_THROWS_AS(cs.index("no such constraint"), Error);
 }
 
-TEST_CASE("Governor: a feasible target keeps σ = 0; after a constraint-active phase σ returns to 0",
+TEST_CASE("Governor: a feasible target keeps σ = 0 and σ returns to 0 after a constraint-active phase",
           "[primer][governor]") {
   // Only the pendulum-angle bound, 0.5°: the target passes the foot at 4.3°, farther from the
   // bound (in σ units, c / ‖∂c/∂σ‖) than the repulsion's influence margin ζ = 0.03 rad, so the
