@@ -27,8 +27,21 @@ function(run what)
 endfunction()
 
 run("install primer to ${prefix}" "${CMAKE_COMMAND}" --install "${PRIMER_BUILD}" --prefix "${prefix}")
+# The README's controller example, extracted verbatim, is built and run too.
+set(readme_example "")
+if(DEFINED README)
+  file(READ "${README}" readme)
+  string(REGEX MATCH "```cpp\n(#include <iostream>\n#include <primer/primer.hpp>[^`]*)```" found_example "${readme}")
+  if(NOT CMAKE_MATCH_1)
+    message(FATAL_ERROR "consumer test: no controller example (```cpp #include <primer/primer.hpp> ...) in ${README}")
+  endif()
+  set(readme_example "${WORK}/readme_example.cpp")
+  file(WRITE "${readme_example}" "${CMAKE_MATCH_1}")
+endif()
+
 run("configure consumer"
   "${CMAKE_COMMAND}" -S "${CONSUMER_SRC}" -B "${build}"
+  "-DREADME_EXAMPLE=${readme_example}"
   "-DCMAKE_PREFIX_PATH=${prefix}"
   "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}"
   "-DCMAKE_CXX_COMPILER=${CXX}"
@@ -48,3 +61,6 @@ endif()
 
 run("build consumer" "${CMAKE_COMMAND}" --build "${build}")
 run("run consumer" "${build}/consumer" "${real_prefix}")
+if(readme_example)
+  run("run the README example" "${build}/readme_example")
+endif()

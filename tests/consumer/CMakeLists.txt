@@ -8,3 +8,9 @@ message(STATUS "primer ${primer_VERSION} from ${primer_DIR}")
 
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE primer::primer)
+
+# The README's controller example (extracted by consumer_test.cmake), so the README stays true.
+if(README_EXAMPLE)
+  add_executable(readme_example ${README_EXAMPLE})
+  target_link_libraries(readme_example PRIVATE primer::primer)
+endif()
