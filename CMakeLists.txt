@@ -48,3 +48,9 @@ endif()
 if(PRIMER_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# libFuzzer targets for the URDF and gait loaders (clang only; tools/fuzz.sh builds and runs them).
+option(PRIMER_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang++)" OFF)
+if(PRIMER_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

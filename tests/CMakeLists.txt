@@ -52,3 +52,15 @@ target_include_directories(test_primer PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 # feasible target, return to zero, and the thruster window's hybrid invariance.
 primer_add_test(test_five_link_primer test_five_link_primer.cpp)
 target_include_directories(test_five_link_primer PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+
+# Reliability (docs/reliability.md): numerical faults (NaN/Inf, singular decoupling, lost
+# transversality, infeasible stack, divergence); physics properties over 10^4 seeded random states
+# per model (fewer under a sanitizer, where each sample is ~10x slower); thread safety (two
+# controllers on two threads sharing one Model; tools/test.sh --tsan runs it under ThreadSanitizer).
+primer_add_test(test_faults test_faults.cpp)
+primer_add_test(test_properties test_properties.cpp)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  target_compile_definitions(test_properties PRIVATE PRIMER_PROPERTY_SAMPLES=2000)
+endif()
+find_package(Threads REQUIRED)
+primer_add_test(test_threads test_threads.cpp LIBS Threads::Threads)

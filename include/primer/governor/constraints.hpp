@@ -2,6 +2,7 @@
 // The constraint stack C_ineq(x, u, F) ≥ 0 (eq 4), evaluated on v = [q; q̇; u; F].
 // Built-in constraints are linear in v (friction cones are split into their two faces), each has
 // a name so logs and plots can say which one is active; users add their own with a gradient.
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <string>
@@ -86,7 +87,7 @@ class ConstraintStack {
   }
   /// Friction cone |F_t| ≤ μ F_n per tangential direction: x (planar) or x and y (spatial).
   ConstraintStack& frictionCone(double mu) {
-    mu_ = mu;
+    setFriction(mu);
     const int nc = layout_.nc, n = layout_.F(nc - 1);
     const char* axes[2] = {"x", "y"};
     for (int t = 0; t + 1 < nc; ++t)
@@ -106,6 +107,11 @@ class ConstraintStack {
     return linear("normal force", {{layout_.F(layout_.nc - 1), 1.0}}, -f_min);
   }
   ConstraintStack& linear(const std::string& name, std::vector<std::pair<int, double>> terms, double offset) {
+    if (!std::isfinite(offset)) throw InputError("constraint '" + name + "': bound is not finite");
+    for (const auto& [j, a] : terms) {
+      if (j < 0 || j >= layout_.size()) throw InputError("constraint '" + name + "': index out of range");
+      if (!std::isfinite(a)) throw InputError("constraint '" + name + "': coefficient is not finite");
+    }
     Constraint c;
     c.name = name;
     c.terms = std::move(terms);
@@ -125,10 +131,17 @@ class ConstraintStack {
   }
 
   /// Moves the bound of linear constraint i (c = a·v + offset), e.g. a requirement that changes.
-  void setOffset(int i, double offset) { items_.at(i).offset = offset; }
+  void setOffset(int i, double offset) {
+    if (!std::isfinite(offset)) throw InputError("constraint '" + items_.at(i).name + "': bound is not finite");
+    items_.at(i).offset = offset;
+  }
 
   /// Friction coefficient of the ground under the stance foot (may change at run time).
-  void setFriction(double mu) { mu_ = mu; }
+  void setFriction(double mu) {
+    if (!(std::isfinite(mu) && mu >= 0))
+      throw InputError("friction coefficient must be finite and >= 0, got " + std::to_string(mu));
+    mu_ = mu;
+  }
   double friction() const { return mu_; }
 
   int size() const { return int(items_.size()); }

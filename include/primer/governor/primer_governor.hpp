@@ -50,7 +50,7 @@ struct PrimerGovernor {
   Eigen::MatrixXd P, Pinv;  ///< AᵀP + PA = −I for the output-error dynamics
 
   PrimerGovernor(ConstraintStack c, const ControllerGains& g, PrimerParams p = {})
-      : constraints(std::move(c)), params(p), deformation(g.Kp, g.Kd) {
+      : constraints(std::move(c)), params(p), deformation(checkedGains(g).Kp, g.Kd) {
     const int n = int(g.Kp.rows());
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
     A.topRightCorner(n, n).setIdentity();
@@ -68,7 +68,18 @@ struct PrimerGovernor {
     const Eigen::VectorXd vecP = K.fullPivLu().solve(-Eigen::Map<const Eigen::VectorXd>(I.data(), N * N));
     P = Eigen::Map<const Eigen::MatrixXd>(vecP.data(), N, N);
     P = 0.5 * (P + P.transpose());
+    if (!P.allFinite() || Eigen::LLT<Eigen::MatrixXd>(P).info() != Eigen::Success)
+      throw InputError("PrimerGovernor: the output-error dynamics are not stable for these gains "
+                       "(no positive definite Lyapunov matrix)");
     Pinv = P.inverse();
+  }
+
+ private:
+  static const ControllerGains& checkedGains(const ControllerGains& g) {
+    if (g.Kp.rows() != g.Kp.cols() || g.Kd.rows() != g.Kp.rows() || g.Kd.cols() != g.Kp.rows())
+      throw InputError("PrimerGovernor: Kp and Kd must be square and of the same size");
+    if (!g.Kp.allFinite() || !g.Kd.allFinite()) throw InputError("PrimerGovernor: gains are not finite");
+    return g;
   }
 };
 
@@ -80,7 +91,8 @@ struct PrimerReport {
   double margin = std::numeric_limits<double>::infinity();  ///< its margin in σ units
   double dsm = 0;           ///< Δ
   double lyapunov = 0;      ///< V
-  double phase_at_fault = 0;  ///< θ where a fault (e.g. lost transversality) was found
+  double phase_at_fault = 0;  ///< θ where a fault was found: the prediction point, or for lost
+                              ///< transversality the θ at which α crosses zero
 };
 
 /// Workspace of the governor (one per controller/thread).
@@ -134,6 +146,36 @@ Status steadyStateConstraints(const Model& m, const VirtualConstraints& vc, cons
 }
 
 namespace detail {
+/// The θ in the bracket (a, b) where α (eq 5) crosses zero on Γ_σ, given α(a) = fa and α(b) = fb
+/// of opposite signs: Illinois regula falsi on α(θ), which depends on the configuration only.
+/// Fault path only (a few restriction-dynamics evaluations, no allocation).
+template <class D1, class D2>
+double alphaZero(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, HzdData& ws,
+                 double a, double fa, double b, double fb, const Eigen::MatrixBase<D1>& sigma,
+                 const Eigen::MatrixBase<D2>& u_free) {
+  ManifoldPoint p;
+  double c = 0.5 * (a + b);
+  int side = 0;
+  for (int it = 0; it < 80; ++it) {
+    c = (a * fb - b * fa) / (fb - fa);
+    if (!(c > std::min(a, b) && c < std::max(a, b))) c = 0.5 * (a + b);
+    const Status st = restrictionDynamics(m, vc, g, ws, c, 0.0, sigma, u_free, p);
+    if (st != Status::Ok || std::abs(b - a) <= 1e-13 * (1.0 + std::abs(c))) return c;  // α ≈ 0 or converged
+    if ((p.alpha > 0) == (fa > 0)) {
+      a = c;
+      fa = p.alpha;
+      if (side == -1) fb *= 0.5;
+      side = -1;
+    } else {
+      b = c;
+      fb = p.alpha;
+      if (side == 1) fa *= 0.5;
+      side = 1;
+    }
+  }
+  return c;
+}
+
 /// Propagates (θ, θ̇) along eq 9 on Γ_σ from the measured internal state and stores every
 /// horizon point's constraint values as a row of C. Returns the number of points, or −1 on a
 /// fault (status and phase in the report).
@@ -146,6 +188,7 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
   const double h = P.horizon / std::max(1, P.horizon_points - 1);
   const double dir = vc.dtheta() > 0 ? 1.0 : -1.0;
   ManifoldPoint mp;
+  double prev_alpha = 0, prev_th = th;  // prev_alpha = 0: no previous point on this step
   int k = 0;
   for (; k < P.horizon_points; ++k) {
     const Status st = steadyStateConstraints(m, vc, g, gov, pd, th, thd, sigma, u_free, mp);
@@ -154,6 +197,22 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
       pd.report.phase_at_fault = th;
       return -1;
     }
+    // α changed sign since the previous point: the prediction stepped over a zero of α (loss of
+    // transversality, eq 5), where eq 9 is singular. Report it at the θ where α crosses zero,
+    // instead of predicting through the singularity.
+    if (prev_alpha * mp.alpha < 0) {
+      pd.report.status = Status::LostTransversality;
+      pd.report.phase_at_fault = alphaZero(m, vc, g, pd.hzd, prev_th, prev_alpha, th, mp.alpha, sigma, u_free);
+      return -1;
+    }
+    // A custom constraint, friction coefficient or bound that evaluates to NaN/Inf.
+    if (!pd.c.allFinite()) {
+      pd.report.status = Status::NonFiniteInput;
+      pd.report.phase_at_fault = th;
+      return -1;
+    }
+    prev_alpha = mp.alpha;
+    prev_th = th;
     C.row(k) = pd.c.transpose();
     if (k == 0) pd.v0 = pd.v;
     thd += mp.ddtheta * h;  // semi-implicit Euler along eq 9
@@ -162,6 +221,7 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
       if (!std::isfinite(P.impact_velocity_ratio)) return k + 1;
       th = vc.theta_plus + (th - vc.theta_minus);
       thd *= P.impact_velocity_ratio;
+      prev_alpha = 0;  // a new step: α of the old one is not comparable
     }
   }
   return k;
@@ -179,6 +239,11 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
   const int nC = gov.constraints.size(), n = vc.size();
   PrimerReport& rep = pd.report;
   rep = PrimerReport{};
+  if (!std::isfinite(dt)) {
+    rep.status = Status::NonFiniteInput;
+    rep.phase_at_fault = ctrl.theta;
+    return rep.status;
+  }
   // 1. Nominal prediction on Γ_σ: each constraint's minimum over the horizon and where it occurs.
   const int K = detail::predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0);
   if (K < 0) return rep.status;

@@ -47,6 +47,7 @@ struct OrbitTable {
   }
   /// θ̇* and dθ̇*/dθ at θ (clamped to the table), with the sign of the step direction.
   void at(double theta, double& dtheta, double& slope) const {
+    if (xi.size() < 2) throw InputError("OrbitTable: empty table (build it with OrbitTable::build)");
     const double x = std::clamp((theta - theta0) / step, 0.0, double(xi.size() - 1));
     const int k = std::min(int(x), int(xi.size()) - 2);
     const double a = x - k;
@@ -65,14 +66,23 @@ struct ThrusterWindow {
 };
 
 /// Thrust for the window (written into the thruster entries of u_free, others untouched).
-/// Outside the window the thrusters are off. Returns the status of the manifold evaluation.
+/// Outside the window the thrusters are off. Returns the status of the manifold evaluation, or
+/// NonFiniteInput for a NaN/Inf state, gain or thrust limit (u_free is then left with the thrust off).
+/// Throws InputError when a window input is not a thruster or the orbit table was never built.
 template <class D>
 Status windowThrust(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                     const ThrusterWindow& w, HzdData& ws, double theta, double dtheta,
                     const Eigen::MatrixBase<D>& sigma, Eigen::VectorXd& u_free) {
+  const int na = int(m.actuators.size());
+  for (int k : w.thrusters)
+    if (k < na || k >= m.nu() || u_free.size() != m.nu())
+      throw InputError(m.source + ": thruster window: input " + std::to_string(k) + " is not a thruster");
   for (int k : w.thrusters) u_free(k) = 0.0;
+  if (!std::isfinite(theta) || !std::isfinite(dtheta)) return Status::NonFiniteInput;
   const double s = (theta - vc.theta_plus) / vc.dtheta();
   if (w.thrusters.empty() || s < w.s_begin || s > w.s_end) return Status::Ok;
+  for (int k : w.thrusters)
+    if (!std::isfinite(m.thrusters[k - na].max_thrust)) return Status::NonFiniteInput;  // a model parameter
   ManifoldPoint p;
   const Status st = restrictionDynamics(m, vc, g, ws, theta, dtheta, sigma, u_free, p);
   if (st != Status::Ok) return st;
@@ -88,7 +98,7 @@ Status windowThrust(const Model& m, const VirtualConstraints& vc, const Controll
     bb += b * b;
   }
   if (!(bb > 1e-12)) return Status::Ok;  // the thrusters cannot act on θ here
-  const int na = int(m.actuators.size());
+  if (!std::isfinite(need) || !std::isfinite(w.gain)) return Status::NonFiniteInput;
   for (int k : w.thrusters) {
     const double b = ws.bstar.dot(d.B(d.pinned, k));
     const Thruster& t = m.thrusters[k - na];

@@ -148,22 +148,61 @@ void beginTransition(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
 ///   u_c = (L_g L_f h)^{-1} (−L_f² h − K_p y − K_d (ẏ + ω)).
 /// (The paper prints −L_gL_fh(...); the inverse is meant.) Inputs of u not in control_inputs
 /// (thrusters in their window) are taken from u_free and treated as known. Result in ws.u.
-/// Returns SingularDecoupling when L_g L_f h is singular or ill-conditioned, never NaN.
+/// Returns SingularDecoupling when L_g L_f h is singular or ill-conditioned, NonFiniteInput for a
+/// NaN/Inf in the state, ω, u_free, the gains, the model or the gait; never NaN. On failure ws.u
+/// keeps its previous value. Throws InputError when sizes or indices do not fit the model.
+namespace detail {
+/// Sizes and indices the controller relies on (a mismatch would read or write out of bounds):
+/// throws InputError naming the mismatch. O(n_out) integer checks, no allocation on success.
+inline void checkControllerShape(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                                 Eigen::Index omega_size, Eigen::Index u_free_size) {
+  const int n = vc.size();
+  const char* what = nullptr;
+  if (vc.phase.size() != m.nq) what = "phase vector size differs from nq";
+  else if (vc.alpha.rows() != n || vc.alpha.cols() < 1) what = "alpha must have one row per output";
+  else if (int(g.control_inputs.size()) != n) what = "need one control input per output";
+  else if (g.Kp.rows() != n || g.Kp.cols() != n || g.Kd.rows() != n || g.Kd.cols() != n)
+    what = "Kp and Kd must be n_out x n_out";
+  else if (omega_size != n) what = "omega must have one entry per output";
+  else if (u_free_size != m.nu()) what = "u_free must have nu entries";
+  for (int i = 0; !what && i < n; ++i) {
+    if (vc.outputs[i] < 0 || vc.outputs[i] >= m.nq) what = "output coordinate index out of range";
+    else if (g.control_inputs[i] < 0 || g.control_inputs[i] >= m.nu()) what = "control input index out of range";
+  }
+  if (what) throw InputError(m.source + ": controller: " + what);
+}
+
+/// Gains and outputs are finite (a NaN gain or gait coefficient must not read as a singularity).
+inline bool gainsFinite(const ControllerGains& g) { return g.Kp.allFinite() && g.Kd.allFinite(); }
+/// θ± and the phase vector are finite (an infinite θ⁻ would freeze s at 0 without any NaN).
+inline bool phaseFinite(const VirtualConstraints& vc) {
+  return std::isfinite(vc.theta_plus) && std::isfinite(vc.theta_minus) && vc.phase.allFinite();
+}
+}  // namespace detail
+
 template <class D1, class D2, class D3, class D4>
 Status ioLinearizingControl(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                             HzdData& ws, const Eigen::MatrixBase<D1>& q,
                             const Eigen::MatrixBase<D2>& dq, const Eigen::MatrixBase<D3>& omega,
                             const Eigen::MatrixBase<D4>& u_free) {
-  if (!detail::allFinite(omega) || !detail::allFinite(u_free)) return Status::NonFiniteInput;
+  detail::checkControllerShape(m, vc, g, omega.size(), u_free.size());
+  if (!detail::allFinite(omega) || !detail::allFinite(u_free) || !detail::gainsFinite(g) ||
+      !detail::phaseFinite(vc))
+    return Status::NonFiniteInput;
   const Status st = stanceDynamics(m, ws.model, q, dq);
   if (st != Status::Ok) return st;
   evaluateOutputs(vc, ws, q, dq);
+  // Finite state and model but non-finite outputs: a gait parameter (α, phase, θ±) is not finite.
+  if (!ws.y.allFinite() || !ws.dy.allFinite() || !ws.ddr.allFinite()) return Status::NonFiniteInput;
   const Data<double>& d = ws.model;
-  ws.u = u_free;
-  for (int k : g.control_inputs) ws.u(k) = 0.0;
-  // q̈ = qdd0 + qdd_u u: split into the control columns and the known (free) inputs.
+  // q̈ = qdd0 + qdd_u u: split into the control columns and the known (free) inputs. ws.u is
+  // written only on success, so after a failure it still holds the last valid input.
   ws.tmp_q = d.qdd0;
-  ws.tmp_q.noalias() += d.qdd_u * ws.u;
+  for (int k = 0; k < m.nu(); ++k) {
+    bool control = false;
+    for (int c : g.control_inputs) control = control || c == k;
+    if (!control && u_free(k) != 0.0) ws.tmp_q.noalias() += d.qdd_u.col(k) * u_free(k);
+  }
   const double Dth = vc.dtheta();
   ws.Lf2h.noalias() = ws.Jy * ws.tmp_q;
   ws.Lf2h -= ws.ddr * (ws.dtheta * ws.dtheta / (Dth * Dth));  // (d/dt ∂h/∂q) q̇
@@ -176,8 +215,9 @@ Status ioLinearizingControl(const Model& m, const VirtualConstraints& vc, const 
   if (!(ws.LgLfh_lu.rcond() > g.min_rcond)) return Status::SingularDecoupling;
   ws.tmp_o = ws.v - ws.Lf2h;
   ws.w_o = ws.LgLfh_lu.solve(ws.tmp_o);
+  if (!ws.w_o.allFinite()) return Status::SingularDecoupling;
+  ws.u = u_free;
   for (int j = 0; j < n; ++j) ws.u(g.control_inputs[j]) = ws.w_o(j);
-  if (!ws.u.allFinite()) return Status::SingularDecoupling;
   return Status::Ok;
 }
 

@@ -53,19 +53,24 @@ void manifoldState(const Model& m, const VirtualConstraints& vc, HzdData& ws, do
 
 /// α, β_1, β_2 (eqs 5, 9, 10) and θ̈ at (θ, θ̇) on Γ_σ; also the manifold's control inputs
 /// (ws.u, with the free inputs from u_free) and GRF (ws.F). Returns LostTransversality when α
-/// vanishes (|α| below alpha_tol), SingularDecoupling when the control columns lose rank.
+/// vanishes (|α| below alpha_tol), SingularDecoupling when the control columns lose rank,
+/// NonFiniteInput for a NaN/Inf in (θ, θ̇), σ, u_free, the gait or the model (never NaN).
 template <class D1, class D2>
 Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                            HzdData& ws, double theta, double dtheta,
                            const Eigen::MatrixBase<D1>& sigma, const Eigen::MatrixBase<D2>& u_free,
                            ManifoldPoint& out, double alpha_tol = 1e-9) {
+  detail::checkControllerShape(m, vc, g, sigma.size(), u_free.size());
   if (!std::isfinite(theta) || !std::isfinite(dtheta) || !detail::allFinite(sigma) ||
-      !detail::allFinite(u_free))
+      !detail::allFinite(u_free) || !detail::phaseFinite(vc))
     return Status::NonFiniteInput;
   manifoldState(m, vc, ws, theta, dtheta, sigma);
+  // A non-finite gait parameter (α, phase, θ±) or p_1 in ws.q: report it, not a singularity.
+  if (!ws.q.allFinite() || !ws.nu.allFinite() || !ws.dnu.allFinite()) return Status::NonFiniteInput;
   Data<double>& d = ws.model;
   massMatrix(m, d, ws.q);
   inputMatrix(m, d, ws.q);
+  if (!d.D.allFinite() || !d.B.allFinite()) return Status::NonFiniteInput;  // a model parameter
   const auto& P = d.pinned;
   const int np = int(P.size()), n = vc.size();
   // B*: projection of e_qn onto the left null space of the control columns, normalised.

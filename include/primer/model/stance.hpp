@@ -15,6 +15,10 @@ Status stanceDynamics(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q
   massMatrix(m, d, q);
   nonlinearEffects(m, d, q, qd);
   inputMatrix(m, d, q);
+  // Finite state but non-finite D, H or B: a model parameter (mass, inertia, origin) is not finite,
+  // or the state is so large that they overflow. Without this check a NaN D passes the Cholesky
+  // factorisation (NaN compares false with 0) and reads as a singular mass matrix.
+  if (!detail::allFinite(d.D) || !detail::allFinite(d.H) || !detail::allFinite(d.B)) return Status::NonFiniteInput;
   const auto& P = d.pinned;
   d.Dpp = d.D(P, P);
   d.Dcp = d.D(m.p1, P);

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <locale>
 #include <map>
 #include <memory>
 #include <set>
@@ -70,6 +71,16 @@ inline void checkInertia(const std::string& source, const std::string& link, dou
     throw ModelError(where + "rotational inertia without mass");
 }
 
+/// The number syntax urdfdom accepts (urdf::strToDouble: classic locale, the whole text), finite.
+/// Checking it here means urdfdom never rejects a number primer accepted, so every rejection can
+/// name the element.
+inline bool parseNumber(const std::string& text, double& v) {
+  std::istringstream in(text);
+  in.imbue(std::locale::classic());
+  in >> v;
+  return !in.fail() && in.eof() && std::isfinite(v);
+}
+
 inline double attrDouble(const std::string& source, const TiXmlElement* e, const char* name,
                          const std::string& what, bool required, double fallback) {
   const char* a = e->Attribute(name);
@@ -77,9 +88,8 @@ inline double attrDouble(const std::string& source, const TiXmlElement* e, const
     if (required) throw ModelError(source + ": " + what + ": missing attribute '" + name + "'");
     return fallback;
   }
-  char* end = nullptr;
-  const double v = std::strtod(a, &end);
-  if (end == a || *end != '\0' || !std::isfinite(v))
+  double v = 0;
+  if (!parseNumber(a, v))
     throw ModelError(source + ": " + what + ": attribute '" + name + "' is not a number: '" + a +
                      "'");
   return v;
@@ -90,17 +100,25 @@ inline Eigen::Vector3d attrVector(const std::string& source, const TiXmlElement*
                                   const Eigen::Vector3d& fallback) {
   const char* a = e ? e->Attribute(name) : nullptr;
   if (!a) return fallback;
-  std::istringstream in(a);
-  Eigen::Vector3d v;
-  for (int i = 0; i < 3; ++i)
-    if (!(in >> v(i)) || !std::isfinite(v(i)))
+  // urdfdom's rule (urdf::Vector3::init): pieces separated by single spaces, empty pieces skipped,
+  // each a whole number; tabs and newlines are not separators.
+  const std::string text(a);
+  std::vector<double> xyz;
+  for (std::size_t b = 0; b <= text.size();) {
+    const std::size_t e2 = std::min(text.find(' ', b), text.size());
+    const std::string piece = text.substr(b, e2 - b);
+    b = e2 + 1;
+    if (piece.empty()) continue;
+    double v = 0;
+    if (!parseNumber(piece, v))
       throw ModelError(source + ": " + what + ": attribute '" + name +
-                       "' needs three numbers, got '" + a + "'");
-  std::string rest;
-  if (in >> rest)
-    throw ModelError(source + ": " + what + ": attribute '" + name + "' has extra text '" + rest +
-                     "'");
-  return v;
+                       "' needs three numbers separated by spaces, got '" + a + "'");
+    xyz.push_back(v);
+  }
+  if (xyz.size() != 3)
+    throw ModelError(source + ": " + what + ": attribute '" + name + "' needs three numbers, got " +
+                     std::to_string(xyz.size()) + " in '" + a + "'");
+  return Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
 }
 
 inline Transform originOf(const std::string& source, const TiXmlElement* e,
@@ -197,12 +215,34 @@ inline std::vector<std::pair<std::string, const TiXmlElement*>> precheck(
   }
   if (links.empty()) throw ModelError(source + ": <robot> has no <link>");
   if (!robot->Attribute("name")) throw ModelError(source + ": <robot> has no name attribute");
+  if (const char* v = robot->Attribute("version")) {
+    // urdfdom reads "major.minor" (two integers) and supports 1.0 only.
+    const std::string text(v);
+    const std::size_t dot = text.find('.');
+    int major = -1, minor = -1;
+    auto integer = [](const std::string& t, int& out) {
+      std::istringstream in(t);
+      in.imbue(std::locale::classic());
+      in >> out;
+      return !t.empty() && !in.fail() && in.eof();
+    };
+    const bool ok = dot != std::string::npos && text.find('.', dot + 1) == std::string::npos &&
+                    integer(text.substr(0, dot), major) && integer(text.substr(dot + 1), minor) &&
+                    major == 1 && minor == 0;
+    if (!ok) throw ModelError(source + ": <robot> version '" + text + "' is not supported (urdfdom reads 1.0)");
+  }
+  std::set<std::string> materials;
+  for (const TiXmlElement* mt = robot->FirstChildElement("material"); mt; mt = mt->NextSiblingElement("material"))
+    if (const char* n = mt->Attribute("name"))
+      if (!materials.insert(n).second) throw ModelError(source + ": duplicate material '" + std::string(n) + "'");
+  std::set<std::string> joint_names;
   std::map<std::string, std::string> parent_joint;  // child link -> joint
   for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
     const char* n = j->Attribute("name");
     const char* t = j->Attribute("type");
     const std::string what = "joint '" + std::string(n ? n : "?") + "'";
     if (!n) throw ModelError(source + ": a <joint> has no name");
+    if (!joint_names.insert(n).second) throw ModelError(source + ": duplicate joint '" + std::string(n) + "'");
     if (!t) throw ModelError(source + ": " + what + " has no type");
     const std::string type = t;
     if (type != "revolute" && type != "continuous" && type != "prismatic" && type != "fixed")
@@ -222,15 +262,33 @@ inline std::vector<std::pair<std::string, const TiXmlElement*>> precheck(
       throw ModelError(source + ": link '" + child + "' is the child of two joints, '" +
                        parent_joint[child] + "' and '" + n + "' (the links must form a tree)");
     parent_joint[child] = n;
-    if (type == "revolute" || type == "prismatic") {
-      const TiXmlElement* lim = j->FirstChildElement("limit");
-      if (!lim) throw ModelError(source + ": " + what + " (" + type + ") needs a <limit>");
+    const TiXmlElement* lim = j->FirstChildElement("limit");
+    if ((type == "revolute" || type == "prismatic") && !lim)
+      throw ModelError(source + ": " + what + " (" + type + ") needs a <limit>");
+    if (lim) {  // urdfdom reads a <limit> on any joint type
       const double effort = attrDouble(source, lim, "effort", what + " limit", true, 0);
       if (effort < 0) throw ModelError(source + ": " + what + ": negative effort limit");
       attrDouble(source, lim, "velocity", what + " limit", true, 0);
       const double lo = attrDouble(source, lim, "lower", what + " limit", false, 0);
       const double hi = attrDouble(source, lim, "upper", what + " limit", false, 0);
       if (lo > hi) throw ModelError(source + ": " + what + ": lower limit above upper limit");
+    }
+    // The other joint elements urdfdom parses (and rejects the model over).
+    if (const TiXmlElement* sc = j->FirstChildElement("safety_controller")) {
+      attrDouble(source, sc, "k_velocity", what + " safety_controller", true, 0);
+      for (const char* a : {"soft_lower_limit", "soft_upper_limit", "k_position"})
+        attrDouble(source, sc, a, what + " safety_controller", false, 0);
+    }
+    if (const TiXmlElement* ca = j->FirstChildElement("calibration"))
+      for (const char* a : {"rising", "falling"}) attrDouble(source, ca, a, what + " calibration", false, 0);
+    if (const TiXmlElement* mi = j->FirstChildElement("mimic")) {
+      if (!mi->Attribute("joint")) throw ModelError(source + ": " + what + " mimic: missing attribute 'joint'");
+      for (const char* a : {"multiplier", "offset"}) attrDouble(source, mi, a, what + " mimic", false, 0);
+    }
+    if (const TiXmlElement* dy = j->FirstChildElement("dynamics")) {
+      if (!dy->Attribute("damping") && !dy->Attribute("friction"))
+        throw ModelError(source + ": " + what + " dynamics: needs 'damping' or 'friction'");
+      for (const char* a : {"damping", "friction"}) attrDouble(source, dy, a, what + " dynamics", false, 0);
     }
     const TiXmlElement* ax = j->FirstChildElement("axis");
     const Eigen::Vector3d a = attrVector(source, ax, "xyz", what + " axis", Eigen::Vector3d::UnitX());
@@ -275,6 +333,27 @@ inline std::vector<std::pair<std::string, const TiXmlElement*>> precheck(
   return thrusters;
 }
 
+/// Every number of a built model is finite. Each URDF attribute is checked on input, but
+/// combinations can still overflow (masses of links merged through fixed joints, chained origins
+/// of ~1e308), and a NaN model would make every algorithm return NaN.
+inline void checkFinite(const Model& m) {
+  for (const Body& b : m.bodies) {
+    const Joint& j = b.joint;
+    const bool ok = std::isfinite(b.mass) && b.com.allFinite() && b.inertia_com.allFinite() &&
+                    b.spatial_inertia.allFinite() && b.S.allFinite() && j.axis.allFinite() &&
+                    j.pre.R.allFinite() && j.pre.p.allFinite() && j.post.R.allFinite() && j.post.p.allFinite();
+    if (!ok)
+      throw ModelError(m.source + ": link '" + b.name + "' (joint '" + j.name +
+                       "'): its combined inertia or placement is not finite (numbers too large)");
+  }
+  for (const Frame& f : m.frames)
+    if (!f.in_body.R.allFinite() || !f.in_body.p.allFinite())
+      throw ModelError(m.source + ": link '" + f.name + "': its placement is not finite (numbers too large)");
+  for (const Thruster& t : m.thrusters)
+    if (!t.at.point.allFinite() || !t.direction.allFinite() || !std::isfinite(t.max_thrust))
+      throw ModelError(m.source + ": thruster '" + t.name + "': placement or direction is not finite");
+}
+
 }  // namespace detail
 
 /// Builds a stance Model from URDF text. `source` names the file in error messages.
@@ -292,12 +371,18 @@ inline Model loadModelFromString(const std::string& xml, const StanceOptions& op
     throw ModelError(source + ": root element is not <robot>");
   const auto thruster_xml = detail::precheck(source, robot);
 
-  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
+  urdf::ModelInterfaceSharedPtr urdf;
+  try {
+    urdf = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {  // urdfdom throws from some of its number and tree parsers
+    throw ModelError(source + ": urdfdom rejected the model: " + e.what());
+  }
   if (!urdf) throw ModelError(source + ": urdfdom rejected the model (it logs the cause on stderr)");
   if (!urdf->getLink(opt.contact_link))
     throw ModelError(source + ": unknown stance contact link '" + opt.contact_link + "'");
   if (!opt.contact_point.allFinite())
     throw ModelError(source + ": stance contact point is not finite");
+  if (!opt.gravity.allFinite()) throw ModelError(source + ": gravity vector is not finite");
 
   Model m;
   m.source = source;
@@ -402,7 +487,7 @@ inline Model loadModelFromString(const std::string& xml, const StanceOptions& op
       b.joint.name = j->name;
       b.joint.type = j->type == urdf::Joint::PRISMATIC ? JointType::Prismatic : JointType::Revolute;
       Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
-      axis.normalize();
+      axis.stableNormalize();  // plain normalize() overflows to a zero axis for entries ~1e200
       b.joint.reversed = rev;
       if (fwd) {
         b.joint.pre = fa.in_body * T;
@@ -489,7 +574,7 @@ inline Model loadModelFromString(const std::string& xml, const StanceOptions& op
     Thruster t;
     t.name = name;
     t.at = m.point(e->Attribute("link"), To.p);
-    t.direction = m.frame(e->Attribute("link")).in_body.R * To.R * axis.normalized();
+    t.direction = m.frame(e->Attribute("link")).in_body.R * To.R * axis.stableNormalized();
     t.max_thrust = detail::attrDouble(source, e, "max_thrust", what, true, 0);
     if (t.max_thrust < 0) throw ModelError(source + ": " + what + ": negative max_thrust");
     const char* rv = e->Attribute("reversible");
@@ -498,6 +583,7 @@ inline Model loadModelFromString(const std::string& xml, const StanceOptions& op
   }
   m.contact = {m.frame(opt.contact_link).body, Eigen::Vector3d::Zero()};
   m.contact.point = opt.contact_point;
+  detail::checkFinite(m);
   return m;
 }
 

@@ -103,10 +103,20 @@ class HybridSimulator {
     if (!(h > 0) || !std::isfinite(h) || !std::isfinite(t0) || !std::isfinite(t_end))
       throw InputError("simulate: step and times must be finite with h > 0");
     auto flow = [&sys](double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { sys.flow(t, x, dx); };
+    // A diverged state often has a cause the system knows (a singular mass matrix, a controller
+    // fault): append the system's status and message to the divergence diagnostic.
+    auto withCause = [&sys](SimResult& r) {
+      const Status ss = detail::systemStatus(sys);
+      if (ss == Status::Ok) return;
+      r.message += std::string("; the system reports: ") + toString(ss);
+      const std::string m = detail::systemMessage(sys);
+      if (!m.empty()) r.message += " (" + m + ")";
+    };
     x_ = x0;
     double t = t0;
     res.t = t;
     if (!checkState(x_, t, opt.state_bound, res)) {
+      withCause(res);
       res.x = x_;
       return res;
     }
@@ -147,7 +157,10 @@ class HybridSimulator {
       x_ = xb_;
       t = t_new;
       ++res.steps;
-      if (!checkState(x_, t, opt.state_bound, res)) break;
+      if (!checkState(x_, t, opt.state_bound, res)) {
+        withCause(res);
+        break;
+      }
       sys.afterStep(t, x_);
       if (detail::systemStatus(sys) != Status::Ok) {
         res.status = detail::systemStatus(sys);
@@ -162,7 +175,10 @@ class HybridSimulator {
       if (event) {
         sys.reset(t, x_);
         res.event_times.push_back(t);
-        if (!checkState(x_, t, opt.state_bound, res)) break;
+        if (!checkState(x_, t, opt.state_bound, res)) {
+          withCause(res);
+          break;
+        }
         if (detail::systemStatus(sys) != Status::Ok) {
           res.status = detail::systemStatus(sys);
           res.reason = StopReason::SystemStop;
