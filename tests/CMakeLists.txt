@@ -64,3 +64,7 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
 endif()
 find_package(Threads REQUIRED)
 primer_add_test(test_threads test_threads.cpp LIBS Threads::Threads)
+# Loader robustness: what urdfdom rejects is named by primer, fuzz regressions, and a replay of the
+# committed fuzz seeds (fuzz/corpus/) through both loaders in every build, sanitizers included.
+primer_add_test(test_loader_robustness test_loader_robustness.cpp)
+target_compile_definitions(test_loader_robustness PRIVATE PRIMER_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/fuzz/corpus")

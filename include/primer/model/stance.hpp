@@ -27,7 +27,7 @@ Status stanceDynamics(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q
   d.rhs_p = -d.H(P);
   d.Dpp_llt.solveInPlace(d.rhs_p);
   d.rhs_pu = d.B(P, Eigen::all);
-  d.Dpp_llt.solveInPlace(d.rhs_pu);
+  if (m.nu() > 0) d.Dpp_llt.solveInPlace(d.rhs_pu);  // a passive model: no (empty) solve
   d.qdd0.setZero();
   d.qdd0(P) = d.rhs_p;
   d.qdd_u.setZero();
@@ -35,7 +35,7 @@ Status stanceDynamics(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q
   d.F0 = d.H(m.p1);
   d.F0.noalias() += d.Dcp * d.rhs_p;
   d.Lambda = -d.B(m.p1, Eigen::all);
-  d.Lambda.noalias() += d.Dcp * d.rhs_pu;
+  if (m.nu() > 0) d.Lambda.noalias() += d.Dcp * d.rhs_pu;
   if (!detail::allFinite(d.qdd0) || !detail::allFinite(d.F0)) return Status::SingularMassMatrix;
   return Status::Ok;
 }

@@ -302,6 +302,30 @@ inline std::vector<std::pair<std::string, const TiXmlElement*>> precheck(
   if (roots.size() > 1)
     throw ModelError(source + ": links '" + roots[0] + "' and '" + roots[1] +
                      "' are not connected (both are the child of no joint; the links must form a tree)");
+  // One root, every link with one parent, and still not a tree: some links form a loop that does
+  // not reach the root. urdfdom 3.0 accepts such a file and leaks the loop (its links hold each
+  // other by shared_ptr), so it is rejected here, naming a link on the loop.
+  {
+    std::map<std::string, std::string> parent_link;  // child link -> parent link
+    for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint"))
+      parent_link[j->FirstChildElement("child")->Attribute("link")] = j->FirstChildElement("parent")->Attribute("link");
+    std::map<std::string, int> state;  // 1: on the path being walked, 2: reaches the root
+    for (const std::string& l : links) {
+      std::vector<std::string> path;
+      std::string at = l;
+      while (state[at] == 0) {  // walk up until the root or a link known to reach it
+        state[at] = 1;
+        path.push_back(at);
+        const auto it = parent_link.find(at);
+        if (it == parent_link.end()) break;  // the root
+        at = it->second;
+        if (state[at] == 1)
+          throw ModelError(source + ": link '" + at + "' is on a loop of joints (joint '" + parent_joint[at] +
+                           "'; the links must form a tree)");
+      }
+      for (const std::string& p : path) state[p] = 2;
+    }
+  }
   for (const TiXmlElement* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
     const std::string what = "link '" + std::string(l->Attribute("name")) + "'";
     const TiXmlElement* in = l->FirstChildElement("inertial");
