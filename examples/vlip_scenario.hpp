@@ -39,9 +39,6 @@ struct Config {
   /// Optional change of the pendulum-angle bound over time (degrees), e.g. a stricter requirement
   /// for a while; empty: constant min_pendulum_deg.
   std::function<double(double)> pendulum_bound_deg;
-  /// Optional: another governor in place of the primer (PrimedController::governor_override),
-  /// e.g. the benchmarks' comparators; it runs when `primed` is true. Empty: the primer.
-  primer::PrimedController::GovernorOverride governor_override;
 };
 
 /// One logged control tick.
@@ -78,12 +75,10 @@ inline primer::ConstraintStack paperConstraints(const primer::Model& m, const Co
   return cs;
 }
 
-/// The scenario's controller for model m (which must outlive it) and its target gait: output PD
-/// gains from cfg.wn, the leg force driving L and the pitch thruster driving θ, the paper's
-/// constraint stack, the yaw thruster in the window, cfg.governor_override (if any).
-inline primer::PrimedController makeController(const primer::Model& m, const primer::VlipGait& gait,
-                                               const Config& cfg, bool primed) {
+inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true) {
   using namespace primer;
+  const Model m = vlip();
+  const VlipGait gait = designVlipGait(m, cfg.gait);
   ControllerGains g;
   g.Kp = cfg.wn * cfg.wn * Eigen::MatrixXd::Identity(2, 2);
   g.Kd = 2 * cfg.wn * Eigen::MatrixXd::Identity(2, 2);
@@ -91,15 +86,6 @@ inline primer::PrimedController makeController(const primer::Model& m, const pri
   PrimedController c{&m, gait.vc, g, PrimerGovernor(paperConstraints(m, cfg), g, cfg.params), ThrusterWindow{}, primed, cfg.window};
   c.window.thrusters = {2};  // the yaw thruster restores the orbit's φ̇ in the window
   c.window.orbit = OrbitTable::build(m, gait.vc, g, gait.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
-  c.governor_override = cfg.governor_override;
-  return c;
-}
-
-inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true) {
-  using namespace primer;
-  const Model m = vlip();
-  const VlipGait gait = designVlipGait(m, cfg.gait);
-  PrimedController c = makeController(m, gait, cfg, primed);
   VlipWalker walker(c, [&](double t, ConstraintStack& cs) {
     cs.setFriction(cfg.friction(t));
     if (cfg.pendulum_bound_deg) cs.setOffset(cs.index("pendulum angle"), -cfg.pendulum_bound_deg(t) * M_PI / 180);

@@ -91,7 +91,7 @@ const MatX<S>& inputMatrix(const Model& m, Data<S>& d, const Eigen::MatrixBase<D
     const Thruster& th = m.thrusters[t];
     pointJacobian(m, d, th.at, d.J);
     const Vec3<S> dir = d.R[th.at.body] * th.direction.cast<S>();
-    d.B.col(na + int(t)).noalias() = d.J.transpose() * dir;
+    d.B.col(na + int(t)) = d.J.transpose() * dir;
   }
   return d.B;
 }
