@@ -334,8 +334,9 @@ TEST_CASE("Faults: a vanishing α is reported by the governor with the phase whe
   ThreeLink t;
   const Model& m = t.m;
   const ControllerGains& g = t.gait.gains;
-  const double s0 = 0.5;
+  const double s0 = 0.3;  // θ0 ≠ 0 (at s0 = 0.5 the symmetric gait has θ0 = 0, the report's default)
   const ScaledPhase sp = scaledPhase(m, t.gait.vc, g, s0);
+  REQUIRE(std::abs(sp.theta0) > 0.05);
   ConstraintStack cs(m);
   cs.minNormalForce(0.0).frictionCone(1.0);
   const PrimerGovernor gov(cs, g);
@@ -355,9 +356,9 @@ TEST_CASE("Faults: a vanishing α is reported by the governor with the phase whe
   }
   SECTION("ahead, within the prediction horizon: the governor warns before the controller fails") {
     // Approach s0 from either side, moving toward it. For this gait the zero of α attracts the
-    // zero dynamics from both sides (θ̈ points toward θ0, ~180 rad/s² at 0.004 rad), so the
+    // zero dynamics from both sides (θ̈ points toward θ0, ~140 rad/s² at 0.004 rad), so the
     // internal state really reaches it; the controller is still regular at the start
-    // (|α| ≈ 0.08 against ≈ 24 on the gait) and the prediction steps over α = 0.
+    // (|α| ≈ 0.3 against ≈ 24 on the gait) and the prediction steps over α = 0.
     int reported = 0;
     for (double side : {-1.0, 1.0}) {
       const double th = sp.theta0 + side * 0.01 * std::abs(sp.vc.dtheta());
@@ -380,6 +381,38 @@ TEST_CASE("Faults: a vanishing α is reported by the governor with the phase whe
     }
     CHECK(reported == 2);
   }
+}
+
+TEST_CASE("Faults: a controller fault at the measured state is this tick's PrimerReport, with its phase",
+          "[faults][transversality]") {
+  // The three-link biped on a scaled phase at its singular point: controlTick's controller
+  // fails (SingularDecoupling, since det L_gL_fh = 0 where α = 0); the report names it at θ0
+  // instead of keeping the previous tick's report.
+  ThreeLink t;
+  const Model& m = t.m;
+  const ControllerGains& g = t.gait.gains;
+  const ScaledPhase sp = scaledPhase(m, t.gait.vc, g, 0.3);
+  REQUIRE(std::abs(sp.theta0) > 0.05);
+  ConstraintStack cs(m);
+  cs.minNormalForce(0.0);
+  // Primer off: its prediction would see the zero of α ahead and report LostTransversality first
+  // (the previous test); here the controller itself meets the singular point.
+  PrimedController c{&m, sp.vc, g, PrimerGovernor(cs, g), ThrusterWindow{}, false, false};
+  PrimedControllerData d(c);
+  HzdData ws(m, 2);
+  ws.q.setZero();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(2);
+  manifoldState(m, sp.vc, ws, sp.vc.theta_plus + 0.1 * sp.vc.dtheta(), 1.0, zero);
+  Eigen::VectorXd q = ws.q, dq = ws.dq;
+  REQUIRE(controlTick(c, d, q, dq, 1e-3) == Status::Ok);
+  const Eigen::VectorXd u_good = d.ctrl.u;
+  manifoldState(m, sp.vc, ws, sp.theta0, 1.0, zero);
+  q = ws.q;
+  dq = ws.dq;
+  CHECK(controlTick(c, d, q, dq, 1e-3) == Status::SingularDecoupling);
+  CHECK(d.primer.report.status == Status::SingularDecoupling);
+  CHECK(d.primer.report.phase_at_fault == Approx(sp.theta0).margin(1e-12));
+  CHECK(sameBits(d.ctrl.u, u_good));
 }
 
 TEST_CASE("Faults: an infeasible constraint stack is reported through controlTick; σ and the input stay bounded",

@@ -30,21 +30,30 @@ struct PrimedControllerData {
 
 /// One control tick at the measured stance state: writes the input into d.ctrl.u and advances the
 /// primer by dt. Never allocates for the built-in constraints; failures come back as a Status
-/// (the input is then the last valid one and the primer holds its value).
+/// (the input is then the last valid one and the primer holds its value), and d.primer.report
+/// holds the status and the phase θ where it happened (docs/reliability.md).
 template <class D1, class D2>
 Status controlTick(const PrimedController& c, PrimedControllerData& d, const Eigen::MatrixBase<D1>& q,
                    const Eigen::MatrixBase<D2>& dq, double dt) {
   const Model& m = *c.model;
   if (!detail::allFinite(q) || !detail::allFinite(dq) || !std::isfinite(dt)) return d.status = Status::NonFiniteInput;
   Status st = Status::Ok;
+  const double th = c.vc.phase.dot(q);
+  // A fault at the measured state (window, controller) is this tick's report, at this state's θ.
+  auto fault = [&](Status s) {
+    d.primer.report = PrimerReport{};
+    d.primer.report.status = s;
+    d.primer.report.phase_at_fault = th;
+    return d.status = s;
+  };
   if (c.window_enabled) {
-    const double th = c.vc.phase.dot(q), thd = c.vc.phase.dot(dq);
+    const double thd = c.vc.phase.dot(dq);
     st = windowThrust(m, c.vc, c.gains, c.window, d.thrust_ws, th, thd, d.primer.sigma, d.u_free);
-    if (st != Status::Ok) return d.status = st;
+    if (st != Status::Ok) return fault(st);
   }
   d.omega.noalias() = c.governor.deformation.omega_of_sigma * d.primer.sigma;  // eq 11 inverted
   st = ioLinearizingControl(m, c.vc, c.gains, d.ctrl, q, dq, d.omega, d.u_free);
-  if (st != Status::Ok) return d.status = st;
+  if (st != Status::Ok) return fault(st);
   if (c.primer_enabled) {
     const Status ps = primerUpdate(m, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
     if (ps != Status::Ok && ps != Status::Infeasible) return d.status = ps;
