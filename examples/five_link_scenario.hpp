@@ -33,6 +33,7 @@
 #include "primer/primer.hpp"
 #include "primer/sim/biped_walker.hpp"
 #include "primer/sim/hybrid_simulator.hpp"
+#include "scenario_stats.hpp"
 
 namespace five_link_scenario {
 
@@ -55,6 +56,9 @@ struct Config {
   /// Optional: a fixed deformation σ(s) imposed every step instead of the governor's (used by
   /// the hybrid-invariance test; the governor is then off).
   std::function<void(double s, Eigen::VectorXd& sigma)> forced_sigma;
+  /// Optional: another governor in place of the primer (PrimedController::governor_override),
+  /// e.g. the benchmarks' comparators; it runs when `primer` is true. Empty: the primer.
+  primer::PrimedController::GovernorOverride governor_override;
 
   static primer::PrimerParams defaultParams() {
     primer::PrimerParams p;
@@ -73,10 +77,7 @@ struct Sample {
   bool recovering;
 };
 
-struct Summary {
-  long samples = 0, violating = 0;
-  double max_violation = 0;      ///< largest −min_i c_i over the samples (0 if none)
-  double longest_episode = 0;    ///< s, longest run of consecutive violating samples
+struct Summary : scenario::ViolationStats {
   int steps = 0;
   long positive_normal = 0;      ///< samples with F_n > 0
   double max_abs_sigma = 0;
@@ -84,7 +85,6 @@ struct Summary {
   primer::Status status = primer::Status::Ok;
   std::string message;
   double t_final = 0;
-  double violationFraction() const { return samples ? double(violating) / samples : 1.0; }
 };
 
 struct Result {
@@ -92,7 +92,6 @@ struct Result {
   std::vector<Sample> samples;
   std::vector<primer::StepRecord> steps;
   std::vector<std::string> constraint_names, coordinate_names, input_names, output_names;
-  std::vector<double> episodes;  ///< length (s) of every violation episode
 };
 
 /// Friction cone (μ set at run time), F_n ≥ f_min, |u_joint| ≤ limit, thrust limits.
@@ -117,10 +116,11 @@ inline double impactVelocityRatio(const primer::Model& m, const primer::Gait& g)
   return g.dtheta_plus / dth;
 }
 
-inline Result run(const Config& cfg = {}, bool keep_samples = true) {
+/// The scenario's controller for model m (which must outlive it) and its gait: output PD gains
+/// from cfg.wn, the constraint stack above, the torso thruster in the window,
+/// cfg.governor_override (if any); the governor is on when cfg.primer and no forced σ.
+inline primer::PrimedController makeController(const primer::Model& m, const primer::Gait& gait, const Config& cfg) {
   using namespace primer;
-  const Model m = fiveLinkBiped();
-  const Gait gait = loadGait(modelPath("five_link_gait.txt"), m);
   const int n = gait.vc.size();
   ControllerGains g = gait.gains;
   g.Kp = cfg.wn * cfg.wn * Eigen::MatrixXd::Identity(n, n);
@@ -134,6 +134,16 @@ inline Result run(const Config& cfg = {}, bool keep_samples = true) {
   c.window.gain = cfg.window_gain;
   c.window.thrusters = {int(m.actuators.size())};  // the torso thruster (input index 4)
   c.window.orbit = OrbitTable::build(m, gait.vc, g, gait.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
+  c.governor_override = cfg.governor_override;
+  return c;
+}
+
+inline Result run(const Config& cfg = {}, bool keep_samples = true) {
+  using namespace primer;
+  const Model m = fiveLinkBiped();
+  const Gait gait = loadGait(modelPath("five_link_gait.txt"), m);
+  const int n = gait.vc.size();
+  PrimedController c = makeController(m, gait, cfg);
   BipedWalker walker(c, gait.relabeling, BipedWalker::friction([&](double t) { return cfg.friction(t); }));
   walker.setControlPeriod(cfg.control_dt);
   walker.setTransition(cfg.transition);
@@ -146,60 +156,32 @@ inline Result run(const Config& cfg = {}, bool keep_samples = true) {
   for (const auto& t : m.thrusters) res.input_names.push_back(t.name);
   for (int k : gait.vc.outputs) res.output_names.push_back(m.coordinate_names[k]);
   Summary& sum = res.summary;
-  double episode_start = -1, last_t = 0;
   Eigen::VectorXd r(n), dr(n), ddr(n);
   Data<double> dk(m);
-  auto close_episode = [&](double t_end) {
-    if (episode_start >= 0) res.episodes.push_back(t_end - episode_start);
-    episode_start = -1;
-  };
-  struct System {
-    BipedWalker& w;
-    const Config& cfg;
-    std::function<void(double, const Eigen::VectorXd&)> record;
-    void flow(double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { w.flow(t, x, dx); }
-    double guard(double t, const Eigen::VectorXd& x) { return w.guard(t, x); }
-    void reset(double t, Eigen::VectorXd& x) {
-      if (cfg.forced_sigma) cfg.forced_sigma(0.0, w.data().primer.sigma);  // the new step's σ(0)
-      w.reset(t, x);
+  scenario::RecordedWalker<BipedWalker> sys{walker, [&](double t, const Eigen::VectorXd& x) {
+    const Eigen::VectorXd& cv = walker.constraintValues();
+    sum.add(t, cv.minCoeff(), cfg.control_dt);
+    if (walker.grf()(m.nc() - 1) > 0) ++sum.positive_normal;
+    sum.max_abs_sigma = std::max(sum.max_abs_sigma, walker.data().primer.sigma.cwiseAbs().maxCoeff());
+    const double s = (gait.vc.phase.dot(x.head(m.nq)) - gait.vc.theta_plus) / gait.vc.dtheta();
+    if (s >= 0.2 && s <= 0.8) {
+      forwardKinematics(m, dk, x.head(m.nq));
+      sum.min_clearance = std::min(sum.min_clearance, pointPosition(dk, gait.relabeling.swing).z());
     }
-    void afterStep(double t, const Eigen::VectorXd& x) {
-      if (cfg.forced_sigma) {  // imposed deformation (governor off)
-        const auto& vc = w.controller().vc;
-        cfg.forced_sigma((vc.phase.dot(x.head(vc.phase.size())) - vc.theta_plus) / vc.dtheta(), w.data().primer.sigma);
-      }
-      w.afterStep(t, x);
-      record(t, x);
-    }
-    Status status() const { return w.status(); }
-    std::string message() const { return w.message(); }
-  } sys{walker, cfg, [&](double t, const Eigen::VectorXd& x) {
-          const Eigen::VectorXd& cv = walker.constraintValues();
-          const double cmin = cv.minCoeff();
-          ++sum.samples;
-          last_t = t;
-          if (walker.grf()(m.nc() - 1) > 0) ++sum.positive_normal;
-          sum.max_abs_sigma = std::max(sum.max_abs_sigma, walker.data().primer.sigma.cwiseAbs().maxCoeff());
-          if (cmin < -1e-6) {
-            ++sum.violating;
-            sum.max_violation = std::max(sum.max_violation, -cmin);
-            if (episode_start < 0) episode_start = t;
-            sum.longest_episode = std::max(sum.longest_episode, t - episode_start + cfg.control_dt);
-          } else {
-            close_episode(t);
-          }
-          const double s = (gait.vc.phase.dot(x.head(m.nq)) - gait.vc.theta_plus) / gait.vc.dtheta();
-          if (s >= 0.2 && s <= 0.8) {
-            forwardKinematics(m, dk, x.head(m.nq));
-            sum.min_clearance = std::min(sum.min_clearance, pointPosition(dk, gait.relabeling.swing).z());
-          }
-          if (!keep_samples) return;
-          bezier(gait.vc.alpha, s, r, dr, ddr);
-          res.samples.push_back({t, s, x.head(m.nq), x.tail(m.nq), walker.data().primer.sigma, walker.input(),
-                                 walker.grf(), cv, r, cfg.friction(t), walker.data().primer.report.recovering});
-        }};
+    if (!keep_samples) return;
+    bezier(gait.vc.alpha, s, r, dr, ddr);
+    res.samples.push_back({t, s, x.head(m.nq), x.tail(m.nq), walker.data().primer.sigma, walker.input(),
+                           walker.grf(), cv, r, cfg.friction(t), walker.data().primer.report.recovering});
+  }, {}, {}};
+  if (cfg.forced_sigma) {  // an imposed deformation (governor off): σ(s) before each control update
+    sys.before_control = [&](double, const Eigen::VectorXd& x) {
+      cfg.forced_sigma((gait.vc.phase.dot(x.head(m.nq)) - gait.vc.theta_plus) / gait.vc.dtheta(),
+                       walker.data().primer.sigma);
+    };
+    sys.before_reset = [&] { cfg.forced_sigma(0.0, walker.data().primer.sigma); };  // the new step's σ(0)
+  }
   const SimResult sr = simulate(sys, x0, 0.0, cfg.t_end, cfg.control_dt);
-  close_episode(last_t + cfg.control_dt);
+  sum.finish();
   sum.status = sr.status;
   sum.message = sr.message;
   sum.t_final = sr.t;

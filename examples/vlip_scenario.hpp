@@ -12,6 +12,7 @@
 #include "primer/primer.hpp"
 #include "primer/sim/hybrid_simulator.hpp"
 #include "primer/sim/vlip_walker.hpp"
+#include "scenario_stats.hpp"
 
 namespace vlip_scenario {
 
@@ -39,6 +40,9 @@ struct Config {
   /// Optional change of the pendulum-angle bound over time (degrees), e.g. a stricter requirement
   /// for a while; empty: constant min_pendulum_deg.
   std::function<double(double)> pendulum_bound_deg;
+  /// Optional: another governor in place of the primer (PrimedController::governor_override),
+  /// e.g. the benchmarks' comparators; it runs when `primed` is true. Empty: the primer.
+  primer::PrimedController::GovernorOverride governor_override;
 };
 
 /// One logged control tick.
@@ -50,14 +54,10 @@ struct Sample {
   bool recovering;
 };
 
-struct Summary {
-  long samples = 0, violating = 0;
-  double max_violation = 0;      ///< largest −min_i c_i over the samples (0 if none)
-  double longest_episode = 0;    ///< s, longest run of consecutive violating samples
+struct Summary : scenario::ViolationStats {
   int steps = 0;
   primer::Status status = primer::Status::Ok;
   std::string message;
-  double violationFraction() const { return samples ? double(violating) / samples : 1.0; }
 };
 
 struct Result {
@@ -75,10 +75,12 @@ inline primer::ConstraintStack paperConstraints(const primer::Model& m, const Co
   return cs;
 }
 
-inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true) {
+/// The scenario's controller for model m (which must outlive it) and its target gait: output PD
+/// gains from cfg.wn, the leg force driving L and the pitch thruster driving θ, the paper's
+/// constraint stack, the yaw thruster in the window, cfg.governor_override (if any).
+inline primer::PrimedController makeController(const primer::Model& m, const primer::VlipGait& gait,
+                                               const Config& cfg, bool primed) {
   using namespace primer;
-  const Model m = vlip();
-  const VlipGait gait = designVlipGait(m, cfg.gait);
   ControllerGains g;
   g.Kp = cfg.wn * cfg.wn * Eigen::MatrixXd::Identity(2, 2);
   g.Kd = 2 * cfg.wn * Eigen::MatrixXd::Identity(2, 2);
@@ -86,6 +88,15 @@ inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true)
   PrimedController c{&m, gait.vc, g, PrimerGovernor(paperConstraints(m, cfg), g, cfg.params), ThrusterWindow{}, primed, cfg.window};
   c.window.thrusters = {2};  // the yaw thruster restores the orbit's φ̇ in the window
   c.window.orbit = OrbitTable::build(m, gait.vc, g, gait.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
+  c.governor_override = cfg.governor_override;
+  return c;
+}
+
+inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true) {
+  using namespace primer;
+  const Model m = vlip();
+  const VlipGait gait = designVlipGait(m, cfg.gait);
+  PrimedController c = makeController(m, gait, cfg, primed);
   VlipWalker walker(c, [&](double t, ConstraintStack& cs) {
     cs.setFriction(cfg.friction(t));
     if (cfg.pendulum_bound_deg) cs.setOffset(cs.index("pendulum angle"), -cfg.pendulum_bound_deg(t) * M_PI / 180);
@@ -102,40 +113,19 @@ inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true)
   Result res;
   for (int i = 0; i < walker.constraints().size(); ++i) res.constraint_names.push_back(walker.constraints()[i].name);
   Summary& sum = res.summary;
-  double episode_start = -1;
   Eigen::VectorXd r(2), dr(2), ddr(2);
-  struct System {
-    VlipWalker& w;
-    std::function<void(double, const Eigen::VectorXd&)> record;
-    void flow(double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { w.flow(t, x, dx); }
-    double guard(double t, const Eigen::VectorXd& x) const { return w.guard(t, x); }
-    void reset(double t, Eigen::VectorXd& x) { w.reset(t, x); }
-    void afterStep(double t, const Eigen::VectorXd& x) {
-      w.afterStep(t, x);
-      record(t, x);
-    }
-    Status status() const { return w.status(); }
-    std::string message() const { return w.message(); }
-  } sys{walker, [&](double t, const Eigen::VectorXd& x) {
-          const double cmin = walker.constraintValues().minCoeff();
-          ++sum.samples;
-          if (cmin < -1e-6) {
-            ++sum.violating;
-            sum.max_violation = std::max(sum.max_violation, -cmin);
-            if (episode_start < 0) episode_start = t;
-            sum.longest_episode = std::max(sum.longest_episode, t - episode_start + cfg.control_dt);
-          } else {
-            episode_start = -1;
-          }
-          if (!keep_samples) return;
-          const double s = (x(m.qn) - gait.vc.theta_plus) / gait.vc.dtheta();
-          bezier(gait.vc.alpha, s, r, dr, ddr);
-          const Eigen::VectorXd& v = walker.constraintArgument();
-          res.samples.push_back({t, x.head(m.nq), x.tail(m.nq), walker.data().primer.sigma, walker.input(),
-                                 v.tail(m.nc()), walker.constraintValues(), walker.massWorld(x), cfg.friction(t),
-                                 r(0), r(1), walker.data().primer.report.recovering});
-        }};
+  scenario::RecordedWalker<VlipWalker> sys{walker, [&](double t, const Eigen::VectorXd& x) {
+    sum.add(t, walker.constraintValues().minCoeff(), cfg.control_dt);
+    if (!keep_samples) return;
+    const double s = (x(m.qn) - gait.vc.theta_plus) / gait.vc.dtheta();
+    bezier(gait.vc.alpha, s, r, dr, ddr);
+    const Eigen::VectorXd& v = walker.constraintArgument();
+    res.samples.push_back({t, x.head(m.nq), x.tail(m.nq), walker.data().primer.sigma, walker.input(),
+                           v.tail(m.nc()), walker.constraintValues(), walker.massWorld(x), cfg.friction(t), r(0),
+                           r(1), walker.data().primer.report.recovering});
+  }, {}, {}};
   const SimResult sr = simulate(sys, x0, 0.0, cfg.t_end, cfg.control_dt);
+  sum.finish();
   sum.status = sr.status;
   sum.message = sr.message;
   sum.steps = walker.steps();

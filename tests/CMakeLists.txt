@@ -48,10 +48,20 @@ primer_add_test(test_walking test_walking.cpp)
 primer_add_test(test_primer test_primer.cpp)
 target_include_directories(test_primer PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 
+# The control tick does not allocate (EIGEN_RUNTIME_NO_MALLOC plus an operator-new counter, asserts
+# active in every build type); controllers and states from bench/bench_setup.hpp.
+primer_add_test(test_no_malloc test_no_malloc.cpp)
+target_include_directories(test_no_malloc PRIVATE ${PROJECT_SOURCE_DIR}/bench ${PROJECT_SOURCE_DIR}/examples)
+target_compile_options(test_no_malloc PRIVATE -UNDEBUG)
+
 # The primer on the five-link biped: the five_link_primer scenario (examples/five_link_scenario.hpp),
 # feasible target, return to zero, and the thruster window's hybrid invariance.
 primer_add_test(test_five_link_primer test_five_link_primer.cpp)
 target_include_directories(test_five_link_primer PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+
+# The world-coordinates fast path of the control tick (model/world_dynamics.hpp) against the
+# body-frame reference algorithms, and stance/restriction dynamics against their definitions.
+primer_add_test(test_world_dynamics test_world_dynamics.cpp)
 
 # Reliability (docs/reliability.md): numerical faults (NaN/Inf, singular decoupling, lost
 # transversality, infeasible stack, divergence); physics properties over 10^4 seeded random states
@@ -64,6 +74,10 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
 endif()
 find_package(Threads REQUIRED)
 primer_add_test(test_threads test_threads.cpp LIBS Threads::Threads)
+
+# The scalar reference governor (the benchmarks' comparator, governor/scalar_reference_governor.hpp).
+primer_add_test(test_scalar_rg test_scalar_rg.cpp)
+target_include_directories(test_scalar_rg PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 # Loader robustness: what urdfdom rejects is named by primer, fuzz regressions, and a replay of the
 # committed fuzz seeds (fuzz/corpus/) through both loaders in every build, sanitizers included.
 primer_add_test(test_loader_robustness test_loader_robustness.cpp)

@@ -237,9 +237,9 @@ TEST_CASE("Faults: a NaN model parameter is refused by the loader and the constr
   CHECK(windowThrust(bad, v.gait.vc, v.g, v.c->window, ws, th, v.gait.dtheta_plus, Eigen::VectorXd::Zero(2), u_free) ==
         Status::NonFiniteInput);
   CHECK(u_free.allFinite());
-  // A corrupted inertia: the dynamics report NonFiniteInput (not a singular mass matrix, not NaN).
+  // A corrupted mass: the dynamics report NonFiniteInput (not a singular mass matrix, not NaN).
   Model heavy = v.m;
-  heavy.bodies.back().spatial_inertia(3, 3) = kNaN;
+  heavy.bodies.back().mass = kNaN;
   const Eigen::VectorXd x = v.state(0.6);
   Data<double> d(heavy);
   CHECK(stanceDynamics(heavy, d, x.head(heavy.nq), x.tail(heavy.nq)) == Status::NonFiniteInput);
@@ -504,7 +504,7 @@ TEST_CASE("Faults: a diverging simulation stops with StopReason::Diverged and a 
 
   // Non-finite state: the diagnostic says so and carries the system's own cause.
   Model broken = m;
-  broken.bodies.back().spatial_inertia(5, 5) = std::numeric_limits<double>::quiet_NaN();
+  broken.bodies.back().inertia_com(1, 1) = std::numeric_limits<double>::quiet_NaN();
   NaiveStance naive(broken);
   const SimResult n = simulate(naive, x0, 0.0, 1.0, 1e-3);
   INFO(n.message);

@@ -45,7 +45,7 @@ TEST_CASE("Five-link scenario: primed stays feasible and walks, unprimed violate
   const auto& P = primed.summary;
   const auto& U = unprimed.summary;
   INFO("unprimed " << U.violationFraction() << " primed " << P.violationFraction() << " longest episode "
-                   << P.longest_episode << " s, " << primed.episodes.size() << " episodes, steps " << P.steps);
+                   << P.longest_episode << " s, " << primed.summary.episodes.size() << " episodes, steps " << P.steps);
 
   // The scenario is hard: the target gait violates in at least 10 % of the samples, both the
   // friction cone on the patch and the knee bound.
@@ -55,7 +55,7 @@ TEST_CASE("Five-link scenario: primed stays feasible and walks, unprimed violate
   // Primed: at most 1 % of the samples violate, every violation episode ends within 50 ms.
   CHECK(P.violationFraction() <= 0.01);
   CHECK(P.longest_episode <= 0.050);
-  for (double e : primed.episodes) CHECK(e <= 0.050);
+  for (double e : primed.summary.episodes) CHECK(e <= 0.050);
   CHECK(P.max_abs_sigma > 0.05);  // the primer really deforms the gait
 
   // The primed walk continues for the whole run: no fall, regular steps up to the end.

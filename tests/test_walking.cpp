@@ -42,7 +42,7 @@ Eigen::Vector3d linearMomentum(const Model& m, Data<double>& d, const Eigen::Vec
   forwardVelocities(m, d, dq);
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < m.bodies.size(); ++i)
-    p += d.R[i] * (m.bodies[i].spatial_inertia * d.v[i]).tail<3>();
+    p += d.R[i] * (spatialInertia(m.bodies[i]) * d.v[i]).tail<3>();
   return p;
 }
 

@@ -1,12 +1,25 @@
 #pragma once
 // The full control tick: thruster window, IO-linearising law (eq 7) with the primer ω (eq 6), and the
 // primer update (governor). One immutable PrimedController, one PrimedControllerData per thread.
+#include <functional>
+
 #include "primer/governor/primer_governor.hpp"
 #include "primer/governor/thruster_window.hpp"
 
 namespace primer {
 
+struct PrimedControllerData;
+
 struct PrimedController {
+  /// Replaces the primer update (step 3 of controlTick) by another governor, e.g. a comparator
+  /// of the benchmarks (governor/scalar_reference_governor.hpp, bench/optim_filters.hpp). It is
+  /// called after the IO-linearising control at the tick's state (d.ctrl is filled: θ, θ̇, y,
+  /// ẏ, stance dynamics), with the free inputs d.u_free; it must update d.primer.sigma (the
+  /// applied offset σ) and return Ok, Infeasible or a fault like primerUpdate does.
+  using GovernorOverride = std::function<Status(const PrimedController& c, PrimedControllerData& d,
+                                                const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                const Eigen::Ref<const Eigen::VectorXd>& dq, double dt)>;
+
   const Model* model;
   VirtualConstraints vc;
   ControllerGains gains;
@@ -14,6 +27,9 @@ struct PrimedController {
   ThrusterWindow window;
   bool primer_enabled = true;
   bool window_enabled = true;
+  /// Empty (the default): the primer (primerUpdate) runs. The default path never touches it
+  /// beyond this emptiness test, so it stays allocation-free.
+  GovernorOverride governor_override = {};
 };
 
 struct PrimedControllerData {
@@ -55,7 +71,8 @@ Status controlTick(const PrimedController& c, PrimedControllerData& d, const Eig
   st = ioLinearizingControl(m, c.vc, c.gains, d.ctrl, q, dq, d.omega, d.u_free);
   if (st != Status::Ok) return fault(st);
   if (c.primer_enabled) {
-    const Status ps = primerUpdate(m, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
+    const Status ps = c.governor_override ? c.governor_override(c, d, q, dq, dt)
+                                          : primerUpdate(m, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
     if (ps != Status::Ok && ps != Status::Infeasible) return d.status = ps;
     return d.status = ps;
   }

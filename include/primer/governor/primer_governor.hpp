@@ -178,19 +178,20 @@ double alphaZero(const Model& m, const VirtualConstraints& vc, const ControllerG
 
 /// Propagates (θ, θ̇) along eq 9 on Γ_σ from the measured internal state and stores every
 /// horizon point's constraint values as a row of C. Returns the number of points, or −1 on a
-/// fault (status and phase in the report).
+/// fault (status and phase in the report). Stops after max_points points (< 0: the horizon).
 template <class D1, class D2>
 int predictConstraints(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                        const PrimerGovernor& gov, PrimerData& pd, double th, double thd,
                        const Eigen::MatrixBase<D1>& sigma, const Eigen::MatrixBase<D2>& u_free,
-                       Eigen::MatrixXd& C) {
+                       Eigen::MatrixXd& C, int max_points = -1) {
   const PrimerParams& P = gov.params;
+  const int points = max_points < 0 ? P.horizon_points : std::min(max_points, P.horizon_points);
   const double h = P.horizon / std::max(1, P.horizon_points - 1);
   const double dir = vc.dtheta() > 0 ? 1.0 : -1.0;
   ManifoldPoint mp;
   double prev_alpha = 0, prev_th = th;  // prev_alpha = 0: no previous point on this step
   int k = 0;
-  for (; k < P.horizon_points; ++k) {
+  for (; k < points; ++k) {
     const Status st = steadyStateConstraints(m, vc, g, gov, pd, th, thd, sigma, u_free, mp);
     if (st != Status::Ok) {
       pd.report.status = st;
@@ -254,11 +255,15 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
     pd.kmin[i] = kmin;
   }
   // 2. Sensitivities dc_i/dσ of the predicted minima, by finite differences of the whole
-  //    prediction: σ moves the steady state *and* the internal state's path along eq 9.
+  //    prediction: σ moves the steady state *and* the internal state's path along eq 9. Only the
+  //    points up to the latest minimum are used, so the perturbed predictions stop there.
+  int needed = 1;
+  for (int i = 0; i < nC; ++i) needed = std::max(needed, pd.kmin[i] + 1);
   for (int j = 0; j < n; ++j) {
     pd.sig_tmp = pd.sigma;
     pd.sig_tmp(j) += P.fd_step;
-    const int Kj = detail::predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sig_tmp, u_free, pd.C1);
+    const int Kj =
+        detail::predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sig_tmp, u_free, pd.C1, needed);
     if (Kj < 0) return rep.status;
     for (int i = 0; i < nC; ++i) {
       const int k = std::min(pd.kmin[i], Kj - 1);

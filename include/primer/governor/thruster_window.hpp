@@ -92,15 +92,20 @@ Status windowThrust(const Model& m, const VirtualConstraints& vc, const Controll
   const double need = p.alpha * dd_des + p.beta1 * dtheta * dtheta + p.beta2 - p.thrust;
   // b_T for each window thruster: B* B_T (pinned rows), least-norm split.
   const Data<double>& d = ws.model;
+  const auto bT = [&](int k) {  // B* B_T over the pinned rows (a loop: no IndexedView index copy)
+    double b = 0;
+    for (std::size_t r = 0; r < d.pinned.size(); ++r) b += ws.bstar(Eigen::Index(r)) * d.B(d.pinned[r], k);
+    return b;
+  };
   double bb = 0;
   for (int k : w.thrusters) {
-    const double b = ws.bstar.dot(d.B(d.pinned, k));
+    const double b = bT(k);
     bb += b * b;
   }
   if (!(bb > 1e-12)) return Status::Ok;  // the thrusters cannot act on θ here
   if (!std::isfinite(need) || !std::isfinite(w.gain)) return Status::NonFiniteInput;
   for (int k : w.thrusters) {
-    const double b = ws.bstar.dot(d.B(d.pinned, k));
+    const double b = bT(k);
     const Thruster& t = m.thrusters[k - na];
     u_free(k) = std::clamp(need * b / bb, t.reversible ? -t.max_thrust : 0.0, t.max_thrust);
   }

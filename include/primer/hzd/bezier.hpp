@@ -9,6 +9,21 @@
 
 namespace primer {
 
+namespace detail {
+/// Binomial coefficients C(n, k) for n < 32 (exact in double), built at compile time.
+struct BinomialTable {
+  static constexpr int kSize = 32;
+  double c[kSize][kSize] = {};
+  constexpr BinomialTable() {
+    for (int n = 0; n < kSize; ++n) {
+      c[n][0] = 1;
+      for (int k = 1; k <= n; ++k) c[n][k] = c[n - 1][k - 1] + (k < n ? c[n - 1][k] : 0.0);
+    }
+  }
+};
+inline constexpr BinomialTable kBinomials{};
+}  // namespace detail
+
 /// Evaluates b(s), db/ds and d²b/ds² for every row of `alpha` (no allocation for Scalar=double
 /// when b, db, ddb are preallocated with the right size).
 template <class S, class DB, class DDB, class DDDB>
@@ -18,31 +33,48 @@ void bezier(const Eigen::MatrixXd& alpha, const S& s, const Eigen::MatrixBase<DB
   auto& db = const_cast<Eigen::MatrixBase<DDB>&>(db_);
   auto& ddb = const_cast<Eigen::MatrixBase<DDDB>&>(ddb_);
   const int M = int(alpha.cols()) - 1;
-  b.setZero();
-  db.setZero();
-  ddb.setZero();
-  // Bernstein basis B_{k,M}(s) and its derivatives by direct expansion; M is small (≤ 10).
-  for (int k = 0; k <= M; ++k) {
-    double binom = 1;
-    for (int j = 1; j <= k; ++j) binom = binom * (M - k + j) / j;
-    S pk(1), pm(1), pk1(0), pm1(0), pk2(0), pm2(0);  // s^k, (1-s)^(M-k) and lower powers
-    using std::pow;
-    const S one_s = S(1) - s;
-    pk = k > 0 ? S(pow(s, k)) : S(1);
-    pk1 = k > 0 ? S(k * (k > 1 ? S(pow(s, k - 1)) : S(1))) : S(0);
-    pk2 = k > 1 ? S(k * (k - 1) * (k > 2 ? S(pow(s, k - 2)) : S(1))) : S(0);
-    const int l = M - k;
-    pm = l > 0 ? S(pow(one_s, l)) : S(1);
-    pm1 = l > 0 ? S(-l * (l > 1 ? S(pow(one_s, l - 1)) : S(1))) : S(0);
-    pm2 = l > 1 ? S(l * (l - 1) * (l > 2 ? S(pow(one_s, l - 2)) : S(1))) : S(0);
-    const S B = binom * pk * pm;
-    const S dB = binom * (pk1 * pm + pk * pm1);
-    const S ddB = binom * (pk2 * pm + S(2) * pk1 * pm1 + pk * pm2);
-    for (int i = 0; i < alpha.rows(); ++i) {
-      b(i) += alpha(i, k) * B;
-      db(i) += alpha(i, k) * dB;
-      ddb(i) += alpha(i, k) * ddB;
+  const int n = int(alpha.rows());
+  const double* a = alpha.data();  // column-major: alpha(i, k) = a[i + k n]
+  constexpr int kMax = detail::BinomialTable::kSize;
+  if (M >= kMax) throw InputError("bezier: degree above 31 is not supported");
+  if (M < 2) {  // constant or linear
+    for (int i = 0; i < n; ++i) {
+      b(i) = M < 0 ? S(0) : M == 0 ? S(a[i]) : S(a[i] * (S(1) - s) + a[i + n] * s);
+      db(i) = M == 1 ? S(a[i + n] - a[i]) : S(0);
+      ddb(i) = S(0);
     }
+    return;
+  }
+  // Bernstein bases of degrees M−2, M−1, M: degree M−2 directly (tabulated binomials, powers by
+  // repeated multiplication), the next two by B_{k,j+1} = (1−s) B_{k,j} + s B_{k−1,j}. Then
+  //   b   = Σ α_k B_{k,M},   b' = M Σ (α_{k+1} − α_k) B_{k,M−1},
+  //   b'' = M (M−1) Σ (α_{k+2} − 2 α_{k+1} + α_k) B_{k,M−2}.
+  const int L = M - 2;
+  const S one_s = S(1) - s;
+  S ps[kMax], pq[kMax], B2[kMax], B1[kMax], B0[kMax];  // B2: degree M−2, B1: M−1, B0: M
+  ps[0] = S(1);
+  pq[0] = S(1);
+  for (int j = 1; j <= L; ++j) {
+    ps[j] = ps[j - 1] * s;
+    pq[j] = pq[j - 1] * one_s;
+  }
+  const double* C = detail::kBinomials.c[L];
+  for (int k = 0; k <= L; ++k) B2[k] = C[k] * ps[k] * pq[L - k];
+  B1[0] = one_s * B2[0];
+  for (int k = 1; k <= L; ++k) B1[k] = one_s * B2[k] + s * B2[k - 1];
+  B1[L + 1] = s * B2[L];
+  B0[0] = one_s * B1[0];
+  for (int k = 1; k <= L + 1; ++k) B0[k] = one_s * B1[k] + s * B1[k - 1];
+  B0[M] = s * B1[L + 1];
+  const double d1 = M, d2 = double(M) * (M - 1);
+  for (int i = 0; i < n; ++i) {
+    S v0 = a[i] * B0[0], v1 = (a[i + n] - a[i]) * B1[0], v2 = (a[i + 2 * n] - 2 * a[i + n] + a[i]) * B2[0];
+    for (int k = 1; k <= M; ++k) v0 += a[i + k * n] * B0[k];
+    for (int k = 1; k < M; ++k) v1 += (a[i + (k + 1) * n] - a[i + k * n]) * B1[k];
+    for (int k = 1; k <= L; ++k) v2 += (a[i + (k + 2) * n] - 2 * a[i + (k + 1) * n] + a[i + k * n]) * B2[k];
+    b(i) = v0;
+    db(i) = d1 * v1;
+    ddb(i) = d2 * v2;
   }
 }
 

@@ -5,6 +5,7 @@
 // H selects the output coordinates, r is a Bezier polynomial (bezier.hpp) in the normalised phase
 // s, θ a monotone phase variable (by default the unactuated coordinate q_n, c = e_qn), θ⁺ and θ⁻
 // its values at the start and the end of a step.
+#include <limits>
 #include <vector>
 
 #include <Eigen/LU>
@@ -78,10 +79,12 @@ struct HzdData {
   // Zero dynamics on the manifold.
   Eigen::VectorXd q, dq, ddq, nu, dnu;  ///< manifold configuration, q̇ = ν θ̇, q̈ = ν θ̈ + ν' θ̇²
   Eigen::MatrixXd Bc;                   ///< control-input columns on the pinned rows
-  Eigen::MatrixXd BtB;
-  Eigen::LLT<Eigen::MatrixXd> BtB_llt;
+  Eigen::MatrixXd BtB;                  ///< BcᵀBc, then its Cholesky factor (restrictionDynamics)
+  Eigen::LLT<Eigen::MatrixXd> BtB_llt;  ///< unused since BtB is factorised in place (kept for users)
   Eigen::VectorXd bstar;                ///< B* of eqs 5, 9-10 over the pinned rows
   Eigen::VectorXd rhs_p, w_o;
+  Eigen::VectorXd Dnu, bias;            ///< D ν and D ν' + C(q, ν) ν (nq)
+  Eigen::VectorXd rc_v, rc_t, rc_t2, rc_sign, rc_old;  ///< scratch of detail::rcondEstimate (n_out)
   Eigen::VectorXd F;                    ///< GRF on the manifold
 
   HzdData(const Model& m, int n_out)
@@ -90,7 +93,8 @@ struct HzdData {
         LgLfh(n_out, n_out), Lf2h(n_out), v(n_out), u(m.nu()), LgLfh_lu(n_out), tmp_q(m.nq),
         tmp_o(n_out), q(m.nq), dq(m.nq), ddq(m.nq), nu(m.nq), dnu(m.nq),
         Bc(m.nq - m.nc(), n_out), BtB(n_out, n_out), BtB_llt(n_out), bstar(m.nq - m.nc()),
-        rhs_p(m.nq - m.nc()), w_o(n_out), F(m.nc()) {
+        rhs_p(m.nq - m.nc()), w_o(n_out), Dnu(m.nq), bias(m.nq), rc_v(n_out), rc_t(n_out), rc_t2(n_out), rc_sign(n_out),
+        rc_old(n_out), F(m.nc()) {
     u.setZero();
     q.setZero();
   }
@@ -180,6 +184,59 @@ inline bool phaseFinite(const VirtualConstraints& vc) {
 }
 }  // namespace detail
 
+namespace detail {
+/// Reciprocal 1-norm condition number estimate of A from its LU: the algorithm of Eigen's
+/// PartialPivLU::rcond() (Higham's estimator, Eigen/src/Core/ConditionEstimator.h; same result up
+/// to the summation order of ‖A‖₁), with the vectors preallocated in ws: Eigen's allocates.
+inline double rcondEstimate(const Eigen::MatrixXd& A, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, HzdData& ws) {
+  const Eigen::Index n = A.rows();
+  if (n == 0) return std::numeric_limits<double>::infinity();
+  double matrix_norm = 0;  // ‖A‖₁, as PartialPivLU computes it
+  for (Eigen::Index c = 0; c < n; ++c) {
+    double col = 0;
+    for (Eigen::Index r = 0; r < n; ++r) col += std::abs(A(r, c));
+    matrix_norm = c == 0 ? col : std::max(matrix_norm, col);
+  }
+  if (matrix_norm == 0) return 0;
+  if (n == 1) return 1;
+  Eigen::VectorXd &v = ws.rc_v, &t = ws.rc_t, &t2 = ws.rc_t2, &sign = ws.rc_sign, &old_sign = ws.rc_old;
+  const auto solveT = [&](const Eigen::VectorXd& rhs) {  // v = A^-T rhs (A^T = U^T L^T P)
+    t2 = rhs;
+    lu.matrixLU().triangularView<Eigen::Upper>().transpose().solveInPlace(t2);
+    lu.matrixLU().triangularView<Eigen::UnitLower>().transpose().solveInPlace(t2);
+    v.noalias() = lu.permutationP().transpose() * t2;
+  };
+  t.setConstant(1.0 / double(n));
+  v = lu.solve(t);
+  double lower_bound = v.lpNorm<1>(), old_lower_bound = lower_bound;
+  Eigen::Index v_max_abs_index = -1, old_v_max_abs_index = -1;
+  for (int k = 0; k < 4; ++k) {
+    for (Eigen::Index i = 0; i < n; ++i) sign(i) = v(i) < 0 ? -1.0 : 1.0;
+    if (k > 0 && sign == old_sign) break;
+    solveT(sign);
+    v.cwiseAbs().maxCoeff(&v_max_abs_index);
+    if (v_max_abs_index == old_v_max_abs_index) break;
+    t.setZero();
+    t(v_max_abs_index) = 1.0;
+    v = lu.solve(t);
+    lower_bound = v.lpNorm<1>();
+    if (lower_bound <= old_lower_bound) break;
+    old_sign = sign;
+    old_v_max_abs_index = v_max_abs_index;
+    old_lower_bound = lower_bound;
+  }
+  double alternating_sign = 1;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    t(i) = alternating_sign * (1.0 + double(i) / double(n - 1));
+    alternating_sign = -alternating_sign;
+  }
+  v = lu.solve(t);
+  const double alternate_lower_bound = (2 * v.lpNorm<1>()) / (3 * double(n));
+  const double inverse_norm = std::max(lower_bound, alternate_lower_bound);
+  return inverse_norm == 0 ? 0 : (1 / inverse_norm) / matrix_norm;
+}
+}  // namespace detail
+
 template <class D1, class D2, class D3, class D4>
 Status ioLinearizingControl(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                             HzdData& ws, const Eigen::MatrixBase<D1>& q,
@@ -212,7 +269,7 @@ Status ioLinearizingControl(const Model& m, const VirtualConstraints& vc, const 
   ws.tmp_o = ws.dy + omega;
   ws.v.noalias() -= g.Kd * ws.tmp_o;
   ws.LgLfh_lu.compute(ws.LgLfh);
-  if (!(ws.LgLfh_lu.rcond() > g.min_rcond)) return Status::SingularDecoupling;
+  if (!(detail::rcondEstimate(ws.LgLfh, ws.LgLfh_lu, ws) > g.min_rcond)) return Status::SingularDecoupling;
   ws.tmp_o = ws.v - ws.Lf2h;
   ws.w_o = ws.LgLfh_lu.solve(ws.tmp_o);
   if (!ws.w_o.allFinite()) return Status::SingularDecoupling;

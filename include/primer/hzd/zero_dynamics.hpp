@@ -15,6 +15,41 @@
 
 namespace primer {
 
+namespace detail {
+/// Cholesky factorisation A = L Lᵀ in place (L in the lower triangle) of a small symmetric matrix
+/// given by its lower triangle; false when A is not positive definite (a pivot ≤ 0 or NaN).
+inline bool choleskyInPlace(Eigen::MatrixXd& A) {
+  const Eigen::Index n = A.rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double djj = A(j, j);
+    for (Eigen::Index k = 0; k < j; ++k) djj -= A(j, k) * A(j, k);
+    if (!(djj > 0)) return false;
+    const double ljj = std::sqrt(djj);
+    A(j, j) = ljj;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double v = A(i, j);
+      for (Eigen::Index k = 0; k < j; ++k) v -= A(i, k) * A(j, k);
+      A(i, j) = v / ljj;
+    }
+  }
+  return true;
+}
+/// Solves L Lᵀ x = b in place, L from choleskyInPlace.
+inline void choleskySolveInPlace(const Eigen::MatrixXd& L, Eigen::VectorXd& x) {
+  const Eigen::Index n = L.rows();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double v = x(i);
+    for (Eigen::Index k = 0; k < i; ++k) v -= L(i, k) * x(k);
+    x(i) = v / L(i, i);
+  }
+  for (Eigen::Index i = n - 1; i >= 0; --i) {
+    double v = x(i);
+    for (Eigen::Index k = i + 1; k < n; ++k) v -= L(k, i) * x(k);
+    x(i) = v / L(i, i);
+  }
+}
+}  // namespace detail
+
 /// Everything the restriction dynamics says at one point (θ, θ̇) of the manifold.
 struct ManifoldPoint {
   double theta = 0, dtheta = 0, ddtheta = 0;
@@ -66,52 +101,92 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
     return Status::NonFiniteInput;
   manifoldState(m, vc, ws, theta, dtheta, sigma);
   // A non-finite gait parameter (α, phase, θ±) or p_1 in ws.q: report it, not a singularity.
-  if (!ws.q.allFinite() || !ws.nu.allFinite() || !ws.dnu.allFinite()) return Status::NonFiniteInput;
+  // (Sums: a NaN or Inf entry makes the sum non-finite; cheaper than testing every entry.)
+  if (!std::isfinite(ws.q.sum() + ws.nu.sum() + ws.dnu.sum())) return Status::NonFiniteInput;
   Data<double>& d = ws.model;
-  massMatrix(m, d, ws.q);
-  inputMatrix(m, d, ws.q);
-  if (!d.D.allFinite() || !d.B.allFinite()) return Status::NonFiniteInput;  // a model parameter
+  // One kinematics pass serves D, B, the bias and the gravity terms (world_dynamics.hpp).
+  worldKinematics(m, d, ws.q);
+  worldMassMatrix(m, d);
+  worldInputMatrix(m, d);
+  if (!std::isfinite(d.D.sum() + d.B.sum())) return Status::NonFiniteInput;  // a model parameter
   const auto& P = d.pinned;
-  const int np = int(P.size()), n = vc.size();
-  // B*: projection of e_qn onto the left null space of the control columns, normalised.
-  for (int j = 0; j < n; ++j) ws.Bc.col(j) = d.B(P, g.control_inputs[j]);
-  ws.BtB.noalias() = ws.Bc.transpose() * ws.Bc;
-  ws.BtB_llt.compute(ws.BtB);
-  if (ws.BtB_llt.info() != Eigen::Success) return Status::SingularDecoupling;
-  ws.bstar.setZero();
-  ws.bstar(np - 1) = 1.0;  // q_n is the last pinned coordinate
-  ws.w_o.noalias() = ws.Bc.transpose() * ws.bstar;
-  ws.BtB_llt.solveInPlace(ws.w_o);
-  ws.bstar.noalias() -= ws.Bc * ws.w_o;
-  const double nb = ws.bstar.norm();
+  const int np = int(P.size()), n = vc.size(), nq = m.nq, nu = m.nu();
+  // B*: projection of e_qn onto the left null space of the control columns, normalised:
+  // B* ∝ e_qn − Bc (BcᵀBc)⁻¹ Bcᵀ e_qn (BcᵀBc factorised in place, ws.BtB holds its Cholesky factor).
+  for (int j = 0; j < n; ++j)
+    for (int r = 0; r < np; ++r) ws.Bc(r, j) = d.B(P[r], g.control_inputs[j]);
+  for (int j = 0; j < n; ++j)
+    for (int i = j; i < n; ++i) {
+      double v = 0;
+      for (int r = 0; r < np; ++r) v += ws.Bc(r, i) * ws.Bc(r, j);
+      ws.BtB(i, j) = v;
+    }
+  if (!detail::choleskyInPlace(ws.BtB)) return Status::SingularDecoupling;
+  for (int j = 0; j < n; ++j) ws.w_o(j) = ws.Bc(np - 1, j);  // Bcᵀ e_qn (q_n is the last pinned coordinate)
+  detail::choleskySolveInPlace(ws.BtB, ws.w_o);
+  double nb2 = 0;
+  for (int r = 0; r < np; ++r) {
+    double v = r == np - 1 ? 1.0 : 0.0;
+    for (int j = 0; j < n; ++j) v -= ws.Bc(r, j) * ws.w_o(j);
+    ws.bstar(r) = v;
+    nb2 += v * v;
+  }
+  const double nb = std::sqrt(nb2);
   if (!(nb > 1e-12)) return Status::SingularDecoupling;
   ws.bstar /= nb;
-  // α = B* D ν (eq 5).
-  ws.rhs_p.noalias() = d.D(P, P) * ws.nu(P);
-  out.alpha = ws.bstar.dot(ws.rhs_p);
-  // β_1 = B*(D ν' + C(q, ν) ν) (eq 10): C(q,ν)ν is RNEA at q̇ = ν, q̈ = ν', no gravity.
-  rnea(m, d, ws.q, ws.nu, ws.dnu, 0.0);
-  out.beta1 = ws.bstar.dot(d.tau(P));
-  gravityVector(m, d, ws.q);
-  out.beta2 = ws.bstar.dot(d.G(P));
+  // D ν (ν vanishes on p_1, so its pinned rows are D(P, P) ν(P)): α = B* D ν (eq 5).
+  for (int r = 0; r < nq; ++r) {
+    double v = 0;
+    for (int c = 0; c < nq; ++c) v += d.D(r, c) * ws.nu(c);
+    ws.Dnu(r) = v;
+  }
+  // β_1 = B*(D ν' + C(q, ν) ν) (eq 10): inverse dynamics at q̇ = ν, q̈ = ν', no gravity; β_2 = B* G.
+  worldBiasAndGravity(m, d, ws.nu, ws.dnu, ws.bias, d.G);
   ws.u = u_free;
   for (int k : g.control_inputs) ws.u(k) = 0.0;
-  ws.tmp_q.noalias() = d.B * ws.u;
-  out.thrust = ws.bstar.dot(ws.tmp_q(P));
+  const auto Bu = [&](Eigen::VectorXd& out) {  // out = B u (generalised forces of the inputs)
+    for (int r = 0; r < nq; ++r) {
+      double v = 0;
+      for (int k = 0; k < nu; ++k) v += d.B(r, k) * ws.u(k);
+      out(r) = v;
+    }
+  };
+  Bu(ws.tmp_q);  // the free inputs only
+  double alpha = 0, beta1 = 0, beta2 = 0, thrust = 0;
+  for (int r = 0; r < np; ++r) {
+    const double bs = ws.bstar(r);
+    alpha += bs * ws.Dnu(P[r]);
+    beta1 += bs * ws.bias(P[r]);
+    beta2 += bs * d.G(P[r]);
+    thrust += bs * ws.tmp_q(P[r]);
+  }
+  out.alpha = alpha;
+  out.beta1 = beta1;
+  out.beta2 = beta2;
+  out.thrust = thrust;
   out.theta = theta;
   out.dtheta = dtheta;
   if (!(std::abs(out.alpha) > alpha_tol)) return Status::LostTransversality;
   out.ddtheta = (-out.beta1 * dtheta * dtheta - out.beta2 + out.thrust) / out.alpha;  // eq 9
-  // Manifold accelerations, then control inputs from the pinned rows of eq 1 (least squares is
-  // exact there: the residual lies in span(Bc) by construction of θ̈), then GRF from the p_1 rows.
-  ws.ddq = ws.nu * out.ddtheta + ws.dnu * (dtheta * dtheta);
+  // Manifold accelerations q̈ = ν θ̈ + ν' θ̇², and the left side of eq 1 at (q, ν θ̇, q̈) without a
+  // second inverse dynamics: C(q, q̇) q̇ is quadratic in q̇, so
+  //   D q̈ + C(q, ν θ̇) ν θ̇ + G = θ̈ (D ν) + θ̇² (D ν' + C(q, ν) ν) + G.
+  const double dth2 = dtheta * dtheta;
+  for (int r = 0; r < nq; ++r) {
+    ws.ddq(r) = ws.nu(r) * out.ddtheta + ws.dnu(r) * dth2;
+    d.tau(r) = out.ddtheta * ws.Dnu(r) + dth2 * ws.bias(r) + d.G(r);
+  }
   for (int k : m.p1) ws.ddq(k) = 0.0;
-  rnea(m, d, ws.q, ws.dq, ws.ddq);  // D q̈ + H
-  ws.tmp_q = d.tau - ws.tmp_q;      // minus the free inputs' generalised forces
-  ws.w_o.noalias() = ws.Bc.transpose() * ws.tmp_q(P);
-  ws.BtB_llt.solveInPlace(ws.w_o);
+  // Control inputs from the pinned rows of eq 1 (least squares is exact there: the residual lies
+  // in span(Bc) by construction of θ̈), then GRF from the p_1 rows.
+  for (int j = 0; j < n; ++j) {
+    double v = 0;
+    for (int r = 0; r < np; ++r) v += ws.Bc(r, j) * (d.tau(P[r]) - ws.tmp_q(P[r]));
+    ws.w_o(j) = v;
+  }
+  detail::choleskySolveInPlace(ws.BtB, ws.w_o);
   for (int j = 0; j < n; ++j) ws.u(g.control_inputs[j]) = ws.w_o(j);
-  ws.tmp_q.noalias() = d.B * ws.u;
+  Bu(ws.tmp_q);
   for (int c = 0; c < m.nc(); ++c) ws.F(c) = d.tau(m.p1[c]) - ws.tmp_q(m.p1[c]);
   return Status::Ok;
 }

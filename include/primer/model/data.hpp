@@ -9,6 +9,64 @@
 
 namespace primer {
 
+/// Workspace of the world-coordinates algorithms (world_dynamics.hpp), sized and flagged once
+/// from a Model: spatial quantities in world axes about the stance contact o, per body.
+template <class T>
+struct WorldWorkspace {
+  Vec3<T> o = Vec3<T>::Zero();  ///< reference point: the stance contact, world coordinates
+  std::vector<Vec6<T>> S;       ///< joint motion subspace [ω; v_o]
+  std::vector<Vec3<T>> h, hc;   ///< first mass moment m (c − o): body, composite
+  std::vector<Mat3<T>> I, Ic;   ///< rotational inertia about o, world axes: body, composite
+  std::vector<double> mc;       ///< composite mass (constant)
+  std::vector<Vec6<T>> v, a, f, f2;
+  std::vector<Eigen::Matrix3d> K, K2;  ///< skew(axis) and its square (revolute joints)
+  /// Per body: has mass; has rotational inertia about its COM; has mass at or below it; the
+  /// joint's pre/post factors have a rotation / a translation; X_parent_body never rotates.
+  std::vector<char> massive, rotational, sub_massive, pre_rot, post_rot, pre_tr, post_tr, rot_free;
+
+  explicit WorldWorkspace(const Model& m) {
+    const std::size_t nb = m.bodies.size();
+    S.assign(nb, Vec6<T>::Zero());
+    h.assign(nb, Vec3<T>::Zero());
+    hc = h;
+    I.assign(nb, Mat3<T>::Zero());
+    Ic = I;
+    v.assign(nb, Vec6<T>::Zero());
+    a = v;
+    f = v;
+    f2 = v;
+    mc.assign(nb, 0.0);
+    K.assign(nb, Eigen::Matrix3d::Zero());
+    K2 = K;
+    for (auto* flags : {&massive, &rotational, &sub_massive, &pre_rot, &post_rot, &pre_tr, &post_tr, &rot_free})
+      flags->assign(nb, 0);
+    for (std::size_t i = 0; i < nb; ++i) {
+      const Body& b = m.bodies[i];
+      const Joint& j = b.joint;
+      massive[i] = b.mass != 0 || !b.inertia_com.isZero(0);
+      rotational[i] = !b.inertia_com.isZero(0);
+      pre_rot[i] = !j.pre.R.isIdentity(0);
+      post_rot[i] = !j.post.R.isIdentity(0);
+      pre_tr[i] = !j.pre.p.isZero(0);
+      post_tr[i] = !j.post.p.isZero(0);
+      rot_free[i] = j.type == JointType::Prismatic && !pre_rot[i] && !post_rot[i];
+      if (j.type == JointType::Revolute) {
+        K[i] << 0, -j.axis.z(), j.axis.y(), j.axis.z(), 0, -j.axis.x(), -j.axis.y(), j.axis.x(), 0;
+        K2[i] = K[i] * K[i];
+      }
+    }
+    for (std::size_t k = nb; k-- > 0;) {
+      mc[k] += m.bodies[k].mass;
+      sub_massive[k] = sub_massive[k] || massive[k];
+      const int p = m.bodies[k].parent;
+      if (p >= 0) {
+        mc[p] += mc[k];
+        sub_massive[p] = sub_massive[p] || sub_massive[k];
+      }
+    }
+  }
+};
+
 template <class Scalar>
 struct Data {
   using S = Scalar;
@@ -37,6 +95,7 @@ struct Data {
   MatX<S> Lambda;           ///< nc x nu
   VecX<S> rhs_p;            ///< scratch, size of pinned
   MatX<S> rhs_pu;           ///< scratch, pinned x nu
+  WorldWorkspace<S> world;  ///< world-coordinates algorithms (world_dynamics.hpp)
 
   explicit Data(const Model& m)
       : E(m.bodies.size()), r(m.bodies.size()), R(m.bodies.size()), p(m.bodies.size()),
@@ -45,7 +104,7 @@ struct Data {
         D(MatX<S>::Zero(m.nq, m.nq)), H(VecX<S>::Zero(m.nq)), G(VecX<S>::Zero(m.nq)),
         tau(VecX<S>::Zero(m.nq)), B(MatX<S>::Zero(m.nq, m.nu())), J(MatX<S>::Zero(3, m.nq)),
         Dpp_llt(m.nq - m.nc()), qdd0(VecX<S>::Zero(m.nq)), qdd_u(MatX<S>::Zero(m.nq, m.nu())),
-        F0(VecX<S>::Zero(m.nc())), Lambda(MatX<S>::Zero(m.nc(), m.nu())) {
+        F0(VecX<S>::Zero(m.nc())), Lambda(MatX<S>::Zero(m.nc(), m.nu())), world(m) {
     for (int i = 0; i < m.nq; ++i) {
       bool is_p1 = false;
       for (int k : m.p1) is_p1 = is_p1 || k == i;

@@ -25,7 +25,7 @@ const VecX<S>& rnea(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q,
     const Vec6<S> Si = b.S.cast<S>();
     const Vec6<S> ap = b.parent < 0 ? Vec6<S>(d.X[i] * a0) : Vec6<S>(d.X[i] * d.a[b.parent]);
     d.a[i] = ap + Si * qdd(k) + crossMotion<S>(d.v[i], Si * qd(k));
-    const Mat6<S> I = b.spatial_inertia.cast<S>();
+    const Mat6<S> I = spatialInertia(b).cast<S>();
     d.f[i] = I * d.a[i] + crossForce<S>(d.v[i], Vec6<S>(I * d.v[i]));
   }
   for (int i = int(m.bodies.size()) - 1; i >= 0; --i) {
@@ -41,7 +41,7 @@ template <class S, class Derived>
 const MatX<S>& massMatrix(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& q) {
   forwardKinematics(m, d, q);
   const int nb = int(m.bodies.size());
-  for (int i = 0; i < nb; ++i) d.Ic[i] = m.bodies[i].spatial_inertia.cast<S>();
+  for (int i = 0; i < nb; ++i) d.Ic[i] = spatialInertia(m.bodies[i]).cast<S>();
   for (int i = nb - 1; i >= 0; --i) {
     const int p = m.bodies[i].parent;
     if (p >= 0) d.Ic[p] += d.X[i].transpose() * d.Ic[i] * d.X[i];
@@ -91,7 +91,7 @@ const MatX<S>& inputMatrix(const Model& m, Data<S>& d, const Eigen::MatrixBase<D
     const Thruster& th = m.thrusters[t];
     pointJacobian(m, d, th.at, d.J);
     const Vec3<S> dir = d.R[th.at.body] * th.direction.cast<S>();
-    d.B.col(na + int(t)) = d.J.transpose() * dir;
+    d.B.col(na + int(t)).noalias() = d.J.transpose() * dir;
   }
   return d.B;
 }
@@ -103,7 +103,7 @@ S kineticEnergy(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q,
   forwardVelocities(m, d, qd);
   S T(0);
   for (std::size_t i = 0; i < m.bodies.size(); ++i)
-    T += S(0.5) * d.v[i].dot(m.bodies[i].spatial_inertia.cast<S>() * d.v[i]);
+    T += S(0.5) * d.v[i].dot(spatialInertia(m.bodies[i]).cast<S>() * d.v[i]);
   return T;
 }
 
@@ -121,7 +121,7 @@ Vec3<S> angularMomentum(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>&
   forwardVelocities(m, d, qd);
   Vec3<S> L = Vec3<S>::Zero();
   for (std::size_t i = 0; i < m.bodies.size(); ++i) {
-    const Vec6<S> h = m.bodies[i].spatial_inertia.cast<S>() * d.v[i];  // about body origin
+    const Vec6<S> h = spatialInertia(m.bodies[i]).cast<S>() * d.v[i];  // about body origin
     const Vec3<S> f = d.R[i] * h.template tail<3>();
     L += d.R[i] * h.template head<3>() + (d.p[i] - about).cross(f);
   }

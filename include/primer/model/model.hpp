@@ -29,6 +29,9 @@ struct Joint {
 };
 
 /// A rigid body of the tree: one joint to its parent, inertia in its own frame (URDF link frame).
+/// mass, com and inertia_com are the only inertial parameters: every algorithm derives what it
+/// needs from them (spatialInertia below, the world-frame inertias of world_dynamics.hpp), so a
+/// body edited after loading cannot hold two disagreeing inertias.
 struct Body {
   std::string name;
   int parent = -1;  ///< index into Model::bodies, -1 for the world
@@ -36,9 +39,11 @@ struct Body {
   double mass = 0;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();
   Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();
-  Eigen::Matrix<double, 6, 6> spatial_inertia = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> S = Eigen::Matrix<double, 6, 1>::Zero();  ///< motion subspace, body frame
 };
+
+/// The body's spatial inertia about its frame origin (body axes).
+inline Eigen::Matrix<double, 6, 6> spatialInertia(const Body& b) { return spatialInertia(b.mass, b.com, b.inertia_com); }
 
 /// A URDF link's frame located in the body it was merged into (fixed joints are merged).
 struct Frame {

@@ -364,7 +364,7 @@ inline void checkFinite(const Model& m) {
   for (const Body& b : m.bodies) {
     const Joint& j = b.joint;
     const bool ok = std::isfinite(b.mass) && b.com.allFinite() && b.inertia_com.allFinite() &&
-                    b.spatial_inertia.allFinite() && b.S.allFinite() && j.axis.allFinite() &&
+                    spatialInertia(b).allFinite() && b.S.allFinite() && j.axis.allFinite() &&
                     j.pre.R.allFinite() && j.pre.p.allFinite() && j.post.R.allFinite() && j.post.p.allFinite();
     if (!ok)
       throw ModelError(m.source + ": link '" + b.name + "' (joint '" + j.name +
@@ -576,9 +576,8 @@ inline Model loadModelFromString(const std::string& xml, const StanceOptions& op
   std::sort(m.actuators.begin(), m.actuators.end(),
             [](const Actuator& a, const Actuator& b) { return a.q_index < b.q_index; });
 
-  // Spatial inertias and motion subspaces in body frames.
+  // Motion subspaces in body frames.
   for (Body& b : m.bodies) {
-    b.spatial_inertia = spatialInertia(b.mass, b.com, b.inertia_com);
     Eigen::Matrix<double, 6, 1> s0 = Eigen::Matrix<double, 6, 1>::Zero();
     if (b.joint.type == JointType::Revolute) s0.head<3>() = b.joint.axis;
     else s0.tail<3>() = b.joint.axis;

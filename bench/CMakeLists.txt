@@ -1,0 +1,15 @@
+# primer_bench: Google Benchmark suite (docs/benchmarks.md; tools/bench.sh builds and runs it).
+# Baselines in the same binary: KDL dynamics (tests/kdl_from_urdf.hpp), the scalar reference
+# governor (include/primer/governor/scalar_reference_governor.hpp) and NLopt-based per-tick
+# filters (bench/optim_filters.hpp, bench-only).
+find_package(benchmark REQUIRED)
+find_package(orocos_kdl REQUIRED)
+find_library(PRIMER_BENCH_NLOPT_LIBRARY nlopt REQUIRED)
+find_path(PRIMER_BENCH_NLOPT_INCLUDE nlopt.hpp REQUIRED)
+
+add_executable(primer_bench bench_main.cpp bench_dynamics.cpp bench_tick.cpp bench_comparators.cpp)
+target_include_directories(primer_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests
+                                                ${PROJECT_SOURCE_DIR}/examples)
+target_include_directories(primer_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${PRIMER_BENCH_NLOPT_INCLUDE})
+target_link_libraries(primer_bench PRIVATE primer::primer primer_warnings benchmark::benchmark
+                                           ${orocos_kdl_LIBRARIES} ${PRIMER_BENCH_NLOPT_LIBRARY})

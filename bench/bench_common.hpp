@@ -1,0 +1,40 @@
+#pragma once
+// Shared pieces of primer_bench: one cached Setup per model (bench_setup.hpp), the model names and
+// the registration helpers. Names follow BM_<Stage>_<model> so that a filter selects a stage
+// (--benchmark_filter=Tick: the primer's control ticks; ScalarRG; Optim; KDL) or a model.
+#include <benchmark/benchmark.h>
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench_setup.hpp"
+
+namespace primer_bench {
+
+inline const std::vector<std::string>& modelNames() {
+  static const std::vector<std::string> names{"vlip", "three_link", "five_link"};
+  return names;
+}
+
+/// The model's setup, built once (gait design and orbit tables are not part of any measurement).
+inline Setup& cachedSetup(const std::string& name) {
+  static std::map<std::string, Setup> cache;
+  auto it = cache.find(name);
+  if (it == cache.end()) it = cache.emplace(name, makeSetup(name)).first;
+  return it->second;
+}
+
+/// Registers BM_<stage>_<model> running fn(state, setup).
+inline benchmark::internal::Benchmark* add(const std::string& stage, const std::string& model,
+                                           std::function<void(benchmark::State&, Setup&)> fn) {
+  return benchmark::RegisterBenchmark(("BM_" + stage + "_" + model).c_str(),
+                                      [model, fn](benchmark::State& st) { fn(st, cachedSetup(model)); });
+}
+
+void registerDynamics();     // bench_dynamics.cpp: D, H, B, stance dynamics, KDL
+void registerTicks();        // bench_tick.cpp: control tick, RK4 step, closed loop, examples
+void registerComparators();  // bench_comparators.cpp: scalar RG, NLopt filters, scenarios
+
+}  // namespace primer_bench

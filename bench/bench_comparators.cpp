@@ -1,0 +1,114 @@
+// Comparators of the primer, in the same binary, on the same states and scenarios:
+//   BM_ScalarRG_<model>           controlTick with the classic scalar reference governor
+//                                 (governor/scalar_reference_governor.hpp) in place of the primer;
+//   BM_ScalarRGRecover_<model>    the same with its recovery extension;
+//   BM_Optim_SLSQP_<model>        controlTick with the NLopt SLSQP per-tick safety filter
+//                                 (bench/optim_filters.hpp);
+//   BM_Optim_NMPC_<model>         controlTick with the short-horizon NMPC (SLSQP);
+// and whole scenarios (one run per iteration; counters: violation_fraction, max_violation,
+// rms_deviation from the target gait, rms_sigma, governor time per tick gov_median_ns /
+// gov_mean_ns / gov_p99_ns, sim_s_per_wall_s, steps):
+//   BM_Scenario_<Tick|ScalarRG|ScalarRGRecover|Optim_SLSQP|Optim_NMPC|Unprimed>_<vlip|five_link>.
+#include "bench_common.hpp"
+#include "bench_scenarios.hpp"
+#include "optim_filters.hpp"
+#include "primer/governor/scalar_reference_governor.hpp"
+
+namespace primer_bench {
+namespace {
+
+using namespace primer;
+
+struct Comparator {
+  std::string stage;
+  GovernorFactory factory;  ///< empty: the primer
+};
+
+std::vector<Comparator> comparators() {
+  ScalarRGParams recover;
+  recover.recover = true;
+  return {
+      {"ScalarRG", [](const PrimedController&) { return scalarReferenceGovernor(); }},
+      {"ScalarRGRecover", [recover](const PrimedController&) { return scalarReferenceGovernor(recover); }},
+      {"Optim_SLSQP",
+       [](const PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Slsqp, c); }},
+      {"Optim_NMPC", [](const PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Nmpc, c); }},
+  };
+}
+
+/// controlTick with the comparator on the setup's states (as BM_Tick_<model>).
+void comparatorTick(benchmark::State& st, Setup& s, const GovernorFactory& factory) {
+  PrimedController c = s.c();  // a copy with the override; the setup's controller stays the primer's
+  c.governor_override = factory(c);
+  PrimedControllerData d(c);
+  std::size_t k = 0;
+  long infeasible = 0, n = 0;
+  for (auto _ : st) {
+    const TickState& t = s.states[k];
+    c.governor.constraints.setFriction(t.mu);
+    d.primer.sigma = t.sigma;
+    d.primer.sigma_rate.setZero();
+    const Status r = controlTick(c, d, t.q, t.dq, s.control_dt);
+    benchmark::DoNotOptimize(d.ctrl.u.data());
+    infeasible += r == Status::Infeasible;
+    if (r != Status::Ok && r != Status::Infeasible) {
+      st.SkipWithError(toString(r));
+      break;
+    }
+    ++n;
+    if (++k == s.states.size()) k = 0;
+  }
+  st.counters["infeasible_fraction"] = n ? double(infeasible) / n : 0.0;
+}
+
+void report(benchmark::State& st, const ScenarioOutcome& o) {
+  if (o.status != Status::Ok) st.SkipWithError(o.message.c_str());
+  st.counters["violation_fraction"] = o.violationFraction();
+  st.counters["max_violation"] = o.max_violation;
+  st.counters["rms_deviation"] = o.rms_deviation;
+  st.counters["rms_sigma"] = o.rms_sigma;
+  st.counters["gov_median_ns"] = o.gov_median_ns;
+  st.counters["gov_mean_ns"] = o.gov_mean_ns;
+  st.counters["gov_p99_ns"] = o.gov_p99_ns;
+  st.counters["sim_s_per_wall_s"] = o.wall_s > 0 ? o.simulated_s / o.wall_s : 0.0;
+  st.counters["steps"] = o.steps;
+}
+
+template <class Run>
+void scenario(benchmark::State& st, Run run) {
+  ScenarioOutcome o;
+  for (auto _ : st) o = run();
+  report(st, o);
+}
+
+}  // namespace
+
+void registerComparators() {
+  for (const std::string& name : modelNames())
+    for (const Comparator& cmp : comparators())
+      add(cmp.stage, name, [f = cmp.factory](benchmark::State& st, Setup& s) { comparatorTick(st, s, f); });
+
+  // Scenarios: the primer ("Tick"), the comparators, and the unprimed target for reference.
+  std::vector<Comparator> all{{"Tick", {}}};
+  for (const Comparator& cmp : comparators()) all.push_back(cmp);
+  for (const Comparator& cmp : all)
+    add("Scenario_" + cmp.stage, "vlip",
+        [f = cmp.factory](benchmark::State& st, Setup&) { scenario(st, [&] { return runVlipScenario(f); }); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+  add("Scenario_Unprimed", "vlip",
+      [](benchmark::State& st, Setup&) { scenario(st, [] { return runVlipScenario({}, false); }); })
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(1);
+  for (const Comparator& cmp : all)
+    add("Scenario_" + cmp.stage, "five_link",
+        [f = cmp.factory](benchmark::State& st, Setup&) { scenario(st, [&] { return runFiveLinkScenario(f); }); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+  add("Scenario_Unprimed", "five_link",
+      [](benchmark::State& st, Setup&) { scenario(st, [] { return runFiveLinkScenario({}, false); }); })
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(1);
+}
+
+}  // namespace primer_bench

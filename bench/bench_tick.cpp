@@ -1,0 +1,155 @@
+// The control tick and the closed loop, per model:
+//   BM_Tick_<model>                 controlTick (thruster window + IO-linearising law + primer
+//                                   update) on the setup's states (bench_setup.hpp), cycling;
+//   BM_RestrictionDynamics_<model>  one evaluation of eqs 9-10 with the manifold's inputs and GRF
+//                                   (the primer's inner loop: (1 + n_out) × horizon_points a tick);
+//   BM_IOControl_<model>            the IO-linearising law alone (stance dynamics included);
+//   BM_SimStep_<model>              one closed-loop RK4 step: 4 stance-dynamics flows, the guard
+//                                   and one control tick (ClosedLoop, bench_setup.hpp);
+//   BM_ClosedLoop_<model>           3 s of closed-loop walking at 1 kHz control (RK4 at 1 ms):
+//                                   counter sim_s_per_wall_s = simulated seconds per wall second;
+//   BM_Example_<model>              the shipped example's primed scenario end to end (vlip_primer,
+//                                   five_link_primer), same counter.
+#include <chrono>
+
+#include "bench_common.hpp"
+
+#include "five_link_scenario.hpp"
+
+namespace primer_bench {
+namespace {
+
+using namespace primer;
+
+void tick(benchmark::State& st, Setup& s) {
+  PrimedControllerData d(s.c());
+  std::size_t k = 0;
+  long infeasible = 0, n = 0;
+  for (auto _ : st) {
+    const TickState& t = prepare(s, d, k);
+    const Status r = controlTick(s.c(), d, t.q, t.dq, s.control_dt);
+    benchmark::DoNotOptimize(d.ctrl.u.data());
+    infeasible += r == Status::Infeasible;
+    if (r != Status::Ok && r != Status::Infeasible) {
+      st.SkipWithError(toString(r));
+      break;
+    }
+    ++n;
+    if (++k == s.states.size()) k = 0;
+  }
+  st.counters["infeasible_fraction"] = n ? double(infeasible) / n : 0.0;
+}
+
+void restrictionDynamicsBench(benchmark::State& st, Setup& s) {
+  const PrimedController& c = s.c();
+  HzdData ws(s.m(), c.vc.size());
+  ManifoldPoint mp;
+  const Eigen::VectorXd u_free = Eigen::VectorXd::Zero(s.m().nu());
+  std::size_t k = 0;
+  for (auto _ : st) {
+    const TickState& t = s.states[k];
+    const double th = c.vc.phase.dot(t.q), thd = c.vc.phase.dot(t.dq);
+    benchmark::DoNotOptimize(restrictionDynamics(s.m(), c.vc, c.gains, ws, th, thd, t.sigma, u_free, mp));
+    benchmark::DoNotOptimize(ws.F.data());
+    if (++k == s.states.size()) k = 0;
+  }
+}
+
+void ioControl(benchmark::State& st, Setup& s) {
+  const PrimedController& c = s.c();
+  HzdData ws(s.m(), c.vc.size());
+  const Eigen::VectorXd u_free = Eigen::VectorXd::Zero(s.m().nu());
+  const Eigen::VectorXd omega = Eigen::VectorXd::Zero(c.vc.size());
+  std::size_t k = 0;
+  for (auto _ : st) {
+    const TickState& t = s.states[k];
+    benchmark::DoNotOptimize(ioLinearizingControl(s.m(), c.vc, c.gains, ws, t.q, t.dq, omega, u_free));
+    benchmark::DoNotOptimize(ws.u.data());
+    if (++k == s.states.size()) k = 0;
+  }
+}
+
+void simStep(benchmark::State& st, Setup& s) {
+  ClosedLoop loop(s);
+  Rk4<Eigen::VectorXd> rk(Eigen::VectorXd::Zero(2 * s.m().nq));
+  Eigen::VectorXd x(2 * s.m().nq);
+  auto flow = [&loop](double t, const Eigen::VectorXd& xx, Eigen::VectorXd& dx) { loop.flow(t, xx, dx); };
+  std::size_t k = 0;
+  for (auto _ : st) {
+    const TickState& t = prepare(s, loop.d, k);
+    x << t.q, t.dq;
+    rk.step(flow, 0.0, x, s.control_dt);
+    benchmark::DoNotOptimize(loop.guard(s.control_dt, x));
+    loop.control(0.0, x);
+    benchmark::DoNotOptimize(loop.u.data());
+    if (++k == s.states.size()) k = 0;
+  }
+}
+
+void closedLoop(benchmark::State& st, Setup& s) {
+  const double t_end = 3.0;
+  double wall = 0, simulated = 0;
+  ClosedLoop* last = nullptr;
+  std::unique_ptr<ClosedLoop> loop;
+  for (auto _ : st) {
+    loop = std::make_unique<ClosedLoop>(s);
+    const auto t0 = std::chrono::steady_clock::now();
+    const SimResult r = runClosedLoop(*loop, t_end);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    simulated += r.t;
+    if (r.status != Status::Ok) st.SkipWithError(r.message.c_str());
+    last = loop.get();
+  }
+  st.counters["sim_s_per_wall_s"] = wall > 0 ? simulated / wall : 0.0;
+  if (last) {
+    st.counters["steps"] = double(last->steps);
+    st.counters["violation_fraction"] = last->violationFraction();
+    st.counters["rms_output_deviation"] = last->rmsOutputDeviation();
+  }
+}
+
+void exampleVlip(benchmark::State& st, Setup&) {
+  const vlip_scenario::Config cfg;
+  double wall = 0, simulated = 0;
+  vlip_scenario::Summary sum;
+  for (auto _ : st) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sum = vlip_scenario::run(true, cfg, false).summary;
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    simulated += cfg.t_end;
+    if (sum.status != Status::Ok) st.SkipWithError(sum.message.c_str());
+  }
+  st.counters["sim_s_per_wall_s"] = wall > 0 ? simulated / wall : 0.0;
+  st.counters["violation_fraction"] = sum.violationFraction();
+}
+
+void exampleFiveLink(benchmark::State& st, Setup&) {
+  const five_link_scenario::Config cfg;
+  double wall = 0, simulated = 0;
+  five_link_scenario::Summary sum;
+  for (auto _ : st) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sum = five_link_scenario::run(cfg, false).summary;
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    simulated += sum.t_final;
+    if (sum.status != Status::Ok) st.SkipWithError(sum.message.c_str());
+  }
+  st.counters["sim_s_per_wall_s"] = wall > 0 ? simulated / wall : 0.0;
+  st.counters["violation_fraction"] = sum.violationFraction();
+}
+
+}  // namespace
+
+void registerTicks() {
+  for (const std::string& name : modelNames()) {
+    add("Tick", name, tick);
+    add("RestrictionDynamics", name, restrictionDynamicsBench);
+    add("IOControl", name, ioControl);
+    add("SimStep", name, simStep);
+    add("ClosedLoop", name, closedLoop)->Unit(benchmark::kMillisecond)->Iterations(1);
+  }
+  add("Example", "vlip", exampleVlip)->Unit(benchmark::kMillisecond)->Iterations(1);
+  add("Example", "five_link", exampleFiveLink)->Unit(benchmark::kMillisecond)->Iterations(1);
+}
+
+}  // namespace primer_bench

@@ -1,0 +1,331 @@
+#pragma once
+// Optimization-based per-tick filters: the "Optim" comparators of the benchmarks (bench-only code,
+// NLopt; not part of the header-only library). Both act on the manifold offset σ like the primer
+// and use its prediction (detail::predictConstraints / restriction dynamics) and constraint stack,
+// so that they differ from it only in how σ is chosen.
+//
+// SLSQP safety filter (Kind::Slsqp). Per tick the nominal prediction and its finite-difference
+// sensitivities exactly as the primer (each constraint's predicted minimum cmin_i over the horizon
+// and ∂cmin_i/∂σ), then the QP
+//     min ‖σ − σ_des‖²   s.t.  cmin_i + (∂cmin_i/∂σ)(σ − σ_prev) ≥ δ ‖∂cmin_i/∂σ‖,
+//                              ‖σ − σ_prev‖_∞ ≤ σ̇_max dt,  |σ_j| ≤ max_offset,
+// with σ_des = σ_prev moved toward the target 0 by σ̇_max dt (what an unconstrained governor would
+// apply) and δ the primer's static safety margin (σ units). Solved by NLopt's SLSQP with exact
+// gradients, warm-started at σ_prev.
+//
+// Short-horizon NMPC (Kind::Nmpc). σ piecewise constant on `segments` pieces of the governor's
+// horizon; the prediction with that time-varying σ; every horizon point's constraint values as
+// inequality constraints (c_ik ≥ 0, steady state at each point as for the primer);
+//     min Σ_s ‖σ_s‖² + w_rate Σ_s ‖σ_s − σ_{s−1}‖²   (σ_0 = σ_prev),  |σ_1 − σ_prev| ≤ σ̇_max dt;
+// constraint gradients by forward differences of the prediction (re-predicted from the start of the
+// perturbed segment), SLSQP warm-started from the previous solution, at most max_eval evaluations.
+// The first segment is applied.
+#include <nlopt.hpp>
+
+#include <memory>
+#include <vector>
+
+#include "primer/governor/primed_controller.hpp"
+
+namespace primer_bench {
+
+struct OptimParams {
+  int max_eval = 40;        ///< SLSQP evaluations per tick
+  double xtol_abs = 1e-7;   ///< σ units
+  int segments = 3;         ///< NMPC: pieces of the horizon
+  double w_rate = 10.0;     ///< NMPC: weight of the changes between pieces
+  double margin = 0.0;      ///< NMPC: c_ik ≥ margin
+};
+
+class OptimFilter {
+ public:
+  enum class Kind { Slsqp, Nmpc };
+
+  OptimFilter(Kind kind, const primer::PrimedController& c, OptimParams p = {})
+      : kind_(kind), p_(p), n_(c.vc.size()), K_(c.governor.params.horizon_points),
+        nC_(c.governor.constraints.size()), pd_(*c.model, c.vc, c.governor), ws_(*c.model, c.vc.size()),
+        v_(c.governor.constraints.layout().size()), cv_(c.governor.constraints.size()) {
+    const int nx = kind == Kind::Slsqp ? n_ : n_ * p_.segments;
+    opt_ = nlopt::opt(nlopt::LD_SLSQP, unsigned(nx));
+    opt_.set_maxeval(p_.max_eval);
+    opt_.set_xtol_abs(p_.xtol_abs);
+    x_.assign(std::size_t(nx), 0.0);
+    lb_.assign(std::size_t(nx), 0.0);
+    ub_.assign(std::size_t(nx), 0.0);
+    seg_start_.resize(std::size_t(p_.segments) + 1);
+    for (int s = 0; s <= p_.segments; ++s) seg_start_[std::size_t(s)] = s * K_ / p_.segments;
+    th_.resize(std::size_t(K_) + 1);
+    thd_.resize(std::size_t(K_) + 1);
+    C0_.setZero(K_, nC_);
+    C1_.setZero(K_, nC_);
+  }
+
+  /// One governor tick (a PrimedController::governor_override): updates d.primer.sigma.
+  primer::Status update(const primer::PrimedController& c, primer::PrimedControllerData& d, double dt) {
+    c_ = &c;
+    d_ = &d;
+    dt_ = dt;
+    return kind_ == Kind::Slsqp ? slsqp() : nmpc();
+  }
+
+  /// The filter as a governor override (shared: the std::function is copied around).
+  static primer::PrimedController::GovernorOverride make(Kind kind, const primer::PrimedController& c,
+                                                         OptimParams p = {}) {
+    auto f = std::make_shared<OptimFilter>(kind, c, p);
+    return [f](const primer::PrimedController& cc, primer::PrimedControllerData& d,
+               const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+               double dt) { return f->update(cc, d, dt); };
+  }
+
+  long evaluations() const { return evaluations_; }
+
+ private:
+  // ---- SLSQP safety filter -----------------------------------------------------------------
+  primer::Status slsqp() {
+    using namespace primer;
+    const PrimedController& c = *c_;
+    const PrimerParams& P = c.governor.params;
+    PrimerData& pd = d_->primer;
+    const HzdData& ctrl = d_->ctrl;
+    const Model& m = *c.model;
+    // Nominal prediction and forward-difference sensitivities, as primerUpdate steps 1-2.
+    const int K = primer::detail::predictConstraints(m, c.vc, c.gains, c.governor, pd_, ctrl.theta, ctrl.dtheta, pd.sigma,
+                                             d_->u_free, pd_.C0);
+    if (K < 0) return pd.report.status = pd_.report.status;
+    for (int i = 0; i < nC_; ++i) {
+      int k = 0;
+      pd_.cmin(i) = pd_.C0.col(i).head(K).minCoeff(&k);
+      pd_.kmin[std::size_t(i)] = k;
+    }
+    for (int j = 0; j < n_; ++j) {
+      pd_.sig_tmp = pd.sigma;
+      pd_.sig_tmp(j) += P.fd_step;
+      const int Kj = primer::detail::predictConstraints(m, c.vc, c.gains, c.governor, pd_, ctrl.theta, ctrl.dtheta,
+                                                pd_.sig_tmp, d_->u_free, pd_.C1);
+      if (Kj < 0) return pd.report.status = pd_.report.status;
+      for (int i = 0; i < nC_; ++i) {
+        const int k = std::min(pd_.kmin[std::size_t(i)], Kj - 1);
+        pd_.dcds(i, j) = (pd_.C1(k, i) - pd_.C0(k, i)) / P.fd_step;
+      }
+    }
+    // The QP.
+    const double step = P.max_rate * dt_;
+    const double dist = pd.sigma.norm();
+    sigma_prev_ = pd.sigma;
+    sigma_des_ = dist <= step ? Eigen::VectorXd::Zero(n_) : Eigen::VectorXd(pd.sigma * (1.0 - step / dist));
+    rows_.clear();
+    for (int i = 0; i < nC_; ++i)
+      if (pd_.dcds.row(i).norm() > 1e-9) rows_.push_back(i);
+    for (int j = 0; j < n_; ++j) {
+      lb_[std::size_t(j)] = std::max(pd.sigma(j) - step, -P.max_offset);
+      ub_[std::size_t(j)] = std::min(pd.sigma(j) + step, P.max_offset);
+      x_[std::size_t(j)] = std::clamp(pd.sigma(j), lb_[std::size_t(j)], ub_[std::size_t(j)]);
+    }
+    opt_.set_lower_bounds(lb_);
+    opt_.set_upper_bounds(ub_);
+    opt_.set_min_objective(&OptimFilter::qpObjective, this);
+    opt_.remove_inequality_constraints();
+    if (!rows_.empty())
+      opt_.add_inequality_mconstraint(&OptimFilter::qpConstraints, this, std::vector<double>(rows_.size(), 1e-9));
+    solve();
+    bool violated = false;
+    for (int i : rows_) violated = violated || pd_.cmin(i) < 0;
+    for (int j = 0; j < n_; ++j) pd.sigma(j) = x_[std::size_t(j)];
+    pd.sigma_rate = (pd.sigma - sigma_prev_) / dt_;
+    pd.report = PrimerReport{};
+    pd.report.recovering = violated;
+    return Status::Ok;
+  }
+
+  static double qpObjective(unsigned n, const double* x, double* grad, void* data) {
+    auto* self = static_cast<OptimFilter*>(data);
+    double f = 0;
+    for (unsigned j = 0; j < n; ++j) {
+      const double e = x[j] - self->sigma_des_(j);
+      f += e * e;
+      if (grad) grad[j] = 2 * e;
+    }
+    return f;
+  }
+
+  /// fc_r = δ ‖g_i‖ − cmin_i − g_i (x − σ_prev) ≤ 0 for the rows i with an influence.
+  static void qpConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+    auto* self = static_cast<OptimFilter*>(data);
+    const double delta = self->c_->governor.params.delta;
+    for (unsigned r = 0; r < m; ++r) {
+      const int i = self->rows_[r];
+      const double gn = self->pd_.dcds.row(i).norm();
+      double lin = self->pd_.cmin(i);
+      for (unsigned j = 0; j < n; ++j) {
+        lin += self->pd_.dcds(i, j) * (x[j] - self->sigma_prev_(j));
+        if (grad) grad[r * n + j] = -self->pd_.dcds(i, j);
+      }
+      result[r] = delta * gn - lin;
+    }
+  }
+
+  // ---- NMPC --------------------------------------------------------------------------------
+  primer::Status nmpc() {
+    using namespace primer;
+    const PrimedController& c = *c_;
+    const PrimerParams& P = c.governor.params;
+    PrimerData& pd = d_->primer;
+    const int S = p_.segments, nx = n_ * S;
+    const double step = P.max_rate * dt_;
+    sigma_prev_ = pd.sigma;
+    for (int s = 0; s < S; ++s)
+      for (int j = 0; j < n_; ++j) {
+        const std::size_t k = std::size_t(s * n_ + j);
+        lb_[k] = s == 0 ? std::max(pd.sigma(j) - step, -P.max_offset) : -P.max_offset;
+        ub_[k] = s == 0 ? std::min(pd.sigma(j) + step, P.max_offset) : P.max_offset;
+        if (!warm_) x_[k] = pd.sigma(j);
+        x_[k] = std::clamp(x_[k], lb_[k], ub_[k]);
+      }
+    warm_ = true;
+    opt_.set_lower_bounds(lb_);
+    opt_.set_upper_bounds(ub_);
+    opt_.set_min_objective(&OptimFilter::nmpcObjective, this);
+    opt_.remove_inequality_constraints();
+    opt_.add_inequality_mconstraint(&OptimFilter::nmpcConstraints, this,
+                                    std::vector<double>(std::size_t(K_ * nC_), 1e-6));
+    solve();
+    (void)nx;
+    for (int j = 0; j < n_; ++j) pd.sigma(j) = x_[std::size_t(j)];
+    pd.sigma_rate = (pd.sigma - sigma_prev_) / dt_;
+    pd.report = PrimerReport{};
+    pd.report.recovering = last_min_ < p_.margin;
+    return Status::Ok;
+  }
+
+  /// Prediction with σ piecewise constant (segment s on points [seg_start_s, seg_start_{s+1})),
+  /// from point k0 on (th_/thd_ hold the path up to k0). Rows of C beyond a fault or the end of
+  /// the step (without impact ratio) repeat the last valid row. Returns false on a fault at k0.
+  bool predictSegments(const double* x, int k0, Eigen::MatrixXd& C) {
+    using namespace primer;
+    const PrimedController& c = *c_;
+    const PrimerParams& P = c.governor.params;
+    const Model& m = *c.model;
+    const double h = P.horizon / std::max(1, P.horizon_points - 1);
+    const double dir = c.vc.dtheta() > 0 ? 1.0 : -1.0;
+    double th = th_[std::size_t(k0)], thd = thd_[std::size_t(k0)];
+    int s = 0;
+    while (s + 1 < p_.segments && seg_start_[std::size_t(s + 1)] <= k0) ++s;
+    ManifoldPoint mp;
+    for (int k = k0; k < K_; ++k) {
+      if (s + 1 < p_.segments && k >= seg_start_[std::size_t(s + 1)]) ++s;
+      ++evaluations_;
+      const Eigen::Map<const Eigen::VectorXd> sig(x + s * n_, n_);
+      const Status st = restrictionDynamics(m, c.vc, c.gains, ws_, th, thd, sig, d_->u_free, mp);
+      if (st != Status::Ok) {
+        if (k == 0) return false;
+        for (int r = k; r < K_; ++r) C.row(r) = C.row(k - 1);
+        return true;
+      }
+      primer::detail::packManifold(m, ws_, v_);
+      c.governor.constraints.evaluate(v_, cv_, nullptr);
+      C.row(k) = cv_.transpose();
+      th_[std::size_t(k)] = th;
+      thd_[std::size_t(k)] = thd;
+      thd += mp.ddtheta * h;
+      th += thd * h;
+      if (dir * (th - c.vc.theta_minus) > 0) {
+        if (!std::isfinite(P.impact_velocity_ratio)) {
+          for (int r = k + 1; r < K_; ++r) C.row(r) = C.row(k);
+          return true;
+        }
+        th = c.vc.theta_plus + (th - c.vc.theta_minus);
+        thd *= P.impact_velocity_ratio;
+      }
+    }
+    return true;
+  }
+
+  static double nmpcObjective(unsigned n, const double* x, double* grad, void* data) {
+    auto* self = static_cast<OptimFilter*>(data);
+    const int nn = self->n_;
+    double f = 0;
+    for (unsigned k = 0; k < n; ++k) {
+      f += x[k] * x[k];
+      if (grad) grad[k] = 2 * x[k];
+    }
+    for (int s = 0; s < self->p_.segments; ++s)
+      for (int j = 0; j < nn; ++j) {
+        const double prev = s == 0 ? self->sigma_prev_(j) : x[(s - 1) * nn + j];
+        const double e = x[s * nn + j] - prev;
+        f += self->p_.w_rate * e * e;
+        if (grad) {
+          grad[s * nn + j] += 2 * self->p_.w_rate * e;
+          if (s > 0) grad[(s - 1) * nn + j] -= 2 * self->p_.w_rate * e;
+        }
+      }
+    return f;
+  }
+
+  /// fc_{k nC + i} = margin − c_i(point k) ≤ 0, gradients by forward differences.
+  static void nmpcConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+    auto* self = static_cast<OptimFilter*>(data);
+    const auto& ctrl = self->d_->ctrl;
+    self->th_[0] = ctrl.theta;
+    self->thd_[0] = ctrl.dtheta;
+    if (!self->predictSegments(x, 0, self->C0_)) {
+      for (unsigned r = 0; r < m; ++r) result[r] = 1.0;
+      if (grad) std::fill(grad, grad + std::size_t(m) * n, 0.0);
+      self->last_min_ = -1;
+      return;
+    }
+    const int K = self->K_, nC = self->nC_;
+    self->last_min_ = self->C0_.minCoeff();
+    for (int k = 0; k < K; ++k)
+      for (int i = 0; i < nC; ++i) result[k * nC + i] = self->p_.margin - self->C0_(k, i);
+    if (!grad) return;
+    const double eps = self->c_->governor.params.fd_step;
+    self->xp_.assign(x, x + n);
+    // The path up to a segment's start does not depend on it: keep the nominal th_/thd_ there.
+    std::vector<double> th0 = self->th_, thd0 = self->thd_;
+    for (unsigned v = 0; v < n; ++v) {
+      const int s = int(v) / self->n_, k0 = self->seg_start_[std::size_t(s)];
+      self->th_ = th0;
+      self->thd_ = thd0;
+      self->xp_[v] += eps;
+      self->C1_.topRows(k0) = self->C0_.topRows(k0);
+      if (!self->predictSegments(self->xp_.data(), k0, self->C1_)) self->C1_ = self->C0_;
+      self->xp_[v] -= eps;
+      for (int k = 0; k < K; ++k)
+        for (int i = 0; i < nC; ++i) grad[std::size_t(k * nC + i) * n + v] = -(self->C1_(k, i) - self->C0_(k, i)) / eps;
+    }
+    self->th_ = th0;
+    self->thd_ = thd0;
+  }
+
+  void solve() {
+    double f = 0;
+    try {
+      opt_.optimize(x_, f);
+    } catch (const nlopt::roundoff_limited&) {
+      // x_ holds the last iterate: keep it (checked below)
+    } catch (const std::exception&) {
+      // failure: x_ holds the last iterate
+    }
+    for (std::size_t k = 0; k < x_.size(); ++k)
+      x_[k] = std::isfinite(x_[k]) ? std::clamp(x_[k], lb_[k], ub_[k]) : std::clamp(0.0, lb_[k], ub_[k]);
+  }
+
+  Kind kind_;
+  OptimParams p_;
+  int n_, K_, nC_;
+  primer::PrimerData pd_;
+  primer::HzdData ws_;
+  Eigen::VectorXd v_, cv_, sigma_prev_, sigma_des_;
+  Eigen::MatrixXd C0_, C1_;
+  std::vector<int> rows_, seg_start_;
+  std::vector<double> x_, xp_, lb_, ub_, th_, thd_;
+  nlopt::opt opt_;
+  bool warm_ = false;
+  double last_min_ = 0;
+  long evaluations_ = 0;
+  const primer::PrimedController* c_ = nullptr;
+  primer::PrimedControllerData* d_ = nullptr;
+  double dt_ = 1e-3;
+};
+
+}  // namespace primer_bench

@@ -1,0 +1,289 @@
+#pragma once
+// Fast rigid-body algorithms for the control tick (stance dynamics, restriction dynamics): the
+// quantities of dynamics.hpp (D, H, G, inverse dynamics, B) computed with spatial vectors in world
+// axes about one reference point o, Featherstone's "world-coordinates" variants:
+//   - one kinematics pass (worldKinematics) serves every algorithm of an evaluation;
+//   - motion subspaces S_i, inertias and forces all live in the same frame, so the recursions need
+//     no per-body 6x6 coordinate transforms and composite inertias add without transforms;
+//   - massless bodies (the virtual p_1 chain, the VLIP's leg links) carry no force and are skipped
+//     in the force computations; subtrees without mass are skipped in the CRBA.
+// The reference point o is the stance contact (not the world origin), so lever arms stay short
+// however far the robot walks (the dynamics are translation invariant).
+// dynamics.hpp stays the reference implementation (body frame, checked against KDL in
+// tests/test_kdl.cpp); tests/test_world_dynamics.cpp checks these against it. After
+// worldKinematics, Data's R and p are valid (as after forwardKinematics), X, E, r, v, a, f are not.
+//
+// Spatial inertia about o in world axes, (m, h, I) with h = m (c − o) and I the rotational inertia
+// about o: I · (ω, v) = (I ω + h × v, m v − h × ω).
+#include "primer/model/kinematics.hpp"
+
+namespace primer {
+
+namespace world {
+
+/// I · x for the spatial inertia (mass, h, I) about o: (I ω + h × v, m v − h × ω).
+template <class S>
+EIGEN_ALWAYS_INLINE Vec6<S> inertiaTimes(double mass, const Vec3<S>& h, const Mat3<S>& I, const Vec6<S>& x) {
+  Vec6<S> f;
+  const Vec3<S> w = x.template head<3>(), v = x.template tail<3>();
+  f.template head<3>() = I * w + h.cross(v);
+  f.template tail<3>() = mass * v - h.cross(w);
+  return f;
+}
+
+/// Motion cross product v × m (as crossMotion, inlined).
+template <class S>
+EIGEN_ALWAYS_INLINE Vec6<S> crossM(const Vec6<S>& v, const Vec6<S>& m) {
+  Vec6<S> out;
+  const Vec3<S> w = v.template head<3>(), u = v.template tail<3>(), ma = m.template head<3>();
+  out.template head<3>() = w.cross(ma);
+  out.template tail<3>() = w.cross(m.template tail<3>()) + u.cross(ma);
+  return out;
+}
+
+/// Force cross product v ×* f (as crossForce, inlined).
+template <class S>
+EIGEN_ALWAYS_INLINE Vec6<S> crossF(const Vec6<S>& v, const Vec6<S>& f) {
+  Vec6<S> out;
+  const Vec3<S> w = v.template head<3>(), u = v.template tail<3>(), fl = f.template tail<3>();
+  out.template head<3>() = w.cross(f.template head<3>()) + u.cross(fl);
+  out.template tail<3>() = w.cross(fl);
+  return out;
+}
+
+}  // namespace world
+
+/// Body poses (d.R, d.p, as forwardKinematics) and the world-frame quantities about the stance
+/// contact o: motion subspaces d.world.S and, for bodies with mass, d.world.h and d.world.I.
+template <class S, class Derived>
+void worldKinematics(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& q) {
+  detail::checkSize<S>(m, q, "q");
+  WorldWorkspace<S>& w = d.world;
+  const int nb = int(m.bodies.size());
+  for (int i = 0; i < nb; ++i) {
+    const Body& b = m.bodies[i];
+    const Joint& j = b.joint;
+    const S qi = q(j.q_index);
+    // X_parent_body = pre * M(q) * post, skipping the identity factors (exact: same R, p as
+    // forwardKinematics).
+    Mat3<S> Rpb;
+    Vec3<S> ppb;
+    if (j.type == JointType::Revolute) {
+      using std::cos;
+      using std::sin;
+      const Mat3<S> Rm = Mat3<S>::Identity() + sin(qi) * w.K[i].template cast<S>() +
+                         (S(1) - cos(qi)) * w.K2[i].template cast<S>();
+      if (w.pre_rot[i] && w.post_rot[i]) Rpb = j.pre.R.cast<S>() * Rm * j.post.R.cast<S>();
+      else if (w.pre_rot[i]) Rpb = j.pre.R.cast<S>() * Rm;
+      else if (w.post_rot[i]) Rpb = Rm * j.post.R.cast<S>();
+      else Rpb = Rm;
+      if (w.post_tr[i]) ppb = Rm * j.post.p.cast<S>();
+      else ppb.setZero();
+    } else {
+      if (w.pre_rot[i] && w.post_rot[i]) Rpb = j.pre.R.cast<S>() * j.post.R.cast<S>();
+      else if (w.pre_rot[i]) Rpb = j.pre.R.cast<S>();
+      else if (w.post_rot[i]) Rpb = j.post.R.cast<S>();
+      else Rpb.setIdentity();
+      ppb = j.post.p.cast<S>() + j.axis.cast<S>() * qi;
+    }
+    if (w.pre_rot[i]) ppb = j.pre.R.cast<S>() * ppb;
+    if (w.pre_tr[i]) ppb += j.pre.p.cast<S>();
+    if (b.parent < 0) {
+      d.R[i] = Rpb;
+      d.p[i] = ppb;
+    } else {
+      const int p = b.parent;
+      if (w.rot_free[i]) d.R[i] = d.R[p];
+      else d.R[i].noalias() = d.R[p] * Rpb;
+      d.p[i].noalias() = d.R[p] * ppb;
+      d.p[i] += d.p[p];
+    }
+  }
+  const BodyPoint& c = m.contact;
+  w.o.noalias() = d.R[c.body] * c.point.cast<S>();
+  w.o += d.p[c.body];
+  for (int i = 0; i < nb; ++i) {
+    const Body& b = m.bodies[i];
+    const Mat3<S>& R = d.R[i];
+    const Vec3<S> r = d.p[i] - w.o;
+    const Vec3<S> sa = R * b.S.head<3>().cast<S>();
+    Vec6<S>& Si = w.S[i];
+    Si.template head<3>() = sa;
+    Si.template tail<3>() = R * b.S.tail<3>().cast<S>() + r.cross(sa);
+    if (!w.massive[i]) continue;
+    const Vec3<S> cw = R * b.com.cast<S>() + r;
+    w.h[i] = b.mass * cw;
+    const S cc = cw.squaredNorm();
+    Mat3<S> I = -b.mass * (cw * cw.transpose());
+    I.diagonal().array() += b.mass * cc;
+    if (w.rotational[i]) I += R * b.inertia_com.cast<S>() * R.transpose();
+    w.I[i] = I;
+  }
+}
+
+/// Mass matrix D(q) into d.D by the composite-rigid-body algorithm in world coordinates
+/// (after worldKinematics).
+template <class S>
+const MatX<S>& worldMassMatrix(const Model& m, Data<S>& d) {
+  WorldWorkspace<S>& w = d.world;
+  const int nb = int(m.bodies.size());
+  for (int i = 0; i < nb; ++i) {
+    if (w.massive[i]) {
+      w.hc[i] = w.h[i];
+      w.Ic[i] = w.I[i];
+    } else {
+      w.hc[i].setZero();
+      w.Ic[i].setZero();
+    }
+  }
+  for (int i = nb - 1; i >= 0; --i) {
+    const int p = m.bodies[i].parent;
+    if (p >= 0 && w.sub_massive[i]) {
+      w.hc[p] += w.hc[i];
+      w.Ic[p] += w.Ic[i];
+    }
+  }
+  for (int i = 0; i < nb; ++i) {
+    const int qi = m.bodies[i].joint.q_index;
+    if (!w.sub_massive[i]) {  // no mass at or below i: its row and column of D are zero
+      d.D(qi, qi) = S(0);
+      for (int j = m.bodies[i].parent; j >= 0; j = m.bodies[j].parent) {
+        const int qj = m.bodies[j].joint.q_index;
+        d.D(qi, qj) = d.D(qj, qi) = S(0);
+      }
+      continue;
+    }
+    const Vec6<S> F = world::inertiaTimes<S>(w.mc[i], w.hc[i], w.Ic[i], w.S[i]);
+    d.D(qi, qi) = w.S[i].dot(F);
+    for (int j = m.bodies[i].parent; j >= 0; j = m.bodies[j].parent) {
+      const int qj = m.bodies[j].joint.q_index;
+      d.D(qi, qj) = w.S[j].dot(F);
+      d.D(qj, qi) = d.D(qi, qj);
+    }
+  }
+  return d.D;
+}
+
+/// Inverse dynamics in world coordinates (after worldKinematics):
+/// tau = D(q) qdd + C(q, qd) qd + gravity_scale · G(q).
+template <class S, class D1, class D2, class D3>
+void worldRnea(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd, const Eigen::MatrixBase<D2>& qdd,
+               double gravity_scale, const Eigen::MatrixBase<D3>& tau_out) {
+  auto& tau = const_cast<Eigen::MatrixBase<D3>&>(tau_out);
+  WorldWorkspace<S>& w = d.world;
+  const int nb = int(m.bodies.size());
+  Vec6<S> a0 = Vec6<S>::Zero();
+  a0.template tail<3>() = -(gravity_scale * m.gravity).cast<S>();
+  for (int i = 0; i < nb; ++i) {
+    const Body& b = m.bodies[i];
+    const int k = b.joint.q_index;
+    const Vec6<S> vJ = w.S[i] * qd(k);
+    if (b.parent < 0) {
+      w.v[i] = vJ;
+      w.a[i] = a0 + w.S[i] * qdd(k);
+    } else {
+      w.v[i] = w.v[b.parent] + vJ;
+      w.a[i] = w.a[b.parent] + w.S[i] * qdd(k) + world::crossM<S>(w.v[i], vJ);
+    }
+    if (w.massive[i]) {
+      const Vec6<S> Iv = world::inertiaTimes<S>(b.mass, w.h[i], w.I[i], w.v[i]);
+      w.f[i] = world::inertiaTimes<S>(b.mass, w.h[i], w.I[i], w.a[i]) + world::crossF<S>(w.v[i], Iv);
+    } else {
+      w.f[i].setZero();
+    }
+  }
+  for (int i = nb - 1; i >= 0; --i) {
+    const Body& b = m.bodies[i];
+    tau(b.joint.q_index) = w.S[i].dot(w.f[i]);
+    if (b.parent >= 0 && w.sub_massive[i]) w.f[b.parent] += w.f[i];
+  }
+}
+
+/// Gravity vector G(q) in world coordinates (after worldKinematics).
+template <class S, class D1>
+void worldGravity(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& G_out) {
+  auto& G = const_cast<Eigen::MatrixBase<D1>&>(G_out);
+  WorldWorkspace<S>& w = d.world;
+  const int nb = int(m.bodies.size());
+  const Vec3<S> a0 = -m.gravity.cast<S>();
+  for (int i = 0; i < nb; ++i) {
+    if (w.massive[i]) {
+      w.f[i].template head<3>() = w.h[i].cross(a0);
+      w.f[i].template tail<3>() = m.bodies[i].mass * a0;
+    } else {
+      w.f[i].setZero();
+    }
+  }
+  for (int i = nb - 1; i >= 0; --i) {
+    const Body& b = m.bodies[i];
+    G(b.joint.q_index) = w.S[i].dot(w.f[i]);
+    if (b.parent >= 0 && w.sub_massive[i]) w.f[b.parent] += w.f[i];
+  }
+}
+
+/// The two inverse dynamics of the restriction dynamics in one pass (after worldKinematics):
+/// bias = D(q) qdd + C(q, qd) qd without gravity (eq 10's D ν' + C(q, ν) ν for qd = ν, qdd = ν')
+/// and the gravity vector G(q).
+template <class S, class D1, class D2, class D3, class D4>
+void worldBiasAndGravity(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd,
+                         const Eigen::MatrixBase<D2>& qdd, const Eigen::MatrixBase<D3>& bias_out,
+                         const Eigen::MatrixBase<D4>& G_out) {
+  auto& bias = const_cast<Eigen::MatrixBase<D3>&>(bias_out);
+  auto& G = const_cast<Eigen::MatrixBase<D4>&>(G_out);
+  WorldWorkspace<S>& w = d.world;
+  const int nb = int(m.bodies.size());
+  const Vec3<S> a0 = -m.gravity.cast<S>();
+  for (int i = 0; i < nb; ++i) {
+    const Body& b = m.bodies[i];
+    const int k = b.joint.q_index;
+    const Vec6<S> vJ = w.S[i] * qd(k);
+    if (b.parent < 0) {
+      w.v[i] = vJ;
+      w.a[i] = w.S[i] * qdd(k);
+    } else {
+      w.v[i] = w.v[b.parent] + vJ;
+      w.a[i] = w.a[b.parent] + w.S[i] * qdd(k) + world::crossM<S>(w.v[i], vJ);
+    }
+    if (w.massive[i]) {
+      const Vec6<S> Iv = world::inertiaTimes<S>(b.mass, w.h[i], w.I[i], w.v[i]);
+      w.f[i] = world::inertiaTimes<S>(b.mass, w.h[i], w.I[i], w.a[i]) + world::crossF<S>(w.v[i], Iv);
+      w.f2[i].template head<3>() = w.h[i].cross(a0);
+      w.f2[i].template tail<3>() = b.mass * a0;
+    } else {
+      w.f[i].setZero();
+      w.f2[i].setZero();
+    }
+  }
+  for (int i = nb - 1; i >= 0; --i) {
+    const Body& b = m.bodies[i];
+    const int k = b.joint.q_index;
+    bias(k) = w.S[i].dot(w.f[i]);
+    G(k) = w.S[i].dot(w.f2[i]);
+    if (b.parent >= 0 && w.sub_massive[i]) {
+      w.f[b.parent] += w.f[i];
+      w.f2[b.parent] += w.f2[i];
+    }
+  }
+}
+
+/// Input matrix B(q) of eq 8 into d.B (after worldKinematics), as inputMatrix.
+template <class S>
+const MatX<S>& worldInputMatrix(const Model& m, Data<S>& d) {
+  const WorldWorkspace<S>& w = d.world;
+  d.B.setZero();
+  const int na = int(m.actuators.size());
+  for (int k = 0; k < na; ++k) d.B(m.actuators[k].q_index, k) = S(1);
+  for (std::size_t t = 0; t < m.thrusters.size(); ++t) {
+    const Thruster& th = m.thrusters[t];
+    const int bi = th.at.body;
+    const Vec3<S> x = d.R[bi] * th.at.point.cast<S>() + d.p[bi] - w.o;
+    const Vec3<S> dir = d.R[bi] * th.direction.cast<S>();
+    const Vec3<S> n = x.cross(dir);  // moment of a unit thrust about o
+    const int col = na + int(t);
+    for (int j = bi; j >= 0; j = m.bodies[j].parent)
+      d.B(m.bodies[j].joint.q_index, col) = w.S[j].template head<3>().dot(n) + w.S[j].template tail<3>().dot(dir);
+  }
+  return d.B;
+}
+
+}  // namespace primer

@@ -1,0 +1,145 @@
+// The control tick does not allocate: controller and workspace are built outside, then
+// controlTick runs repeatedly on realistic states (bench/bench_setup.hpp: every phase of the step,
+// tracking errors, deformations, good and low-friction ground) for the VLIP and both bipeds with
+// heap allocation forbidden. Two independent detectors:
+//   - Eigen's EIGEN_RUNTIME_NO_MALLOC check (any Eigen heap allocation asserts; the assertion is
+//     turned into an exception below so the test reports where it happened), and
+//   - a replaced global operator new that counts allocations while the tick runs (std::vector
+//     growth, std::function, std::string, ...).
+// Asserts stay active in Release: NDEBUG is undefined before any include.
+#undef NDEBUG
+#define EIGEN_RUNTIME_NO_MALLOC
+#include <cstdlib>
+#include <new>
+#include <stdexcept>
+
+namespace {
+struct EigenAssertion : std::logic_error {
+  using std::logic_error::logic_error;
+};
+}  // namespace
+#define eigen_assert(x)                                                                     \
+  do {                                                                                      \
+    if (!(x)) throw EigenAssertion("Eigen assertion failed: " #x " (" __FILE__ ":" EIGEN_NM_STR(__LINE__) ")"); \
+  } while (false)
+#define EIGEN_NM_STR2(x) #x
+#define EIGEN_NM_STR(x) EIGEN_NM_STR2(x)
+
+#include <catch2/catch.hpp>
+
+#include <atomic>
+
+#include "bench_setup.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+// PRIMER_NO_MALLOC_TRAP=1: stop at the first counted allocation (run under gdb for its stack).
+const bool g_trap = std::getenv("PRIMER_NO_MALLOC_TRAP") != nullptr;
+void counted() {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (g_trap) __builtin_trap();
+}
+}  // namespace
+
+// The replacements pair malloc with free by design; GCC's -Wmismatched-new-delete cannot see that
+// operator new is replaced too.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) counted();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) counted();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace {
+
+/// Forbids heap allocation (Eigen's check and the operator-new counter) for its lifetime.
+struct NoMalloc {
+  NoMalloc() {
+    g_allocations = 0;
+    Eigen::internal::set_is_malloc_allowed(false);
+    g_counting = true;
+  }
+  ~NoMalloc() {
+    g_counting = false;
+    Eigen::internal::set_is_malloc_allowed(true);
+  }
+};
+
+void checkTicks(const std::string& name) {
+  using namespace primer;
+  INFO(name);
+  const primer_bench::Setup s = primer_bench::makeSetup(name, 24);
+  PrimedControllerData d(s.c());
+  int ok = 0, infeasible = 0;
+  // Warm-up outside the guard: nothing in the tick may rely on it, but a failure here is a
+  // controller problem, not an allocation.
+  for (std::size_t k = 0; k < s.states.size(); ++k) {
+    const auto& t = primer_bench::prepare(s, d, k);
+    const Status st = controlTick(s.c(), d, t.q, t.dq, s.control_dt);
+    REQUIRE((st == Status::Ok || st == Status::Infeasible));
+  }
+  for (int rep = 0; rep < 3; ++rep)
+    for (std::size_t k = 0; k < s.states.size(); ++k) {
+      const auto& t = primer_bench::prepare(s, d, k);
+      Status st = Status::Ok;
+      long allocations = 0;
+      std::string eigen_error;
+      {
+        NoMalloc guard;
+        try {
+          st = controlTick(s.c(), d, t.q, t.dq, s.control_dt);
+          st = controlTick(s.c(), d, t.q, t.dq, s.control_dt);  // and with the updated σ
+        } catch (const EigenAssertion& e) {
+          eigen_error = e.what();
+        }
+        allocations = g_allocations;
+      }
+      INFO("state " << k << ", repetition " << rep);
+      REQUIRE(eigen_error == "");
+      REQUIRE(allocations == 0);
+      ok += st == Status::Ok;
+      infeasible += st == Status::Infeasible;
+    }
+  CHECK(ok + infeasible == 3 * int(s.states.size()));
+  CHECK(ok > 0);
+}
+
+}  // namespace
+
+TEST_CASE("The detectors work: an Eigen allocation and an operator new are caught", "[no_malloc]") {
+  std::string eigen_error;
+  long allocations = 0;
+  {
+    NoMalloc guard;
+    try {
+      Eigen::VectorXd v(100);
+      v.setZero();
+    } catch (const EigenAssertion& e) {
+      eigen_error = e.what();
+    }
+  }
+  {
+    NoMalloc guard;
+    int* volatile p = new int(3);
+    delete p;
+    allocations = g_allocations;
+  }
+  CHECK(!eigen_error.empty());
+  CHECK(allocations == 1);
+}
+
+TEST_CASE("controlTick does not allocate: VLIP", "[no_malloc]") { checkTicks("vlip"); }
+TEST_CASE("controlTick does not allocate: three-link biped", "[no_malloc]") { checkTicks("three_link"); }
+TEST_CASE("controlTick does not allocate: five-link biped", "[no_malloc]") { checkTicks("five_link"); }

@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# Builds primer_bench (Release, -DPRIMER_BUILD_BENCH=ON; packages from tools/setup.sh), runs it and
+# prints Markdown tables (docs/benchmarks.md holds the latest):
+#   1. every micro-benchmark: stage, model, median CPU ns over the repetitions, ratio to the primer
+#      tick (BM_Tick_<model>) of the same model;
+#   2. the scenarios (one run each): violation fraction, largest violation, RMS deviation from the
+#      target gait, the governor's median time per tick and its ratio to the primer's.
+# Usage:
+#   tools/bench.sh                 all benchmarks (micro: 5 repetitions)
+#   tools/bench.sh --quick         micro-benchmarks with 3 repetitions, scenarios without NMPC
+#   tools/bench.sh --no-scenarios  micro-benchmarks only
+#   tools/bench.sh -- ARGS         extra arguments for both primer_bench runs
+# Build directory: $PRIMER_BENCH_DIR (default build-bench/); JSON results in it (micro.json,
+# scenarios.json); CPU model and core count printed first.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+
+reps=5
+scenarios=1
+scen_filter='BM_(Scenario|ClosedLoop|Example)_'
+extra=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --quick) reps=3; scen_filter='BM_(Scenario_(Tick|ScalarRG|ScalarRGRecover|Optim_SLSQP|Unprimed)|ClosedLoop|Example)_' ;;
+    --no-scenarios) scenarios=0 ;;
+    --) shift; extra=("$@"); break ;;
+    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) primer_log "unknown argument '$1' (try --help)"; exit 2 ;;
+  esac
+  shift
+done
+
+command -v python3 >/dev/null 2>&1 || PRIMER_PACKAGES+=(python3)  # formats the tables
+primer_install_packages
+dir="${PRIMER_BENCH_DIR:-$PRIMER_ROOT/build-bench}"
+primer_log "build: $dir (Release, primer_bench)"
+cmake -S "$PRIMER_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release -DPRIMER_BUILD_BENCH=ON >/dev/null
+cmake --build "$dir" -j"$(nproc)" --target primer_bench
+bench="$dir/bench/primer_bench"
+
+model="$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)"
+echo "Machine: ${model:-unknown CPU}, $(nproc) cores; $(date -u +%Y-%m-%d)"
+echo
+
+primer_log "micro-benchmarks ($reps repetitions)"
+"$bench" --benchmark_filter='-Scenario_|ClosedLoop_|Example_' --benchmark_repetitions="$reps" \
+  --benchmark_report_aggregates_only=true --benchmark_out="$dir/micro.json" --benchmark_out_format=json \
+  "${extra[@]+"${extra[@]}"}" >/dev/null
+if [ "$scenarios" -eq 1 ]; then
+  primer_log "scenarios (one run each)"
+  "$bench" --benchmark_filter="$scen_filter" --benchmark_out="$dir/scenarios.json" \
+    --benchmark_out_format=json "${extra[@]+"${extra[@]}"}" >/dev/null
+fi
+
+python3 - "$dir/micro.json" "$([ "$scenarios" -eq 1 ] && echo "$dir/scenarios.json")" <<'PY'
+import json, re, sys
+
+MODELS = ("three_link", "five_link", "vlip")
+
+def split(name):
+    name = re.sub(r"/.*$", "", name)
+    for m in MODELS:
+        if name.endswith("_" + m):
+            return name[3:-len(m) - 1], m
+    return name[3:], ""
+
+micro = json.load(open(sys.argv[1]))["benchmarks"]
+rows = {}
+for b in micro:
+    if b.get("aggregate_name", "median") != "median" or b.get("error_occurred"):
+        continue
+    stage, model = split(b.get("run_name", b["name"]))
+    scale = {"ns": 1, "us": 1e3, "ms": 1e6, "s": 1e9}[b.get("time_unit", "ns")]
+    rows[(stage, model)] = b["cpu_time"] * scale
+tick = {m: rows.get(("Tick", m)) for m in MODELS}
+print("| stage | model | median ns | ratio to primer tick |")
+print("|---|---|---:|---:|")
+order = {m: i for i, m in enumerate(("vlip", "three_link", "five_link"))}
+for (stage, model), ns in sorted(rows.items(), key=lambda kv: (order.get(kv[0][1], 9), kv[0][0])):
+    t = tick.get(model)
+    ratio = f"{ns / t:.3g}" if t else ""
+    print(f"| {stage} | {model} | {ns:.0f} | {ratio} |")
+
+if len(sys.argv) > 2 and sys.argv[2]:
+    scen = json.load(open(sys.argv[2]))["benchmarks"]
+    print()
+    print("| scenario | model | violation fraction | max violation | RMS deviation | governor median ns | "
+          "ratio to primer | sim s / wall s |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|")
+    srows = []
+    for b in scen:
+        stage, model = split(b["name"])
+        srows.append((stage, model, b))
+    prim = {m: b.get("gov_median_ns") for s, m, b in srows if s == "Scenario_Tick"}
+    for stage, model, b in sorted(srows, key=lambda r: (order.get(r[1], 9), r[0])):
+        if b.get("error_occurred"):
+            print(f"| {stage} | {model} | error: {b.get('error_message', '')} | | | | | |")
+            continue
+        g = b.get("gov_median_ns")
+        p = prim.get(model)
+        ratio = f"{g / p:.3g}" if g and p else ""
+        def f(key, fmt):
+            v = b.get(key)
+            return format(v, fmt) if v is not None else ""
+        print(f"| {stage} | {model} | {f('violation_fraction', '.4f')} | {f('max_violation', '.4g')} | "
+              f"{f('rms_deviation', '.4g')} | {f('gov_median_ns', '.0f')} | {ratio} | {f('sim_s_per_wall_s', '.3g')} |")
+PY
