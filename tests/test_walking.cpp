@@ -207,6 +207,7 @@ TEST_CASE("Scaling deformation w q_n in the phase can make eq 5 vanish (Section 
       Eigen::VectorXd nu_out = ws.nu, nu_n = Eigen::VectorXd::Zero(m.nq);
       nu_out(m.qn) = 0;
       nu_n(m.qn) = ws.nu(m.qn) * vc.phase(m.qn);
+      massMatrix(m, ws.model, ws.q);  // restrictionDynamics does not compute D
       const Eigen::MatrixXd Dpp = ws.model.D(P, P);
       const double A = ws.bstar.dot(Dpp * nu_out(P)), B = ws.bstar.dot(Dpp * nu_n(P));
       REQUIRE(std::abs(A) > 1e-6);

@@ -22,6 +22,27 @@ struct BinomialTable {
   }
 };
 inline constexpr BinomialTable kBinomials{};
+
+/// Σ_k of the three Bernstein sums of bezier() for N outputs (coefficients column-major in a).
+template <int N, class S, class DB, class DDB, class DDDB>
+void bezierSums(const double* a, int M, const S* B0, const S* B1, const S* B2, double d1, double d2, DB& b,
+                DDB& db, DDDB& ddb) {
+  S acc0[N], acc1[N], acc2[N];
+  for (int i = 0; i < N; ++i) acc0[i] = acc1[i] = acc2[i] = S(0);
+  for (int k = 0; k <= M; ++k) {
+    const double* c0 = a + k * N;
+    for (int i = 0; i < N; ++i) acc0[i] += c0[i] * B0[k];
+    if (k < M)
+      for (int i = 0; i < N; ++i) acc1[i] += (c0[N + i] - c0[i]) * B1[k];
+    if (k + 2 <= M)
+      for (int i = 0; i < N; ++i) acc2[i] += (c0[2 * N + i] - 2 * c0[N + i] + c0[i]) * B2[k];
+  }
+  for (int i = 0; i < N; ++i) {
+    b(i) = acc0[i];
+    db(i) = d1 * acc1[i];
+    ddb(i) = d2 * acc2[i];
+  }
+}
 }  // namespace detail
 
 /// Evaluates b(s), db/ds and d²b/ds² for every row of `alpha` (no allocation for Scalar=double
@@ -67,6 +88,16 @@ void bezier(const Eigen::MatrixXd& alpha, const S& s, const Eigen::MatrixBase<DB
   for (int k = 1; k <= L + 1; ++k) B0[k] = one_s * B1[k] + s * B1[k - 1];
   B0[M] = s * B1[L + 1];
   const double d1 = M, d2 = double(M) * (M - 1);
+  // Column by column (contiguous coefficients) with a compile-time row count for the usual sizes.
+  switch (n) {
+    case 1: return detail::bezierSums<1>(a, M, B0, B1, B2, d1, d2, b, db, ddb);
+    case 2: return detail::bezierSums<2>(a, M, B0, B1, B2, d1, d2, b, db, ddb);
+    case 3: return detail::bezierSums<3>(a, M, B0, B1, B2, d1, d2, b, db, ddb);
+    case 4: return detail::bezierSums<4>(a, M, B0, B1, B2, d1, d2, b, db, ddb);
+    case 5: return detail::bezierSums<5>(a, M, B0, B1, B2, d1, d2, b, db, ddb);
+    case 6: return detail::bezierSums<6>(a, M, B0, B1, B2, d1, d2, b, db, ddb);
+    default: break;
+  }
   for (int i = 0; i < n; ++i) {
     S v0 = a[i] * B0[0], v1 = (a[i + n] - a[i]) * B1[0], v2 = (a[i + 2 * n] - 2 * a[i + n] + a[i]) * B2[0];
     for (int k = 1; k <= M; ++k) v0 += a[i + k * n] * B0[k];

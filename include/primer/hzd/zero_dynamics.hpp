@@ -90,6 +90,10 @@ void manifoldState(const Model& m, const VirtualConstraints& vc, HzdData& ws, do
 /// (ws.u, with the free inputs from u_free) and GRF (ws.F). Returns LostTransversality when α
 /// vanishes (|α| below alpha_tol), SingularDecoupling when the control columns lose rank,
 /// NonFiniteInput for a NaN/Inf in (θ, θ̇), σ, u_free, the gait or the model (never NaN).
+/// The hot path of the primer (its prediction calls it (1 + n_out) × horizon_points times a tick):
+/// one world-coordinates kinematics pass and one three-fold inverse-dynamics pass, no mass matrix
+/// (ws.model.D is not computed here; call massMatrix for it); after the call ws.model holds B, G,
+/// tau (the left side of eq 1 on the manifold), R and p at ws.q.
 template <class D1, class D2>
 Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                            HzdData& ws, double theta, double dtheta,
@@ -104,11 +108,13 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
   // (Sums: a NaN or Inf entry makes the sum non-finite; cheaper than testing every entry.)
   if (!std::isfinite(ws.q.sum() + ws.nu.sum() + ws.dnu.sum())) return Status::NonFiniteInput;
   Data<double>& d = ws.model;
-  // One kinematics pass serves D, B, the bias and the gravity terms (world_dynamics.hpp).
+  // One kinematics pass serves B and the three inverse dynamics (world_dynamics.hpp):
+  // D ν (q̇ = 0, q̈ = ν), D ν' + C(q, ν) ν (q̇ = ν, q̈ = ν', no gravity, eq 10) and G.
   worldKinematics(m, d, ws.q);
-  worldMassMatrix(m, d);
   worldInputMatrix(m, d);
-  if (!std::isfinite(d.D.sum() + d.B.sum())) return Status::NonFiniteInput;  // a model parameter
+  worldRestrictionTerms(m, d, ws.nu, ws.dnu, ws.Dnu, ws.bias, d.G);
+  if (!std::isfinite(ws.Dnu.sum() + ws.bias.sum() + d.G.sum() + d.B.sum()))
+    return Status::NonFiniteInput;  // a model parameter
   const auto& P = d.pinned;
   const int np = int(P.size()), n = vc.size(), nq = m.nq, nu = m.nu();
   // B*: projection of e_qn onto the left null space of the control columns, normalised:
@@ -134,14 +140,7 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
   const double nb = std::sqrt(nb2);
   if (!(nb > 1e-12)) return Status::SingularDecoupling;
   ws.bstar /= nb;
-  // D ν (ν vanishes on p_1, so its pinned rows are D(P, P) ν(P)): α = B* D ν (eq 5).
-  for (int r = 0; r < nq; ++r) {
-    double v = 0;
-    for (int c = 0; c < nq; ++c) v += d.D(r, c) * ws.nu(c);
-    ws.Dnu(r) = v;
-  }
-  // β_1 = B*(D ν' + C(q, ν) ν) (eq 10): inverse dynamics at q̇ = ν, q̈ = ν', no gravity; β_2 = B* G.
-  worldBiasAndGravity(m, d, ws.nu, ws.dnu, ws.bias, d.G);
+  // α = B* D ν (eq 5), β_1 = B*(D ν' + C(q, ν) ν), β_2 = B* G (eq 10), over the pinned rows.
   ws.u = u_free;
   for (int k : g.control_inputs) ws.u(k) = 0.0;
   const auto Bu = [&](Eigen::VectorXd& out) {  // out = B u (generalised forces of the inputs)

@@ -18,7 +18,7 @@ struct WorldWorkspace {
   std::vector<Vec3<T>> h, hc;   ///< first mass moment m (c − o): body, composite
   std::vector<Mat3<T>> I, Ic;   ///< rotational inertia about o, world axes: body, composite
   std::vector<double> mc;       ///< composite mass (constant)
-  std::vector<Vec6<T>> v, a, f, f2;
+  std::vector<Vec6<T>> v, a, f, f2, f3;
   std::vector<Eigen::Matrix3d> K, K2;  ///< skew(axis) and its square (revolute joints)
   /// Per body: has mass; has rotational inertia about its COM; has mass at or below it; the
   /// joint's pre/post factors have a rotation / a translation; X_parent_body never rotates.
@@ -35,6 +35,7 @@ struct WorldWorkspace {
     a = v;
     f = v;
     f2 = v;
+    f3 = v;
     mc.assign(nb, 0.0);
     K.assign(nb, Eigen::Matrix3d::Zero());
     K2 = K;

@@ -221,15 +221,17 @@ void worldGravity(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& G_out
   }
 }
 
-/// The two inverse dynamics of the restriction dynamics in one pass (after worldKinematics):
-/// bias = D(q) qdd + C(q, qd) qd without gravity (eq 10's D ν' + C(q, ν) ν for qd = ν, qdd = ν')
-/// and the gravity vector G(q).
-template <class S, class D1, class D2, class D3, class D4>
-void worldBiasAndGravity(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd,
-                         const Eigen::MatrixBase<D2>& qdd, const Eigen::MatrixBase<D3>& bias_out,
-                         const Eigen::MatrixBase<D4>& G_out) {
-  auto& bias = const_cast<Eigen::MatrixBase<D3>&>(bias_out);
-  auto& G = const_cast<Eigen::MatrixBase<D4>&>(G_out);
+/// The three inverse dynamics of the restriction dynamics in one pass (after worldKinematics):
+///   Dqd  = D(q) qd                                  (inverse dynamics at q̇ = 0, q̈ = qd, no gravity),
+///   bias = D(q) qdd + C(q, qd) qd without gravity   (eq 10's D ν' + C(q, ν) ν for qd = ν, qdd = ν'),
+///   G    = G(q).
+template <class S, class D1, class D2, class D3, class D4, class D5>
+void worldRestrictionTerms(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd,
+                           const Eigen::MatrixBase<D2>& qdd, const Eigen::MatrixBase<D3>& Dqd_out,
+                           const Eigen::MatrixBase<D4>& bias_out, const Eigen::MatrixBase<D5>& G_out) {
+  auto& Dqd = const_cast<Eigen::MatrixBase<D3>&>(Dqd_out);
+  auto& bias = const_cast<Eigen::MatrixBase<D4>&>(bias_out);
+  auto& G = const_cast<Eigen::MatrixBase<D5>&>(G_out);
   WorldWorkspace<S>& w = d.world;
   const int nb = int(m.bodies.size());
   const Vec3<S> a0 = -m.gravity.cast<S>();
@@ -247,21 +249,25 @@ void worldBiasAndGravity(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>
     if (w.massive[i]) {
       const Vec6<S> Iv = world::inertiaTimes<S>(b.mass, w.h[i], w.I[i], w.v[i]);
       w.f[i] = world::inertiaTimes<S>(b.mass, w.h[i], w.I[i], w.a[i]) + world::crossF<S>(w.v[i], Iv);
+      w.f3[i] = Iv;  // D qd: the inertia times the acceleration field qd (= the velocity field)
       w.f2[i].template head<3>() = w.h[i].cross(a0);
       w.f2[i].template tail<3>() = b.mass * a0;
     } else {
       w.f[i].setZero();
       w.f2[i].setZero();
+      w.f3[i].setZero();
     }
   }
   for (int i = nb - 1; i >= 0; --i) {
     const Body& b = m.bodies[i];
     const int k = b.joint.q_index;
+    Dqd(k) = w.S[i].dot(w.f3[i]);
     bias(k) = w.S[i].dot(w.f[i]);
     G(k) = w.S[i].dot(w.f2[i]);
     if (b.parent >= 0 && w.sub_massive[i]) {
       w.f[b.parent] += w.f[i];
       w.f2[b.parent] += w.f2[i];
+      w.f3[b.parent] += w.f3[i];
     }
   }
 }
