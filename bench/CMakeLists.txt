@@ -13,3 +13,13 @@ target_include_directories(primer_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PR
 target_include_directories(primer_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${PRIMER_BENCH_NLOPT_INCLUDE})
 target_link_libraries(primer_bench PRIVATE primer::primer primer_warnings benchmark::benchmark
                                            ${orocos_kdl_LIBRARIES} ${PRIMER_BENCH_NLOPT_LIBRARY})
+
+# With the tests on, a smoke run of the micro-benchmarks (a few iterations each; the slow
+# scenario, closed-loop and NMPC benchmarks excluded), so that a benchmark that errors or crashes
+# fails ctest in a bench-enabled build. Timings come from tools/bench.sh, not from this.
+if(PRIMER_BUILD_TESTS)
+  add_test(NAME bench_smoke COMMAND primer_bench "--benchmark_filter=-Scenario_|ClosedLoop_|Example_|NMPC"
+                                    --benchmark_min_time=0.001)
+  # Google Benchmark exits 0 after SkipWithError; its console line says "ERROR OCCURRED".
+  set_tests_properties(bench_smoke PROPERTIES FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")
+endif()
