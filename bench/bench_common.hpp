@@ -33,6 +33,27 @@ inline benchmark::internal::Benchmark* add(const std::string& stage, const std::
                                       [model, fn](benchmark::State& st) { fn(st, cachedSetup(model)); });
 }
 
+/// controlTick of c (the setup's controller, or a copy with another governor) on the setup's
+/// states, cycling; counter infeasible_fraction. Stops with an error on any other fault.
+inline void tickLoop(benchmark::State& st, const Setup& s, primer::PrimedController& c) {
+  primer::PrimedControllerData d(c);
+  std::size_t k = 0;
+  long infeasible = 0, n = 0;
+  for (auto _ : st) {
+    const TickState& t = prepare(s, c, d, k);
+    const primer::Status r = primer::controlTick(c, d, t.q, t.dq, s.control_dt);
+    benchmark::DoNotOptimize(d.ctrl.u.data());
+    infeasible += r == primer::Status::Infeasible;
+    if (r != primer::Status::Ok && r != primer::Status::Infeasible) {
+      st.SkipWithError(primer::toString(r));
+      break;
+    }
+    ++n;
+    if (++k == s.states.size()) k = 0;
+  }
+  st.counters["infeasible_fraction"] = n ? double(infeasible) / n : 0.0;
+}
+
 void registerDynamics();     // bench_dynamics.cpp: D, H, B, stance dynamics, KDL
 void registerTicks();        // bench_tick.cpp: control tick, RK4 step, closed loop, examples
 void registerComparators();  // bench_comparators.cpp: scalar RG, NLopt filters, scenarios

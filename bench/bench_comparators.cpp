@@ -40,25 +40,7 @@ std::vector<Comparator> comparators() {
 void comparatorTick(benchmark::State& st, Setup& s, const GovernorFactory& factory) {
   PrimedController c = s.c();  // a copy with the override; the setup's controller stays the primer's
   c.governor_override = factory(c);
-  PrimedControllerData d(c);
-  std::size_t k = 0;
-  long infeasible = 0, n = 0;
-  for (auto _ : st) {
-    const TickState& t = s.states[k];
-    c.governor.constraints.setFriction(t.mu);
-    d.primer.sigma = t.sigma;
-    d.primer.sigma_rate.setZero();
-    const Status r = controlTick(c, d, t.q, t.dq, s.control_dt);
-    benchmark::DoNotOptimize(d.ctrl.u.data());
-    infeasible += r == Status::Infeasible;
-    if (r != Status::Ok && r != Status::Infeasible) {
-      st.SkipWithError(toString(r));
-      break;
-    }
-    ++n;
-    if (++k == s.states.size()) k = 0;
-  }
-  st.counters["infeasible_fraction"] = n ? double(infeasible) / n : 0.0;
+  tickLoop(st, s, c);
 }
 
 void report(benchmark::State& st, const ScenarioOutcome& o) {

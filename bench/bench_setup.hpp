@@ -158,9 +158,10 @@ inline Setup makeSetup(const std::string& name, int states = 64) {
 }
 
 /// Applies state k to the controller (friction) and the data (σ); returns the state.
-inline const TickState& prepare(const Setup& s, primer::PrimedControllerData& d, std::size_t k) {
+inline const TickState& prepare(const Setup& s, primer::PrimedController& c, primer::PrimedControllerData& d,
+                                std::size_t k) {
   const TickState& t = s.states[k % s.states.size()];
-  s.c().governor.constraints.setFriction(t.mu);
+  c.governor.constraints.setFriction(t.mu);
   d.primer.sigma = t.sigma;
   d.primer.sigma_rate.setZero();
   return t;

@@ -11,6 +11,7 @@
 //   BM_Example_<model>              the shipped example's primed scenario end to end (vlip_primer,
 //                                   five_link_primer), same counter.
 #include <chrono>
+#include <utility>
 
 #include "bench_common.hpp"
 
@@ -21,24 +22,7 @@ namespace {
 
 using namespace primer;
 
-void tick(benchmark::State& st, Setup& s) {
-  PrimedControllerData d(s.c());
-  std::size_t k = 0;
-  long infeasible = 0, n = 0;
-  for (auto _ : st) {
-    const TickState& t = prepare(s, d, k);
-    const Status r = controlTick(s.c(), d, t.q, t.dq, s.control_dt);
-    benchmark::DoNotOptimize(d.ctrl.u.data());
-    infeasible += r == Status::Infeasible;
-    if (r != Status::Ok && r != Status::Infeasible) {
-      st.SkipWithError(toString(r));
-      break;
-    }
-    ++n;
-    if (++k == s.states.size()) k = 0;
-  }
-  st.counters["infeasible_fraction"] = n ? double(infeasible) / n : 0.0;
-}
+void tick(benchmark::State& st, Setup& s) { tickLoop(st, s, s.c()); }
 
 void restrictionDynamicsBench(benchmark::State& st, Setup& s) {
   const PrimedController& c = s.c();
@@ -76,7 +60,7 @@ void simStep(benchmark::State& st, Setup& s) {
   auto flow = [&loop](double t, const Eigen::VectorXd& xx, Eigen::VectorXd& dx) { loop.flow(t, xx, dx); };
   std::size_t k = 0;
   for (auto _ : st) {
-    const TickState& t = prepare(s, loop.d, k);
+    const TickState& t = prepare(s, s.c(), loop.d, k);
     x << t.q, t.dq;
     rk.step(flow, 0.0, x, s.control_dt);
     benchmark::DoNotOptimize(loop.guard(s.control_dt, x));
@@ -108,34 +92,35 @@ void closedLoop(benchmark::State& st, Setup& s) {
   }
 }
 
-void exampleVlip(benchmark::State& st, Setup&) {
-  const vlip_scenario::Config cfg;
-  double wall = 0, simulated = 0;
-  vlip_scenario::Summary sum;
+/// One shipped example scenario end to end per iteration; run() returns its summary and the
+/// simulated time.
+template <class Run>
+void example(benchmark::State& st, Run run) {
+  double wall = 0, simulated = 0, violation_fraction = 0;
   for (auto _ : st) {
     const auto t0 = std::chrono::steady_clock::now();
-    sum = vlip_scenario::run(true, cfg, false).summary;
+    const auto [sum, t_sim] = run();
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    simulated += cfg.t_end;
+    simulated += t_sim;
+    violation_fraction = sum.violationFraction();
     if (sum.status != Status::Ok) st.SkipWithError(sum.message.c_str());
   }
   st.counters["sim_s_per_wall_s"] = wall > 0 ? simulated / wall : 0.0;
-  st.counters["violation_fraction"] = sum.violationFraction();
+  st.counters["violation_fraction"] = violation_fraction;
+}
+
+void exampleVlip(benchmark::State& st, Setup&) {
+  example(st, [] {
+    const vlip_scenario::Config cfg;
+    return std::make_pair(vlip_scenario::run(true, cfg, false).summary, cfg.t_end);
+  });
 }
 
 void exampleFiveLink(benchmark::State& st, Setup&) {
-  const five_link_scenario::Config cfg;
-  double wall = 0, simulated = 0;
-  five_link_scenario::Summary sum;
-  for (auto _ : st) {
-    const auto t0 = std::chrono::steady_clock::now();
-    sum = five_link_scenario::run(cfg, false).summary;
-    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    simulated += sum.t_final;
-    if (sum.status != Status::Ok) st.SkipWithError(sum.message.c_str());
-  }
-  st.counters["sim_s_per_wall_s"] = wall > 0 ? simulated / wall : 0.0;
-  st.counters["violation_fraction"] = sum.violationFraction();
+  example(st, [] {
+    const five_link_scenario::Summary sum = five_link_scenario::run({}, false).summary;
+    return std::make_pair(sum, sum.t_final);
+  });
 }
 
 }  // namespace

@@ -86,13 +86,13 @@ void checkTicks(const std::string& name) {
   // Warm-up outside the guard: nothing in the tick may rely on it, but a failure here is a
   // controller problem, not an allocation.
   for (std::size_t k = 0; k < s.states.size(); ++k) {
-    const auto& t = primer_bench::prepare(s, d, k);
+    const auto& t = primer_bench::prepare(s, s.c(), d, k);
     const Status st = controlTick(s.c(), d, t.q, t.dq, s.control_dt);
     REQUIRE((st == Status::Ok || st == Status::Infeasible));
   }
   for (int rep = 0; rep < 3; ++rep)
     for (std::size_t k = 0; k < s.states.size(); ++k) {
-      const auto& t = primer_bench::prepare(s, d, k);
+      const auto& t = primer_bench::prepare(s, s.c(), d, k);
       Status st = Status::Ok;
       long allocations = 0;
       std::string eigen_error;
