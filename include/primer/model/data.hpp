@@ -1,6 +1,8 @@
 #pragma once
 // Preallocated workspace for the algorithms (Pinocchio-style Data): one per thread, sized once
-// from a Model, so that the control tick never allocates for Scalar = double.
+// from a Model, so that the control tick never allocates for Scalar = double. A Data also caches
+// what does not change with the state (which bodies carry mass, composite masses, joint axes):
+// edit a Model first, then build its Data.
 #include <vector>
 
 #include <Eigen/Cholesky>
