@@ -1,6 +1,8 @@
 // The control tick and the closed loop, per model:
 //   BM_Tick_<model>                 controlTick (thruster window + IO-linearising law + primer
 //                                   update) on the setup's states (bench_setup.hpp), cycling;
+//   BM_TickRoundRobin_<model>       the same with one sensitivity column per tick
+//                                   (PrimerParams::sensitivity_outputs = 1);
 //   BM_RestrictionDynamics_<model>  one evaluation of eqs 9-10 with the manifold's inputs and GRF
 //                                   (the primer's inner loop: (1 + n_out) × horizon_points a tick);
 //   BM_IOControl_<model>            the IO-linearising law alone (stance dynamics included);
@@ -23,6 +25,13 @@ namespace {
 using namespace primer;
 
 void tick(benchmark::State& st, Setup& s) { tickLoop(st, s, s.c()); }
+
+/// The tick with one sensitivity column per tick (PrimerParams::sensitivity_outputs = 1).
+void tickRoundRobin(benchmark::State& st, Setup& s) {
+  PrimedController c = s.c();
+  c.governor.params.sensitivity_outputs = 1;
+  tickLoop(st, s, c);
+}
 
 void restrictionDynamicsBench(benchmark::State& st, Setup& s) {
   const PrimedController& c = s.c();
@@ -128,6 +137,7 @@ void exampleFiveLink(benchmark::State& st, Setup&) {
 void registerTicks() {
   for (const std::string& name : modelNames()) {
     add("Tick", name, tick);
+    add("TickRoundRobin", name, tickRoundRobin);
     add("RestrictionDynamics", name, restrictionDynamicsBench);
     add("IOControl", name, ioControl);
     add("SimStep", name, simStep);

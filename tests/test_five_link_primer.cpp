@@ -85,6 +85,19 @@ TEST_CASE("Five-link scenario: primed stays feasible and walks, unprimed violate
   }
 }
 
+TEST_CASE("Five-link scenario with round-robin sensitivities (one column per tick)", "[primer][five_link]") {
+  Config cfg;
+  cfg.params.sensitivity_outputs = 1;
+  const Result primed = five_link_scenario::run(cfg, false);
+  const auto& P = primed.summary;
+  REQUIRE(P.status == Status::Ok);
+  INFO("primed " << P.violationFraction() << " longest episode " << P.longest_episode << " s, steps " << P.steps);
+  CHECK(P.violationFraction() <= 0.01);
+  CHECK(P.longest_episode <= 0.050);
+  CHECK(P.t_final == Approx(cfg.t_end));
+  CHECK(P.steps >= int(cfg.t_end / 0.6));
+}
+
 TEST_CASE("Five-link: a target gait that is feasible keeps σ = 0", "[primer][five_link]") {
   // μ = 0.7 everywhere, the knee bound above the target's 1.03 rad and the paper's 20 N minimum
   // normal force: the target is feasible and farther from every bound (in σ units, c / ‖∂c/∂σ‖)

@@ -89,10 +89,11 @@ struct NoMalloc {
   }
 };
 
-void checkTicks(const std::string& name) {
+void checkTicks(const std::string& name, int sensitivity_outputs = 0) {
   using namespace primer;
   INFO(name);
   const primer_bench::Setup s = primer_bench::makeSetup(name, 24);
+  s.c().governor.params.sensitivity_outputs = sensitivity_outputs;
   PrimedControllerData d(s.c());
   int ok = 0, infeasible = 0;
   // Warm-up outside the guard: nothing in the tick may rely on it, but a failure here is a
@@ -155,3 +156,6 @@ TEST_CASE("The detectors work: an Eigen allocation and an operator new are caugh
 TEST_CASE("controlTick does not allocate: VLIP", "[no_malloc]") { checkTicks("vlip"); }
 TEST_CASE("controlTick does not allocate: three-link biped", "[no_malloc]") { checkTicks("three_link"); }
 TEST_CASE("controlTick does not allocate: five-link biped", "[no_malloc]") { checkTicks("five_link"); }
+TEST_CASE("controlTick does not allocate: five-link biped, round-robin sensitivities", "[no_malloc]") {
+  checkTicks("five_link", 1);
+}

@@ -271,3 +271,65 @@ TEST_CASE("VLIP scenario of the paper: primed satisfies the constraints, unprime
   CHECK(primed.summary.steps >= int(cfg.t_end / 0.45));
   CHECK(primed.summary.samples >= long(cfg.t_end / cfg.control_dt) - 2);
 }
+
+TEST_CASE("Round-robin sensitivities: one column per tick, all after a step boundary", "[primer][governor]") {
+  const Model m = vlip();
+  vlip_scenario::Config cfg;
+  const VlipGait gait = designVlipGait(m, cfg.gait);
+  PrimedController exact = vlip_scenario::makeController(m, gait, cfg, true);
+  cfg.params.sensitivity_outputs = 1;
+  PrimedController rr = vlip_scenario::makeController(m, gait, cfg, true);
+  const VirtualConstraints& vc = gait.vc;
+  const int n = vc.size();
+  REQUIRE(n == 2);
+  const Eigen::Vector2d sigma0(0.02, -0.01);
+  auto state = [&](double s) {
+    HzdData ws(m, n);
+    ws.q.setZero();
+    double thd, slope;
+    exact.window.orbit.at(vc.theta_plus + s * vc.dtheta(), thd, slope);
+    manifoldState(m, vc, ws, vc.theta_plus + s * vc.dtheta(), thd, sigma0);
+    Eigen::VectorXd x(2 * m.nq);
+    x << ws.q, ws.dq;
+    return x;
+  };
+  auto tick = [&](const PrimedController& c, PrimedControllerData& d, const Eigen::VectorXd& x) {
+    d.primer.sigma = sigma0;
+    d.primer.sigma_rate.setZero();
+    const Status st = controlTick(c, d, x.head(m.nq), x.tail(m.nq), 1e-3);
+    REQUIRE((st == Status::Ok || st == Status::Infeasible));
+    return d.primer.dcds;
+  };
+  auto same = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, int col) {
+    return (a.col(col) - b.col(col)).norm() <= 1e-12 * (1.0 + b.col(col).norm());
+  };
+  const Eigen::VectorXd xa = state(0.2), xb = state(0.5);
+  PrimedControllerData de(exact), dr(rr);
+  const Eigen::MatrixXd exact_a = tick(exact, de, xa), exact_b = tick(exact, de, xb);
+  // The columns must depend on the state, or the test below could not fail.
+  REQUIRE((exact_a - exact_b).norm() > 1e-6 * exact_b.norm());
+  // First tick: no earlier columns, so all of them.
+  Eigen::MatrixXd g = tick(rr, dr, xa);
+  CHECK((same(g, exact_a, 0) && same(g, exact_a, 1)));
+  // Later in the same step: column 0 now, column 1 from the earlier tick; next tick column 1.
+  g = tick(rr, dr, xb);
+  CHECK(same(g, exact_b, 0));
+  CHECK(same(g, exact_a, 1));
+  CHECK_FALSE(same(g, exact_b, 1));
+  g = tick(rr, dr, xb);
+  CHECK((same(g, exact_b, 0) && same(g, exact_b, 1)));
+  // θ moved backwards (a new step): the kept columns belong to the old step, so all are redone.
+  g = tick(rr, dr, xa);
+  CHECK((same(g, exact_a, 0) && same(g, exact_a, 1)));
+}
+
+TEST_CASE("VLIP scenario with round-robin sensitivities (one column per tick)", "[primer][vlip]") {
+  vlip_scenario::Config cfg;
+  cfg.params.sensitivity_outputs = 1;
+  const auto primed = vlip_scenario::run(true, cfg, false);
+  REQUIRE(primed.summary.status == Status::Ok);
+  INFO("primed " << primed.summary.violationFraction() << " longest episode " << primed.summary.longest_episode);
+  CHECK(primed.summary.violationFraction() <= 0.01);
+  CHECK(primed.summary.longest_episode <= 0.050);
+  CHECK(primed.summary.steps >= int(cfg.t_end / 0.45));
+}

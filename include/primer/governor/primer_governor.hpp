@@ -40,6 +40,11 @@ struct PrimerParams {
       ///< output accelerations (and so the inputs) a moving deformation demands
   double impact_taper = 0.1;  ///< phase interval before the impact over which σ̇_max tapers to 0:
       ///< the deformed manifold is impact-invariant only if σ does not move through the impact
+  int sensitivity_outputs = 0;  ///< outputs whose sensitivity columns ∂c/∂σ_j are re-differentiated
+      ///< per tick, in turn (round-robin; the others keep their values from earlier ticks of the
+      ///< same step); 0: all of them every tick (exact). 1 makes a tick 2 predictions instead of
+      ///< 1 + n_out (docs/benchmarks.md); the first tick of a step and the tick after a fault
+      ///< always differentiate all
 };
 
 /// Immutable governor description: constraints, parameters and the Lyapunov matrix P.
@@ -108,6 +113,9 @@ struct PrimerData {
   Eigen::MatrixXd grad_v;      ///< ∂c/∂v at the current point
   Eigen::VectorXd c0, sig_tmp, rho, z, Pz, gz, Pgz, tmp_n;
   PrimerReport report;
+  bool dcds_valid = false;  ///< dcds holds every column from this step (sensitivity_outputs > 0)
+  int next_output = 0;      ///< the round-robin's next column
+  double last_theta = 0;    ///< θ of the last tick (a step boundary invalidates dcds)
 
   PrimerData(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov)
       : hzd(m, vc.size()), sigma(Eigen::VectorXd::Zero(vc.size())), sigma_rate(Eigen::VectorXd::Zero(vc.size())),
@@ -240,6 +248,12 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
   const int nC = gov.constraints.size(), n = vc.size();
   PrimerReport& rep = pd.report;
   rep = PrimerReport{};
+  // Columns kept from earlier ticks are only valid within the same step and after a good tick.
+  const double dir = vc.dtheta() > 0 ? 1.0 : -1.0;
+  if (dir * (ctrl.theta - pd.last_theta) < 0) pd.dcds_valid = false;
+  pd.last_theta = ctrl.theta;
+  const bool all_columns = P.sensitivity_outputs <= 0 || P.sensitivity_outputs >= n || !pd.dcds_valid;
+  pd.dcds_valid = false;  // until this tick completes
   if (!std::isfinite(dt)) {
     rep.status = Status::NonFiniteInput;
     rep.phase_at_fault = ctrl.theta;
@@ -257,9 +271,12 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
   // 2. Sensitivities dc_i/dσ of the predicted minima, by finite differences of the whole
   //    prediction: σ moves the steady state *and* the internal state's path along eq 9. Only the
   //    points up to the latest minimum are used, so the perturbed predictions stop there.
+  //    With sensitivity_outputs = k > 0, k columns per tick in turn (the rest from earlier ticks).
   int needed = 1;
   for (int i = 0; i < nC; ++i) needed = std::max(needed, pd.kmin[i] + 1);
-  for (int j = 0; j < n; ++j) {
+  const int columns = all_columns ? n : P.sensitivity_outputs;
+  for (int r = 0; r < columns; ++r) {
+    const int j = all_columns ? r : (pd.next_output + r) % n;
     pd.sig_tmp = pd.sigma;
     pd.sig_tmp(j) += P.fd_step;
     const int Kj =
@@ -270,6 +287,7 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
       pd.dcds(i, j) = (pd.C1(k, i) - pd.C0(k, i)) / P.fd_step;
     }
   }
+  if (!all_columns) pd.next_output = (pd.next_output + columns) % n;
   // 3. Navigation field: attraction to σ_r = 0 plus repulsion from near boundaries.
   const double dist = pd.sigma.norm();
   pd.rho = -pd.sigma / std::max(dist, P.eta);
@@ -336,6 +354,7 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
   }
   pd.sigma = pd.sigma.cwiseMax(-P.max_offset).cwiseMin(P.max_offset);
   rep.status = conflict ? Status::Infeasible : Status::Ok;
+  pd.dcds_valid = true;
   return rep.status;
 }
 
