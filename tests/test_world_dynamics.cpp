@@ -65,9 +65,13 @@ TEST_CASE("World-coordinates algorithms equal the body-frame reference", "[world
           worldRnea(m, w, qd, qdd, gs, tau);
           CHECK((tau - t).cwiseAbs().maxCoeff() <= 1e-11 * scale(t));
         }
-        const VectorXd g = gravityVector(m, ref, q);
-        worldGravity(m, w, G);
+        // The restriction dynamics' three inverse dynamics in one pass: D qd, D qdd + C(q, qd) qd, G.
+        VectorXd Dqd(m.nq), bias(m.nq);
+        worldRestrictionTerms(m, w, qd, qdd, Dqd, bias, G);
+        const VectorXd g = gravityVector(m, ref, q), Dq = D * qd, b = rnea(m, ref, q, qd, qdd, 0.0);
         CHECK((G - g).cwiseAbs().maxCoeff() <= 1e-12 * scale(g));
+        CHECK((Dqd - Dq).cwiseAbs().maxCoeff() <= 1e-12 * scale(Dq));
+        CHECK((bias - b).cwiseAbs().maxCoeff() <= 1e-11 * scale(b));
       }
     }
   }

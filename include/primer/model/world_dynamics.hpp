@@ -199,28 +199,6 @@ void worldRnea(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd, cons
   }
 }
 
-/// Gravity vector G(q) in world coordinates (after worldKinematics).
-template <class S, class D1>
-void worldGravity(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& G_out) {
-  auto& G = const_cast<Eigen::MatrixBase<D1>&>(G_out);
-  WorldWorkspace<S>& w = d.world;
-  const int nb = int(m.bodies.size());
-  const Vec3<S> a0 = -m.gravity.cast<S>();
-  for (int i = 0; i < nb; ++i) {
-    if (w.massive[i]) {
-      w.f[i].template head<3>() = w.h[i].cross(a0);
-      w.f[i].template tail<3>() = m.bodies[i].mass * a0;
-    } else {
-      w.f[i].setZero();
-    }
-  }
-  for (int i = nb - 1; i >= 0; --i) {
-    const Body& b = m.bodies[i];
-    G(b.joint.q_index) = w.S[i].dot(w.f[i]);
-    if (b.parent >= 0 && w.sub_massive[i]) w.f[b.parent] += w.f[i];
-  }
-}
-
 /// The three inverse dynamics of the restriction dynamics in one pass (after worldKinematics):
 ///   Dqd  = D(q) qd                                  (inverse dynamics at q̇ = 0, q̈ = qd, no gravity),
 ///   bias = D(q) qdd + C(q, qd) qd without gravity   (eq 10's D ν' + C(q, ν) ν for qd = ν, qdd = ν'),
