@@ -1,6 +1,9 @@
 #pragma once
 // Virtual constraints used by the HZD tests before shipped gaits are loaded: smooth Bezier
-// curves through plausible walking poses, randomised per seed. Not periodic gaits.
+// curves through plausible walking poses, randomised per seed (not periodic gaits); and
+// Section 3's scaling deformation of a gait's phase, which makes α (eq 5) vanish.
+#include <catch2/catch.hpp>
+
 #include <random>
 
 #include "primer/primer.hpp"
@@ -85,6 +88,55 @@ inline Setup vlipSetup(std::mt19937& rng) {
   // Leg force drives L, the pitch thruster drives θ; the yaw thruster is free (window).
   s.gains = defaultGains(2, {0, 1});
   return s;
+}
+
+/// The gait's constraints with phase θ = w q_n + c_outᵀ q_out (coefficient w on q_n) and θ±
+/// shifted so that the manifold passes through the configuration q0 at phase s0 (same r, r', D
+/// there; only the tangent changes).
+inline VirtualConstraints scaledConstraints(const Model& m, const VirtualConstraints& vc, const Eigen::VectorXd& q0,
+                                            double s0, double w) {
+  double c_out_q = 0;
+  for (int i = 0; i < m.nq; ++i)
+    if (i != m.qn) c_out_q += vc.phase(i) * q0(i);
+  VirtualConstraints v = vc;
+  v.phase(m.qn) = w;
+  v.theta_plus = w * q0(m.qn) + c_out_q - s0 * vc.dtheta();
+  v.theta_minus = v.theta_plus + vc.dtheta();
+  return v;
+}
+
+/// Section 3's scaling deformation at phase s0 with the w that makes α (eq 5) vanish there.
+struct ScaledPhase {
+  VirtualConstraints vc;  ///< the deformed constraints
+  Eigen::VectorXd q0;     ///< configuration at s0 (p_1 = 0)
+  double theta0 = 0;      ///< θ of the deformed phase at s0
+  double w = 0;           ///< w*
+  double alpha0 = 0;      ///< α of the designed phase (w = 1) at s0
+};
+
+inline ScaledPhase scaledPhase(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, double s0) {
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(vc.size()), uf = Eigen::VectorXd::Zero(m.nu());
+  HzdData ws(m, vc.size());
+  ws.q.setZero();
+  ManifoldPoint p;
+  REQUIRE(restrictionDynamics(m, vc, g, ws, vc.theta_plus + s0 * vc.dtheta(), 1.0, zero, uf, p) == Status::Ok);
+  ScaledPhase out;
+  out.q0 = ws.q;
+  out.alpha0 = p.alpha;
+  // With θ = w q_n + c_outᵀ q_out the tangent is ν_w = [ν_out; (1 − c_outᵀν_out)/w]:
+  // α(w) = A + B/w with A = B* D [ν_out; 0], B = B* D [0; 1 − c_outᵀν_out].
+  const auto& P = ws.model.pinned;
+  Eigen::VectorXd nu_out = ws.nu, nu_n = Eigen::VectorXd::Zero(m.nq);
+  nu_out(m.qn) = 0;
+  nu_n(m.qn) = ws.nu(m.qn) * vc.phase(m.qn);
+  massMatrix(m, ws.model, ws.q);  // restrictionDynamics does not compute D
+  const Eigen::MatrixXd Dpp = ws.model.D(P, P);
+  const double A = ws.bstar.dot(Dpp * nu_out(P)), B = ws.bstar.dot(Dpp * nu_n(P));
+  REQUIRE(std::abs(A) > 1e-6);
+  out.w = -B / A;
+  out.vc = scaledConstraints(m, vc, out.q0, s0, out.w);
+  out.theta0 = out.vc.theta_plus + s0 * out.vc.dtheta();
+  return out;
 }
 
 }  // namespace primer::test

@@ -26,16 +26,16 @@
 #include "primer/model/robots.hpp"
 #include "primer/model/stance.hpp"
 #include "primer/sim/rk4.hpp"
+#include "random_states.hpp"
 
 using namespace primer;
 using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+using namespace primer::test;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct NamedModel {
   std::string name;
@@ -50,58 +50,12 @@ const std::vector<NamedModel>& allModels() {
 
 bool isVlip(const Model& m) { return m.stance == StanceKind::Spatial; }
 
-double uniform(std::mt19937& rng, double a, double b) {
-  return std::uniform_real_distribution<double>(a, b)(rng);
-}
-
-/// A random configuration. Joints are drawn inside their URDF ranges, p_1 and unbounded angles in
-/// [-pi, pi]. For the VLIP the pendulum angle is kept away from 0 (|theta| in [0.1, 1.2]) and the
-/// leg length in [0.4, 1.0]: theta = 0 is the singularity of the (theta, phi) coordinates, where
-/// the heading phi does not move the mass and the stance mass matrix loses rank.
-VectorXd randomConfiguration(const Model& m, std::mt19937& rng) {
-  VectorXd q(m.nq);
-  for (int i = 0; i < m.nq; ++i) {
-    const std::string& n = m.coordinate_names[i];
-    if (n == "pendulum") {
-      const double th = uniform(rng, 0.1, 1.2);
-      q(i) = uniform(rng, 0, 1) < 0.5 ? -th : th;
-    } else if (n == "leg") {
-      q(i) = uniform(rng, 0.4, 1.0);
-    } else if (std::isfinite(m.lower[i]) && std::isfinite(m.upper[i])) {
-      q(i) = uniform(rng, m.lower[i], m.upper[i]);
-    } else {
-      q(i) = uniform(rng, -kPi, kPi);
-    }
-  }
-  return q;
-}
-
-VectorXd randomVector(int n, std::mt19937& rng, double scale) {
-  VectorXd v(n);
-  for (int i = 0; i < n; ++i) v(i) = uniform(rng, -scale, scale);
-  return v;
-}
-
 /// A stance velocity: random, with ṗ_1 = 0.
 VectorXd randomStanceVelocity(const Model& m, std::mt19937& rng, double scale) {
   VectorXd qd = randomVector(m.nq, rng, scale);
   for (int k : m.p1) qd(k) = 0;
   return qd;
 }
-
-VectorXd randomInput(const Model& m, std::mt19937& rng) {
-  VectorXd u(m.nu());
-  const int na = int(m.actuators.size());
-  for (int k = 0; k < na; ++k) u(k) = uniform(rng, -1, 1) * m.actuators[k].effort_limit;
-  for (int t = 0; t < int(m.thrusters.size()); ++t)
-    u(na + t) = uniform(rng, m.thrusters[t].reversible ? -1.0 : 0.0, 1.0) * m.thrusters[t].max_thrust;
-  return u;
-}
-
-double maxAbs(const MatrixXd& A) { return A.size() ? A.cwiseAbs().maxCoeff() : 0.0; }
-
-/// Scale for relative comparisons: max |entry|, floored at 1.
-double scaleOf(const MatrixXd& A) { return std::max(1.0, maxAbs(A)); }
 
 MatrixXd massMatrixAt(const Model& m, const VectorXd& q) {
   Data<double> d(m);

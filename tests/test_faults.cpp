@@ -15,6 +15,7 @@
 #include "primer/hzd/transversality.hpp"
 #include "primer/primer.hpp"
 #include "primer/sim/hybrid_simulator.hpp"
+#include "hzd_fixtures.hpp"
 
 using namespace primer;
 using Catch::Matchers::Contains;
@@ -69,44 +70,6 @@ struct ThreeLink {
   Model m = threeLinkBiped();
   Gait gait = loadGait(modelPath("three_link_gait.txt"), m);
 };
-
-/// Section 3's scaling deformation θ = w q_n + c_outᵀ q_out, with w chosen so that α (eq 5)
-/// vanishes exactly at phase s0 while the manifold still passes through the same configuration q0.
-struct ScaledPhase {
-  VirtualConstraints vc;  ///< the deformed constraints
-  Eigen::VectorXd q0;     ///< configuration at s0 (p_1 = 0)
-  double theta0 = 0;      ///< θ of the deformed phase at s0
-  double w = 0;
-};
-
-ScaledPhase scaledPhase(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, double s0) {
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(vc.size()), uf = Eigen::VectorXd::Zero(m.nu());
-  HzdData ws(m, vc.size());
-  ws.q.setZero();
-  ManifoldPoint p;
-  REQUIRE(restrictionDynamics(m, vc, g, ws, vc.theta_plus + s0 * vc.dtheta(), 1.0, zero, uf, p) == Status::Ok);
-  ScaledPhase out;
-  out.q0 = ws.q;
-  // α(w) = A + B/w (test_walking.cpp, "Scaling deformation"): A from the output part of ν, B from q_n's.
-  const auto& P = ws.model.pinned;
-  Eigen::VectorXd nu_out = ws.nu, nu_n = Eigen::VectorXd::Zero(m.nq);
-  nu_out(m.qn) = 0;
-  nu_n(m.qn) = ws.nu(m.qn) * vc.phase(m.qn);
-  massMatrix(m, ws.model, ws.q);  // restrictionDynamics does not compute D
-  const Eigen::MatrixXd Dpp = ws.model.D(P, P);
-  const double A = ws.bstar.dot(Dpp * nu_out(P)), B = ws.bstar.dot(Dpp * nu_n(P));
-  REQUIRE(std::abs(A) > 1e-6);
-  out.w = -B / A;
-  double c_out_q = 0;
-  for (int i = 0; i < m.nq; ++i)
-    if (i != m.qn) c_out_q += vc.phase(i) * out.q0(i);
-  out.vc = vc;
-  out.vc.phase(m.qn) = out.w;
-  out.vc.theta_plus = out.w * out.q0(m.qn) + c_out_q - s0 * vc.dtheta();
-  out.vc.theta_minus = out.vc.theta_plus + vc.dtheta();
-  out.theta0 = out.vc.theta_plus + s0 * out.vc.dtheta();
-  return out;
-}
 
 bool sameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   if (a.size() != b.size()) return false;
@@ -309,7 +272,7 @@ TEST_CASE("Faults: L_gL_fh loses rank exactly where α vanishes (scaled phase, S
   ThreeLink t;
   const Model& m = t.m;
   const ControllerGains& g = t.gait.gains;
-  const ScaledPhase sp = scaledPhase(m, t.gait.vc, g, 0.5);
+  const test::ScaledPhase sp = test::scaledPhase(m, t.gait.vc, g, 0.5);
   HzdData ws(m, 2);
   ws.q.setZero();
   manifoldState(m, sp.vc, ws, sp.theta0, 1.0, Eigen::VectorXd::Zero(2));
@@ -336,7 +299,7 @@ TEST_CASE("Faults: a vanishing α is reported by the governor with the phase whe
   const Model& m = t.m;
   const ControllerGains& g = t.gait.gains;
   const double s0 = 0.3;  // θ0 ≠ 0 (at s0 = 0.5 the symmetric gait has θ0 = 0, the report's default)
-  const ScaledPhase sp = scaledPhase(m, t.gait.vc, g, s0);
+  const test::ScaledPhase sp = test::scaledPhase(m, t.gait.vc, g, s0);
   REQUIRE(std::abs(sp.theta0) > 0.05);
   ConstraintStack cs(m);
   cs.minNormalForce(0.0).frictionCone(1.0);
@@ -392,7 +355,7 @@ TEST_CASE("Faults: a controller fault at the measured state is this tick's Prime
   ThreeLink t;
   const Model& m = t.m;
   const ControllerGains& g = t.gait.gains;
-  const ScaledPhase sp = scaledPhase(m, t.gait.vc, g, 0.3);
+  const test::ScaledPhase sp = test::scaledPhase(m, t.gait.vc, g, 0.3);
   REQUIRE(std::abs(sp.theta0) > 0.05);
   ConstraintStack cs(m);
   cs.minNormalForce(0.0);

@@ -34,6 +34,7 @@
 #include "kdl_from_urdf.hpp"
 #include "primer/model/dynamics.hpp"
 #include "primer/model/robots.hpp"
+#include "random_states.hpp"
 
 using namespace primer;
 using Eigen::MatrixXd;
@@ -42,33 +43,10 @@ using Eigen::VectorXd;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 using namespace kdl_from_urdf;
+using namespace primer::test;
 
 // ---- comparisons --------------------------------------------------------------------------
-
-double maxAbs(const MatrixXd& A) { return A.size() ? A.cwiseAbs().maxCoeff() : 0.0; }
-double scaleOf(const MatrixXd& A) { return std::max(1.0, maxAbs(A)); }
-
-double uniform(std::mt19937& rng, double a, double b) {
-  return std::uniform_real_distribution<double>(a, b)(rng);
-}
-
-VectorXd randomConfiguration(const Model& m, std::mt19937& rng) {
-  VectorXd q(m.nq);
-  for (int i = 0; i < m.nq; ++i) {
-    if (std::isfinite(m.lower[i]) && std::isfinite(m.upper[i])) q(i) = uniform(rng, m.lower[i], m.upper[i]);
-    else q(i) = uniform(rng, -kPi, kPi);
-  }
-  return q;
-}
-
-VectorXd randomVector(int n, std::mt19937& rng, double scale) {
-  VectorXd v(n);
-  for (int i = 0; i < n; ++i) v(i) = uniform(rng, -scale, scale);
-  return v;
-}
 
 struct Case {
   std::string name;

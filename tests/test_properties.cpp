@@ -28,6 +28,7 @@
 #include "primer/model/dynamics.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/model/stance.hpp"
+#include "random_states.hpp"
 
 #ifndef PRIMER_PROPERTY_SAMPLES
 #define PRIMER_PROPERTY_SAMPLES 10000
@@ -37,11 +38,11 @@ using namespace primer;
 using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
+using namespace primer::test;
 
 namespace {
 
 constexpr int kSamples = PRIMER_PROPERTY_SAMPLES;
-constexpr double kPi = 3.14159265358979323846;
 
 struct Named {
   const char* name;
@@ -49,40 +50,6 @@ struct Named {
 };
 
 std::vector<Named> models() { return {{"five_link_biped", fiveLinkBiped()}, {"three_link_biped", threeLinkBiped()}, {"vlip", vlip()}}; }
-
-double uniform(std::mt19937& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
-
-/// Joints inside their URDF ranges (else [-π, π]), p_1 in [-1, 1]; the VLIP away from its
-/// coordinate singularity θ = 0 (|θ| in [0.1, 1.2]) with the leg in [0.4, 1.0] m.
-VectorXd randomQ(const Model& m, std::mt19937& rng) {
-  VectorXd q(m.nq);
-  for (int i = 0; i < m.nq; ++i) {
-    const std::string& n = m.coordinate_names[i];
-    if (n == "pendulum") q(i) = (uniform(rng, 0, 1) < 0.5 ? -1 : 1) * uniform(rng, 0.1, 1.2);
-    else if (n == "leg") q(i) = uniform(rng, 0.4, 1.0);
-    else if (std::isfinite(m.lower[i]) && std::isfinite(m.upper[i])) q(i) = uniform(rng, m.lower[i], m.upper[i]);
-    else if (std::find(m.p1.begin(), m.p1.end(), i) != m.p1.end()) q(i) = uniform(rng, -1, 1);
-    else q(i) = uniform(rng, -kPi, kPi);
-  }
-  return q;
-}
-
-VectorXd randomV(int n, std::mt19937& rng, double scale) {
-  VectorXd v(n);
-  for (int i = 0; i < n; ++i) v(i) = uniform(rng, -scale, scale);
-  return v;
-}
-
-VectorXd randomU(const Model& m, std::mt19937& rng) {
-  VectorXd u(m.nu());
-  const int na = int(m.actuators.size());
-  for (int k = 0; k < na; ++k) u(k) = uniform(rng, -1, 1) * m.actuators[k].effort_limit;
-  for (int t = 0; t < int(m.thrusters.size()); ++t)
-    u(na + t) = uniform(rng, m.thrusters[t].reversible ? -1.0 : 0.0, 1.0) * m.thrusters[t].max_thrust;
-  return u;
-}
-
-double maxAbs(const MatrixXd& a) { return a.size() ? a.cwiseAbs().maxCoeff() : 0.0; }
 
 /// f'(0) by the 4th-order central difference (f(−2h) − 8 f(−h) + 8 f(h) − f(2h)) / 12h.
 template <class F>
@@ -103,7 +70,7 @@ TEST_CASE("Property: D symmetric positive definite (VLIP: stance block), T = ½ 
     double worst_asym = 0, worst_min_eig = 1, worst_T = 0, worst_rank_gap = 0;
     int failures = 0;
     for (int s = 0; s < kSamples; ++s) {
-      const VectorXd q = randomQ(m, rng), qd = randomV(m.nq, rng, 3.0);
+      const VectorXd q = randomConfiguration(m, rng), qd = randomVector(m.nq, rng, 3.0);
       const MatrixXd& D = massMatrix(m, d, q);
       const double scale = std::max(1.0, maxAbs(D));
       worst_asym = std::max(worst_asym, maxAbs(D - D.transpose()) / scale);
@@ -141,7 +108,7 @@ TEST_CASE("Property: passivity q̇ᵀ(Ḋ − 2C)q̇ = 0 and gravity power q̇�
     const double eps = 1e-4;
     double worst_passivity = 0, worst_gravity = 0;
     for (int s = 0; s < kSamples; ++s) {
-      const VectorXd q = randomQ(m, rng), qd = randomV(m.nq, rng, 3.0), qdd = randomV(m.nq, rng, 10.0);
+      const VectorXd q = randomConfiguration(m, rng), qd = randomVector(m.nq, rng, 3.0), qdd = randomVector(m.nq, rng, 10.0);
       // dT/dt along q(t) = q + t q̇ + ½ t² q̈ (q̇(t) = q̇ + t q̈).
       const double dT = derivative(
           [&](double t) { return kineticEnergy(m, d, VectorXd(q + t * qd + 0.5 * t * t * qdd), VectorXd(qd + t * qdd)); },
@@ -174,10 +141,10 @@ TEST_CASE("Property: stance dynamics keeps p̈_1 = 0 and satisfies eq 1 with the
     double worst_pos = 0, worst_acc = 0, worst_eq1 = 0;
     int not_ok = 0;
     for (int s = 0; s < kSamples; ++s) {
-      const VectorXd q = randomQ(m, rng);
-      VectorXd qd = randomV(m.nq, rng, 3.0);
+      const VectorXd q = randomConfiguration(m, rng);
+      VectorXd qd = randomVector(m.nq, rng, 3.0);
       for (int k : m.p1) qd(k) = 0;  // the stance foot is at rest
-      const VectorXd u = randomU(m, rng);
+      const VectorXd u = randomInput(m, rng);
       if (stanceDynamics(m, d, q, qd) != Status::Ok) {
         ++not_ok;
         continue;

@@ -9,6 +9,7 @@
 #include "primer/hzd/poincare.hpp"
 #include "primer/hzd/transversality.hpp"
 #include "primer/model/robots.hpp"
+#include "hzd_fixtures.hpp"
 
 using namespace primer;
 
@@ -196,37 +197,13 @@ TEST_CASE("Scaling deformation w q_n in the phase can make eq 5 vanish (Section 
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(vc.size()), uf = Eigen::VectorXd::Zero(m.nu());
     for (double s0 : {0.3, 0.5, 0.8}) {
       INFO("s0 = " << s0);
-      HzdData ws(m, vc.size());
-      ws.q.setZero();
-      ManifoldPoint p;
-      REQUIRE(restrictionDynamics(m, vc, g, ws, vc.theta_plus + s0 * vc.dtheta(), 1.0, zero, uf, p) == Status::Ok);
-      const Eigen::VectorXd q0 = ws.q;
-      const auto& P = ws.model.pinned;
-      // With θ = w q_n + c_outᵀ q_out the tangent is ν_w = [ν_out; (1 − c_outᵀν_out)/w]:
-      // α(w) = A + B/w with A = B* D [ν_out; 0], B = B* D [0; 1 − c_outᵀν_out].
-      Eigen::VectorXd nu_out = ws.nu, nu_n = Eigen::VectorXd::Zero(m.nq);
-      nu_out(m.qn) = 0;
-      nu_n(m.qn) = ws.nu(m.qn) * vc.phase(m.qn);
-      massMatrix(m, ws.model, ws.q);  // restrictionDynamics does not compute D
-      const Eigen::MatrixXd Dpp = ws.model.D(P, P);
-      const double A = ws.bstar.dot(Dpp * nu_out(P)), B = ws.bstar.dot(Dpp * nu_n(P));
-      REQUIRE(std::abs(A) > 1e-6);
-      const double w_star = -B / A;
+      const test::ScaledPhase sp = test::scaledPhase(m, vc, g, s0);
+      const Eigen::VectorXd& q0 = sp.q0;
+      const double w_star = sp.w;
       INFO("w* = " << w_star);
       REQUIRE(std::isfinite(w_star));
       CHECK(std::abs(w_star - 1.0) > 0.1);  // a genuine rescaling, not the designed phase
-      // Deformed constraints: phase coefficient w on q_n, θ± shifted so that the manifold passes
-      // through the same configuration q0 at s0 (same r, r', D there; only the tangent changes).
-      auto scaled = [&](double w) {
-        VirtualConstraints v = vc;
-        double c_out_q = 0;
-        for (int i = 0; i < m.nq; ++i)
-          if (i != m.qn) c_out_q += vc.phase(i) * q0(i);
-        v.phase(m.qn) = w;
-        v.theta_plus = w * q0(m.qn) + c_out_q - s0 * vc.dtheta();
-        v.theta_minus = v.theta_plus + vc.dtheta();
-        return v;
-      };
+      auto scaled = [&](double w) { return test::scaledConstraints(m, vc, q0, s0, w); };
       const VirtualConstraints vw = scaled(w_star);
       HzdData wz(m, vc.size());
       wz.q.setZero();
@@ -242,7 +219,7 @@ TEST_CASE("Scaling deformation w q_n in the phase can make eq 5 vanish (Section 
       restrictionDynamics(m, vb, g, wz, vb.theta_plus + s0 * vb.dtheta(), 1.0, zero, uf, pb);
       CHECK(pa.alpha * pb.alpha < 0);
       // The designed phase (w = 1) is transversal at the same point.
-      CHECK(std::abs(p.alpha) > 1.0);
+      CHECK(std::abs(sp.alpha0) > 1.0);
     }
   }
 }

@@ -10,22 +10,18 @@
 #include "primer/hzd/zero_dynamics.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/model/world_dynamics.hpp"
+#include "random_states.hpp"
 
 using namespace primer;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+using namespace primer::test;
 
 namespace {
 
-double scale(const MatrixXd& a) { return std::max(1.0, a.cwiseAbs().maxCoeff()); }
-
+/// A random configuration with p_1 moved by p1_offset (far from the world origin when large).
 VectorXd randomState(const Model& m, std::mt19937& rng, double p1_offset) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  VectorXd q(m.nq);
-  for (int i = 0; i < m.nq; ++i) {
-    const bool bounded = std::isfinite(m.lower[i]) && std::isfinite(m.upper[i]);
-    q(i) = bounded ? m.lower[i] + 0.5 * (u(rng) + 1) * (m.upper[i] - m.lower[i]) : 3 * u(rng);
-  }
+  VectorXd q = randomConfiguration(m, rng);
   for (int k : m.p1) q(k) += p1_offset;
   return q;
 }
@@ -56,22 +52,22 @@ TEST_CASE("World-coordinates algorithms equal the body-frame reference", "[world
           CHECK((w.p[i] - ref.p[i]).cwiseAbs().maxCoeff() == 0.0);
         }
         const MatrixXd D = massMatrix(m, ref, q);
-        CHECK((worldMassMatrix(m, w) - D).cwiseAbs().maxCoeff() <= 1e-12 * scale(D));
+        CHECK((worldMassMatrix(m, w) - D).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(D));
         const MatrixXd B = inputMatrix(m, ref, q);
-        CHECK((worldInputMatrix(m, w) - B).cwiseAbs().maxCoeff() <= 1e-12 * scale(B));
+        CHECK((worldInputMatrix(m, w) - B).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(B));
         VectorXd tau(m.nq), G(m.nq);
         for (double gs : {0.0, 1.0, 0.3}) {
           const VectorXd t = rnea(m, ref, q, qd, qdd, gs);
           worldRnea(m, w, qd, qdd, gs, tau);
-          CHECK((tau - t).cwiseAbs().maxCoeff() <= 1e-11 * scale(t));
+          CHECK((tau - t).cwiseAbs().maxCoeff() <= 1e-11 * scaleOf(t));
         }
         // The restriction dynamics' three inverse dynamics in one pass: D qd, D qdd + C(q, qd) qd, G.
         VectorXd Dqd(m.nq), bias(m.nq);
         worldRestrictionTerms(m, w, qd, qdd, Dqd, bias, G);
         const VectorXd g = gravityVector(m, ref, q), Dq = D * qd, b = rnea(m, ref, q, qd, qdd, 0.0);
-        CHECK((G - g).cwiseAbs().maxCoeff() <= 1e-12 * scale(g));
-        CHECK((Dqd - Dq).cwiseAbs().maxCoeff() <= 1e-12 * scale(Dq));
-        CHECK((bias - b).cwiseAbs().maxCoeff() <= 1e-11 * scale(b));
+        CHECK((G - g).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(g));
+        CHECK((Dqd - Dq).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(Dq));
+        CHECK((bias - b).cwiseAbs().maxCoeff() <= 1e-11 * scaleOf(b));
       }
     }
   }
@@ -99,10 +95,10 @@ TEST_CASE("stanceDynamics equals the direct formulas from D, H, B", "[world_dyna
       F0 += D(m.p1, P) * qdd0;
       MatrixXd Lambda = -B(m.p1, Eigen::all);
       Lambda += D(m.p1, P) * qddu;
-      CHECK((VectorXd(d.qdd0(P)) - qdd0).cwiseAbs().maxCoeff() <= 1e-10 * scale(qdd0));
-      CHECK((MatrixXd(d.qdd_u(P, Eigen::all)) - qddu).cwiseAbs().maxCoeff() <= 1e-10 * scale(qddu));
-      CHECK((d.F0 - F0).cwiseAbs().maxCoeff() <= 1e-10 * scale(F0));
-      CHECK((d.Lambda - Lambda).cwiseAbs().maxCoeff() <= 1e-10 * scale(Lambda));
+      CHECK((VectorXd(d.qdd0(P)) - qdd0).cwiseAbs().maxCoeff() <= 1e-10 * scaleOf(qdd0));
+      CHECK((MatrixXd(d.qdd_u(P, Eigen::all)) - qddu).cwiseAbs().maxCoeff() <= 1e-10 * scaleOf(qddu));
+      CHECK((d.F0 - F0).cwiseAbs().maxCoeff() <= 1e-10 * scaleOf(F0));
+      CHECK((d.Lambda - Lambda).cwiseAbs().maxCoeff() <= 1e-10 * scaleOf(Lambda));
     }
   }
 }
@@ -149,7 +145,7 @@ TEST_CASE("restrictionDynamics equals its definition by two inverse dynamics", "
     const VectorXd tau = rnea(m, ref, ws.q, VectorXd(ws.nu * thd), ddq);
     // Manifold inputs reproduce the pinned rows of eq 1; the GRF are its p_1 rows.
     const VectorXd r = tau - B * ws.u;
-    CHECK(VectorXd(r(P)).cwiseAbs().maxCoeff() <= 1e-9 * scale(tau));
-    for (int c = 0; c < m.nc(); ++c) CHECK(ws.F(c) == Approx(r(m.p1[c])).margin(1e-9 * scale(tau)));
+    CHECK(VectorXd(r(P)).cwiseAbs().maxCoeff() <= 1e-9 * scaleOf(tau));
+    for (int c = 0; c < m.nc(); ++c) CHECK(ws.F(c) == Approx(r(m.p1[c])).margin(1e-9 * scaleOf(tau)));
   }
 }
