@@ -8,7 +8,9 @@
 // and whole scenarios (one run per iteration; counters: violation_fraction, max_violation,
 // rms_deviation from the target gait, rms_sigma, governor time per tick gov_median_ns /
 // gov_mean_ns / gov_p99_ns, sim_s_per_wall_s, steps):
-//   BM_Scenario_<Tick|ScalarRG|ScalarRGRecover|Optim_SLSQP|Optim_NMPC|Unprimed>_<vlip|five_link>.
+//   BM_Scenario_<Tick|TickExact|TickRoundRobin|ScalarRG|ScalarRGRecover|Optim_SLSQP|Optim_NMPC|Unprimed>_<vlip|five_link>
+// (Tick: the examples' primer, tabulated zero dynamics; TickExact: the exact prediction;
+// TickRoundRobin: tabulated, one sensitivity column per tick).
 #include "bench_common.hpp"
 #include "bench_scenarios.hpp"
 #include "optim_filters.hpp"
@@ -70,7 +72,38 @@ void registerComparators() {
     for (const Comparator& cmp : comparators())
       add(cmp.stage, name, [f = cmp.factory](benchmark::State& st, Setup& s) { comparatorTick(st, s, f); });
 
-  // Scenarios: the primer ("Tick"), the comparators, and the unprimed target for reference.
+  // Scenarios: the primer ("Tick", as the examples run it; "TickExact" without the table;
+  // "TickRoundRobin" with one sensitivity column per tick), the comparators, and the unprimed
+  // target for reference.
+  struct Variant {
+    std::string stage;
+    int table_nodes = -1, sensitivity_outputs = 0;  ///< -1: the scenario's own
+  };
+  const std::vector<Variant> primers{{"TickExact", 0, 0}, {"TickRoundRobin", -1, 1}};
+  const auto vlipConfig = [](const Variant& v) {
+    vlip_scenario::Config cfg;
+    if (v.table_nodes >= 0) cfg.params.table_nodes = v.table_nodes;
+    cfg.params.sensitivity_outputs = v.sensitivity_outputs;
+    return cfg;
+  };
+  const auto fiveLinkConfig = [](const Variant& v) {
+    five_link_scenario::Config cfg;
+    if (v.table_nodes >= 0) cfg.params.table_nodes = v.table_nodes;
+    cfg.params.sensitivity_outputs = v.sensitivity_outputs;
+    return cfg;
+  };
+  for (const Variant& v : primers) {
+    add("Scenario_" + v.stage, "vlip",
+        [cfg = vlipConfig(v)](benchmark::State& st, Setup&) { scenario(st, [&] { return runVlipScenario({}, true, cfg); }); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+    add("Scenario_" + v.stage, "five_link",
+        [cfg = fiveLinkConfig(v)](benchmark::State& st, Setup&) {
+          scenario(st, [&] { return runFiveLinkScenario({}, true, cfg); });
+        })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+  }
   std::vector<Comparator> all{{"Tick", {}}};
   for (const Comparator& cmp : comparators()) all.push_back(cmp);
   for (const Comparator& cmp : all)

@@ -90,7 +90,8 @@ inline void makeStates(Setup& s, int count, double sigma_scale, double error_sca
 inline Setup vlipSetup(int states = 64) {
   Setup s;
   s.name = "vlip";
-  const vlip_scenario::Config cfg;
+  vlip_scenario::Config cfg;
+  cfg.params.table_nodes = 0;  // the exact prediction, like the bipeds' (tabulated variants set it)
   s.model = std::make_unique<primer::Model>(primer::vlip());
   const primer::VlipGait gait = primer::designVlipGait(*s.model, cfg.gait);
   s.dtheta_plus = gait.dtheta_plus;

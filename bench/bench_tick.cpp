@@ -3,6 +3,12 @@
 //                                   update) on the setup's states (bench_setup.hpp), cycling;
 //   BM_TickRoundRobin_<model>       the same with one sensitivity column per tick
 //                                   (PrimerParams::sensitivity_outputs = 1);
+//   BM_TickReplay_<model>           controlTick on consecutive ticks of a recorded closed loop
+//                                   (replayStates below), the governor's σ evolving as in a run;
+//   BM_TickTabulated_<model>        the same with the zero-dynamics table (table_nodes = 40), whose
+//                                   cost depends on how θ and σ move between ticks (counters:
+//                                   node evaluations per tick, fraction of ticks the table served);
+//   BM_TickTabulatedRoundRobin_<model>  the table and one sensitivity column per tick;
 //   BM_RestrictionDynamics_<model>  one evaluation of eqs 9-10 with the manifold's inputs and GRF
 //                                   (the primer's inner loop: (1 + n_out) × horizon_points a tick);
 //   BM_IOControl_<model>            the IO-linearising law alone (stance dynamics included);
@@ -10,9 +16,11 @@
 //                                   and one control tick (ClosedLoop, bench_setup.hpp);
 //   BM_ClosedLoop_<model>           3 s of closed-loop walking at 1 kHz control (RK4 at 1 ms):
 //                                   counter sim_s_per_wall_s = simulated seconds per wall second;
+//   BM_ClosedLoopTabulated_<model>  the same with the zero-dynamics table;
 //   BM_Example_<model>              the shipped example's primed scenario end to end (vlip_primer,
 //                                   five_link_primer), same counter.
 #include <chrono>
+#include <map>
 #include <utility>
 
 #include "bench_common.hpp"
@@ -31,6 +39,79 @@ void tickRoundRobin(benchmark::State& st, Setup& s) {
   PrimedController c = s.c();
   c.governor.params.sensitivity_outputs = 1;
   tickLoop(st, s, c);
+}
+
+/// Sets the setup's controller parameters for a scope (the closed loop reads them every tick).
+struct ScopedParams {
+  Setup& s;
+  PrimerParams saved;
+  ScopedParams(Setup& setup, int table_nodes, int sensitivity_outputs = 0)
+      : s(setup), saved(setup.c().governor.params) {
+    s.c().governor.params.table_nodes = table_nodes;
+    s.c().governor.params.sensitivity_outputs = sensitivity_outputs;
+  }
+  ~ScopedParams() { s.c().governor.params = saved; }
+};
+
+/// Consecutive control ticks of the bench's closed loop (ClosedLoop, bench_setup.hpp; exact
+/// primer) from the start of a step through the low-friction patch: what a controller sees tick
+/// after tick. Recorded once per model. (The replay's controller does not get the loop's
+/// post-impact transitions, so its tracking errors after an impact are larger; the primer's
+/// work is the same.)
+const std::vector<TickState>& replayStates(Setup& s) {
+  static std::map<std::string, std::vector<TickState>> cache;
+  auto it = cache.find(s.name);
+  if (it != cache.end()) return it->second;
+  struct Recorder {
+    ClosedLoop& loop;
+    std::vector<TickState>& out;
+    void flow(double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { loop.flow(t, x, dx); }
+    double guard(double t, const Eigen::VectorXd& x) { return loop.guard(t, x); }
+    void reset(double t, Eigen::VectorXd& x) { loop.reset(t, x); }
+    void afterStep(double t, const Eigen::VectorXd& x) {
+      loop.afterStep(t, x);
+      const int nq = loop.s.m().nq;
+      out.push_back(TickState{x.head(nq), x.tail(nq), loop.d.primer.sigma,
+                              t >= loop.s.patch_start ? loop.s.mu_patch : loop.s.mu_good});
+    }
+    Status status() const { return loop.status(); }
+  };
+  std::vector<TickState> states;
+  ClosedLoop loop(s);
+  Recorder rec{loop, states};
+  const Eigen::VectorXd x0 = loop.initialState();
+  loop.control(0.0, x0);
+  simulate(rec, x0, 0.0, s.patch_start + 1.0, s.control_dt);
+  return cache.emplace(s.name, std::move(states)).first->second;
+}
+
+/// controlTick of the setup's controller with these parameters on the replay, in order; the
+/// governor's own σ carries over from tick to tick (and from the end of the replay to its start).
+void replay(benchmark::State& st, Setup& s, int table_nodes, int sensitivity_outputs) {
+  const std::vector<TickState>& states = replayStates(s);
+  PrimedController c = s.c();
+  c.governor.params.table_nodes = table_nodes;
+  c.governor.params.sensitivity_outputs = sensitivity_outputs;
+  PrimedControllerData d(c);
+  std::size_t k = 0;
+  long ticks = 0, tabulated = 0;
+  const long evaluations0 = d.primer.table.nodeEvaluations();
+  for (auto _ : st) {
+    const TickState& t = states[k];
+    c.governor.constraints.setFriction(t.mu);
+    const Status r = controlTick(c, d, t.q, t.dq, s.control_dt);
+    benchmark::DoNotOptimize(d.ctrl.u.data());
+    if (r != Status::Ok && r != Status::Infeasible) {
+      st.SkipWithError(toString(r));
+      break;
+    }
+    ++ticks;
+    tabulated += d.primer.report.tabulated;
+    if (++k == states.size()) k = 0;
+  }
+  st.counters["node_evaluations_per_tick"] =
+      ticks ? double(d.primer.table.nodeEvaluations() - evaluations0) / double(ticks) : 0.0;
+  st.counters["tabulated_fraction"] = ticks ? double(tabulated) / double(ticks) : 0.0;
 }
 
 void restrictionDynamicsBench(benchmark::State& st, Setup& s) {
@@ -79,7 +160,8 @@ void simStep(benchmark::State& st, Setup& s) {
   }
 }
 
-void closedLoop(benchmark::State& st, Setup& s) {
+void closedLoop(benchmark::State& st, Setup& s, int table_nodes) {
+  const ScopedParams params(s, table_nodes);
   const double t_end = 3.0;
   double wall = 0, simulated = 0;
   ClosedLoop* last = nullptr;
@@ -141,7 +223,15 @@ void registerTicks() {
     add("RestrictionDynamics", name, restrictionDynamicsBench);
     add("IOControl", name, ioControl);
     add("SimStep", name, simStep);
-    add("ClosedLoop", name, closedLoop)->Unit(benchmark::kMillisecond)->Iterations(1);
+    add("TickReplay", name, [](benchmark::State& st, Setup& s) { replay(st, s, 0, 0); });
+    add("TickTabulated", name, [](benchmark::State& st, Setup& s) { replay(st, s, 40, 0); });
+    add("TickTabulatedRoundRobin", name, [](benchmark::State& st, Setup& s) { replay(st, s, 40, 1); });
+    add("ClosedLoop", name, [](benchmark::State& st, Setup& s) { closedLoop(st, s, 0); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+    add("ClosedLoopTabulated", name, [](benchmark::State& st, Setup& s) { closedLoop(st, s, 40); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
   }
   add("Example", "vlip", exampleVlip)->Unit(benchmark::kMillisecond)->Iterations(1);
   add("Example", "five_link", exampleFiveLink)->Unit(benchmark::kMillisecond)->Iterations(1);

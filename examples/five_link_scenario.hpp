@@ -64,6 +64,7 @@ struct Config {
     primer::PrimerParams p;
     p.horizon = 0.12;
     p.horizon_points = 10;
+    p.table_nodes = 40;  // tabulated zero dynamics (docs/primer.md): the exact prediction's outcome, 4-5x faster
     return p;  // impact_velocity_ratio is set from the gait's zero dynamics in run()
   }
   double friction(double t) const { return t >= patch_start && t < patch_end ? mu_patch : mu_good; }

@@ -34,6 +34,7 @@ struct Config {
     p.horizon = 0.12;
     p.horizon_points = 10;
     p.impact_velocity_ratio = 1.0;  // the mirrored touchdown keeps φ̇
+    p.table_nodes = 40;  // tabulated zero dynamics (docs/primer.md): the exact prediction's outcome, ~3x faster
     return p;
   }
   double friction(double t) const { return t >= patch_start && t < patch_end ? mu_patch : mu_good; }

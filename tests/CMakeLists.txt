@@ -48,6 +48,11 @@ primer_add_test(test_walking test_walking.cpp)
 primer_add_test(test_primer test_primer.cpp)
 target_include_directories(test_primer PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 
+# Tabulated zero dynamics against the exact restriction dynamics and prediction (controllers and
+# states from bench/bench_setup.hpp).
+primer_add_test(test_zero_dynamics_table test_zero_dynamics_table.cpp)
+target_include_directories(test_zero_dynamics_table PRIVATE ${PROJECT_SOURCE_DIR}/bench ${PROJECT_SOURCE_DIR}/examples)
+
 # The control tick does not allocate (EIGEN_RUNTIME_NO_MALLOC plus an operator-new counter, asserts
 # active in every build type); controllers and states from bench/bench_setup.hpp.
 primer_add_test(test_no_malloc test_no_malloc.cpp)

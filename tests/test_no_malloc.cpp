@@ -89,11 +89,12 @@ struct NoMalloc {
   }
 };
 
-void checkTicks(const std::string& name, int sensitivity_outputs = 0) {
+void checkTicks(const std::string& name, int sensitivity_outputs = 0, int table_nodes = 0) {
   using namespace primer;
   INFO(name);
   const primer_bench::Setup s = primer_bench::makeSetup(name, 24);
   s.c().governor.params.sensitivity_outputs = sensitivity_outputs;
+  s.c().governor.params.table_nodes = table_nodes;
   PrimedControllerData d(s.c());
   int ok = 0, infeasible = 0;
   // Warm-up outside the guard: nothing in the tick may rely on it, but a failure here is a
@@ -158,4 +159,10 @@ TEST_CASE("controlTick does not allocate: three-link biped", "[no_malloc]") { ch
 TEST_CASE("controlTick does not allocate: five-link biped", "[no_malloc]") { checkTicks("five_link"); }
 TEST_CASE("controlTick does not allocate: five-link biped, round-robin sensitivities", "[no_malloc]") {
   checkTicks("five_link", 1);
+}
+// The zero-dynamics table: σ jumps between the states, so nodes are created and re-evaluated
+// inside the guarded ticks (and the table's failures fall back to the exact path).
+TEST_CASE("controlTick does not allocate: VLIP, tabulated zero dynamics", "[no_malloc]") { checkTicks("vlip", 0, 40); }
+TEST_CASE("controlTick does not allocate: five-link biped, tabulated zero dynamics", "[no_malloc]") {
+  checkTicks("five_link", 0, 40);
 }

@@ -17,6 +17,7 @@
 #include "primer/hzd/vlip_gait.hpp"
 #include "primer/hzd/walking_biped.hpp"
 #include "primer/hzd/zero_dynamics.hpp"
+#include "primer/hzd/zero_dynamics_table.hpp"
 
 // The primer.
 #include "primer/governor/constraints.hpp"

@@ -20,7 +20,7 @@
 
 #include "primer/governor/constraints.hpp"
 #include "primer/governor/deformation.hpp"
-#include "primer/hzd/zero_dynamics.hpp"
+#include "primer/hzd/zero_dynamics_table.hpp"
 
 namespace primer {
 
@@ -45,6 +45,14 @@ struct PrimerParams {
       ///< same step); 0: all of them every tick (exact). 1 makes a tick 2 predictions instead of
       ///< 1 + n_out (docs/benchmarks.md); the first tick of a step and the tick after a fault
       ///< always differentiate all
+  int table_nodes = 0;  ///< > 0: the prediction interpolates tabulated zero dynamics with this many
+      ///< nodes over the step (zero_dynamics_table.hpp) instead of evaluating eqs 9-10 at every
+      ///< point; 0: exact evaluation. Read when PrimerData is built. A tick the table cannot serve (θ
+      ///< outside it, a fault near θ, α changing sign) falls back to the exact prediction
+  double table_tolerance = 0.05;  ///< widest σ distance (∞-norm, output units) at which a table
+      ///< node is kept before it is re-evaluated at the current σ
+  double table_accuracy = 1e-3;   ///< relative error of a node's σ-linearisation that its own
+      ///< tolerance aims at (measured at each re-evaluation; within table_tolerance / 64 … table_tolerance)
 };
 
 /// Immutable governor description: constraints, parameters and the Lyapunov matrix P.
@@ -98,6 +106,7 @@ struct PrimerReport {
   double lyapunov = 0;      ///< V
   double phase_at_fault = 0;  ///< θ where a fault was found: the prediction point, or for lost
                               ///< transversality the θ at which α crosses zero
+  bool tabulated = false;     ///< the prediction used the zero-dynamics table (table_nodes > 0)
 };
 
 /// Workspace of the governor (one per controller/thread).
@@ -116,8 +125,14 @@ struct PrimerData {
   bool dcds_valid = false;  ///< dcds holds every column from this step (sensitivity_outputs > 0)
   int next_output = 0;      ///< the round-robin's next column
   double last_theta = 0;    ///< θ of the last tick (a step boundary invalidates dcds)
+  std::vector<char> rows_needed;  ///< horizon points whose perturbed constraints the sensitivities use
+  ZeroDynamicsTable table;        ///< tabulated zero dynamics (used when table_nodes > 0)
 
-  PrimerData(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov)
+  /// table_phases: node phases of the zero-dynamics table (used when params.table_nodes > 0);
+  /// empty: table_nodes nodes uniform in s (PrimedControllerData passes nodes uniform in time
+  /// along the thruster window's target orbit when it has one).
+  PrimerData(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov,
+             std::vector<double> table_phases = {})
       : hzd(m, vc.size()), sigma(Eigen::VectorXd::Zero(vc.size())), sigma_rate(Eigen::VectorXd::Zero(vc.size())),
         v(Eigen::VectorXd::Zero(gov.constraints.layout().size())), c(gov.constraints.size()),
         cmin(gov.constraints.size()),
@@ -127,7 +142,10 @@ struct PrimerData {
         dcds(gov.constraints.size(), vc.size()),
         grad_v(gov.constraints.size(), gov.constraints.layout().size()), c0(gov.constraints.size()),
         sig_tmp(vc.size()), rho(vc.size()), z(2 * vc.size()), Pz(2 * vc.size()), gz(2 * vc.size()),
-        Pgz(2 * vc.size()), tmp_n(vc.size()) {}
+        Pgz(2 * vc.size()), tmp_n(vc.size()), rows_needed(std::size_t(std::max(1, gov.params.horizon_points)), 0),
+        table(m, vc.size(),
+              table_phases.empty() ? ZeroDynamicsTable::uniformPhases(gov.params.table_nodes) : std::move(table_phases),
+              gov.params.table_tolerance, gov.params.table_accuracy) {}
 };
 
 namespace detail {
@@ -184,14 +202,27 @@ double alphaZero(const Model& m, const VirtualConstraints& vc, const ControllerG
   return c;
 }
 
+/// After a prediction step: when θ passed θ⁻, continues into the next step (θ from θ⁺ on, θ̇
+/// scaled by the impact's velocity ratio). Returns kSameStep, kNextStep, or kEnd when the ratio
+/// is not known (the prediction ends with the step).
+enum StepChange { kSameStep, kNextStep, kEnd };
+inline StepChange nextStep(const VirtualConstraints& vc, const PrimerParams& P, double dir, double& th, double& thd) {
+  if (!(dir * (th - vc.theta_minus) > 0)) return kSameStep;
+  if (!std::isfinite(P.impact_velocity_ratio)) return kEnd;
+  th = vc.theta_plus + (th - vc.theta_minus);
+  thd *= P.impact_velocity_ratio;
+  return kNextStep;
+}
+
 /// Propagates (θ, θ̇) along eq 9 on Γ_σ from the measured internal state and stores every
 /// horizon point's constraint values as a row of C. Returns the number of points, or −1 on a
 /// fault (status and phase in the report). Stops after max_points points (< 0: the horizon).
+/// v_first, if given, receives v = [q; q̇; u; F] of the first point (the current steady state).
 template <class D1, class D2>
 int predictConstraints(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                        const PrimerGovernor& gov, PrimerData& pd, double th, double thd,
                        const Eigen::MatrixBase<D1>& sigma, const Eigen::MatrixBase<D2>& u_free,
-                       Eigen::MatrixXd& C, int max_points = -1) {
+                       Eigen::MatrixXd& C, int max_points = -1, Eigen::VectorXd* v_first = nullptr) {
   const PrimerParams& P = gov.params;
   const int points = max_points < 0 ? P.horizon_points : std::min(max_points, P.horizon_points);
   const double h = P.horizon / std::max(1, P.horizon_points - 1);
@@ -223,17 +254,106 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
     prev_alpha = mp.alpha;
     prev_th = th;
     C.row(k) = pd.c.transpose();
-    if (k == 0) pd.v0 = pd.v;
+    if (k == 0 && v_first) *v_first = pd.v;
     thd += mp.ddtheta * h;  // semi-implicit Euler along eq 9
     th += thd * h;
-    if (dir * (th - vc.theta_minus) > 0) {  // the step ends: continue into the next one, if known
-      if (!std::isfinite(P.impact_velocity_ratio)) return k + 1;
-      th = vc.theta_plus + (th - vc.theta_minus);
-      thd *= P.impact_velocity_ratio;
-      prev_alpha = 0;  // a new step: α of the old one is not comparable
-    }
+    const StepChange step = nextStep(vc, P, dir, th, thd);
+    if (step == kEnd) return k + 1;
+    if (step == kNextStep) prev_alpha = 0;  // a new step: α of the old one is not comparable
   }
   return k;
+}
+
+/// predictConstraints on the zero-dynamics table (PrimerParams::table_nodes > 0): the same points
+/// and rules, the coefficients of eqs 9-10 and of the inputs and GRF interpolated instead of
+/// evaluated (zero_dynamics_table.hpp). j ≥ 0 predicts on Γ_{σ + fd_step e_j} (sigma must be
+/// that offset) and evaluates the constraints only on the rows marked in pd.rows_needed.
+/// Returns kTableMiss when the table cannot serve the prediction (θ outside it, a fault near θ,
+/// α changing sign or vanishing): the caller then predicts exactly, which reports any fault.
+constexpr int kTableMiss = -2;
+template <class D1, class D2>
+int predictTabulated(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                     const PrimerGovernor& gov, PrimerData& pd, double th, double thd, int j,
+                     const Eigen::MatrixBase<D1>& sigma, const Eigen::MatrixBase<D2>& u_free, Eigen::MatrixXd& C,
+                     int max_points = -1, Eigen::VectorXd* v_first = nullptr) {
+  const PrimerParams& P = gov.params;
+  const int points = max_points < 0 ? P.horizon_points : std::min(max_points, P.horizon_points);
+  const double h = P.horizon / std::max(1, P.horizon_points - 1);
+  const double dir = vc.dtheta() > 0 ? 1.0 : -1.0;
+  ZeroDynamicsTable& T = pd.table;
+  double alpha0 = 0;
+  int k = 0;
+  for (; k < points; ++k) {
+    const bool full = j < 0 || pd.rows_needed[std::size_t(k)];
+    if (!T.interpolate(th, j, P.fd_step, full ? T.size() : T.dynamicsSize())) return kTableMiss;
+    double alpha = 0;
+    const double ddth = T.ddtheta(T.coefficients(), thd, u_free, alpha);  // eq 9
+    if (k == 0) alpha0 = alpha;
+    if (!(alpha * alpha0 > 0) || !(std::abs(alpha) > 1e-9) || !std::isfinite(ddth)) return kTableMiss;
+    if (full) {
+      manifoldState(m, vc, pd.hzd, th, thd, sigma);
+      T.inputsAndForces(T.coefficients(), g, ddth, thd, u_free, pd.hzd.u, pd.hzd.F);
+      packManifold(m, pd.hzd, pd.v);
+      gov.constraints.evaluate(pd.v, pd.c, nullptr);
+      if (!pd.c.allFinite()) {  // a custom constraint, friction coefficient or bound
+        pd.report.status = Status::NonFiniteInput;
+        pd.report.phase_at_fault = th;
+        return -1;
+      }
+      C.row(k) = pd.c.transpose();
+      if (k == 0 && v_first) *v_first = pd.v;
+    }
+    thd += ddth * h;  // semi-implicit Euler along eq 9
+    th += thd * h;
+    if (nextStep(vc, P, dir, th, thd) == kEnd) return k + 1;
+  }
+  return k;
+}
+}  // namespace detail
+
+namespace detail {
+/// Steps 1-2 of primerUpdate: the nominal prediction on Γ_σ (each constraint's minimum over the
+/// horizon, pd.cmin, and where it occurs, pd.kmin; pd.c0 and pd.v0 at the current point), then
+/// the sensitivities ∂c_i/∂σ of those minima, pd.dcds, by finite differences of the whole
+/// prediction: σ moves the steady state *and* the internal state's path along eq 9. Only the
+/// points up to the latest minimum are used, so the perturbed predictions stop there. `columns`
+/// outputs are differentiated (all, or in turn from pd.next_output). Returns 0, −1 on a fault
+/// (in the report) or, with `tabulated`, kTableMiss when the table cannot serve the tick.
+template <class D1>
+int predictMinima(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, const PrimerGovernor& gov,
+                  PrimerData& pd, const HzdData& ctrl, const Eigen::MatrixBase<D1>& u_free, bool tabulated,
+                  bool all_columns, int columns) {
+  const PrimerParams& P = gov.params;
+  const int nC = gov.constraints.size(), n = vc.size();
+  const auto predict = [&](int j, const Eigen::VectorXd& sigma, Eigen::MatrixXd& C, int max_points,
+                           Eigen::VectorXd* v_first) {
+    return tabulated ? predictTabulated(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, j, sigma, u_free, C, max_points, v_first)
+                     : predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, sigma, u_free, C, max_points, v_first);
+  };
+  const int K = predict(-1, pd.sigma, pd.C0, -1, &pd.v0);
+  if (K < 0) return K;
+  pd.c0 = pd.C0.row(0).transpose();
+  std::fill(pd.rows_needed.begin(), pd.rows_needed.end(), 0);
+  int needed = 1;
+  for (int i = 0; i < nC; ++i) {
+    int kmin = 0;
+    pd.cmin(i) = pd.C0.col(i).head(K).minCoeff(&kmin);
+    pd.kmin[std::size_t(i)] = kmin;
+    pd.rows_needed[std::size_t(kmin)] = 1;
+    needed = std::max(needed, kmin + 1);
+  }
+  for (int r = 0; r < columns; ++r) {
+    const int j = all_columns ? r : (pd.next_output + r) % n;
+    pd.sig_tmp = pd.sigma;
+    pd.sig_tmp(j) += P.fd_step;
+    const int Kj = predict(j, pd.sig_tmp, pd.C1, needed, nullptr);
+    if (Kj < 0) return Kj;
+    for (int i = 0; i < nC; ++i) {
+      const int k = std::min(pd.kmin[std::size_t(i)], Kj - 1);
+      pd.dcds(i, j) = (pd.C1(k, i) - pd.C0(k, i)) / P.fd_step;
+    }
+  }
+  return 0;
 }
 }  // namespace detail
 
@@ -259,34 +379,15 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
     rep.phase_at_fault = ctrl.theta;
     return rep.status;
   }
-  // 1. Nominal prediction on Γ_σ: each constraint's minimum over the horizon and where it occurs.
-  const int K = detail::predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0);
-  if (K < 0) return rep.status;
-  pd.c0 = pd.C0.row(0).transpose();
-  for (int i = 0; i < nC; ++i) {
-    int kmin = 0;
-    pd.cmin(i) = pd.C0.col(i).head(K).minCoeff(&kmin);
-    pd.kmin[i] = kmin;
-  }
-  // 2. Sensitivities dc_i/dσ of the predicted minima, by finite differences of the whole
-  //    prediction: σ moves the steady state *and* the internal state's path along eq 9. Only the
-  //    points up to the latest minimum are used, so the perturbed predictions stop there.
-  //    With sensitivity_outputs = k > 0, k columns per tick in turn (the rest from earlier ticks).
-  int needed = 1;
-  for (int i = 0; i < nC; ++i) needed = std::max(needed, pd.kmin[i] + 1);
+  // 1-2. Predicted minima and their sensitivities, on the table when it is enabled; a tick it
+  //      cannot serve is predicted exactly from the start.
   const int columns = all_columns ? n : P.sensitivity_outputs;
-  for (int r = 0; r < columns; ++r) {
-    const int j = all_columns ? r : (pd.next_output + r) % n;
-    pd.sig_tmp = pd.sigma;
-    pd.sig_tmp(j) += P.fd_step;
-    const int Kj =
-        detail::predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sig_tmp, u_free, pd.C1, needed);
-    if (Kj < 0) return rep.status;
-    for (int i = 0; i < nC; ++i) {
-      const int k = std::min(pd.kmin[i], Kj - 1);
-      pd.dcds(i, j) = (pd.C1(k, i) - pd.C0(k, i)) / P.fd_step;
-    }
-  }
+  int pr = detail::kTableMiss;
+  if (P.table_nodes > 0 && pd.table.begin(m, vc, g, pd.sigma))
+    pr = detail::predictMinima(m, vc, g, gov, pd, ctrl, u_free, true, all_columns, columns);
+  rep.tabulated = pr != detail::kTableMiss;
+  if (!rep.tabulated) pr = detail::predictMinima(m, vc, g, gov, pd, ctrl, u_free, false, all_columns, columns);
+  if (pr < 0) return rep.status;
   if (!all_columns) pd.next_output = (pd.next_output + columns) % n;
   // 3. Navigation field: attraction to σ_r = 0 plus repulsion from near boundaries.
   const double dist = pd.sigma.norm();

@@ -7,6 +7,8 @@
 // On the manifold, eq 9 with thrust reads α θ̈ = −β_1 θ̇² − β_2 + b_T T, b_T = B* B_T. The window
 // law asks θ̈ = θ̈*(θ) + k (θ̇*(θ) − θ̇) and solves for T (least norm over the window's thrusters),
 // saturated at the thrust limits.
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "primer/hzd/zero_dynamics.hpp"
@@ -55,6 +57,35 @@ struct OrbitTable {
     const double dir = step > 0 ? 1.0 : -1.0;
     dtheta = dir * std::sqrt(2.0 * std::max(e, 0.0));
     slope = (xi[k + 1] - xi[k]) / step / std::max(std::abs(dtheta), 1e-6) * dir;
+  }
+  /// count phases s ∈ [0, 1] equally spaced in τ = (s + t(s)/T)/2, the mean of the phase and of
+  /// the time along the orbit (t = ∫ dθ / θ̇*, trapezoidal on the table's grid; T the step time),
+  /// continued with the end spacings `extension` past either end: node phases of a
+  /// ZeroDynamicsTable dense where θ̇ is slow (where the coefficients change fastest in s, e.g.
+  /// the VLIP's step ends) without leaving the fast part of the step sparse.
+  std::vector<double> tablePhases(int count, double extension = 0.1) const {
+    if (xi.size() < 2) throw InputError("OrbitTable: empty table (build it with OrbitTable::build)");
+    count = std::max(count, 4);
+    const std::size_t N = xi.size();
+    std::vector<double> t(N, 0.0);
+    for (std::size_t k = 1; k < N; ++k)
+      t[k] = t[k - 1] + 0.5 * std::abs(step) * (1 / std::sqrt(2 * xi[k - 1]) + 1 / std::sqrt(2 * xi[k]));
+    const double T = t.back();
+    for (std::size_t k = 0; k < N; ++k) t[k] = 0.5 * (double(k) / double(N - 1) + t[k] / T);  // τ
+    std::vector<double> s;
+    std::size_t k = 0;
+    for (int j = 0; j < count; ++j) {
+      const double tj = double(j) / (count - 1);
+      while (k + 2 < N && t[k + 1] < tj) ++k;
+      const double a = std::clamp((tj - t[k]) / (t[k + 1] - t[k]), 0.0, 1.0);
+      s.push_back((double(k) + a) / double(N - 1));
+    }
+    const double h0 = s[1] - s[0], h1 = s[s.size() - 1] - s[s.size() - 2];
+    std::vector<double> out;
+    for (int e = int(std::ceil(extension / h0 - 1e-9)); e > 0; --e) out.push_back(-e * h0);
+    out.insert(out.end(), s.begin(), s.end());
+    for (int e = 1; e <= int(std::ceil(extension / h1 - 1e-9)); ++e) out.push_back(1.0 + e * h1);
+    return out;
   }
 };
 

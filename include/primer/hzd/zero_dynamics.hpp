@@ -86,24 +86,13 @@ void manifoldState(const Model& m, const VirtualConstraints& vc, HzdData& ws, do
   ws.dtheta = dtheta;
 }
 
-/// α, β_1, β_2 (eqs 5, 9, 10) and θ̈ at (θ, θ̇) on Γ_σ; also the manifold's control inputs
-/// (ws.u, with the free inputs from u_free) and GRF (ws.F). Returns LostTransversality when α
-/// vanishes (|α| below alpha_tol), SingularDecoupling when the control columns lose rank,
-/// NonFiniteInput for a NaN/Inf in (θ, θ̇), σ, u_free, the gait or the model (never NaN).
-/// The hot path of the primer (its prediction calls it (1 + n_out) × horizon_points times a tick):
-/// one world-coordinates kinematics pass and one three-fold inverse-dynamics pass, no mass matrix
-/// (ws.model.D is not computed here; call massMatrix for it); after the call ws.model holds B, G,
-/// tau (the left side of eq 1 on the manifold), R and p at ws.q.
-template <class D1, class D2>
-Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
-                           HzdData& ws, double theta, double dtheta,
-                           const Eigen::MatrixBase<D1>& sigma, const Eigen::MatrixBase<D2>& u_free,
-                           ManifoldPoint& out, double alpha_tol = 1e-9) {
-  detail::checkControllerShape(m, vc, g, sigma.size(), u_free.size());
-  if (!std::isfinite(theta) || !std::isfinite(dtheta) || !detail::allFinite(sigma) ||
-      !detail::allFinite(u_free) || !detail::phaseFinite(vc))
-    return Status::NonFiniteInput;
-  manifoldState(m, vc, ws, theta, dtheta, sigma);
+namespace detail {
+/// The θ̇-independent part of the restriction dynamics at θ on Γ_σ (after manifoldState): one
+/// world-coordinates kinematics pass, B, and one three-fold inverse-dynamics pass for D ν,
+/// D ν' + C(q, ν) ν and G (no mass matrix), then the control columns Bc on the pinned rows, the
+/// Cholesky factor of BcᵀBc (ws.BtB) and B* (ws.bstar). Shared by restrictionDynamics and the
+/// tabulated zero dynamics (zero_dynamics_table.hpp).
+inline Status manifoldProjection(const Model& m, const ControllerGains& g, HzdData& ws) {
   // A non-finite gait parameter (α, phase, θ±) or p_1 in ws.q: report it, not a singularity.
   // (Sums: a NaN or Inf entry makes the sum non-finite; cheaper than testing every entry.)
   if (!std::isfinite(ws.q.sum() + ws.nu.sum() + ws.dnu.sum())) return Status::NonFiniteInput;
@@ -116,7 +105,7 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
   if (!std::isfinite(ws.Dnu.sum() + ws.bias.sum() + d.G.sum() + d.B.sum()))
     return Status::NonFiniteInput;  // a model parameter
   const auto& P = d.pinned;
-  const int np = int(P.size()), n = vc.size(), nq = m.nq, nu = m.nu();
+  const int np = int(P.size()), n = int(g.control_inputs.size());
   // B*: projection of e_qn onto the left null space of the control columns, normalised:
   // B* ∝ e_qn − Bc (BcᵀBc)⁻¹ Bcᵀ e_qn (BcᵀBc factorised in place, ws.BtB holds its Cholesky factor).
   for (int j = 0; j < n; ++j)
@@ -140,6 +129,33 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
   const double nb = std::sqrt(nb2);
   if (!(nb > 1e-12)) return Status::SingularDecoupling;
   ws.bstar /= nb;
+  return Status::Ok;
+}
+}  // namespace detail
+
+/// α, β_1, β_2 (eqs 5, 9, 10) and θ̈ at (θ, θ̇) on Γ_σ; also the manifold's control inputs
+/// (ws.u, with the free inputs from u_free) and GRF (ws.F). Returns LostTransversality when α
+/// vanishes (|α| below alpha_tol), SingularDecoupling when the control columns lose rank,
+/// NonFiniteInput for a NaN/Inf in (θ, θ̇), σ, u_free, the gait or the model (never NaN).
+/// The hot path of the exact primer prediction ((1 + n_out) × horizon_points calls a tick):
+/// one world-coordinates kinematics pass and one three-fold inverse-dynamics pass, no mass matrix
+/// (ws.model.D is not computed here; call massMatrix for it); after the call ws.model holds B, G,
+/// tau (the left side of eq 1 on the manifold), R and p at ws.q.
+template <class D1, class D2>
+Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                           HzdData& ws, double theta, double dtheta,
+                           const Eigen::MatrixBase<D1>& sigma, const Eigen::MatrixBase<D2>& u_free,
+                           ManifoldPoint& out, double alpha_tol = 1e-9) {
+  detail::checkControllerShape(m, vc, g, sigma.size(), u_free.size());
+  if (!std::isfinite(theta) || !std::isfinite(dtheta) || !detail::allFinite(sigma) ||
+      !detail::allFinite(u_free) || !detail::phaseFinite(vc))
+    return Status::NonFiniteInput;
+  manifoldState(m, vc, ws, theta, dtheta, sigma);
+  const Status proj = detail::manifoldProjection(m, g, ws);
+  if (proj != Status::Ok) return proj;
+  Data<double>& d = ws.model;
+  const auto& P = d.pinned;
+  const int np = int(P.size()), n = vc.size(), nq = m.nq, nu = m.nu();
   // α = B* D ν (eq 5), β_1 = B*(D ν' + C(q, ν) ν), β_2 = B* G (eq 10), over the pinned rows.
   ws.u = u_free;
   for (int k : g.control_inputs) ws.u(k) = 0.0;

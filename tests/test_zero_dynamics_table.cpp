@@ -1,0 +1,322 @@
+// Tabulated zero dynamics (hzd/zero_dynamics_table.hpp) against the exact restriction dynamics
+// (restrictionDynamics) and the tabulated primer prediction against the exact one: the affine
+// decomposition is exact, the interpolation error falls as h⁴ and the σ-linearisation error as
+// δσ², the governor's predicted minima and sensitivities agree, faults and points outside the
+// table fall back to the exact path (which reports them), and a changed gait is not served stale.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <random>
+
+#include "bench_setup.hpp"
+#include "hzd_fixtures.hpp"
+#include "random_states.hpp"
+
+using namespace primer;
+
+namespace {
+
+const std::vector<std::string> kModels = {"vlip", "three_link", "five_link"};
+
+/// Largest |a − b| relative to the scale of each component (its largest |value| over `ref`).
+double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& ref) {
+  double e = 0;
+  for (Eigen::Index r = 0; r < ref.rows(); ++r) {
+    const double scale = ref.row(r).cwiseAbs().maxCoeff() + 1e-9;
+    e = std::max(e, (a.row(r) - ref.row(r)).cwiseAbs().maxCoeff() / scale);
+  }
+  return e;
+}
+
+/// The controller's table nodes: `nodes` uniform in time along the target orbit.
+std::vector<double> phases(const primer_bench::Setup& s, int nodes) {
+  return s.c().window.orbit.tablePhases(nodes);
+}
+
+/// Interpolated (table) and exact coefficients at `count` phases spread over the step, at σ.
+void sampleTable(const primer_bench::Setup& s, int nodes, double tol, const Eigen::VectorXd& sigma_nodes,
+                 const Eigen::VectorXd& sigma, Eigen::MatrixXd& table, Eigen::MatrixXd& exact, int count = 37) {
+  const PrimedController& c = s.c();
+  ZeroDynamicsTable t(s.m(), c.vc.size(), phases(s, nodes), tol);
+  ZeroDynamicsTable ref(s.m(), c.vc.size(), phases(s, nodes), tol);
+  table.resize(t.size(), count);
+  exact.resize(t.size(), count);
+  REQUIRE(ref.begin(s.m(), c.vc, c.gains, sigma));
+  for (int k = 0; k < count; ++k) {
+    const double sp = 0.013 + 0.97 * k / (count - 1);  // off the nodes
+    const double th = c.vc.theta_plus + sp * c.vc.dtheta();
+    // Nodes at sigma_nodes, then a query at sigma (within the tolerance: no recomputation).
+    REQUIRE(t.begin(s.m(), c.vc, c.gains, sigma_nodes));
+    REQUIRE(t.interpolate(th, -1, 0.0, t.size()));
+    REQUIRE(t.begin(s.m(), c.vc, c.gains, sigma));
+    REQUIRE(t.interpolate(th, -1, 0.0, t.size()));
+    table.col(k) = t.coefficients();
+    REQUIRE(ref.evaluate(s.m(), c.vc, c.gains, th, sigma, exact.col(k)) == Status::Ok);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("Zero-dynamics table: its coefficients reproduce restrictionDynamics exactly", "[table]") {
+  std::mt19937 rng(7);
+  for (const std::string& name : kModels) {
+    INFO(name);
+    const primer_bench::Setup s = primer_bench::makeSetup(name, 16);
+    const PrimedController& c = s.c();
+    const Model& m = s.m();
+    ZeroDynamicsTable t(m, c.vc.size(), ZeroDynamicsTable::uniformPhases(20), 0.02);
+    HzdData ws(m, c.vc.size());
+    ws.q.setZero();
+    Eigen::VectorXd w(t.size()), u(m.nu()), F(m.nc());
+    std::uniform_real_distribution<double> U(-1, 1);
+    for (const auto& st : s.states) {
+      REQUIRE(t.begin(m, c.vc, c.gains, st.sigma));
+      const double th = c.vc.phase.dot(st.q), thd = c.vc.phase.dot(st.dq);
+      Eigen::VectorXd u_free = Eigen::VectorXd::Zero(m.nu());
+      for (int k = 0; k < m.nu(); ++k) u_free(k) = 30.0 * U(rng);  // control entries are ignored
+      ManifoldPoint p;
+      REQUIRE(restrictionDynamics(m, c.vc, c.gains, ws, th, thd, st.sigma, u_free, p) == Status::Ok);
+      REQUIRE(t.evaluate(m, c.vc, c.gains, th, st.sigma, w) == Status::Ok);
+      double alpha = 0;
+      const double ddth = t.ddtheta(w, thd, u_free, alpha);
+      CHECK(alpha == Approx(p.alpha).epsilon(1e-12));
+      CHECK(ddth == Approx(p.ddtheta).epsilon(1e-10).margin(1e-10));
+      t.inputsAndForces(w, c.gains, p.ddtheta, thd, u_free, u, F);
+      const double su = 1.0 + ws.u.cwiseAbs().maxCoeff(), sf = 1.0 + ws.F.cwiseAbs().maxCoeff();
+      CHECK((u - ws.u).cwiseAbs().maxCoeff() / su < 1e-10);
+      CHECK((F - ws.F).cwiseAbs().maxCoeff() / sf < 1e-10);
+    }
+  }
+}
+
+TEST_CASE("Zero-dynamics table: interpolation error falls as h^4, linearisation error as dsigma^2", "[table]") {
+  for (const std::string& name : kModels) {
+    INFO(name);
+    const primer_bench::Setup s = primer_bench::makeSetup(name, 2);
+    const int n = s.c().vc.size();
+    Eigen::VectorXd sig = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < n; ++i) sig(i) = 0.02 * std::cos(1.0 + i);
+    Eigen::MatrixXd tab, ex;
+    // Interpolation alone: nodes at the query's σ.
+    double prev = 0;
+    for (int nodes : {10, 20, 40}) {
+      sampleTable(s, nodes, 1.0, sig, sig, tab, ex);
+      const double e = relativeError(tab, ex);
+      INFO(nodes << " nodes per step: error " << e);
+      if (nodes == 40) CHECK(e < 1e-3);   // the scenarios' grid
+      if (prev > 0) CHECK(e < prev / 8);  // fourth order: 16× per halving, allow 8×
+      prev = e;
+    }
+    // Linearisation in σ on a fine grid (interpolation error negligible): nodes at σ̄, query at
+    // σ̄ + δ d for δ and 2δ. The error of each coefficient grows as δ² (median over the
+    // coefficients; a few that vanish at σ̄ by symmetry grow relative to themselves as δ).
+    Eigen::VectorXd d(n);
+    for (int i = 0; i < n; ++i) d(i) = std::sin(2.0 + 3 * i);
+    d /= d.cwiseAbs().maxCoeff();
+    Eigen::MatrixXd tab2, ex2;
+    sampleTable(s, 160, 1.0, sig, sig + 0.01 * d, tab, ex);
+    sampleTable(s, 160, 1.0, sig, sig + 0.02 * d, tab2, ex2);
+    std::vector<double> ratios;
+    double e1 = 0;
+    for (Eigen::Index r = 0; r < tab.rows(); ++r) {
+      const double scale = ex.row(r).cwiseAbs().maxCoeff() + 1e-9;
+      const double a = (tab.row(r) - ex.row(r)).cwiseAbs().maxCoeff() / scale;
+      const double b = (tab2.row(r) - ex2.row(r)).cwiseAbs().maxCoeff() / scale;
+      e1 = std::max(e1, a);
+      if (a > 1e-9) ratios.push_back(b / a);
+    }
+    REQUIRE(!ratios.empty());
+    std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+    const double median = ratios[ratios.size() / 2];
+    INFO("dsigma 0.01: largest error " << e1 << ", median error ratio for 2x dsigma " << median);
+    CHECK(median > 3.0);
+    CHECK(median < 5.0);
+    CHECK(e1 < 5e-3);
+  }
+}
+
+TEST_CASE("Tabulated primer: the table moves the prediction less than refining its time step does",
+          "[table][primer]") {
+  // The exact prediction is itself a semi-implicit Euler integration of eq 9 with horizon_points
+  // points; its discretisation error (against 37 points over the same horizon) is the yardstick
+  // for the table's error (against the exact prediction), on the benchmark states: σ jumping
+  // between 0 and a deformation, tracking errors, good and low-friction ground.
+  for (const std::string& name : kModels) {
+    INFO(name);
+    primer_bench::Setup s = primer_bench::makeSetup(name, 32);
+    PrimedController exact = s.c(), tab = s.c(), fine = s.c();
+    tab.governor.params.table_nodes = 40;
+    fine.governor.params.horizon_points = 37;  // a quarter of the time step
+    PrimedControllerData de(exact), dt(tab), df(fine);
+    int tabulated = 0;
+    double table_c = 0, table_g = 0, euler_c = 0, euler_g = 0;
+    for (std::size_t k = 0; k < s.states.size(); ++k) {
+      const auto& st = primer_bench::prepare(s, exact, de, k);
+      primer_bench::prepare(s, tab, dt, k);
+      primer_bench::prepare(s, fine, df, k);
+      const Status a = controlTick(exact, de, st.q, st.dq, s.control_dt);
+      REQUIRE(controlTick(tab, dt, st.q, st.dq, s.control_dt) == a);
+      const Status f = controlTick(fine, df, st.q, st.dq, s.control_dt);  // may decide otherwise
+      if (a != Status::Ok && a != Status::Infeasible) continue;
+      REQUIRE((f == Status::Ok || f == Status::Infeasible));
+      tabulated += dt.primer.report.tabulated;
+      CHECK_FALSE(de.primer.report.tabulated);
+      CHECK(dt.primer.sigma.allFinite());
+      // Scales: the constraint values in their own units, the sensitivities per output.
+      const double cs = de.primer.cmin.cwiseAbs().maxCoeff() + 1.0, gs = de.primer.dcds.cwiseAbs().maxCoeff() + 1.0;
+      table_c = std::max(table_c, (dt.primer.cmin - de.primer.cmin).cwiseAbs().maxCoeff() / cs);
+      euler_c = std::max(euler_c, (df.primer.cmin - de.primer.cmin).cwiseAbs().maxCoeff() / cs);
+      table_g = std::max(table_g, (dt.primer.dcds - de.primer.dcds).cwiseAbs().maxCoeff() / gs);
+      euler_g = std::max(euler_g, (df.primer.dcds - de.primer.dcds).cwiseAbs().maxCoeff() / gs);
+    }
+    INFO("minima: table " << table_c << ", Euler " << euler_c << "; sensitivities: table " << table_g << ", Euler "
+                          << euler_g);
+    CHECK(tabulated == int(s.states.size()));
+    CHECK(table_c < 0.2 * euler_c);
+    CHECK(table_g < euler_g);
+  }
+}
+
+TEST_CASE("Zero-dynamics table: per-node tolerances keep the sigma-linearisation error near the accuracy",
+          "[table]") {
+  // σ walks away from where the nodes were made in steps smaller than any tolerance, as a
+  // governor moves it; every node recomputes when σ passes its own tolerance and learns its
+  // curvature. After the first recomputations the error stays near `accuracy` on every model,
+  // including the VLIP, whose coefficients are strongly curved in σ near the ends of a step.
+  const double accuracy = 1e-3;
+  for (const std::string& name : kModels) {
+    INFO(name);
+    const primer_bench::Setup s = primer_bench::makeSetup(name, 2);
+    const PrimedController& c = s.c();
+    const int n = c.vc.size();
+    // A fine grid: the interpolation error is negligible, what remains is the linearisation.
+    ZeroDynamicsTable t(s.m(), n, phases(s, 160), 0.05, accuracy), ref(s.m(), n, phases(s, 160), 0.05, accuracy);
+    Eigen::VectorXd d(n), sigma = Eigen::VectorXd::Zero(n), w(t.size());
+    for (int i = 0; i < n; ++i) d(i) = std::sin(2.0 + 3 * i);
+    d /= d.cwiseAbs().maxCoeff();
+    const int count = 23;
+    Eigen::MatrixXd tab(t.size(), count), ex(t.size(), count);
+    double late = 0;
+    long evaluations_before = 0;
+    for (int step = 0; step <= 100; ++step) {
+      sigma = 0.001 * step * d;  // 0.1 in total, twice the widest tolerance
+      REQUIRE(t.begin(s.m(), c.vc, c.gains, sigma));
+      REQUIRE(ref.begin(s.m(), c.vc, c.gains, sigma));
+      for (int k = 0; k < count; ++k) {
+        const double th = c.vc.theta_plus + (0.011 + 0.97 * k / (count - 1)) * c.vc.dtheta();
+        REQUIRE(t.interpolate(th, -1, 0.0, t.size()));
+        tab.col(k) = t.coefficients();
+        REQUIRE(ref.evaluate(s.m(), c.vc, c.gains, th, sigma, ex.col(k)) == Status::Ok);
+      }
+      if (step == 0) evaluations_before = t.nodeEvaluations();
+      if (step >= 50) late = std::max(late, relativeError(tab, ex));
+    }
+    INFO("largest error over the second half of the walk: " << late);
+    CHECK(late < 5 * accuracy);
+    CHECK(t.nodeEvaluations() > evaluations_before);  // nodes were recomputed on the way
+    double tmin = 1, tmax = 0;
+    for (int k = 0; k < int(t.phases().size()); ++k) {
+      tmin = std::min(tmin, t.tolerance(k));
+      tmax = std::max(tmax, t.tolerance(k));
+    }
+    CHECK(tmin >= 0.05 / 64);
+    CHECK(tmax <= 0.05);
+  }
+}
+
+TEST_CASE("Tabulated primer: a node is not recomputed while sigma stays within its tolerance", "[table][primer]") {
+  primer_bench::Setup s = primer_bench::makeSetup("five_link", 2);
+  PrimedController c = s.c();
+  c.governor.params.table_nodes = 40;
+  PrimedControllerData d(c);
+  const auto& st = primer_bench::prepare(s, c, d, 0);
+  const Eigen::VectorXd sigma0 = d.primer.sigma;
+  const auto tickAt = [&](const Eigen::VectorXd& sigma) {
+    d.primer.sigma = sigma;
+    REQUIRE(ioLinearizingControl(*c.model, c.vc, c.gains, d.ctrl, st.q, st.dq, Eigen::VectorXd::Zero(c.vc.size()),
+                                 d.u_free) == Status::Ok);
+    const Status r = primerUpdate(*c.model, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, 1e-3);
+    REQUIRE((r == Status::Ok || r == Status::Infeasible));
+    REQUIRE(d.primer.report.tabulated);
+    return d.primer.table.nodeEvaluations();
+  };
+  const long first = tickAt(sigma0);
+  CHECK(first > 0);
+  CHECK(first % (1 + c.vc.size()) == 0);  // a node is 1 + n_out evaluations
+  CHECK(tickAt(sigma0) == first);         // same σ: nothing new
+  double tmin = 1;
+  for (int k = 0; k < int(d.primer.table.phases().size()); ++k) tmin = std::min(tmin, d.primer.table.tolerance(k));
+  Eigen::VectorXd near = sigma0;
+  near(0) += 0.5 * tmin;
+  CHECK(tickAt(near) == first);  // within every node's tolerance
+  near(0) += c.governor.params.table_tolerance;
+  CHECK(tickAt(near) > first);  // past the widest: recomputed
+}
+
+TEST_CASE("Tabulated primer: outside the table and at faults the exact path answers", "[table][primer][faults]") {
+  SECTION("a phase outside the table") {
+    primer_bench::Setup s = primer_bench::makeSetup("three_link", 2);
+    PrimedController exact = s.c(), tab = s.c();
+    tab.governor.params.table_nodes = 40;
+    PrimedControllerData de(exact), dt(tab);
+    primer_bench::prepare(s, exact, de, 0);
+    primer_bench::prepare(s, tab, dt, 0);
+    // s = 1.4: beyond the table's s ≤ 1.25.
+    const Eigen::VectorXd x = primer_bench::manifoldPoint(s.m(), exact.vc, exact.vc.theta_plus + 1.4 * exact.vc.dtheta(),
+                                                          s.dtheta_plus, de.primer.sigma);
+    const int nq = s.m().nq;
+    const Status a = controlTick(exact, de, x.head(nq), x.tail(nq), 1e-3);
+    const Status b = controlTick(tab, dt, x.head(nq), x.tail(nq), 1e-3);
+    CHECK(a == b);
+    CHECK_FALSE(dt.primer.report.tabulated);
+    CHECK(dt.primer.cmin == de.primer.cmin);  // the same exact computation
+    CHECK(dt.primer.sigma == de.primer.sigma);
+  }
+  SECTION("a vanishing alpha is reported where it happens, as without the table") {
+    const Model m = threeLinkBiped();
+    const Gait gait = loadGait(modelPath("three_link_gait.txt"), m);
+    const ControllerGains& g = gait.gains;
+    const test::ScaledPhase sp = test::scaledPhase(m, gait.vc, g, 0.3);
+    ConstraintStack cs(m);
+    cs.minNormalForce(0.0).frictionCone(1.0);
+    PrimerParams pt;
+    pt.table_nodes = 40;
+    const PrimerGovernor exact(cs, g), tab(cs, g, pt);
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(2), uf = Eigen::VectorXd::Zero(m.nu());
+    for (double side : {-1.0, 1.0}) {
+      const double th = sp.theta0 + side * 0.01 * std::abs(sp.vc.dtheta());
+      HzdData ctrl(m, 2);
+      ctrl.q.setZero();
+      manifoldState(m, sp.vc, ctrl, th, -side * 0.5, zero);
+      const Eigen::VectorXd q = ctrl.q, dq = ctrl.dq;
+      evaluateOutputs(sp.vc, ctrl, q, dq);
+      PrimerData pe(m, sp.vc, exact), ptab(m, sp.vc, tab);
+      const Status a = primerUpdate(m, sp.vc, g, exact, pe, ctrl, uf, 1e-3);
+      const Status b = primerUpdate(m, sp.vc, g, tab, ptab, ctrl, uf, 1e-3);
+      INFO("side " << side);
+      CHECK(a == Status::LostTransversality);
+      CHECK(b == a);
+      CHECK_FALSE(ptab.report.tabulated);
+      CHECK(ptab.report.phase_at_fault == pe.report.phase_at_fault);
+    }
+  }
+}
+
+TEST_CASE("Tabulated primer: a gait changed in place is not served from the old table", "[table][primer]") {
+  primer_bench::Setup s = primer_bench::makeSetup("five_link", 4);
+  PrimedController exact = s.c(), tab = s.c();
+  tab.governor.params.table_nodes = 40;
+  PrimedControllerData de(exact), dt(tab);
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) {  // the same VirtualConstraints object, one coefficient changed
+      exact.vc.alpha(1, 2) += 0.05;
+      tab.vc.alpha(1, 2) += 0.05;
+    }
+    const auto& st = primer_bench::prepare(s, exact, de, 1);
+    primer_bench::prepare(s, tab, dt, 1);
+    REQUIRE(controlTick(exact, de, st.q, st.dq, 1e-3) == controlTick(tab, dt, st.q, st.dq, 1e-3));
+    REQUIRE(dt.primer.report.tabulated);
+    INFO("pass " << pass);
+    CHECK((dt.primer.cmin - de.primer.cmin).cwiseAbs().maxCoeff() < 1e-4 * (1 + de.primer.cmin.cwiseAbs().maxCoeff()));
+  }
+}
