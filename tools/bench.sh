@@ -2,7 +2,7 @@
 # Builds primer_bench (Release, -DPRIMER_BUILD_BENCH=ON; packages from tools/setup.sh), runs it and
 # prints Markdown tables (docs/benchmarks.md holds the latest):
 #   1. every micro-benchmark: stage, model, median CPU ns over the repetitions, ratio to the primer
-#      tick (BM_Tick_<model>) of the same model;
+#      tick as the examples run it (BM_TickTabulated_<model>) of the same model;
 #   2. the scenarios (one run each): violation fraction, largest violation, RMS deviation from the
 #      target gait, the governor's median time per tick and its ratio to the primer's.
 # Usage:
@@ -17,11 +17,11 @@ source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 
 reps=5
 scenarios=1
-scen_filter='BM_(Scenario|ClosedLoop|Example)_'
+scen_filter='BM_(Scenario_|ClosedLoop|Example_)'
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --quick) reps=3; scen_filter='BM_(Scenario_(Tick|ScalarRG|ScalarRGRecover|Optim_SLSQP|Unprimed)|ClosedLoop|Example)_' ;;
+    --quick) reps=3; scen_filter='BM_(Scenario_(Tick|TickExact|TickRoundRobin|ScalarRG|ScalarRGRecover|Optim_SLSQP|Unprimed)_|ClosedLoop|Example_)' ;;
     --no-scenarios) scenarios=0 ;;
     --) shift; extra=("$@"); break ;;
     -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
@@ -43,7 +43,7 @@ echo "Machine: ${model:-unknown CPU}, $(nproc) cores; $(date -u +%Y-%m-%d)"
 echo
 
 primer_log "micro-benchmarks ($reps repetitions)"
-"$bench" --benchmark_filter='-Scenario_|ClosedLoop_|Example_' --benchmark_repetitions="$reps" \
+"$bench" --benchmark_filter='-Scenario_|ClosedLoop|Example_' --benchmark_repetitions="$reps" \
   --benchmark_report_aggregates_only=true --benchmark_out="$dir/micro.json" --benchmark_out_format=json \
   "${extra[@]+"${extra[@]}"}" >/dev/null
 if [ "$scenarios" -eq 1 ]; then
@@ -72,7 +72,7 @@ for b in micro:
     stage, model = split(b.get("run_name", b["name"]))
     scale = {"ns": 1, "us": 1e3, "ms": 1e6, "s": 1e9}[b.get("time_unit", "ns")]
     rows[(stage, model)] = b["cpu_time"] * scale
-tick = {m: rows.get(("Tick", m)) for m in MODELS}
+tick = {m: rows.get(("TickTabulated", m)) for m in MODELS}
 print("| stage | model | median ns | ratio to primer tick |")
 print("|---|---|---:|---:|")
 order = {m: i for i, m in enumerate(("vlip", "three_link", "five_link"))}

@@ -291,7 +291,7 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
     if (k == 0) alpha0 = alpha;
     if (!(alpha * alpha0 > 0) || !(std::abs(alpha) > 1e-9) || !std::isfinite(ddth)) return kTableMiss;
     if (full) {
-      manifoldState(m, vc, pd.hzd, th, thd, sigma);
+      T.configuration(m, vc, th, thd, sigma, pd.hzd.q, pd.hzd.dq);
       T.inputsAndForces(T.coefficients(), g, ddth, thd, u_free, pd.hzd.u, pd.hzd.F);
       packManifold(m, pd.hzd, pd.v);
       gov.constraints.evaluate(pd.v, pd.c, nullptr);

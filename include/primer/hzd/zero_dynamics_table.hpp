@@ -112,6 +112,7 @@ class ZeroDynamicsTable {
       free_.clear();
       for (int k = 0; k < m.nu(); ++k)
         if (std::find(g.control_inputs.begin(), g.control_inputs.end(), k) == g.control_inputs.end()) free_.push_back(k);
+      powerBasis(vc);
     }
     if (!(sigma_ == sigma)) {  // a new offset: every node is checked and linearised again
       sigma_ = sigma;
@@ -136,17 +137,13 @@ class ZeroDynamicsTable {
                          d[0] * d[1] * d[2] * den[3]};
     for (int a = 0; a < 4; ++a)
       if (!ready(i - 1 + a)) return false;
-    for (int r = 0; r < count; ++r) {
-      double v = 0;
-      for (int a = 0; a < 4; ++a) v += c[a] * lin_(r, i - 1 + a);
-      w_(r) = v;
-    }
+    // Contiguous node columns, the node loop outside.
+    w_.head(count) = c[0] * lin_.col(i - 1).head(count) + c[1] * lin_.col(i).head(count) +
+                     c[2] * lin_.col(i + 1).head(count) + c[3] * lin_.col(i + 2).head(count);
     if (j >= 0)
-      for (int r = 0; r < count; ++r) {
-        double v = 0;
-        for (int a = 0; a < 4; ++a) v += c[a] * jac_(r, (i - 1 + a) * n_ + j);
-        w_(r) += eps * v;
-      }
+      w_.head(count) += eps * (c[0] * jac_.col((i - 1) * n_ + j).head(count) + c[1] * jac_.col(i * n_ + j).head(count) +
+                               c[2] * jac_.col((i + 1) * n_ + j).head(count) +
+                               c[3] * jac_.col((i + 2) * n_ + j).head(count));
     return true;
   }
   const Eigen::VectorXd& coefficients() const { return w_; }
@@ -176,6 +173,33 @@ class ZeroDynamicsTable {
       if (r < n_) u(g.control_inputs[std::size_t(r)]) = v;
       else F(r - n_) = v;
     }
+  }
+
+  /// q (outputs and q_n; p_1 untouched) and q̇ = ν θ̇ on Γ_σ at (θ, θ̇), as manifoldState computes
+  /// them, from the gait's Bezier polynomials in power form (Horner; set up by begin()).
+  template <class D>
+  void configuration(const Model& m, const VirtualConstraints& vc, double theta, double dtheta,
+                     const Eigen::MatrixBase<D>& sigma, Eigen::VectorXd& q, Eigen::VectorXd& dq) const {
+    const double Dth = vc.dtheta(), x = (theta - vc.theta_plus) / Dth;
+    const int M = int(power_.cols()) - 1;
+    double rest = theta, nu_c = 0;
+    dq.setZero();
+    for (int i = 0; i < n_; ++i) {
+      double r = power_(i, M), dr = 0;
+      for (int j = M - 1; j >= 0; --j) {
+        dr = dr * x + r;
+        r = r * x + power_(i, j);
+      }
+      const int k = vc.outputs[std::size_t(i)];
+      q(k) = r + sigma(i);
+      const double nu = dr / Dth;
+      dq(k) = nu * dtheta;
+      rest -= vc.phase(k) * q(k);
+      nu_c += vc.phase(k) * nu;
+    }
+    const double cn = vc.phase(m.qn);
+    q(m.qn) = rest / cn;
+    dq(m.qn) = (1.0 - nu_c) / cn * dtheta;
   }
 
   /// The W coefficients at (θ, σ) evaluated exactly (one restriction-dynamics evaluation) into out:
@@ -285,6 +309,18 @@ class ZeroDynamicsTable {
     return true;
   }
 
+  /// power_(i, j): coefficient of s^j of output i's Bezier polynomial,
+  /// Σ_{k ≤ j} α_ik C(M, k) C(M − k, j − k) (−1)^(j − k).
+  void powerBasis(const VirtualConstraints& vc) {
+    const int M = int(vc.alpha.cols()) - 1;
+    if (M + 1 > detail::BinomialTable::kSize) throw InputError("ZeroDynamicsTable: Bezier degree above 31");
+    power_.setZero(vc.alpha.rows(), M + 1);
+    const auto& C = detail::kBinomials.c;
+    for (int j = 0; j <= M; ++j)
+      for (int k = 0; k <= j; ++k)
+        power_.col(j) += ((j - k) % 2 ? -1.0 : 1.0) * C[M][k] * C[M - k][j - k] * vc.alpha.col(k);
+  }
+
   static double checksum(const VirtualConstraints& vc, const ControllerGains& g) {
     double s = vc.theta_plus + 3.0 * vc.theta_minus;
     for (Eigen::Index c = 0; c < vc.alpha.cols(); ++c)
@@ -303,6 +339,7 @@ class ZeroDynamicsTable {
   Eigen::MatrixXd val_, lin_, jac_, at_;  ///< node values, linearised to σ, ∂/∂σ (n columns a node), σ̄
   Eigen::VectorXd w_, tmp_, pred_, sigma_, sig_fd_, x_;
   Eigen::VectorXd scale_;    ///< largest |value| of each coefficient over the nodes computed
+  Eigen::MatrixXd power_;    ///< the gait's Bezier polynomials in power form (configuration)
   std::vector<double> tol_;  ///< σ tolerance of each node
   std::vector<int> free_;
   std::vector<char> state_;
