@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "five_link_scenario.hpp"
+#include "table_use.hpp"
 
 using namespace primer;
 using five_link_scenario::Config;
@@ -85,53 +86,35 @@ TEST_CASE("Five-link scenario: primed stays feasible and walks, unprimed violate
   }
 }
 
-TEST_CASE("Five-link scenario with the exact prediction (no zero-dynamics table)", "[primer][five_link]") {
-  Config cfg;
-  cfg.params.table_nodes = 0;
-  const Result primed = five_link_scenario::run(cfg, false);
-  const auto& P = primed.summary;
-  REQUIRE(P.status == Status::Ok);
-  INFO("primed " << P.violationFraction() << " longest episode " << P.longest_episode << " s, steps " << P.steps);
-  CHECK(P.violationFraction() <= 0.01);
-  CHECK(P.longest_episode <= 0.050);
-  CHECK(P.t_final == Approx(cfg.t_end));
-  CHECK(P.steps >= int(cfg.t_end / 0.6));
+TEST_CASE("Five-link scenario with the exact prediction, and with round-robin sensitivities", "[primer][five_link]") {
+  for (int variant = 0; variant < 2; ++variant) {
+    Config cfg;
+    if (variant == 0) cfg.params.table_nodes = 0;  // no zero-dynamics table
+    else cfg.params.sensitivity_outputs = 1;       // one sensitivity column per tick
+    const Result primed = five_link_scenario::run(cfg, false);
+    const auto& P = primed.summary;
+    INFO((variant == 0 ? "exact prediction" : "round-robin") << ": primed " << P.violationFraction()
+                                                              << " longest episode " << P.longest_episode << " s, steps " << P.steps);
+    REQUIRE(P.status == Status::Ok);
+    CHECK(P.violationFraction() <= 0.01);
+    CHECK(P.longest_episode <= 0.050);
+    CHECK(P.t_final == Approx(cfg.t_end));
+    CHECK(P.steps >= int(cfg.t_end / 0.6));
+  }
 }
 
 TEST_CASE("Five-link scenario: the zero-dynamics table serves the ticks at a fraction of the exact cost",
           "[primer][five_link][table]") {
   Config cfg;
-  long ticks = 0, tabulated = 0, evaluations = 0;
-  cfg.governor_override = [&](const PrimedController& c, PrimedControllerData& d, const Eigen::Ref<const Eigen::VectorXd>&,
-                              const Eigen::Ref<const Eigen::VectorXd>&, double dt) {
-    const long e0 = d.primer.table.nodeEvaluations();
-    const Status st = primerUpdate(*c.model, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
-    ++ticks;
-    tabulated += d.primer.report.tabulated;
-    evaluations += d.primer.table.nodeEvaluations() - e0;
-    return st;
-  };
+  test::TableUse use;
+  cfg.governor_override = use.hook();
   const Result primed = five_link_scenario::run(cfg, false);
   REQUIRE(primed.summary.status == Status::Ok);
   CHECK(primed.summary.violationFraction() <= 0.01);
-  REQUIRE(ticks > 5900);
-  INFO("tabulated " << tabulated << " of " << ticks << " ticks, " << double(evaluations) / ticks << " evaluations a tick");
-  CHECK(tabulated >= 0.99 * ticks);
-  // The exact prediction makes (1 + n_out) × horizon_points = 50 evaluations a tick.
-  CHECK(double(evaluations) / double(ticks) < 3.0);
-}
-
-TEST_CASE("Five-link scenario with round-robin sensitivities (one column per tick)", "[primer][five_link]") {
-  Config cfg;
-  cfg.params.sensitivity_outputs = 1;
-  const Result primed = five_link_scenario::run(cfg, false);
-  const auto& P = primed.summary;
-  REQUIRE(P.status == Status::Ok);
-  INFO("primed " << P.violationFraction() << " longest episode " << P.longest_episode << " s, steps " << P.steps);
-  CHECK(P.violationFraction() <= 0.01);
-  CHECK(P.longest_episode <= 0.050);
-  CHECK(P.t_final == Approx(cfg.t_end));
-  CHECK(P.steps >= int(cfg.t_end / 0.6));
+  REQUIRE(use.ticks > 5900);
+  INFO("tabulated " << use.tabulated << " of " << use.ticks << " ticks, " << use.evaluationsPerTick() << " evaluations a tick");
+  CHECK(use.tabulated >= 0.99 * use.ticks);
+  CHECK(use.evaluationsPerTick() < 3.0);  // the exact prediction: (1 + n_out) × horizon_points = 50
 }
 
 TEST_CASE("Five-link: a target gait that is feasible keeps σ = 0", "[primer][five_link]") {

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "hzd_fixtures.hpp"
+#include "table_use.hpp"
 #include "vlip_scenario.hpp"
 
 using namespace primer;
@@ -323,48 +324,31 @@ TEST_CASE("Round-robin sensitivities: one column per tick, all after a step boun
   CHECK((same(g, exact_a, 0) && same(g, exact_a, 1)));
 }
 
-TEST_CASE("VLIP scenario with the exact prediction (no zero-dynamics table)", "[primer][vlip]") {
-  vlip_scenario::Config cfg;
-  cfg.params.table_nodes = 0;
-  const auto primed = vlip_scenario::run(true, cfg, false);
-  REQUIRE(primed.summary.status == Status::Ok);
-  INFO("primed " << primed.summary.violationFraction() << " longest episode " << primed.summary.longest_episode);
-  CHECK(primed.summary.violationFraction() <= 0.01);
-  CHECK(primed.summary.longest_episode <= 0.050);
-  CHECK(primed.summary.steps >= int(cfg.t_end / 0.45));
+TEST_CASE("VLIP scenario with the exact prediction, and with round-robin sensitivities", "[primer][vlip]") {
+  for (int variant = 0; variant < 2; ++variant) {
+    vlip_scenario::Config cfg;
+    if (variant == 0) cfg.params.table_nodes = 0;         // no zero-dynamics table
+    else cfg.params.sensitivity_outputs = 1;              // one sensitivity column per tick
+    const auto primed = vlip_scenario::run(true, cfg, false);
+    INFO((variant == 0 ? "exact prediction" : "round-robin") << ": primed " << primed.summary.violationFraction()
+                                                              << " longest episode " << primed.summary.longest_episode);
+    REQUIRE(primed.summary.status == Status::Ok);
+    CHECK(primed.summary.violationFraction() <= 0.01);
+    CHECK(primed.summary.longest_episode <= 0.050);
+    CHECK(primed.summary.steps >= int(cfg.t_end / 0.45));
+  }
 }
 
 TEST_CASE("VLIP scenario: the zero-dynamics table serves the ticks at a fraction of the exact cost",
           "[primer][vlip][table]") {
-  // The governor hook runs the same primerUpdate and counts what the table did.
   vlip_scenario::Config cfg;
-  long ticks = 0, tabulated = 0, evaluations = 0;
-  cfg.governor_override = [&](const PrimedController& c, PrimedControllerData& d, const Eigen::Ref<const Eigen::VectorXd>&,
-                              const Eigen::Ref<const Eigen::VectorXd>&, double dt) {
-    const long e0 = d.primer.table.nodeEvaluations();
-    const Status st = primerUpdate(*c.model, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
-    ++ticks;
-    tabulated += d.primer.report.tabulated;
-    evaluations += d.primer.table.nodeEvaluations() - e0;
-    return st;
-  };
+  test::TableUse use;
+  cfg.governor_override = use.hook();
   const auto primed = vlip_scenario::run(true, cfg, false);
   REQUIRE(primed.summary.status == Status::Ok);
   CHECK(primed.summary.violationFraction() <= 0.01);
-  REQUIRE(ticks > 2900);
-  INFO("tabulated " << tabulated << " of " << ticks << " ticks, " << double(evaluations) / ticks << " evaluations a tick");
-  CHECK(tabulated >= 0.99 * ticks);
-  // The exact prediction makes (1 + n_out) × horizon_points = 30 evaluations a tick.
-  CHECK(double(evaluations) / double(ticks) < 3.0);
-}
-
-TEST_CASE("VLIP scenario with round-robin sensitivities (one column per tick)", "[primer][vlip]") {
-  vlip_scenario::Config cfg;
-  cfg.params.sensitivity_outputs = 1;
-  const auto primed = vlip_scenario::run(true, cfg, false);
-  REQUIRE(primed.summary.status == Status::Ok);
-  INFO("primed " << primed.summary.violationFraction() << " longest episode " << primed.summary.longest_episode);
-  CHECK(primed.summary.violationFraction() <= 0.01);
-  CHECK(primed.summary.longest_episode <= 0.050);
-  CHECK(primed.summary.steps >= int(cfg.t_end / 0.45));
+  REQUIRE(use.ticks > 2900);
+  INFO("tabulated " << use.tabulated << " of " << use.ticks << " ticks, " << use.evaluationsPerTick() << " evaluations a tick");
+  CHECK(use.tabulated >= 0.99 * use.ticks);
+  CHECK(use.evaluationsPerTick() < 3.0);  // the exact prediction: (1 + n_out) × horizon_points = 30
 }

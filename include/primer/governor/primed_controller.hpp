@@ -43,8 +43,8 @@ struct PrimedControllerData {
       : ctrl(*c.model, c.vc.size()), thrust_ws(*c.model, c.vc.size()), primer(*c.model, c.vc, c.governor, tablePhases(c)),
         u_free(Eigen::VectorXd::Zero(c.model->nu())), omega(Eigen::VectorXd::Zero(c.vc.size())) {}
 
-  /// The zero-dynamics table's nodes: uniform in time along the window's target orbit when it
-  /// has one (the prediction samples in time), else uniform in s.
+  /// The zero-dynamics table's nodes: spaced along the window's target orbit when it has one
+  /// (OrbitTable::tablePhases: dense where θ̇ is slow), else uniform in s.
   static std::vector<double> tablePhases(const PrimedController& c) {
     const int nodes = c.governor.params.table_nodes;
     if (nodes <= 0 || c.window.orbit.xi.size() < 2) return {};

@@ -129,8 +129,8 @@ struct PrimerData {
   ZeroDynamicsTable table;        ///< tabulated zero dynamics (used when table_nodes > 0)
 
   /// table_phases: node phases of the zero-dynamics table (used when params.table_nodes > 0);
-  /// empty: table_nodes nodes uniform in s (PrimedControllerData passes nodes uniform in time
-  /// along the thruster window's target orbit when it has one).
+  /// empty: table_nodes nodes uniform in s (PrimedControllerData passes OrbitTable::tablePhases
+  /// of the thruster window's target orbit when it has one).
   PrimerData(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov,
              std::vector<double> table_phases = {})
       : hzd(m, vc.size()), sigma(Eigen::VectorXd::Zero(vc.size())), sigma_rate(Eigen::VectorXd::Zero(vc.size())),

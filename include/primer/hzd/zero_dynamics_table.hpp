@@ -1,6 +1,6 @@
 #pragma once
-// Tabulated restriction dynamics: what the primer's prediction needs from eqs 5, 9 and 10 on a
-// uniform grid in the phase s, each node linearised in the offset σ.
+// Tabulated restriction dynamics: what the primer's prediction needs from eqs 5, 9 and 10 on nodes
+// along the phase s, each node linearised in the offset σ.
 //
 // At a point (θ, θ̇) of Γ_σ, with u_f the free inputs (those not in control_inputs), everything is
 // affine in z = (θ̈, θ̇², 1, u_f) with coefficients that depend on q(θ, σ) only:

@@ -1,0 +1,26 @@
+#pragma once
+// A governor hook (PrimedController::governor_override) that runs the primer's own primerUpdate
+// and counts what its zero-dynamics table did: for the scenario tests of the table.
+#include "primer/governor/primed_controller.hpp"
+
+namespace primer::test {
+
+struct TableUse {
+  long ticks = 0, tabulated = 0, evaluations = 0;  ///< evaluations: the table's rigid-body evaluations
+
+  /// The hook; it refers to this counter, which must outlive the run.
+  PrimedController::GovernorOverride hook() {
+    return [this](const PrimedController& c, PrimedControllerData& d, const Eigen::Ref<const Eigen::VectorXd>&,
+                  const Eigen::Ref<const Eigen::VectorXd>&, double dt) {
+      const long e0 = d.primer.table.nodeEvaluations();
+      const Status st = primerUpdate(*c.model, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
+      ++ticks;
+      tabulated += d.primer.report.tabulated;
+      evaluations += d.primer.table.nodeEvaluations() - e0;
+      return st;
+    };
+  }
+  double evaluationsPerTick() const { return ticks ? double(evaluations) / double(ticks) : 0.0; }
+};
+
+}  // namespace primer::test
