@@ -90,9 +90,9 @@ namespace detail {
 /// The θ̇-independent part of the restriction dynamics at θ on Γ_σ (after manifoldState): one
 /// world-coordinates kinematics pass, B, and one three-fold inverse-dynamics pass for D ν,
 /// D ν' + C(q, ν) ν and G (no mass matrix), then the control columns Bc on the pinned rows, the
-/// Cholesky factor of BcᵀBc (ws.BtB) and B* (ws.bstar). Shared by restrictionDynamics and the
-/// tabulated zero dynamics (zero_dynamics_table.hpp).
-inline Status manifoldProjection(const Model& m, const ControllerGains& g, HzdData& ws) {
+/// Cholesky factor of BcᵀBc (ws.BtB), B* (ws.bstar) and α, β_1, β_2 into p (eqs 5, 10). Shared by
+/// restrictionDynamics and the tabulated zero dynamics (zero_dynamics_table.hpp).
+inline Status manifoldProjection(const Model& m, const ControllerGains& g, HzdData& ws, ManifoldPoint& p) {
   // A non-finite gait parameter (α, phase, θ±) or p_1 in ws.q: report it, not a singularity.
   // (Sums: a NaN or Inf entry makes the sum non-finite; cheaper than testing every entry.)
   if (!std::isfinite(ws.q.sum() + ws.nu.sum() + ws.dnu.sum())) return Status::NonFiniteInput;
@@ -129,6 +129,13 @@ inline Status manifoldProjection(const Model& m, const ControllerGains& g, HzdDa
   const double nb = std::sqrt(nb2);
   if (!(nb > 1e-12)) return Status::SingularDecoupling;
   ws.bstar /= nb;
+  // α = B* D ν (eq 5), β_1 = B*(D ν' + C(q, ν) ν), β_2 = B* G (eq 10), over the pinned rows.
+  p.alpha = p.beta1 = p.beta2 = 0;
+  for (int r = 0; r < np; ++r) {
+    p.alpha += ws.bstar(r) * ws.Dnu(P[r]);
+    p.beta1 += ws.bstar(r) * ws.bias(P[r]);
+    p.beta2 += ws.bstar(r) * d.G(P[r]);
+  }
   return Status::Ok;
 }
 }  // namespace detail
@@ -151,12 +158,11 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
       !detail::allFinite(u_free) || !detail::phaseFinite(vc))
     return Status::NonFiniteInput;
   manifoldState(m, vc, ws, theta, dtheta, sigma);
-  const Status proj = detail::manifoldProjection(m, g, ws);
+  const Status proj = detail::manifoldProjection(m, g, ws, out);  // α, β_1, β_2
   if (proj != Status::Ok) return proj;
   Data<double>& d = ws.model;
   const auto& P = d.pinned;
   const int np = int(P.size()), n = vc.size(), nq = m.nq, nu = m.nu();
-  // α = B* D ν (eq 5), β_1 = B*(D ν' + C(q, ν) ν), β_2 = B* G (eq 10), over the pinned rows.
   ws.u = u_free;
   for (int k : g.control_inputs) ws.u(k) = 0.0;
   const auto Bu = [&](Eigen::VectorXd& out) {  // out = B u (generalised forces of the inputs)
@@ -167,18 +173,8 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
     }
   };
   Bu(ws.tmp_q);  // the free inputs only
-  double alpha = 0, beta1 = 0, beta2 = 0, thrust = 0;
-  for (int r = 0; r < np; ++r) {
-    const double bs = ws.bstar(r);
-    alpha += bs * ws.Dnu(P[r]);
-    beta1 += bs * ws.bias(P[r]);
-    beta2 += bs * d.G(P[r]);
-    thrust += bs * ws.tmp_q(P[r]);
-  }
-  out.alpha = alpha;
-  out.beta1 = beta1;
-  out.beta2 = beta2;
-  out.thrust = thrust;
+  out.thrust = 0;
+  for (int r = 0; r < np; ++r) out.thrust += ws.bstar(r) * ws.tmp_q(P[r]);
   out.theta = theta;
   out.dtheta = dtheta;
   if (!(std::abs(out.alpha) > alpha_tol)) return Status::LostTransversality;

@@ -208,7 +208,8 @@ class ZeroDynamicsTable {
   Status evaluate(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, double theta,
                   const Eigen::MatrixBase<D>& sigma, Out&& out) {
     manifoldState(m, vc, ws_, theta, 0.0, sigma);
-    const Status st = detail::manifoldProjection(m, g, ws_);
+    ManifoldPoint p;
+    const Status st = detail::manifoldProjection(m, g, ws_, p);
     if (st != Status::Ok) return st;
     const Data<double>& d = ws_.model;
     const auto& P = d.pinned;
@@ -218,15 +219,9 @@ class ZeroDynamicsTable {
     const auto column = [&](int c, int r) {
       return c == 0 ? ws_.Dnu(r) : c == 1 ? ws_.bias(r) : c == 2 ? d.G(r) : -d.B(r, free_[std::size_t(c - 3)]);
     };
-    double alpha = 0, beta1 = 0, beta2 = 0;
-    for (int r = 0; r < np; ++r) {
-      alpha += ws_.bstar(r) * ws_.Dnu(P[r]);
-      beta1 += ws_.bstar(r) * ws_.bias(P[r]);
-      beta2 += ws_.bstar(r) * d.G(P[r]);
-    }
-    out(0) = alpha;
-    out(1) = beta1;
-    out(2) = beta2;
+    out(0) = p.alpha;
+    out(1) = p.beta1;
+    out(2) = p.beta2;
     for (int f = 0; f < nf_; ++f) {
       double b = 0;
       for (int r = 0; r < np; ++r) b -= ws_.bstar(r) * column(3 + f, P[r]);
