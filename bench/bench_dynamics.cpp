@@ -1,8 +1,9 @@
 // Rigid-body dynamics per model: primer's mass matrix (CRBA), H (RNEA), B (input matrix), stance
-// dynamics with the GRF, inverse dynamics; and KDL's on the same URDF and the same states
-// (tests/kdl_from_urdf.hpp): ChainDynParam::JntToMass along a chain through every moving joint
-// (fixed subtrees lumped, as in tests/test_kdl.cpp), the tree's recursive Newton-Euler for H and
-// inverse dynamics, ChainDynParam Coriolis + gravity for H along the chain.
+// dynamics with the GRF (affine in u, and at one u: the simulator's flow), inverse dynamics; and
+// KDL's on the same URDF and the same states (tests/kdl_from_urdf.hpp): ChainDynParam::JntToMass
+// along a chain through every moving joint (fixed subtrees lumped, as in tests/test_kdl.cpp), the
+// tree's recursive Newton-Euler for H and inverse dynamics, ChainDynParam Coriolis + gravity for H
+// along the chain.
 #include <kdl/chaindynparam.hpp>
 #include <kdl/treeidsolver_recursive_newton_euler.hpp>
 
@@ -98,6 +99,14 @@ void registerDynamics() {
       loopStates(st, s, [&](const TickState& t) {
         benchmark::DoNotOptimize(stanceDynamics(s.m(), d, t.q, t.dq));
         benchmark::DoNotOptimize(d.F0.data());
+      });
+    });
+    add("StanceAcceleration", name, [](benchmark::State& st, Setup& s) {
+      Data<double> d(s.m());
+      const Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(s.m().nu(), -1.0, 1.0);
+      loopStates(st, s, [&](const TickState& t) {
+        benchmark::DoNotOptimize(stanceAcceleration(s.m(), d, t.q, t.dq, u));
+        benchmark::DoNotOptimize(d.F.data());
       });
     });
 

@@ -198,11 +198,10 @@ struct ClosedLoop {
   }
   void flow(double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
     const int nq = s.m().nq;
-    const primer::Status fs = primer::stanceDynamics(s.m(), dyn, x.head(nq), x.tail(nq));
+    const primer::Status fs = primer::stanceAcceleration(s.m(), dyn, x.head(nq), x.tail(nq), u);
     if (fs != primer::Status::Ok) st = fs;
     dx.head(nq) = x.tail(nq);
-    dx.tail(nq) = dyn.qdd0;
-    dx.tail(nq).noalias() += dyn.qdd_u * u;
+    dx.tail(nq) = dyn.qdd;
   }
   double guard(double, const Eigen::VectorXd& x) {
     const primer::Model& m = s.m();

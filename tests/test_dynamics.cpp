@@ -440,6 +440,10 @@ TEST_CASE("rnea and stanceDynamics instantiated with AutoDiff give the double va
       CHECK(maxAbs(values(da.qdd_u) - d.qdd_u) <= 1e-10 * scaleOf(d.qdd_u));
       CHECK(maxAbs(values(da.F0) - d.F0) <= 1e-10 * scaleOf(d.F0));
       CHECK(maxAbs(values(da.Lambda) - d.Lambda) <= 1e-10 * scaleOf(d.Lambda));
+      const VectorXd u = VectorXd::Ones(m.nu());
+      REQUIRE(stanceAcceleration(m, da, seeded(q, n, 0), constantAD(qd, n), constantAD(u, n)) == Status::Ok);
+      const VectorXd qdd_u = d.qdd0 + d.qdd_u * u;
+      CHECK(maxAbs(values(da.qdd) - qdd_u) <= 1e-10 * std::max(1.0, scaleOf(qdd_u)));
       // The AutoDiff derivative of the stance accelerations and GRF matches differences.
       const double eps = 1e-6;
       Data<double> dp(m), dm(m);
@@ -508,7 +512,7 @@ TEST_CASE("stance dynamics keeps the contact fixed and satisfies eq 1 with the G
   for (const auto& [name, m] : allModels()) {
     INFO(name);
     const int n = m.nq;
-    Data<double> d(m), dk(m);
+    Data<double> d(m), dk(m), da(m);
     const MatrixXd Sp = p1Selector(m);
     for (int s = 0; s < 200; ++s) {
       const VectorXd q = randomConfiguration(m, rng);
@@ -519,6 +523,10 @@ TEST_CASE("stance dynamics keeps the contact fixed and satisfies eq 1 with the G
       const VectorXd F = d.F0 + d.Lambda * u;
       INFO("q = " << q.transpose() << "\nqd = " << qd.transpose() << "\nu = " << u.transpose());
       for (int k : m.p1) REQUIRE(qdd(k) == 0.0);
+      // The simulator's form at this u (one solve) is the same q̈ and F.
+      REQUIRE(stanceAcceleration(m, da, q, qd, u) == Status::Ok);
+      CHECK(maxAbs(da.qdd - qdd) <= 1e-12 * std::max(1.0, scaleOf(qdd)));
+      CHECK(maxAbs(da.F - F) <= 1e-12 * std::max(1.0, scaleOf(F)));
       // Contact point acceleration, computed independently: J q̈ + J̇ q̇ = 0.
       forwardKinematics(m, dk, q);
       MatrixXd J(3, n);

@@ -125,6 +125,9 @@ TEST_CASE("Faults: NaN or Inf in the state, dt or the primer state gives NonFini
     CHECK(restrictionDynamics(v.m, v.gait.vc, v.g, ws, v.gait.vc.theta_plus, bad, omega, u_free, p) ==
           Status::NonFiniteInput);
     CHECK(stanceDynamics(v.m, ws.model, q, dq * bad) == Status::NonFiniteInput);
+    CHECK(stanceAcceleration(v.m, ws.model, q, dq, Eigen::VectorXd::Constant(v.m.nu(), bad)) ==
+          Status::NonFiniteInput);
+    CHECK(stanceAcceleration(v.m, ws.model, q, dq * bad, Eigen::VectorXd::Zero(v.m.nu())) == Status::NonFiniteInput);
   }
   // After the faults, the same state gives the same input again.
   PrimedControllerData fresh(*v.c);

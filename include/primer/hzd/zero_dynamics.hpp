@@ -12,43 +12,9 @@
 // The control inputs and GRF on the manifold then follow algebraically from the pinned rows and
 // the p_1 rows of eq 1.
 #include "primer/hzd/virtual_constraints.hpp"
+#include "primer/model/cholesky.hpp"
 
 namespace primer {
-
-namespace detail {
-/// Cholesky factorisation A = L Lᵀ in place (L in the lower triangle) of a small symmetric matrix
-/// given by its lower triangle; false when A is not positive definite (a pivot ≤ 0 or NaN).
-inline bool choleskyInPlace(Eigen::MatrixXd& A) {
-  const Eigen::Index n = A.rows();
-  for (Eigen::Index j = 0; j < n; ++j) {
-    double djj = A(j, j);
-    for (Eigen::Index k = 0; k < j; ++k) djj -= A(j, k) * A(j, k);
-    if (!(djj > 0)) return false;
-    const double ljj = std::sqrt(djj);
-    A(j, j) = ljj;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double v = A(i, j);
-      for (Eigen::Index k = 0; k < j; ++k) v -= A(i, k) * A(j, k);
-      A(i, j) = v / ljj;
-    }
-  }
-  return true;
-}
-/// Solves L Lᵀ x = b in place, L from choleskyInPlace.
-inline void choleskySolveInPlace(const Eigen::MatrixXd& L, Eigen::VectorXd& x) {
-  const Eigen::Index n = L.rows();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double v = x(i);
-    for (Eigen::Index k = 0; k < i; ++k) v -= L(i, k) * x(k);
-    x(i) = v / L(i, i);
-  }
-  for (Eigen::Index i = n - 1; i >= 0; --i) {
-    double v = x(i);
-    for (Eigen::Index k = i + 1; k < n; ++k) v -= L(k, i) * x(k);
-    x(i) = v / L(i, i);
-  }
-}
-}  // namespace detail
 
 /// Everything the restriction dynamics says at one point (θ, θ̇) of the manifold.
 struct ManifoldPoint {

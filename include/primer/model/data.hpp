@@ -90,12 +90,13 @@ struct Data {
   MatX<S> J;    ///< scratch 3 x nq point Jacobian
   // Stance dynamics q̈ = qdd0 + qdd_u u, F = F0 + Lambda u (p̈_1 = 0).
   std::vector<int> pinned;  ///< indices of q that are not p_1 (ends with q_n)
-  MatX<S> Dpp, Dcp;         ///< D restricted to pinned rows/cols, and the p_1 rows
-  Eigen::LLT<MatX<S>> Dpp_llt;
+  MatX<S> Lpp;              ///< Cholesky factor (lower) of D restricted to the pinned rows/cols
+  MatX<S> Dcp;              ///< D's p_1 rows, pinned columns
   VecX<S> qdd0;             ///< nq, p_1 entries are zero
   MatX<S> qdd_u;            ///< nq x nu
   VecX<S> F0;               ///< nc
   MatX<S> Lambda;           ///< nc x nu
+  VecX<S> qdd, F;           ///< stanceAcceleration: q̈ (p_1 entries zero) and GRF at a given input
   VecX<S> rhs_p;            ///< scratch, size of pinned
   MatX<S> rhs_pu;           ///< scratch, pinned x nu
   WorldWorkspace<S> world;  ///< world-coordinates algorithms (world_dynamics.hpp)
@@ -106,15 +107,16 @@ struct Data {
         Ic(m.bodies.size()),
         D(MatX<S>::Zero(m.nq, m.nq)), H(VecX<S>::Zero(m.nq)), G(VecX<S>::Zero(m.nq)),
         tau(VecX<S>::Zero(m.nq)), B(MatX<S>::Zero(m.nq, m.nu())), J(MatX<S>::Zero(3, m.nq)),
-        Dpp_llt(m.nq - m.nc()), qdd0(VecX<S>::Zero(m.nq)), qdd_u(MatX<S>::Zero(m.nq, m.nu())),
-        F0(VecX<S>::Zero(m.nc())), Lambda(MatX<S>::Zero(m.nc(), m.nu())), world(m) {
+        qdd0(VecX<S>::Zero(m.nq)), qdd_u(MatX<S>::Zero(m.nq, m.nu())),
+        F0(VecX<S>::Zero(m.nc())), Lambda(MatX<S>::Zero(m.nc(), m.nu())), qdd(VecX<S>::Zero(m.nq)),
+        F(VecX<S>::Zero(m.nc())), world(m) {
     for (int i = 0; i < m.nq; ++i) {
       bool is_p1 = false;
       for (int k : m.p1) is_p1 = is_p1 || k == i;
       if (!is_p1) pinned.push_back(i);
     }
     const int np = int(pinned.size());
-    Dpp = MatX<S>::Zero(np, np);
+    Lpp = MatX<S>::Zero(np, np);
     Dcp = MatX<S>::Zero(m.nc(), np);
     rhs_p = VecX<S>::Zero(np);
     rhs_pu = MatX<S>::Zero(np, m.nu());

@@ -4,18 +4,21 @@
 // where u = [u_act; u_thrust] and F is the ground reaction force on the robot at p_1 (world
 // frame, [x, z] planar or [x, y, z] spatial). From eq 1 with B_s of eq 8: the p_1 rows give F,
 // the other rows give q̈ with p̈_1 = 0. D, H and B come from the world-coordinates algorithms
-// (world_dynamics.hpp; one kinematics pass); after the call d.D, d.H, d.B, d.R and d.p are valid.
+// (world_dynamics.hpp; one kinematics pass); after either call d.D, d.H, d.B, d.R and d.p are
+// valid. stanceAcceleration is the same at one given u (a simulator's flow).
+#include "primer/model/cholesky.hpp"
 #include "primer/model/dynamics.hpp"
 #include "primer/model/world_dynamics.hpp"
 
 namespace primer {
 
+namespace detail {
+/// The part both forms share: D, H and B at (q, q̇) from one kinematics pass in world coordinates
+/// (world_dynamics.hpp), and the Cholesky factor of D's pinned block into d.Lpp.
 template <class S, class D1, class D2>
-Status stanceDynamics(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q,
-                      const Eigen::MatrixBase<D2>& qd) {
-  if (!detail::allFinite(q) || !detail::allFinite(qd)) return Status::NonFiniteInput;
-  detail::checkSize<S>(m, qd, "qd");
-  // D, H and B from one kinematics pass, in world coordinates (world_dynamics.hpp).
+Status stanceFactor(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q, const Eigen::MatrixBase<D2>& qd) {
+  if (!allFinite(q) || !allFinite(qd)) return Status::NonFiniteInput;
+  checkSize<S>(m, qd, "qd");
   worldKinematics(m, d, q);
   worldMassMatrix(m, d);
   worldRnea(m, d, qd, Eigen::Matrix<S, Eigen::Dynamic, 1>::Zero(m.nq), 1.0, d.H);
@@ -23,21 +26,32 @@ Status stanceDynamics(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q
   // Finite state but non-finite D, H or B: a model parameter (mass, inertia, origin) is not finite,
   // or the state is so large that they overflow. Without this check a NaN D passes the Cholesky
   // factorisation (NaN compares false with 0) and reads as a singular mass matrix.
-  if (!detail::allFinite(d.D) || !detail::allFinite(d.H) || !detail::allFinite(d.B)) return Status::NonFiniteInput;
+  if (!allFinite(d.D) || !allFinite(d.H) || !allFinite(d.B)) return Status::NonFiniteInput;
   const auto& P = d.pinned;
-  const int np = int(P.size()), nc = m.nc(), nu = m.nu();
+  const int np = int(P.size()), nc = m.nc();
   for (int c = 0; c < np; ++c) {
-    for (int r = 0; r < np; ++r) d.Dpp(r, c) = d.D(P[r], P[c]);
+    for (int r = c; r < np; ++r) d.Lpp(r, c) = d.D(P[r], P[c]);
     for (int r = 0; r < nc; ++r) d.Dcp(r, c) = d.D(m.p1[r], P[c]);
   }
-  d.Dpp_llt.compute(d.Dpp);
-  if (d.Dpp_llt.info() != Eigen::Success) return Status::SingularMassMatrix;
+  if (!choleskyInPlace(d.Lpp)) return Status::SingularMassMatrix;
+  return Status::Ok;
+}
+}  // namespace detail
+
+/// The affine form q̈ = qdd0 + qdd_u u, F = F0 + Lambda u (what the controller needs).
+template <class S, class D1, class D2>
+Status stanceDynamics(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q,
+                      const Eigen::MatrixBase<D2>& qd) {
+  const Status st = detail::stanceFactor(m, d, q, qd);
+  if (st != Status::Ok) return st;
+  const auto& P = d.pinned;
+  const int np = int(P.size()), nc = m.nc(), nu = m.nu();
   for (int r = 0; r < np; ++r) {
     d.rhs_p(r) = -d.H(P[r]);
     for (int k = 0; k < nu; ++k) d.rhs_pu(r, k) = d.B(P[r], k);
   }
-  d.Dpp_llt.solveInPlace(d.rhs_p);
-  if (nu > 0) d.Dpp_llt.solveInPlace(d.rhs_pu);  // a passive model: no (empty) solve
+  detail::choleskySolveInPlace(d.Lpp, d.rhs_p);
+  detail::choleskySolveInPlace(d.Lpp, d.rhs_pu);
   d.qdd0.setZero();
   d.qdd_u.setZero();
   for (int r = 0; r < np; ++r) {
@@ -51,6 +65,36 @@ Status stanceDynamics(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q
   d.F0.noalias() += d.Dcp * d.rhs_p;
   if (nu > 0) d.Lambda.noalias() += d.Dcp * d.rhs_pu;
   if (!detail::allFinite(d.qdd0) || !detail::allFinite(d.F0)) return Status::SingularMassMatrix;
+  return Status::Ok;
+}
+
+/// Forward dynamics at a given input u: q̈ into d.qdd (p_1 entries zero) and the GRF into d.F,
+/// with one solve instead of stanceDynamics' 1 + nu (what a simulator's flow needs). Same
+/// statuses as stanceDynamics; a non-finite u is NonFiniteInput.
+template <class S, class D1, class D2, class D3>
+Status stanceAcceleration(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q,
+                          const Eigen::MatrixBase<D2>& qd, const Eigen::MatrixBase<D3>& u) {
+  if (u.size() != m.nu()) throw InputError("stanceAcceleration: u has the wrong size");
+  if (!detail::allFinite(u)) return Status::NonFiniteInput;
+  const Status st = detail::stanceFactor(m, d, q, qd);
+  if (st != Status::Ok) return st;
+  const auto& P = d.pinned;
+  const int np = int(P.size()), nc = m.nc(), nu = m.nu();
+  for (int r = 0; r < np; ++r) {
+    S v = -d.H(P[r]);
+    for (int k = 0; k < nu; ++k) v += d.B(P[r], k) * u(k);
+    d.rhs_p(r) = v;
+  }
+  detail::choleskySolveInPlace(d.Lpp, d.rhs_p);
+  d.qdd.setZero();
+  for (int r = 0; r < np; ++r) d.qdd(P[r]) = d.rhs_p(r);
+  for (int r = 0; r < nc; ++r) {
+    S v = d.H(m.p1[r]);
+    for (int k = 0; k < nu; ++k) v -= d.B(m.p1[r], k) * u(k);
+    d.F(r) = v;
+  }
+  d.F.noalias() += d.Dcp * d.rhs_p;
+  if (!detail::allFinite(d.qdd) || !detail::allFinite(d.F)) return Status::SingularMassMatrix;
   return Status::Ok;
 }
 

@@ -49,15 +49,14 @@ class BipedWalker {
   void flow(double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
     const int nq = c_.model->nq;
     dx.resize(2 * nq);
-    const Status st = stanceDynamics(*c_.model, dyn_, x.head(nq), x.tail(nq));
+    const Status st = stanceAcceleration(*c_.model, dyn_, x.head(nq), x.tail(nq), u_);
     if (st != Status::Ok) {
       fail(st, "stance dynamics failed in flow");
       dx.setZero();
       return;
     }
     dx.head(nq) = x.tail(nq);
-    dx.tail(nq) = dyn_.qdd0;
-    dx.tail(nq).noalias() += dyn_.qdd_u * u_;
+    dx.tail(nq) = dyn_.qdd;
   }
 
   double guard(double, const Eigen::VectorXd& x) {

@@ -21,9 +21,10 @@ class VlipWalker {
   void flow(double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
     const int nq = c_.model->nq;
     dx.resize(2 * nq);
-    status_ = stanceDynamics(*c_.model, dyn_, x.head(nq), x.tail(nq));
+    const Status st = stanceAcceleration(*c_.model, dyn_, x.head(nq), x.tail(nq), u_);
+    if (st != Status::Ok) status_ = st;  // a flow that succeeds does not clear an earlier fault
     dx.head(nq) = x.tail(nq);
-    dx.tail(nq) = dyn_.qdd0 + dyn_.qdd_u * u_;
+    dx.tail(nq) = dyn_.qdd;
   }
   double guard(double, const Eigen::VectorXd& x) const {
     return 1.0 - (c_.vc.phase.dot(x.head(c_.model->nq)) - c_.vc.theta_plus) / c_.vc.dtheta();
