@@ -47,9 +47,9 @@ void sampleTable(const primer_bench::Setup& s, int nodes, double tol, const Eige
     const double th = c.vc.theta_plus + sp * c.vc.dtheta();
     // Nodes at sigma_nodes, then a query at sigma (within the tolerance: no recomputation).
     REQUIRE(t.begin(s.m(), c.vc, c.gains, sigma_nodes));
-    REQUIRE(t.interpolate(th, -1, 0.0, t.size()));
+    REQUIRE(t.interpolate(th, t.size()));
     REQUIRE(t.begin(s.m(), c.vc, c.gains, sigma));
-    REQUIRE(t.interpolate(th, -1, 0.0, t.size()));
+    REQUIRE(t.interpolate(th, t.size()));
     table.col(k) = t.coefficients();
     REQUIRE(ref.evaluate(s.m(), c.vc, c.gains, th, sigma, exact.col(k)) == Status::Ok);
   }
@@ -182,6 +182,60 @@ TEST_CASE("Tabulated primer: the table moves the prediction less than refining i
   }
 }
 
+TEST_CASE("Tabulated primer: the tangent-linear sensitivities are the derivatives of the tabulated prediction",
+          "[table][primer]") {
+  // Central differences of the whole tabulated prediction's minima (rows kmin) in σ, on a table
+  // whose nodes stay put (tolerances far above the step), against tabulatedSensitivities.
+  for (const std::string& name : kModels) {
+    INFO(name);
+    primer_bench::Setup s = primer_bench::makeSetup(name, 32);
+    PrimedController c = s.c();
+    c.governor.params.table_nodes = 40;
+    c.governor.params.table_tolerance = 1.0;
+    // The benchmark constraints are on u and F; one on the velocities covers ∂q̇ as well.
+    const ConstraintLayout& L = c.governor.constraints.layout();
+    c.governor.constraints.linear("velocity", {{L.dq(c.vc.outputs[0]), 1.0}, {L.dq(c.model->qn), 1.0}}, 100.0);
+    PrimedControllerData d(c);
+    const Model& m = *c.model;
+    const int n = c.vc.size(), nC = c.governor.constraints.size();
+    const double eps = 1e-6;
+    double worst = 0;
+    int checked = 0;
+    for (std::size_t k = 0; k < s.states.size(); ++k) {
+      const auto& st = primer_bench::prepare(s, c, d, k);
+      PrimerData& pd = d.primer;
+      REQUIRE(ioLinearizingControl(m, c.vc, c.gains, d.ctrl, st.q, st.dq,
+                                   c.governor.deformation.omega_of_sigma * pd.sigma, d.u_free) == Status::Ok);
+      REQUIRE(pd.table.begin(m, c.vc, c.gains, pd.sigma));
+      if (detail::predictMinima(m, c.vc, c.gains, c.governor, pd, d.ctrl, d.u_free, true, true, n) != 0) continue;
+      const Eigen::MatrixXd tangent = pd.dcds;
+      const Eigen::VectorXd sigma = pd.sigma;
+      const std::vector<int> kmin = pd.kmin;
+      Eigen::MatrixXd fd(nC, n), Cp = pd.C0, Cm = pd.C0;
+      for (int j = 0; j < n; ++j) {
+        Eigen::VectorXd sp = sigma, sm = sigma;
+        sp(j) += eps;
+        sm(j) -= eps;
+        REQUIRE(pd.table.begin(m, c.vc, c.gains, sp));
+        REQUIRE(detail::predictTabulated(m, c.vc, c.gains, c.governor, pd, d.ctrl.theta, d.ctrl.dtheta, sp, d.u_free,
+                                         Cp) > 0);
+        REQUIRE(pd.table.begin(m, c.vc, c.gains, sm));
+        REQUIRE(detail::predictTabulated(m, c.vc, c.gains, c.governor, pd, d.ctrl.theta, d.ctrl.dtheta, sm, d.u_free,
+                                         Cm) > 0);
+        for (int i = 0; i < nC; ++i) fd(i, j) = (Cp(kmin[std::size_t(i)], i) - Cm(kmin[std::size_t(i)], i)) / (2 * eps);
+      }
+      for (int i = 0; i < nC; ++i) {
+        const double scale = fd.row(i).cwiseAbs().maxCoeff() + tangent.row(i).cwiseAbs().maxCoeff() + 1e-3;
+        worst = std::max(worst, (tangent.row(i) - fd.row(i)).cwiseAbs().maxCoeff() / scale);
+      }
+      ++checked;
+    }
+    INFO("states checked " << checked << ", largest relative difference " << worst);
+    CHECK(checked >= int(s.states.size()) / 2);
+    CHECK(worst < 1e-6);
+  }
+}
+
 TEST_CASE("Zero-dynamics table: per-node tolerances keep the sigma-linearisation error near the accuracy",
           "[table]") {
   // σ walks away from where the nodes were made in steps smaller than any tolerance, as a
@@ -209,7 +263,7 @@ TEST_CASE("Zero-dynamics table: per-node tolerances keep the sigma-linearisation
       REQUIRE(ref.begin(s.m(), c.vc, c.gains, sigma));
       for (int k = 0; k < count; ++k) {
         const double th = c.vc.theta_plus + (0.011 + 0.97 * k / (count - 1)) * c.vc.dtheta();
-        REQUIRE(t.interpolate(th, -1, 0.0, t.size()));
+        REQUIRE(t.interpolate(th, t.size()));
         tab.col(k) = t.coefficients();
         REQUIRE(ref.evaluate(s.m(), c.vc, c.gains, th, sigma, ex.col(k)) == Status::Ok);
       }

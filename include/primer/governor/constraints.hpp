@@ -186,6 +186,26 @@ class ConstraintStack {
     }
   }
 
+  /// ∂c_i/∂v · dv at v: the change of constraint i along dv. grad: scratch of v's size (a custom
+  /// constraint writes its gradient there). No allocation.
+  double derivative(int i, const Eigen::VectorXd& v, const Eigen::VectorXd& dv, Eigen::RowVectorXd& grad) const {
+    const Constraint& k = items_[std::size_t(i)];
+    switch (k.kind) {
+      case Constraint::Kind::Linear: {
+        double s = 0;
+        for (const auto& [j, a] : k.terms) s += a * dv(j);
+        return s;
+      }
+      case Constraint::Kind::Friction:
+        return mu_ * dv(k.normal) + k.sign * dv(k.tangent);
+      case Constraint::Kind::Custom:
+        grad.setZero();
+        k.custom(v, grad);
+        return grad.dot(dv.transpose());
+    }
+    return 0;
+  }
+
  private:
   const Model* model_;
   ConstraintLayout layout_;

@@ -109,6 +109,12 @@ struct PrimerReport {
   bool tabulated = false;     ///< the prediction used the zero-dynamics table (table_nodes > 0)
 };
 
+/// One point of the tabulated prediction: the internal state and where it sits in the table.
+struct TabulatedPoint {
+  double theta = 0, dtheta = 0, ddtheta = 0;
+  ZeroDynamicsTable::Stencil stencil;
+};
+
 /// Workspace of the governor (one per controller/thread).
 struct PrimerData {
   HzdData hzd;                 ///< restriction-dynamics scratch
@@ -121,6 +127,12 @@ struct PrimerData {
   Eigen::MatrixXd dcds;        ///< ∂c_i/∂σ at those points (rows)
   Eigen::MatrixXd grad_v;      ///< ∂c/∂v at the current point
   Eigen::VectorXd c0, sig_tmp, rho, z, Pz, gz, Pgz, tmp_n;
+  // Tabulated prediction (table_nodes > 0): each point's state, stencil, coefficients, v and
+  // tangents (rows 3j … 3j + 2: ∂θ, ∂θ̇, ∂θ̈ by σ_j), for the tangent-linear sensitivities.
+  std::vector<TabulatedPoint> path;
+  Eigen::MatrixXd path_w, path_v, path_tangent;
+  Eigen::VectorXd tan_a, tan_b, dv;  ///< ∂θ/∂σ, ∂θ̇/∂σ at the current point; ∂v/∂σ_j
+  Eigen::RowVectorXd grad_row;       ///< a custom constraint's gradient
   PrimerReport report;
   bool dcds_valid = false;  ///< dcds holds every column from this step (sensitivity_outputs > 0)
   int next_output = 0;      ///< the round-robin's next column
@@ -142,10 +154,17 @@ struct PrimerData {
         dcds(gov.constraints.size(), vc.size()),
         grad_v(gov.constraints.size(), gov.constraints.layout().size()), c0(gov.constraints.size()),
         sig_tmp(vc.size()), rho(vc.size()), z(2 * vc.size()), Pz(2 * vc.size()), gz(2 * vc.size()),
-        Pgz(2 * vc.size()), tmp_n(vc.size()), rows_needed(std::size_t(std::max(1, gov.params.horizon_points)), 0),
+        Pgz(2 * vc.size()), tmp_n(vc.size()), tan_a(vc.size()), tan_b(vc.size()),
+        dv(gov.constraints.layout().size()), grad_row(gov.constraints.layout().size()), rows_needed(std::size_t(std::max(1, gov.params.horizon_points)), 0),
         table(m, vc.size(),
               table_phases.empty() ? ZeroDynamicsTable::uniformPhases(gov.params.table_nodes) : std::move(table_phases),
-              gov.params.table_tolerance, gov.params.table_accuracy) {}
+              gov.params.table_tolerance, gov.params.table_accuracy) {
+    const int points = std::max(1, gov.params.horizon_points);
+    path.resize(std::size_t(points));
+    path_w.resize(table.size(), points);
+    path_v.resize(v.size(), points);
+    path_tangent.resize(3 * vc.size(), points);
+  }
 };
 
 namespace detail {
@@ -266,72 +285,152 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
 
 /// predictConstraints on the zero-dynamics table (PrimerParams::table_nodes > 0): the same points
 /// and rules, the coefficients of eqs 9-10 and of the inputs and GRF interpolated instead of
-/// evaluated (zero_dynamics_table.hpp). j ≥ 0 predicts on Γ_{σ + fd_step e_j} (sigma must be
-/// that offset) and evaluates the constraints only on the rows marked in pd.rows_needed.
-/// Returns kTableMiss when the table cannot serve the prediction (θ outside it, a fault near θ,
-/// α changing sign or vanishing): the caller then predicts exactly, which reports any fault.
+/// evaluated (zero_dynamics_table.hpp). Along the way it propagates the path's tangents for the
+/// `columns` outputs from `first` on (cyclic), a_j = ∂θ/∂σ_j and b_j = ∂θ̇/∂σ_j, zero at the
+/// measured state, by differentiating its own recursion:
+///   ∂θ̈ = (−θ̈ ∂α − θ̇² ∂β_1 − ∂β_2 + ∂b_fᵀ u_f − 2 β_1 θ̇ b_j) / α,  ∂w = ∂w/∂σ_j + a_j ∂w/∂θ,
+///   b_j ← b_j + h ∂θ̈,  a_j ← a_j + h b_j  (b_j scales with θ̇ at a phase reset),
+/// and keeps each point's coefficients, v and stencil for tabulatedSensitivities. Returns the
+/// number of points, −1 on a fault, or kTableMiss when the table cannot serve the prediction
+/// (θ outside it, a fault near θ, α changing sign or vanishing): the caller then predicts
+/// exactly, which reports any fault.
 constexpr int kTableMiss = -2;
 template <class D1, class D2>
 int predictTabulated(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
-                     const PrimerGovernor& gov, PrimerData& pd, double th, double thd, int j,
+                     const PrimerGovernor& gov, PrimerData& pd, double th, double thd,
                      const Eigen::MatrixBase<D1>& sigma, const Eigen::MatrixBase<D2>& u_free, Eigen::MatrixXd& C,
-                     int max_points = -1, Eigen::VectorXd* v_first = nullptr) {
+                     int first = 0, int columns = 0) {
   const PrimerParams& P = gov.params;
-  const int points = max_points < 0 ? P.horizon_points : std::min(max_points, P.horizon_points);
   const double h = P.horizon / std::max(1, P.horizon_points - 1);
   const double dir = vc.dtheta() > 0 ? 1.0 : -1.0;
   ZeroDynamicsTable& T = pd.table;
+  const int n = vc.size(), nf = T.dynamicsSize() - 3;
+  const Eigen::VectorXd& w = T.coefficients();
+  const Eigen::VectorXd& wt = T.thetaDerivative();
+  const Eigen::MatrixXd& ws = T.sigmaDerivative();
+  pd.tan_a.setZero();
+  pd.tan_b.setZero();
   double alpha0 = 0;
   int k = 0;
-  for (; k < points; ++k) {
-    const bool full = j < 0 || pd.rows_needed[std::size_t(k)];
-    if (!T.interpolate(th, j, P.fd_step, full ? T.size() : T.dynamicsSize())) return kTableMiss;
+  for (; k < P.horizon_points; ++k) {
+    if (!T.interpolate(th, T.size())) return kTableMiss;
     double alpha = 0;
-    const double ddth = T.ddtheta(T.coefficients(), thd, u_free, alpha);  // eq 9
+    const double ddth = T.ddtheta(w, thd, u_free, alpha);  // eq 9
     if (k == 0) alpha0 = alpha;
     if (!(alpha * alpha0 > 0) || !(std::abs(alpha) > 1e-9) || !std::isfinite(ddth)) return kTableMiss;
-    if (full) {
-      T.configuration(m, vc, th, thd, sigma, pd.hzd.q, pd.hzd.dq);
-      T.inputsAndForces(T.coefficients(), g, ddth, thd, u_free, pd.hzd.u, pd.hzd.F);
-      packManifold(m, pd.hzd, pd.v);
-      gov.constraints.evaluate(pd.v, pd.c, nullptr);
-      if (!pd.c.allFinite()) {  // a custom constraint, friction coefficient or bound
-        pd.report.status = Status::NonFiniteInput;
-        pd.report.phase_at_fault = th;
-        return -1;
-      }
-      C.row(k) = pd.c.transpose();
-      if (k == 0 && v_first) *v_first = pd.v;
+    T.configuration(m, vc, th, thd, sigma, pd.hzd.q, pd.hzd.dq);
+    T.inputsAndForces(w, g, ddth, thd, u_free, pd.hzd.u, pd.hzd.F);
+    packManifold(m, pd.hzd, pd.v);
+    gov.constraints.evaluate(pd.v, pd.c, nullptr);
+    if (!pd.c.allFinite()) {  // a custom constraint, friction coefficient or bound
+      pd.report.status = Status::NonFiniteInput;
+      pd.report.phase_at_fault = th;
+      return -1;
+    }
+    C.row(k) = pd.c.transpose();
+    TabulatedPoint& pt = pd.path[std::size_t(k)];
+    pt.theta = th;
+    pt.dtheta = thd;
+    pt.ddtheta = ddth;
+    pt.stencil = T.stencil();
+    pd.path_w.col(k) = w;
+    pd.path_v.col(k) = pd.v;
+    if (columns > 0) T.differentiate(pt.stencil, T.dynamicsSize(), first, columns);
+    for (int r = 0; r < columns; ++r) {
+      const int j = (first + r) % n;
+      const double a = pd.tan_a(j), b = pd.tan_b(j);
+      double thrust = 0;
+      for (int f = 0; f < nf; ++f) thrust += (ws(3 + f, j) + a * wt(3 + f)) * u_free(T.freeInput(f));
+      const double dddth = (-ddth * (ws(0, j) + a * wt(0)) - thd * thd * (ws(1, j) + a * wt(1)) -
+                            (ws(2, j) + a * wt(2)) + thrust - 2 * w(1) * thd * b) / alpha;
+      pd.path_tangent(3 * j, k) = a;
+      pd.path_tangent(3 * j + 1, k) = b;
+      pd.path_tangent(3 * j + 2, k) = dddth;
+      pd.tan_b(j) = b + h * dddth;
+      pd.tan_a(j) = a + h * pd.tan_b(j);
     }
     thd += ddth * h;  // semi-implicit Euler along eq 9
     th += thd * h;
-    if (nextStep(vc, P, dir, th, thd) == kEnd) return k + 1;
+    const StepChange step = nextStep(vc, P, dir, th, thd);
+    if (step == kEnd) return k + 1;
+    if (step == kNextStep) pd.tan_b *= P.impact_velocity_ratio;
   }
   return k;
+}
+
+/// The sensitivities ∂c_i/∂σ_j of the tabulated prediction's minima, tangent-linear: at each point
+/// where a minimum lies (pd.rows_needed), ∂c = ∂c/∂v · ∂v with the path tangents of
+/// predictTabulated (same `first`, `columns`),
+///   ∂q = ν a_j + ∂q/∂σ_j,  ∂q̇ = ν' θ̇ a_j + ν b_j,  ∂u, ∂F from the affine coefficients,
+/// ∂w = ∂w/∂σ_j + a_j ∂w/∂θ. This replaces the n_out perturbed predictions of the exact path.
+template <class D1, class D2>
+void tabulatedSensitivities(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                            const PrimerGovernor& gov, PrimerData& pd, int K, const Eigen::MatrixBase<D1>& sigma,
+                            const Eigen::MatrixBase<D2>& u_free, int first, int columns) {
+  ZeroDynamicsTable& T = pd.table;
+  const int n = vc.size(), nq = m.nq, nu = m.nu(), nf = T.dynamicsSize() - 3, rows = n + m.nc(),
+            nC = gov.constraints.size(), base = T.dynamicsSize();
+  const Eigen::VectorXd& wt = T.thetaDerivative();
+  const Eigen::MatrixXd& ws = T.sigmaDerivative();
+  const double cn = vc.phase(m.qn);
+  for (int k = 0; k < K; ++k) {
+    if (!pd.rows_needed[std::size_t(k)]) continue;
+    const TabulatedPoint& pt = pd.path[std::size_t(k)];
+    const auto w = pd.path_w.col(k);
+    pd.v = pd.path_v.col(k);
+    T.differentiate(pt.stencil, T.size(), first, columns);
+    T.configuration(m, vc, pt.theta, pt.dtheta, sigma, pd.hzd.q, pd.hzd.dq, &pd.hzd.nu, &pd.hzd.dnu);
+    const double thd = pt.dtheta, z[3] = {pt.ddtheta, thd * thd, 1.0};
+    for (int r = 0; r < columns; ++r) {
+      const int j = (first + r) % n;
+      const double a = pd.path_tangent(3 * j, k), b = pd.path_tangent(3 * j + 1, k),
+                   dddth = pd.path_tangent(3 * j + 2, k);
+      const auto dw = [&](int e) { return ws(e, j) + a * wt(e); };
+      // ∂v = [∂q; ∂q̇; ∂u; ∂F] (p_1 and the free inputs do not move with σ).
+      pd.dv.setZero();
+      for (int i = 0; i < n; ++i) {
+        const int q = vc.outputs[std::size_t(i)];
+        pd.dv(q) = pd.hzd.nu(q) * a + (i == j ? 1.0 : 0.0);
+        pd.dv(nq + q) = pd.hzd.dnu(q) * thd * a + pd.hzd.nu(q) * b;
+      }
+      pd.dv(m.qn) = pd.hzd.nu(m.qn) * a - vc.phase(vc.outputs[std::size_t(j)]) / cn;
+      pd.dv(nq + m.qn) = pd.hzd.dnu(m.qn) * thd * a + pd.hzd.nu(m.qn) * b;
+      const double dz[2] = {dddth, 2 * thd * b};
+      for (int e = 0; e < rows; ++e) {
+        double v = w(base + e) * dz[0] + w(base + rows + e) * dz[1];
+        for (int c = 0; c < 3; ++c) v += dw(base + c * rows + e) * z[c];
+        for (int f = 0; f < nf; ++f) v += dw(base + (3 + f) * rows + e) * u_free(T.freeInput(f));
+        if (e < n) pd.dv(2 * nq + g.control_inputs[std::size_t(e)]) = v;
+        else pd.dv(2 * nq + nu + e - n) = v;
+      }
+      for (int i = 0; i < nC; ++i)
+        if (pd.kmin[std::size_t(i)] == k) pd.dcds(i, j) = gov.constraints.derivative(i, pd.v, pd.dv, pd.grad_row);
+    }
+  }
 }
 }  // namespace detail
 
 namespace detail {
 /// Steps 1-2 of primerUpdate: the nominal prediction on Γ_σ (each constraint's minimum over the
 /// horizon, pd.cmin, and where it occurs, pd.kmin; pd.c0 and pd.v0 at the current point), then
-/// the sensitivities ∂c_i/∂σ of those minima, pd.dcds, by finite differences of the whole
-/// prediction: σ moves the steady state *and* the internal state's path along eq 9. Only the
-/// points up to the latest minimum are used, so the perturbed predictions stop there. `columns`
-/// outputs are differentiated (all, or in turn from pd.next_output). Returns 0, −1 on a fault
-/// (in the report) or, with `tabulated`, kTableMiss when the table cannot serve the tick.
+/// the sensitivities ∂c_i/∂σ of those minima, pd.dcds: σ moves the steady state *and* the internal
+/// state's path along eq 9. Only the points up to the latest minimum are used. Exact path: finite
+/// differences of the whole prediction (stopped there); tabulated: tangent-linear
+/// (tabulatedSensitivities). `columns` outputs are differentiated (all, or in turn from
+/// pd.next_output). Returns 0, −1 on a fault (in the report) or, with `tabulated`, kTableMiss
+/// when the table cannot serve the tick.
 template <class D1>
 int predictMinima(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, const PrimerGovernor& gov,
                   PrimerData& pd, const HzdData& ctrl, const Eigen::MatrixBase<D1>& u_free, bool tabulated,
                   bool all_columns, int columns) {
   const PrimerParams& P = gov.params;
   const int nC = gov.constraints.size(), n = vc.size();
-  const auto predict = [&](int j, const Eigen::VectorXd& sigma, Eigen::MatrixXd& C, int max_points,
-                           Eigen::VectorXd* v_first) {
-    return tabulated ? predictTabulated(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, j, sigma, u_free, C, max_points, v_first)
-                     : predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, sigma, u_free, C, max_points, v_first);
-  };
-  const int K = predict(-1, pd.sigma, pd.C0, -1, &pd.v0);
+  const int first = all_columns ? 0 : pd.next_output;
+  const int K = tabulated
+                    ? predictTabulated(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0, first, columns)
+                    : predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0, -1, &pd.v0);
   if (K < 0) return K;
+  if (tabulated) pd.v0 = pd.path_v.col(0);
   pd.c0 = pd.C0.row(0).transpose();
   std::fill(pd.rows_needed.begin(), pd.rows_needed.end(), 0);
   int needed = 1;
@@ -342,11 +441,15 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
     pd.rows_needed[std::size_t(kmin)] = 1;
     needed = std::max(needed, kmin + 1);
   }
+  if (tabulated) {
+    tabulatedSensitivities(m, vc, g, gov, pd, K, pd.sigma, u_free, first, columns);
+    return 0;
+  }
   for (int r = 0; r < columns; ++r) {
-    const int j = all_columns ? r : (pd.next_output + r) % n;
+    const int j = (first + r) % n;
     pd.sig_tmp = pd.sigma;
     pd.sig_tmp(j) += P.fd_step;
-    const int Kj = predict(j, pd.sig_tmp, pd.C1, needed, nullptr);
+    const int Kj = predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sig_tmp, u_free, pd.C1, needed);
     if (Kj < 0) return Kj;
     for (int i = 0; i < nC; ++i) {
       const int k = std::min(pd.kmin[std::size_t(i)], Kj - 1);

@@ -56,6 +56,8 @@ class ZeroDynamicsTable {
     jac_.resize(W_, n_ * nodes_);
     at_.resize(n_, nodes_);
     w_.resize(W_);
+    dth_.resize(W_);
+    dsig_.resize(W_, n_);
     tmp_.resize(W_);
     pred_.resize(W_);
     scale_ = Eigen::VectorXd::Zero(W_);
@@ -90,6 +92,7 @@ class ZeroDynamicsTable {
   const std::vector<double>& phases() const { return s_; }
   int size() const { return W_; }                  ///< W, the coefficients per node
   int dynamicsSize() const { return 3 + nf_; }     ///< the leading α, β_1, β_2, b_f
+  int freeInput(int f) const { return free_[std::size_t(f)]; }  ///< index in u of free input f
   long nodeEvaluations() const { return evaluations_; }  ///< restriction-dynamics evaluations so far
   double tolerance(int k) const { return tol_[std::size_t(k)]; }  ///< node k's σ tolerance
 
@@ -121,32 +124,67 @@ class ZeroDynamicsTable {
     return true;
   }
 
-  /// The W coefficients at θ on Γ_{σ + ε e_j} (j < 0: Γ_σ) into coefficients(), the first
-  /// `count` of them (dynamicsSize() for θ̈ alone, size() for the inputs and GRF too). False when
-  /// θ lies outside the table or a node around it could not be evaluated (a fault there: the
-  /// exact restrictionDynamics reports which).
-  bool interpolate(double theta, int j, double eps, int count) {
+  /// Where a query sits: its interval [s_i, s_i+1) and the cubic Lagrange weights of nodes
+  /// i − 1 … i + 2, with their θ-derivatives.
+  struct Stencil {
+    int interval = 1;
+    double c[4] = {}, dc[4] = {};
+  };
+
+  /// The W coefficients at θ on Γ_σ into coefficients(), the first `count` of them
+  /// (dynamicsSize() for θ̈ alone, size() for the inputs and GRF too); its stencil into
+  /// stencil(). False when θ lies outside the table or a node around it could not be evaluated
+  /// (a fault there: the exact restrictionDynamics reports which).
+  bool interpolate(double theta, int count) {
     const double x = (theta - vc_->theta_plus) / vc_->dtheta();
     if (!(x >= s_[1] && x < s_[std::size_t(nodes_ - 2)])) return false;
-    // Interval [s_i, s_i+1) and the cubic Lagrange weights of nodes i − 1 … i + 2.
     const int i = int(std::upper_bound(s_.begin(), s_.end(), x) - s_.begin()) - 1;
     const double* p = &s_[std::size_t(i - 1)];
     const double d[4] = {x - p[0], x - p[1], x - p[2], x - p[3]};
     const double* den = &den_[std::size_t(4 * i)];
-    const double c[4] = {d[1] * d[2] * d[3] * den[0], d[0] * d[2] * d[3] * den[1], d[0] * d[1] * d[3] * den[2],
-                         d[0] * d[1] * d[2] * den[3]};
+    const double dx = 1 / vc_->dtheta();
+    Stencil& st = stencil_;
+    st.interval = i;
+    st.c[0] = d[1] * d[2] * d[3] * den[0];
+    st.c[1] = d[0] * d[2] * d[3] * den[1];
+    st.c[2] = d[0] * d[1] * d[3] * den[2];
+    st.c[3] = d[0] * d[1] * d[2] * den[3];
+    st.dc[0] = (d[2] * d[3] + d[1] * d[3] + d[1] * d[2]) * den[0] * dx;  // product rule
+    st.dc[1] = (d[2] * d[3] + d[0] * d[3] + d[0] * d[2]) * den[1] * dx;
+    st.dc[2] = (d[1] * d[3] + d[0] * d[3] + d[0] * d[1]) * den[2] * dx;
+    st.dc[3] = (d[1] * d[2] + d[0] * d[2] + d[0] * d[1]) * den[3] * dx;
     for (int a = 0; a < 4; ++a)
       if (!ready(i - 1 + a)) return false;
+    const double* c = st.c;
     // Contiguous node columns, the node loop outside.
     w_.head(count) = c[0] * lin_.col(i - 1).head(count) + c[1] * lin_.col(i).head(count) +
                      c[2] * lin_.col(i + 1).head(count) + c[3] * lin_.col(i + 2).head(count);
-    if (j >= 0)
-      w_.head(count) += eps * (c[0] * jac_.col((i - 1) * n_ + j).head(count) + c[1] * jac_.col(i * n_ + j).head(count) +
-                               c[2] * jac_.col((i + 1) * n_ + j).head(count) +
-                               c[3] * jac_.col((i + 2) * n_ + j).head(count));
     return true;
   }
   const Eigen::VectorXd& coefficients() const { return w_; }
+  const Stencil& stencil() const { return stencil_; }
+
+  /// The derivatives of the first `count` coefficients at a stencil of this σ (from interpolate):
+  /// ∂w/∂θ into thetaDerivative() and ∂w/∂σ_j into sigmaDerivative().col(j) for the `columns`
+  /// outputs from `first` on (cyclic). Exact derivatives of what interpolate computes (the nodes'
+  /// σ-linearisation is affine in σ), so the prediction's tangent-linear sensitivities are those
+  /// of the table.
+  void differentiate(const Stencil& st, int count, int first, int columns) {
+    const int i = st.interval;
+    const double* c = st.dc;
+    dth_.head(count) = c[0] * lin_.col(i - 1).head(count) + c[1] * lin_.col(i).head(count) +
+                       c[2] * lin_.col(i + 1).head(count) + c[3] * lin_.col(i + 2).head(count);
+    c = st.c;
+    for (int r = 0; r < columns; ++r) {
+      const int j = (first + r) % n_;
+      dsig_.col(j).head(count) = c[0] * jac_.col((i - 1) * n_ + j).head(count) +
+                                 c[1] * jac_.col(i * n_ + j).head(count) +
+                                 c[2] * jac_.col((i + 1) * n_ + j).head(count) +
+                                 c[3] * jac_.col((i + 2) * n_ + j).head(count);
+    }
+  }
+  const Eigen::VectorXd& thetaDerivative() const { return dth_; }
+  const Eigen::MatrixXd& sigmaDerivative() const { return dsig_; }
 
   /// θ̈ (eq 9) at θ̇ from coefficients w (coefficients() or evaluate()) and the free inputs of
   /// u_free; alpha gets α.
@@ -176,30 +214,42 @@ class ZeroDynamicsTable {
   }
 
   /// q (outputs and q_n; p_1 untouched) and q̇ = ν θ̇ on Γ_σ at (θ, θ̇), as manifoldState computes
-  /// them, from the gait's Bezier polynomials in power form (Horner; set up by begin()).
+  /// them, from the gait's Bezier polynomials in power form (Horner; set up by begin()). With
+  /// dnu, also ν = ∂q/∂θ and ν' = ∂ν/∂θ into nu and dnu (outputs and q_n; independent of σ).
   template <class D>
   void configuration(const Model& m, const VirtualConstraints& vc, double theta, double dtheta,
-                     const Eigen::MatrixBase<D>& sigma, Eigen::VectorXd& q, Eigen::VectorXd& dq) const {
+                     const Eigen::MatrixBase<D>& sigma, Eigen::VectorXd& q, Eigen::VectorXd& dq,
+                     Eigen::VectorXd* nu = nullptr, Eigen::VectorXd* dnu = nullptr) const {
     const double Dth = vc.dtheta(), x = (theta - vc.theta_plus) / Dth;
     const int M = int(power_.cols()) - 1;
-    double rest = theta, nu_c = 0;
+    double rest = theta, nu_c = 0, dnu_c = 0;
     dq.setZero();
     for (int i = 0; i < n_; ++i) {
-      double r = power_(i, M), dr = 0;
+      double r = power_(i, M), dr = 0, ddr = 0;
       for (int j = M - 1; j >= 0; --j) {
+        ddr = ddr * x + 2 * dr;
         dr = dr * x + r;
         r = r * x + power_(i, j);
       }
       const int k = vc.outputs[std::size_t(i)];
       q(k) = r + sigma(i);
-      const double nu = dr / Dth;
-      dq(k) = nu * dtheta;
+      const double nu_k = dr / Dth;
+      dq(k) = nu_k * dtheta;
       rest -= vc.phase(k) * q(k);
-      nu_c += vc.phase(k) * nu;
+      nu_c += vc.phase(k) * nu_k;
+      if (dnu) {
+        (*nu)(k) = nu_k;
+        (*dnu)(k) = ddr / (Dth * Dth);
+        dnu_c += vc.phase(k) * (*dnu)(k);
+      }
     }
     const double cn = vc.phase(m.qn);
     q(m.qn) = rest / cn;
     dq(m.qn) = (1.0 - nu_c) / cn * dtheta;
+    if (dnu) {
+      (*nu)(m.qn) = (1.0 - nu_c) / cn;
+      (*dnu)(m.qn) = -dnu_c / cn;
+    }
   }
 
   /// The W coefficients at (θ, σ) evaluated exactly (one restriction-dynamics evaluation) into out:
@@ -332,7 +382,9 @@ class ZeroDynamicsTable {
   int nodes_ = 0, W_ = 0;
   double max_tol_, accuracy_;
   Eigen::MatrixXd val_, lin_, jac_, at_;  ///< node values, linearised to σ, ∂/∂σ (n columns a node), σ̄
-  Eigen::VectorXd w_, tmp_, pred_, sigma_, sig_fd_, x_;
+  Eigen::VectorXd w_, dth_, tmp_, pred_, sigma_, sig_fd_, x_;
+  Eigen::MatrixXd dsig_;     ///< ∂w/∂σ (differentiate)
+  Stencil stencil_;          ///< of the last interpolate
   Eigen::VectorXd scale_;    ///< largest |value| of each coefficient over the nodes computed
   Eigen::MatrixXd power_;    ///< the gait's Bezier polynomials in power form (configuration)
   std::vector<double> tol_;  ///< σ tolerance of each node
