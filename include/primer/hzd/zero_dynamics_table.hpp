@@ -175,6 +175,11 @@ class ZeroDynamicsTable {
     dth_.head(count) = c[0] * lin_.col(i - 1).head(count) + c[1] * lin_.col(i).head(count) +
                        c[2] * lin_.col(i + 1).head(count) + c[3] * lin_.col(i + 2).head(count);
     c = st.c;
+    if (count == W_ && columns == n_) {  // a node's n Jacobian columns are contiguous: one pass
+      dsig_ = c[0] * jac_.middleCols((i - 1) * n_, n_) + c[1] * jac_.middleCols(i * n_, n_) +
+              c[2] * jac_.middleCols((i + 1) * n_, n_) + c[3] * jac_.middleCols((i + 2) * n_, n_);
+      return;
+    }
     for (int r = 0; r < columns; ++r) {
       const int j = (first + r) % n_;
       dsig_.col(j).head(count) = c[0] * jac_.col((i - 1) * n_ + j).head(count) +

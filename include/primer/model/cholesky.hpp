@@ -32,21 +32,29 @@ bool choleskyInPlace(Eigen::MatrixBase<Derived>& A) {
   return true;
 }
 
-/// Solves L Lᵀ X = B in place for every column of X, L from choleskyInPlace.
+/// Solves L Lᵀ X = B in place for every column of X, L from choleskyInPlace. The reciprocals of
+/// L's diagonal are taken once (up to 16 rows), so the substitutions are chains of multiply-adds
+/// rather than of divisions.
 template <class DL, class DX>
 void choleskySolveInPlace(const Eigen::MatrixBase<DL>& L, Eigen::MatrixBase<DX>& X) {
   using S = typename DX::Scalar;
+  constexpr Eigen::Index kStack = 16;
   const Eigen::Index n = L.rows();
+  S inv_stack[kStack];
+  const bool stacked = n <= kStack;
+  if (stacked)
+    for (Eigen::Index i = 0; i < n; ++i) inv_stack[i] = S(1) / L(i, i);
+  const auto scaled = [&](const S& v, Eigen::Index i) { return stacked ? S(v * inv_stack[i]) : S(v / L(i, i)); };
   for (Eigen::Index c = 0; c < X.cols(); ++c) {
     for (Eigen::Index i = 0; i < n; ++i) {
       S v = X(i, c);
       for (Eigen::Index k = 0; k < i; ++k) v -= L(i, k) * X(k, c);
-      X(i, c) = v / L(i, i);
+      X(i, c) = scaled(v, i);
     }
     for (Eigen::Index i = n - 1; i >= 0; --i) {
       S v = X(i, c);
       for (Eigen::Index k = i + 1; k < n; ++k) v -= L(k, i) * X(k, c);
-      X(i, c) = v / L(i, i);
+      X(i, c) = scaled(v, i);
     }
   }
 }
