@@ -34,7 +34,8 @@ struct PrimerParams {
   double eta = 0.01;        ///< attraction smoothing radius (σ units)
   double zeta = 0.06;       ///< influence margin of the repulsion (σ units)
   double delta = 0.01;      ///< static safety margin (σ units)
-  double fd_step = 1e-5;    ///< finite-difference step for ∂c/∂σ
+  double fd_step = 1e-5;    ///< finite-difference step for ∂c/∂σ (exact prediction; on the table
+                            ///< they are tangent-linear)
   double max_offset = 0.5;  ///< box bound on each |σ_i|
   double max_accel = std::numeric_limits<double>::infinity();  ///< bound on ‖σ̈‖: limits the
       ///< output accelerations (and so the inputs) a moving deformation demands
@@ -42,8 +43,8 @@ struct PrimerParams {
       ///< the deformed manifold is impact-invariant only if σ does not move through the impact
   int sensitivity_outputs = 0;  ///< outputs whose sensitivity columns ∂c/∂σ_j are re-differentiated
       ///< per tick, in turn (round-robin; the others keep their values from earlier ticks of the
-      ///< same step); 0: all of them every tick (exact). 1 makes a tick 2 predictions instead of
-      ///< 1 + n_out (docs/benchmarks.md); the first tick of a step and the tick after a fault
+      ///< same step); 0: all of them every tick (exact). 1 makes an exact tick 2 predictions instead
+      ///< of 1 + n_out (docs/benchmarks.md); the first tick of a step and the tick after a fault
       ///< always differentiate all
   int table_nodes = 0;  ///< > 0: the prediction interpolates tabulated zero dynamics with this many
       ///< nodes over the step (zero_dynamics_table.hpp) instead of evaluating eqs 9-10 at every
@@ -155,7 +156,8 @@ struct PrimerData {
         grad_v(gov.constraints.size(), gov.constraints.layout().size()), c0(gov.constraints.size()),
         sig_tmp(vc.size()), rho(vc.size()), z(2 * vc.size()), Pz(2 * vc.size()), gz(2 * vc.size()),
         Pgz(2 * vc.size()), tmp_n(vc.size()), tan_a(vc.size()), tan_b(vc.size()),
-        dv(gov.constraints.layout().size()), grad_row(gov.constraints.layout().size()), rows_needed(std::size_t(std::max(1, gov.params.horizon_points)), 0),
+        dv(gov.constraints.layout().size()), grad_row(gov.constraints.layout().size()),
+        rows_needed(std::size_t(std::max(1, gov.params.horizon_points)), 0),
         table(m, vc.size(),
               table_phases.empty() ? ZeroDynamicsTable::uniformPhases(gov.params.table_nodes) : std::move(table_phases),
               gov.params.table_tolerance, gov.params.table_accuracy) {
