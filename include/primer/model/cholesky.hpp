@@ -34,14 +34,16 @@ bool choleskyInPlace(Eigen::MatrixBase<Derived>& A) {
 
 /// Solves L Lᵀ X = B in place for every column of X, L from choleskyInPlace. The reciprocals of
 /// L's diagonal are taken once (up to 16 rows), so the substitutions are chains of multiply-adds
-/// rather than of divisions.
+/// rather than of divisions; a pivot so small that its reciprocal could overflow (and turn a zero
+/// into a NaN) keeps the divisions.
 template <class DL, class DX>
 void choleskySolveInPlace(const Eigen::MatrixBase<DL>& L, Eigen::MatrixBase<DX>& X) {
   using S = typename DX::Scalar;
   constexpr Eigen::Index kStack = 16;
   const Eigen::Index n = L.rows();
   S inv_stack[kStack];
-  const bool stacked = n <= kStack;
+  bool stacked = n <= kStack;
+  for (Eigen::Index i = 0; i < n && stacked; ++i) stacked = L(i, i) > 1e-150;
   if (stacked)
     for (Eigen::Index i = 0; i < n; ++i) inv_stack[i] = S(1) / L(i, i);
   const auto scaled = [&](const S& v, Eigen::Index i) { return stacked ? S(v * inv_stack[i]) : S(v / L(i, i)); };
