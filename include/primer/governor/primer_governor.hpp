@@ -289,7 +289,7 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
 /// and rules, the coefficients of eqs 9-10 and of the inputs and GRF interpolated instead of
 /// evaluated (zero_dynamics_table.hpp). Along the way it propagates the path's tangents for the
 /// `columns` outputs from `first` on (cyclic), a_j = ∂θ/∂σ_j and b_j = ∂θ̇/∂σ_j, zero at the
-/// measured state, by differentiating its own recursion:
+/// measured state, by differentiating its own recursion (eq 9 differentiated; docs/theory.md):
 ///   ∂θ̈ = (−θ̈ ∂α − θ̇² ∂β_1 − ∂β_2 + ∂b_fᵀ u_f − 2 β_1 θ̇ b_j) / α,  ∂w = ∂w/∂σ_j + a_j ∂w/∂θ,
 ///   b_j ← b_j + h ∂θ̈,  a_j ← a_j + h b_j  (b_j scales with θ̇ at a phase reset),
 /// and keeps each point's coefficients, v and stencil for tabulatedSensitivities. Returns the
@@ -363,7 +363,8 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
 /// The sensitivities ∂c_i/∂σ_j of the tabulated prediction's minima, tangent-linear: at each point
 /// where a minimum lies (pd.rows_needed), ∂c = ∂c/∂v · ∂v with the path tangents of
 /// predictTabulated (same `first`, `columns`),
-///   ∂q = ν a_j + ∂q/∂σ_j,  ∂q̇ = ν' θ̇ a_j + ν b_j,  ∂u, ∂F from the affine coefficients,
+///   ∂q = ν a_j + ∂q/∂σ_j,  ∂q̇ = ν' θ̇ a_j + ν b_j (Γ_σ, eq 11),  ∂u, ∂F from the affine
+///   coefficients of eq 1's pinned and p_1 rows (zero_dynamics_table.hpp),
 /// ∂w = ∂w/∂σ_j + a_j ∂w/∂θ. This replaces the n_out perturbed predictions of the exact path.
 template <class D1, class D2>
 void tabulatedSensitivities(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
