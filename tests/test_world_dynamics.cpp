@@ -34,40 +34,50 @@ TEST_CASE("World-coordinates algorithms equal the body-frame reference", "[world
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-2.0, 2.0);
   for (const Model& m : models()) {
-    INFO(m.source);
-    Data<double> ref(m), w(m);
-    for (double offset : {0.0, 1e3}) {
-      INFO("p_1 offset " << offset);
-      for (int s = 0; s < 50; ++s) {
-        const VectorXd q = randomState(m, rng, offset);
-        VectorXd qd(m.nq), qdd(m.nq);
-        for (int i = 0; i < m.nq; ++i) {
-          qd(i) = u(rng);
-          qdd(i) = 3 * u(rng);
+    const bool is_planar = Data<double>(m).world.planar;
+    // The bipeds move in the x-z plane and run the planar recursions; the 3D ones must agree too.
+    CHECK(is_planar == (m.stance == StanceKind::Planar));
+    for (bool planar : {true, false}) {
+      if (planar && !is_planar) continue;
+      INFO(m.source);
+      Data<double> ref(m), w(m);
+      w.world.planar = planar;
+      INFO("planar recursions " << planar);
+      for (double offset : {0.0, 1e3}) {
+        INFO("p_1 offset " << offset);
+        for (int s = 0; s < 50; ++s) {
+          const VectorXd q = randomState(m, rng, offset);
+          VectorXd qd(m.nq), qdd(m.nq);
+          for (int i = 0; i < m.nq; ++i) {
+            qd(i) = u(rng);
+            qdd(i) = 3 * u(rng);
+          }
+          worldKinematics(m, w, q);
+          forwardKinematics(m, ref, q);
+          // The 3D recursions repeat forwardKinematics' arithmetic; the planar ones compose 2x2 rotations.
+          const double pose_tol = planar ? 1e-14 : 0.0;
+          for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+            CHECK((w.R[i] - ref.R[i]).cwiseAbs().maxCoeff() <= pose_tol);
+            CHECK((w.p[i] - ref.p[i]).cwiseAbs().maxCoeff() <= pose_tol * (1 + offset));
+          }
+          const MatrixXd D = massMatrix(m, ref, q);
+          CHECK((worldMassMatrix(m, w) - D).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(D));
+          const MatrixXd B = inputMatrix(m, ref, q);
+          CHECK((worldInputMatrix(m, w) - B).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(B));
+          VectorXd tau(m.nq), G(m.nq);
+          for (double gs : {0.0, 1.0, 0.3}) {
+            const VectorXd t = rnea(m, ref, q, qd, qdd, gs);
+            worldRnea(m, w, qd, qdd, gs, tau);
+            CHECK((tau - t).cwiseAbs().maxCoeff() <= 1e-11 * scaleOf(t));
+          }
+          // The restriction dynamics' three inverse dynamics in one pass: D qd, D qdd + C(q, qd) qd, G.
+          VectorXd Dqd(m.nq), bias(m.nq);
+          worldRestrictionTerms(m, w, qd, qdd, Dqd, bias, G);
+          const VectorXd g = gravityVector(m, ref, q), Dq = D * qd, b = rnea(m, ref, q, qd, qdd, 0.0);
+          CHECK((G - g).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(g));
+          CHECK((Dqd - Dq).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(Dq));
+          CHECK((bias - b).cwiseAbs().maxCoeff() <= 1e-11 * scaleOf(b));
         }
-        worldKinematics(m, w, q);
-        forwardKinematics(m, ref, q);
-        for (std::size_t i = 0; i < m.bodies.size(); ++i) {
-          CHECK((w.R[i] - ref.R[i]).cwiseAbs().maxCoeff() == 0.0);  // same arithmetic
-          CHECK((w.p[i] - ref.p[i]).cwiseAbs().maxCoeff() == 0.0);
-        }
-        const MatrixXd D = massMatrix(m, ref, q);
-        CHECK((worldMassMatrix(m, w) - D).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(D));
-        const MatrixXd B = inputMatrix(m, ref, q);
-        CHECK((worldInputMatrix(m, w) - B).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(B));
-        VectorXd tau(m.nq), G(m.nq);
-        for (double gs : {0.0, 1.0, 0.3}) {
-          const VectorXd t = rnea(m, ref, q, qd, qdd, gs);
-          worldRnea(m, w, qd, qdd, gs, tau);
-          CHECK((tau - t).cwiseAbs().maxCoeff() <= 1e-11 * scaleOf(t));
-        }
-        // The restriction dynamics' three inverse dynamics in one pass: D qd, D qdd + C(q, qd) qd, G.
-        VectorXd Dqd(m.nq), bias(m.nq);
-        worldRestrictionTerms(m, w, qd, qdd, Dqd, bias, G);
-        const VectorXd g = gravityVector(m, ref, q), Dq = D * qd, b = rnea(m, ref, q, qd, qdd, 0.0);
-        CHECK((G - g).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(g));
-        CHECK((Dqd - Dq).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(Dq));
-        CHECK((bias - b).cwiseAbs().maxCoeff() <= 1e-11 * scaleOf(b));
       }
     }
   }
@@ -148,4 +158,65 @@ TEST_CASE("restrictionDynamics equals its definition by two inverse dynamics", "
     CHECK(VectorXd(r(P)).cwiseAbs().maxCoeff() <= 1e-9 * scaleOf(tau));
     for (int c = 0; c < m.nc(); ++c) CHECK(ws.F(c) == Approx(r(m.p1[c])).margin(1e-9 * scaleOf(tau)));
   }
+}
+
+TEST_CASE("Planar recursions equal the 3D ones with fixed rotations and offsets in the plane", "[world_dynamics]") {
+  // The shipped bipeds have no fixed rotations: give every joint pre and post rotations about y,
+  // offsets (also along y, which the plane ignores) and the COMs out-of-plane components.
+  Model m = fiveLinkBiped();
+  const auto Ry = [](double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); };
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    Joint& j = m.bodies[i].joint;
+    j.pre.R = Ry(0.3 + 0.1 * double(i)) * j.pre.R;
+    j.post.R = j.post.R * Ry(-0.2 * double(i));
+    j.pre.p += Eigen::Vector3d(0.01, 0.02 * double(i), -0.03);
+    j.post.p += Eigen::Vector3d(-0.02, 0.01, 0.04);
+    m.bodies[i].com.y() += 0.05;
+    // The motion subspace in the body frame follows post (as the loader computes it).
+    const Transform inv = j.post.inverse();
+    const Eigen::Vector3d axis = j.type == JointType::Revolute ? j.axis : Eigen::Vector3d::Zero();
+    m.bodies[i].S.head<3>() = inv.R * axis;
+    m.bodies[i].S.tail<3>() = inv.R * (j.axis - axis) + inv.p.cross(inv.R * axis);
+  }
+  m.thrusters.push_back({"test_thruster", {3, Eigen::Vector3d(0.1, 0.05, -0.2)}, Eigen::Vector3d(0.6, 0.0, 0.8), 10.0, true});
+  Data<double> planar(m), full(m);
+  REQUIRE(planar.world.planar);
+  full.world.planar = false;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int s = 0; s < 50; ++s) {
+    const VectorXd q = randomState(m, rng, s % 2 ? 0.0 : 50.0);
+    VectorXd qd(m.nq), qdd(m.nq);
+    for (int i = 0; i < m.nq; ++i) {
+      qd(i) = u(rng);
+      qdd(i) = 3 * u(rng);
+    }
+    worldKinematics(m, planar, q);
+    worldKinematics(m, full, q);
+    for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+      CHECK((planar.R[i] - full.R[i]).cwiseAbs().maxCoeff() <= 1e-14);
+      CHECK((planar.p[i] - full.p[i]).cwiseAbs().maxCoeff() <= 1e-12);
+    }
+    const MatrixXd D = worldMassMatrix(m, full);
+    CHECK((worldMassMatrix(m, planar) - D).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(D));
+    const MatrixXd B = worldInputMatrix(m, full);
+    CHECK((worldInputMatrix(m, planar) - B).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(B));
+    VectorXd t1(m.nq), t2(m.nq), a1(m.nq), a2(m.nq), b1(m.nq), b2(m.nq);
+    worldRnea(m, full, qd, qdd, 0.7, t1);
+    worldRnea(m, planar, qd, qdd, 0.7, t2);
+    CHECK((t2 - t1).cwiseAbs().maxCoeff() <= 1e-11 * scaleOf(t1));
+    worldRestrictionTerms(m, full, qd, qdd, a1, b1, t1);
+    worldRestrictionTerms(m, planar, qd, qdd, a2, b2, t2);
+    CHECK((a2 - a1).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(a1));
+    CHECK((b2 - b1).cwiseAbs().maxCoeff() <= 1e-11 * scaleOf(b1));
+    CHECK((t2 - t1).cwiseAbs().maxCoeff() <= 1e-12 * scaleOf(t1));
+  }
+  // Any joint or fixed rotation out of the plane makes the model spatial.
+  Model tilted = m;
+  tilted.bodies[2].joint.post.R = Eigen::AngleAxisd(1e-3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  CHECK_FALSE(Data<double>(tilted).world.planar);
+  Model skew = m;
+  skew.bodies[3].joint.axis = Eigen::Vector3d(0.1, 1.0, 0.0).normalized();
+  CHECK_FALSE(Data<double>(skew).world.planar);
+  CHECK_FALSE(Data<double>(vlip()).world.planar);
 }

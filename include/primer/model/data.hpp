@@ -3,6 +3,7 @@
 // from a Model, so that the control tick never allocates for Scalar = double. A Data also caches
 // what does not change with the state (which bodies carry mass, composite masses, joint axes):
 // edit a Model first, then build its Data.
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -25,6 +26,24 @@ struct WorldWorkspace {
   /// Per body: has mass; has rotational inertia about its COM; has mass at or below it; the
   /// joint's pre/post factors have a rotation / a translation; X_parent_body never rotates.
   std::vector<char> massive, rotational, sub_massive, pre_rot, post_rot, pre_tr, post_tr, rot_free;
+
+  // Planar models (every joint turns about world y or slides in the x-z plane and every fixed
+  // rotation is about y: the bipeds). Their motion subspaces stay in the plane's three
+  // coordinates, so the recursions run on planar vectors — motion (ω_y, v_x, v_z), force
+  // (n_y, f_x, f_z) — and inertias (I_yy about o, h_x, h_z): the 3D recursions restricted to the
+  // plane, the same D, H, B up to rounding, with 2x2 rotations instead of 3x3 products.
+  /// The planar recursions are used. Set from the model; clearing it runs the 3D ones (tests).
+  bool planar = false;
+  /// Per body, constant: cos/sin of the pre and pre·post rotations about y, the revolute axis'
+  /// sign along y (0: prismatic), the motion subspace (planar, body frame), the COM (x, z) and the
+  /// rotational inertia about the COM's y axis.
+  struct PlanarBody {
+    double c_pre = 1, s_pre = 0, c_fix = 1, s_fix = 0, sign = 0, com_x = 0, com_z = 0, Iyy = 0;
+    Eigen::Vector3d S = Eigen::Vector3d::Zero();
+  };
+  std::vector<PlanarBody> pb;
+  std::vector<Vec3<T>> Sp, vp, ap, fp, fp2, fp3;  ///< planar S, v, a, f, f2, f3 (as S … f3 above)
+  std::vector<Vec3<T>> Ip, Ipc;  ///< planar inertia (I_yy about o, h_x, h_z): body, composite
 
   explicit WorldWorkspace(const Model& m) {
     const std::size_t nb = m.bodies.size();
@@ -67,6 +86,37 @@ struct WorldWorkspace {
         sub_massive[p] = sub_massive[p] || sub_massive[k];
       }
     }
+    planar = nb > 0;
+    pb.resize(nb);
+    for (std::size_t i = 0; i < nb && planar; ++i) {
+      const Body& b = m.bodies[i];
+      const Joint& j = b.joint;
+      const Eigen::Matrix3d fix = j.pre.R * j.post.R;
+      const bool in_plane_axis = j.type == JointType::Revolute
+                                     ? tiny(j.axis.x()) && tiny(j.axis.z()) && tiny(std::abs(j.axis.y()) - 1)
+                                     : tiny(j.axis.y());
+      planar = aboutY(j.pre.R) && aboutY(j.post.R) && in_plane_axis && tiny(b.S(0)) && tiny(b.S(2)) && tiny(b.S(4));
+      PlanarBody& P = pb[i];
+      P.c_pre = j.pre.R(0, 0);
+      P.s_pre = j.pre.R(0, 2);
+      P.c_fix = fix(0, 0);
+      P.s_fix = fix(0, 2);
+      P.sign = j.type == JointType::Revolute ? (j.axis.y() > 0 ? 1.0 : -1.0) : 0.0;
+      P.S = Eigen::Vector3d(b.S(1), b.S(3), b.S(5));
+      P.com_x = b.com.x();
+      P.com_z = b.com.z();
+      P.Iyy = b.inertia_com(1, 1);
+    }
+    if (!planar) pb.clear();
+    for (auto* vec : {&Sp, &vp, &ap, &fp, &fp2, &fp3, &Ip, &Ipc}) vec->assign(planar ? nb : 0, Vec3<T>::Zero());
+  }
+
+ private:
+  static bool tiny(double x) { return std::abs(x) <= 1e-12; }
+  /// A rotation about y: [[c, 0, s], [0, 1, 0], [−s, 0, c]].
+  static bool aboutY(const Eigen::Matrix3d& R) {
+    return tiny(R(1, 1) - 1) && tiny(R(0, 1)) && tiny(R(1, 0)) && tiny(R(1, 2)) && tiny(R(2, 1)) &&
+           tiny(R(0, 0) - R(2, 2)) && tiny(R(0, 2) + R(2, 0));
   }
 };
 

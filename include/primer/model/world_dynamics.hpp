@@ -12,6 +12,8 @@
 // dynamics.hpp stays the reference implementation (body frame, checked against KDL in
 // tests/test_kdl.cpp); tests/test_world_dynamics.cpp checks these against it. After
 // worldKinematics, Data's R and p are valid (as after forwardKinematics), X, E, r, v, a, f are not.
+// Planar models (WorldWorkspace::planar: the bipeds) run the same recursions restricted to the
+// plane (world::planar): 3-vectors instead of spatial 6-vectors, 2x2 rotations instead of 3x3.
 //
 // Spatial inertia about o in world axes, (m, h, I) with h = m (c − o) and I the rotational inertia
 // about o: I · (ω, v) = (I ω + h × v, m v − h × ω).
@@ -51,6 +53,277 @@ EIGEN_ALWAYS_INLINE Vec6<S> crossF(const Vec6<S>& v, const Vec6<S>& f) {
   return out;
 }
 
+/// The recursions of a planar model (WorldWorkspace::planar): motion vectors (ω_y, v_x, v_z),
+/// force vectors (n_y, f_x, f_z), inertias (I_yy about o, h_x, h_z) with the mass apart. Each
+/// function is its 3D namesake restricted to the plane.
+namespace planar {
+// Scalar chains accumulate into named Scalars (t = a; t += b; ...): Eigen's AutoDiffScalar can
+// give a constant (empty derivatives) the size of a variable's only when one operand of a sum
+// is a plain value, not when both are expressions. For double this is the same arithmetic.
+
+template <class S>
+EIGEN_ALWAYS_INLINE Vec3<S> inertiaTimes(double mass, const Vec3<S>& I, const Vec3<S>& x) {
+  S n = I(0) * x(0);
+  n += I(2) * x(1);
+  n -= I(1) * x(2);
+  S fx = x(1) * mass;
+  fx += I(2) * x(0);
+  S fz = x(2) * mass;
+  fz -= I(1) * x(0);
+  return Vec3<S>(n, fx, fz);
+}
+
+template <class S>
+EIGEN_ALWAYS_INLINE Vec3<S> crossM(const Vec3<S>& v, const Vec3<S>& m) {
+  S x = v(0) * m(2);
+  x -= m(0) * v(2);
+  S z = m(0) * v(1);
+  z -= v(0) * m(1);
+  return Vec3<S>(S(0), x, z);
+}
+
+template <class S>
+EIGEN_ALWAYS_INLINE Vec3<S> crossF(const Vec3<S>& v, const Vec3<S>& f) {
+  S n = v(2) * f(1);
+  n -= v(1) * f(2);
+  return Vec3<S>(n, v(0) * f(2), -(v(0) * f(1)));
+}
+
+/// (c x + s z, c z − s x): the x-z part of a rotation about y applied to (x, z).
+template <class S>
+EIGEN_ALWAYS_INLINE void rotate(const S& c, const S& s, double x, double z, S& out_x, S& out_z) {
+  out_x = c * x;
+  out_x += s * z;
+  out_z = c * z;
+  out_z -= s * x;
+}
+
+/// A body's world rotation about y from its (cos, sin) = (R(0, 0), R(0, 2)).
+template <class S>
+EIGEN_ALWAYS_INLINE void setRotation(Mat3<S>& R, const S& c, const S& s) {
+  R << c, S(0), s, S(0), S(1), S(0), -s, S(0), c;
+}
+
+template <class S, class Derived>
+void kinematics(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& q) {
+  using std::cos;
+  using std::sin;
+  WorldWorkspace<S>& w = d.world;
+  const int nb = int(m.bodies.size());
+  for (int i = 0; i < nb; ++i) {
+    const Body& b = m.bodies[i];
+    const Joint& j = b.joint;
+    const auto& P = w.pb[i];
+    const S qi = q(j.q_index);
+    // X_parent_body = pre * Motion(q) * post: its rotation (c, s) about y is the fixed one times
+    // the joint's (rotations about one axis commute); its translation is pre(Motion(q) post.p).
+    S c, s, tx, tz;
+    if (P.sign != 0) {
+      const S cq = cos(qi), sq = P.sign * sin(qi);
+      rotate(cq, sq, j.post.p.x(), j.post.p.z(), tx, tz);
+      c = cq * P.c_fix;  // cos and sin of the fixed angle plus the joint's
+      c -= sq * P.s_fix;
+      s = cq * P.s_fix;
+      s += sq * P.c_fix;
+    } else {
+      tx = qi * j.axis.x();
+      tx += j.post.p.x();
+      tz = qi * j.axis.z();
+      tz += j.post.p.z();
+      c = S(P.c_fix);
+      s = S(P.s_fix);
+    }
+    S px = tx * P.c_pre, pz = tz * P.c_pre;
+    px += tz * P.s_pre;
+    px += j.pre.p.x();
+    pz -= tx * P.s_pre;
+    pz += j.pre.p.z();
+    const double py = j.pre.p.y() + j.post.p.y();
+    if (b.parent < 0) {
+      setRotation(d.R[i], c, s);
+      d.p[i] = Vec3<S>(px, S(py), pz);
+    } else {
+      const int p = b.parent;
+      const S cp = d.R[p](0, 0), sp = d.R[p](0, 2);
+      S cw = cp * c, sw = sp * c, x = cp * px, z = cp * pz, y = d.p[p].y();
+      cw -= sp * s;
+      sw += cp * s;
+      setRotation(d.R[i], cw, sw);
+      x += sp * pz;
+      x += d.p[p].x();
+      z -= sp * px;
+      z += d.p[p].z();
+      y += py;
+      d.p[i] = Vec3<S>(x, y, z);
+    }
+  }
+  const BodyPoint& ct = m.contact;
+  w.o.noalias() = d.R[ct.body] * ct.point.cast<S>();
+  w.o += d.p[ct.body];
+  for (int i = 0; i < nb; ++i) {
+    const auto& P = w.pb[i];
+    const S c = d.R[i](0, 0), s = d.R[i](0, 2);
+    const S rx = d.p[i].x() - w.o.x(), rz = d.p[i].z() - w.o.z();
+    const double a = P.S(0);
+    S Sx, Sz;
+    rotate(c, s, P.S(1), P.S(2), Sx, Sz);
+    Sx -= rz * a;
+    Sz += rx * a;
+    w.Sp[i] = Vec3<S>(S(a), Sx, Sz);
+    if (!w.massive[i]) continue;
+    const double mass = m.bodies[i].mass;
+    S cx, cz;  // COM relative to o
+    rotate(c, s, P.com_x, P.com_z, cx, cz);
+    cx += rx;
+    cz += rz;
+    S Iyy = cx * cx;
+    Iyy += cz * cz;
+    Iyy *= mass;
+    Iyy += P.Iyy;
+    w.Ip[i] = Vec3<S>(Iyy, cx * mass, cz * mass);
+  }
+}
+
+template <class S>
+void massMatrix(const Model& m, Data<S>& d) {
+  WorldWorkspace<S>& w = d.world;
+  const int nb = int(m.bodies.size());
+  for (int i = 0; i < nb; ++i) {
+    if (w.massive[i]) w.Ipc[i] = w.Ip[i];
+    else w.Ipc[i].setZero();
+  }
+  for (int i = nb - 1; i >= 0; --i) {
+    const int p = m.bodies[i].parent;
+    if (p >= 0 && w.sub_massive[i]) w.Ipc[p] += w.Ipc[i];
+  }
+  for (int i = 0; i < nb; ++i) {
+    const int qi = m.bodies[i].joint.q_index;
+    if (!w.sub_massive[i]) {
+      d.D(qi, qi) = S(0);
+      for (int j = m.bodies[i].parent; j >= 0; j = m.bodies[j].parent) {
+        const int qj = m.bodies[j].joint.q_index;
+        d.D(qi, qj) = d.D(qj, qi) = S(0);
+      }
+      continue;
+    }
+    const Vec3<S> F = inertiaTimes<S>(w.mc[i], w.Ipc[i], w.Sp[i]);
+    d.D(qi, qi) = w.Sp[i].dot(F);
+    for (int j = m.bodies[i].parent; j >= 0; j = m.bodies[j].parent) {
+      const int qj = m.bodies[j].joint.q_index;
+      d.D(qi, qj) = w.Sp[j].dot(F);
+      d.D(qj, qi) = d.D(qi, qj);
+    }
+  }
+}
+
+/// Gravity as a planar acceleration: −g in the plane.
+template <class S>
+Vec3<S> gravityAcceleration(const Model& m, double scale) {
+  return Vec3<S>(S(0), S(-scale * m.gravity.x()), S(-scale * m.gravity.z()));
+}
+
+template <class S, class D1, class D2, class D3>
+void rnea(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd, const Eigen::MatrixBase<D2>& qdd,
+          double gravity_scale, Eigen::MatrixBase<D3>& tau) {
+  WorldWorkspace<S>& w = d.world;
+  const int nb = int(m.bodies.size());
+  const Vec3<S> a0 = gravityAcceleration<S>(m, gravity_scale);
+  for (int i = 0; i < nb; ++i) {
+    const Body& b = m.bodies[i];
+    const int k = b.joint.q_index;
+    const Vec3<S> vJ = w.Sp[i] * qd(k);
+    if (b.parent < 0) {
+      w.vp[i] = vJ;
+      w.ap[i] = a0 + w.Sp[i] * qdd(k);
+    } else {
+      w.vp[i] = w.vp[b.parent] + vJ;
+      w.ap[i] = w.ap[b.parent] + w.Sp[i] * qdd(k) + crossM<S>(w.vp[i], vJ);
+    }
+    if (w.massive[i]) {
+      const Vec3<S> Iv = inertiaTimes<S>(b.mass, w.Ip[i], w.vp[i]);
+      w.fp[i] = inertiaTimes<S>(b.mass, w.Ip[i], w.ap[i]) + crossF<S>(w.vp[i], Iv);
+    } else {
+      w.fp[i].setZero();
+    }
+  }
+  for (int i = nb - 1; i >= 0; --i) {
+    const Body& b = m.bodies[i];
+    tau(b.joint.q_index) = w.Sp[i].dot(w.fp[i]);
+    if (b.parent >= 0 && w.sub_massive[i]) w.fp[b.parent] += w.fp[i];
+  }
+}
+
+template <class S, class D1, class D2, class D3, class D4, class D5>
+void restrictionTerms(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd, const Eigen::MatrixBase<D2>& qdd,
+                      Eigen::MatrixBase<D3>& Dqd, Eigen::MatrixBase<D4>& bias, Eigen::MatrixBase<D5>& G) {
+  WorldWorkspace<S>& w = d.world;
+  const int nb = int(m.bodies.size());
+  const Vec3<S> a0 = gravityAcceleration<S>(m, 1.0);
+  for (int i = 0; i < nb; ++i) {
+    const Body& b = m.bodies[i];
+    const int k = b.joint.q_index;
+    const Vec3<S> vJ = w.Sp[i] * qd(k);
+    if (b.parent < 0) {
+      w.vp[i] = vJ;
+      w.ap[i] = w.Sp[i] * qdd(k);
+    } else {
+      w.vp[i] = w.vp[b.parent] + vJ;
+      w.ap[i] = w.ap[b.parent] + w.Sp[i] * qdd(k) + crossM<S>(w.vp[i], vJ);
+    }
+    if (w.massive[i]) {
+      const Vec3<S> Iv = inertiaTimes<S>(b.mass, w.Ip[i], w.vp[i]);
+      w.fp[i] = inertiaTimes<S>(b.mass, w.Ip[i], w.ap[i]) + crossF<S>(w.vp[i], Iv);
+      w.fp3[i] = Iv;
+      w.fp2[i] = inertiaTimes<S>(b.mass, w.Ip[i], a0);
+    } else {
+      w.fp[i].setZero();
+      w.fp2[i].setZero();
+      w.fp3[i].setZero();
+    }
+  }
+  for (int i = nb - 1; i >= 0; --i) {
+    const Body& b = m.bodies[i];
+    const int k = b.joint.q_index;
+    Dqd(k) = w.Sp[i].dot(w.fp3[i]);
+    bias(k) = w.Sp[i].dot(w.fp[i]);
+    G(k) = w.Sp[i].dot(w.fp2[i]);
+    if (b.parent >= 0 && w.sub_massive[i]) {
+      w.fp[b.parent] += w.fp[i];
+      w.fp2[b.parent] += w.fp2[i];
+      w.fp3[b.parent] += w.fp3[i];
+    }
+  }
+}
+
+template <class S>
+void inputMatrix(const Model& m, Data<S>& d) {
+  const WorldWorkspace<S>& w = d.world;
+  const int na = int(m.actuators.size());
+  for (std::size_t t = 0; t < m.thrusters.size(); ++t) {
+    const Thruster& th = m.thrusters[t];
+    const int bi = th.at.body;
+    const S c = d.R[bi](0, 0), s = d.R[bi](0, 2);
+    S x, z, dx, dz;  // the thrust's point relative to o, and its direction
+    rotate(c, s, th.at.point.x(), th.at.point.z(), x, z);
+    x += d.p[bi].x();
+    x -= w.o.x();
+    z += d.p[bi].z();
+    z -= w.o.z();
+    rotate(c, s, th.direction.x(), th.direction.z(), dx, dz);
+    S ny = z * dx;  // moment of a unit thrust about o
+    ny -= x * dz;
+    const int col = na + int(t);
+    for (int j = bi; j >= 0; j = m.bodies[j].parent) {
+      S Bj = w.Sp[j](0) * ny;
+      Bj += w.Sp[j](1) * dx;
+      Bj += w.Sp[j](2) * dz;
+      d.B(m.bodies[j].joint.q_index, col) = Bj;
+    }
+  }
+}
+
+}  // namespace planar
+
 }  // namespace world
 
 /// Body poses (d.R, d.p, as forwardKinematics) and the world-frame quantities about the stance
@@ -58,6 +331,7 @@ EIGEN_ALWAYS_INLINE Vec6<S> crossF(const Vec6<S>& v, const Vec6<S>& f) {
 template <class S, class Derived>
 void worldKinematics(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& q) {
   detail::checkSize<S>(m, q, "q");
+  if (d.world.planar) return world::planar::kinematics(m, d, q);
   WorldWorkspace<S>& w = d.world;
   const int nb = int(m.bodies.size());
   for (int i = 0; i < nb; ++i) {
@@ -125,6 +399,10 @@ void worldKinematics(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived
 /// (after worldKinematics).
 template <class S>
 const MatX<S>& worldMassMatrix(const Model& m, Data<S>& d) {
+  if (d.world.planar) {
+    world::planar::massMatrix(m, d);
+    return d.D;
+  }
   WorldWorkspace<S>& w = d.world;
   const int nb = int(m.bodies.size());
   for (int i = 0; i < nb; ++i) {
@@ -170,6 +448,7 @@ template <class S, class D1, class D2, class D3>
 void worldRnea(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd, const Eigen::MatrixBase<D2>& qdd,
                double gravity_scale, const Eigen::MatrixBase<D3>& tau_out) {
   auto& tau = const_cast<Eigen::MatrixBase<D3>&>(tau_out);
+  if (d.world.planar) return world::planar::rnea(m, d, qd, qdd, gravity_scale, tau);
   WorldWorkspace<S>& w = d.world;
   const int nb = int(m.bodies.size());
   Vec6<S> a0 = Vec6<S>::Zero();
@@ -210,6 +489,7 @@ void worldRestrictionTerms(const Model& m, Data<S>& d, const Eigen::MatrixBase<D
   auto& Dqd = const_cast<Eigen::MatrixBase<D3>&>(Dqd_out);
   auto& bias = const_cast<Eigen::MatrixBase<D4>&>(bias_out);
   auto& G = const_cast<Eigen::MatrixBase<D5>&>(G_out);
+  if (d.world.planar) return world::planar::restrictionTerms(m, d, qd, qdd, Dqd, bias, G);
   WorldWorkspace<S>& w = d.world;
   const int nb = int(m.bodies.size());
   const Vec3<S> a0 = -m.gravity.cast<S>();
@@ -257,6 +537,10 @@ const MatX<S>& worldInputMatrix(const Model& m, Data<S>& d) {
   d.B.setZero();
   const int na = int(m.actuators.size());
   for (int k = 0; k < na; ++k) d.B(m.actuators[k].q_index, k) = S(1);
+  if (w.planar) {
+    world::planar::inputMatrix(m, d);
+    return d.B;
+  }
   for (std::size_t t = 0; t < m.thrusters.size(); ++t) {
     const Thruster& th = m.thrusters[t];
     const int bi = th.at.body;
