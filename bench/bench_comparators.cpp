@@ -5,10 +5,13 @@
 //   BM_Optim_SLSQP_<model>        controlTick with the NLopt SLSQP per-tick safety filter
 //                                 (bench/optim_filters.hpp);
 //   BM_Optim_NMPC_<model>         controlTick with the short-horizon NMPC (SLSQP);
+//   BM_Optim_QP_<model>           controlTick with the QP filter on the primer's prediction and rate
+//                                 shaping, margin δ (untuned); BM_Optim_QPTuned_<model> margin
+//                                 kTunedQpMargin;
 // and whole scenarios (one run per iteration; counters: violation_fraction, max_violation,
 // rms_deviation from the target gait, rms_sigma, governor time per tick gov_median_ns /
 // gov_mean_ns / gov_p99_ns, sim_s_per_wall_s, steps):
-//   BM_Scenario_<Tick|TickExact|TickRoundRobin|ScalarRG|ScalarRGRecover|Optim_SLSQP|Optim_NMPC|Unprimed>_<vlip|five_link>
+//   BM_Scenario_<Tick|TickExact|TickRoundRobin|ScalarRG|ScalarRGRecover|Optim_SLSQP|Optim_NMPC|Optim_QP|Optim_QPTuned|Unprimed>_<vlip|five_link>
 // (Tick: the examples' primer, tabulated zero dynamics; TickExact: the exact prediction;
 // TickRoundRobin: tabulated, one sensitivity column per tick).
 #include "bench_common.hpp"
@@ -20,6 +23,11 @@ namespace primer_bench {
 namespace {
 
 using namespace primer;
+
+/// Optim_QPTuned's margin (σ units): the smallest of those tried (0.01, 0.02, 0.03, 0.035, 0.04,
+/// 0.045, 0.06) at which the QP filter's scenario violation fractions reach the primer's in both
+/// scenarios (docs/benchmarks.md).
+constexpr double kTunedQpMargin = 0.045;
 
 struct Comparator {
   std::string stage;
@@ -35,6 +43,13 @@ std::vector<Comparator> comparators() {
       {"Optim_SLSQP",
        [](const PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Slsqp, c); }},
       {"Optim_NMPC", [](const PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Nmpc, c); }},
+      {"Optim_QP", [](const PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Qp, c); }},
+      {"Optim_QPTuned",
+       [](const PrimedController& c) {
+         OptimParams p;
+         p.qp_margin = kTunedQpMargin;
+         return OptimFilter::make(OptimFilter::Kind::Qp, c, p);
+       }},
   };
 }
 

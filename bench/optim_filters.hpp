@@ -1,17 +1,41 @@
 #pragma once
 // Optimization-based per-tick filters: the "Optim" comparators of the benchmarks (bench-only code,
-// NLopt; not part of the header-only library). Both act on the manifold offset σ like the primer
+// NLopt; not part of the header-only library). All act on the manifold offset σ like the primer
 // and use its prediction (detail::predictConstraints / restriction dynamics) and constraint stack,
 // so that they differ from it only in how σ is chosen.
 //
 // SLSQP safety filter (Kind::Slsqp). Per tick the nominal prediction and its finite-difference
-// sensitivities exactly as the primer (each constraint's predicted minimum cmin_i over the horizon
-// and ∂cmin_i/∂σ), then the QP
+// sensitivities as the primer's exact path (always exact, even where the primer tabulates): each
+// constraint's predicted minimum cmin_i over the horizon and ∂cmin_i/∂σ, then the QP
 //     min ‖σ − σ_des‖²   s.t.  cmin_i + (∂cmin_i/∂σ)(σ − σ_prev) ≥ δ ‖∂cmin_i/∂σ‖,
 //                              ‖σ − σ_prev‖_∞ ≤ σ̇_max dt,  |σ_j| ≤ max_offset,
 // with σ_des = σ_prev moved toward the target 0 by σ̇_max dt (what an unconstrained governor would
 // apply) and δ the primer's static safety margin (σ units). Solved by NLopt's SLSQP with exact
 // gradients, warm-started at σ_prev.
+//
+// It reacts only at δ, with the ∞-norm rate box, no Δ, no impact taper and no handling of an
+// infeasible QP (SLSQP's last iterate, often a box corner, is applied). In the scenarios that
+// makes it violate in 15 % (VLIP, normal force: σ_L driven at the full rate excites the leg-force
+// transient) and 7 % (five-link, friction; σ wanders to the box) of the samples.
+//
+// QP safety filter on the primer's prediction and rate shaping (Kind::Qp): differs from the
+// primer (governor/primer_governor.hpp) only in how σ is chosen. Per tick, with the filter's own
+// PrimerData (the controller's table phases):
+//   1-2. detail::predictTick: the tabulated prediction with tangent-linear sensitivities when
+//        PrimerParams::table_nodes > 0 (exact with finite differences otherwise), every column;
+//   4.   Δ = detail::dynamicSafetyMargin, σ̇_max = detail::taperedRate (0 through the impact);
+//   the QP  min ‖σ − σ_des‖²  s.t.  cmin_i + g_i (σ − σ_prev) ≥ m ‖g_i‖  (rows with g_i ≠ 0),
+//                                   ‖σ − σ_prev‖₂ ≤ r dt,  |σ_j| ≤ max_offset,
+//   r = Δ σ̇_max (the primer's ‖σ̇‖ bound), σ_des = σ_prev moved toward 0 by r dt, m = qp_margin
+//   (default δ; tuned between δ and ζ). When a violation is predicted (some cmin_i < 0), or the
+//   QP has no solution in the ball (a row inside m by more than the step can regain), it takes
+//   the primer's own step 5 on the navigation field (detail::navigationField: recovery at the
+//   full rate σ̇_max ρ/‖ρ‖, else Δ σ̇_max ρ / max(1, ‖ρ‖)); qp_field_fallback = false instead
+//   maximises the worst linearised margin in the ball (max t s.t. cmin_i + g_i Δσ ≥ t ‖g_i‖),
+//   which lets σ wander (σ_L in the VLIP, the knee in the five-link) and does not reach the
+//   primer's outcome. Then max_accel (detail::limitAcceleration) and the box, as the primer.
+//   fieldSteps() counts the ticks that took the field's step: with the tuned margin they are most
+//   of them (docs/benchmarks.md), so its outcome is largely the primer's.
 //
 // Short-horizon NMPC (Kind::Nmpc). σ piecewise constant on `segments` pieces of the governor's
 // horizon; the prediction with that time-varying σ; every horizon point's constraint values as
@@ -22,6 +46,7 @@
 // The first segment is applied.
 #include <nlopt.hpp>
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -35,20 +60,42 @@ struct OptimParams {
   int segments = 3;         ///< NMPC: pieces of the horizon
   double w_rate = 10.0;     ///< NMPC: weight of the changes between pieces
   double margin = 0.0;      ///< NMPC: c_ik ≥ margin
+  /// QP: safety margin in σ units, cmin_i + g_i (σ − σ_prev) ≥ qp_margin ‖g_i‖; NaN: the
+  /// primer's static margin δ (PrimerParams::delta)
+  double qp_margin = std::numeric_limits<double>::quiet_NaN();
+  bool qp_field_fallback = true;  ///< QP infeasible or a violation predicted: the navigation field's step (else max-min)
 };
 
 class OptimFilter {
  public:
-  enum class Kind { Slsqp, Nmpc };
+  enum class Kind { Slsqp, Nmpc, Qp };
 
   OptimFilter(Kind kind, const primer::PrimedController& c, OptimParams p = {})
       : kind_(kind), p_(p), n_(c.vc.size()), K_(c.governor.params.horizon_points),
-        nC_(c.governor.constraints.size()), pd_(*c.model, c.vc, c.governor), ws_(*c.model, c.vc.size()),
+        nC_(c.governor.constraints.size()),
+        pd_(*c.model, c.vc, c.governor, primer::PrimedControllerData::tablePhases(c)), ws_(*c.model, c.vc.size()),
         v_(c.governor.constraints.layout().size()), cv_(c.governor.constraints.size()) {
-    const int nx = kind == Kind::Slsqp ? n_ : n_ * p_.segments;
+    const int nx = kind == Kind::Nmpc ? n_ * p_.segments : n_;
     opt_ = nlopt::opt(nlopt::LD_SLSQP, unsigned(nx));
     opt_.set_maxeval(p_.max_eval);
     opt_.set_xtol_abs(p_.xtol_abs);
+    if (kind == Kind::Qp) {  // the fallback's variables: σ and the worst margin t
+      fb_ = nlopt::opt(nlopt::LD_SLSQP, unsigned(n_ + 1));
+      fb_.set_maxeval(p_.max_eval);
+      fb_.set_xtol_abs(p_.xtol_abs);
+      fb_.set_min_objective(&OptimFilter::fbObjective, this);
+      // Every constraint row is registered once (rows σ cannot influence are inactive), so a tick
+      // does not rebuild the problem.
+      opt_.set_min_objective(&OptimFilter::qpObjective, this);
+      opt_.add_inequality_constraint(&OptimFilter::ballConstraint, this, 1e-12);
+      opt_.add_inequality_mconstraint(&OptimFilter::qpMarginConstraints, this, std::vector<double>(std::size_t(nC_), 1e-9));
+      fb_.add_inequality_constraint(&OptimFilter::ballConstraint, this, 1e-12);
+      fb_.add_inequality_mconstraint(&OptimFilter::fbConstraints, this, std::vector<double>(std::size_t(nC_), 1e-9));
+      xf_.assign(std::size_t(n_) + 1, 0.0);
+      lbf_.assign(std::size_t(n_) + 1, 0.0);
+      ubf_.assign(std::size_t(n_) + 1, 0.0);
+      gn_.resize(nC_);
+    }
     x_.assign(std::size_t(nx), 0.0);
     lb_.assign(std::size_t(nx), 0.0);
     ub_.assign(std::size_t(nx), 0.0);
@@ -65,7 +112,8 @@ class OptimFilter {
     c_ = &c;
     d_ = &d;
     dt_ = dt;
-    return kind_ == Kind::Slsqp ? slsqp() : nmpc();
+    ++ticks_;
+    return kind_ == Kind::Slsqp ? slsqp() : kind_ == Kind::Qp ? qp() : nmpc();
   }
 
   /// The filter as a governor override (shared: the std::function is copied around).
@@ -78,6 +126,9 @@ class OptimFilter {
   }
 
   long evaluations() const { return evaluations_; }
+  long fallbacks() const { return fallbacks_; }  ///< Qp: ticks whose QP was infeasible
+  long fieldSteps() const { return field_steps_; }  ///< Qp: ticks that took the navigation field's step
+  long ticks() const { return ticks_; }
 
  private:
   // ---- SLSQP safety filter -----------------------------------------------------------------
@@ -161,6 +212,206 @@ class OptimFilter {
         if (grad) grad[r * n + j] = -self->pd_.dcds(i, j);
       }
       result[r] = delta * gn - lin;
+    }
+  }
+
+
+  // ---- QP safety filter on the primer's prediction and rate shaping -----------------------
+  primer::Status qp() {
+    using namespace primer;
+    const PrimedController& c = *c_;
+    const PrimerParams& P = c.governor.params;
+    PrimerData& pd = d_->primer;
+    const HzdData& ctrl = d_->ctrl;
+    const Model& m = *c.model;
+    pd_.report = PrimerReport{};
+    pd_.sigma = pd.sigma;
+    pd_.sigma_rate = pd.sigma_rate;
+    // Steps 1-2 as primerUpdate: the table when enabled, every sensitivity column each tick.
+    if (primer::detail::predictTick(m, c.vc, c.gains, c.governor, pd_, ctrl, d_->u_free, true, n_) < 0) {
+      pd.report = pd_.report;
+      return pd.report.status;
+    }
+    margin_ = std::isfinite(p_.qp_margin) ? p_.qp_margin : P.delta;
+    rows_.clear();
+    bool violated = false;
+    for (int i = 0; i < nC_; ++i) {
+      gn_(i) = pd_.dcds.row(i).norm();
+      if (!(gn_(i) > 1e-9)) continue;  // σ cannot influence this constraint
+      rows_.push_back(i);
+      const double ct = pd_.cmin(i) / gn_(i);
+      if (ct < pd_.report.margin) {
+        pd_.report.margin = ct;
+        pd_.report.critical = i;
+      }
+      violated = violated || pd_.cmin(i) < 0;
+    }
+    // Steps 4-5's rate: Δ scales σ̇_max unless a violation is predicted (recovery at the full,
+    // tapered rate), as for the primer; the step is a Euclidean ball like the primer's ‖σ̇‖ bound.
+    pd_.report.dsm = primer::detail::dynamicSafetyMargin(m, c.vc, c.governor, pd_, ctrl);
+    const double rate = primer::detail::taperedRate(c.vc, P, ctrl.theta);
+    radius_ = (violated ? rate : rate * pd_.report.dsm) * dt_;
+    sigma_prev_ = pd.sigma;
+    const double dist = pd.sigma.norm();
+    sigma_des_ = dist <= radius_ ? Eigen::VectorXd::Zero(n_) : Eigen::VectorXd(pd.sigma * (1.0 - radius_ / dist));
+    bool feasible = true;
+    if (radius_ > 0) {
+      for (int j = 0; j < n_; ++j) {
+        lb_[std::size_t(j)] = std::max(pd.sigma(j) - radius_, -P.max_offset);
+        ub_[std::size_t(j)] = std::min(pd.sigma(j) + radius_, P.max_offset);
+        x_[std::size_t(j)] = std::clamp(pd.sigma(j), lb_[std::size_t(j)], ub_[std::size_t(j)]);
+      }
+      if (!violated) {
+        opt_.set_lower_bounds(lb_);
+        opt_.set_upper_bounds(ub_);
+        solve();
+        intoBall(x_);
+        feasible = qpFeasible(x_.data());
+      }
+      if ((violated || !feasible) && p_.qp_field_fallback) {
+        primer::detail::navigationField(c.governor, pd_);  // pd_.sigma = σ_prev
+        ++field_steps_;
+        const double rn = pd_.rho.norm();
+        const double r = violated ? (rn > 1e-12 ? radius_ / rn : 0.0) : radius_ / std::max(1.0, rn);
+        for (int j = 0; j < n_; ++j) x_[std::size_t(j)] = std::clamp(sigma_prev_(j) + r * pd_.rho(j), -P.max_offset, P.max_offset);
+      } else if (violated || !feasible) {
+        fallback();
+      }
+    } else {
+      for (int j = 0; j < n_; ++j) x_[std::size_t(j)] = pd.sigma(j);  // the taper holds σ through the impact
+    }
+    for (int j = 0; j < n_; ++j) pd_.tmp_n(j) = (x_[std::size_t(j)] - sigma_prev_(j)) / dt_;
+    primer::detail::limitAcceleration(P, pd_, pd_.tmp_n, dt_);
+    pd.sigma = (sigma_prev_ + dt_ * pd_.tmp_n).cwiseMax(-P.max_offset).cwiseMin(P.max_offset);
+    pd.sigma_rate = pd_.tmp_n;
+    fallbacks_ += !feasible;
+    pd.report = pd_.report;
+    pd.report.recovering = violated;
+    return pd.report.status = feasible ? Status::Ok : Status::Infeasible;  // Infeasible: the QP had no solution
+  }
+
+  /// x satisfies the QP's rows (within 1e-6 σ units).
+  bool qpFeasible(const double* x) const {
+    for (int i : rows_) {
+      double lin = pd_.cmin(i);
+      for (int j = 0; j < n_; ++j) lin += pd_.dcds(i, j) * (x[j] - sigma_prev_(j));
+      if (lin < margin_ * gn_(i) - 1e-6 * gn_(i)) return false;
+    }
+    return true;
+  }
+
+  /// The smallest linearised margin min_i (cmin_i + g_i (x − σ_prev)) / ‖g_i‖ (σ units).
+  double worstMargin(const double* x) const {
+    double w = std::numeric_limits<double>::infinity();
+    for (int i : rows_) {
+      double lin = pd_.cmin(i);
+      for (int j = 0; j < n_; ++j) lin += pd_.dcds(i, j) * (x[j] - sigma_prev_(j));
+      w = std::min(w, lin / gn_(i));
+    }
+    return w;
+  }
+
+  /// The QP has no solution in the ball (a margin already lost by more than the step can
+  /// regain): maximise the worst linearised margin t instead, max t s.t. cmin_i + g_i (σ − σ_prev)
+  /// ≥ t ‖g_i‖ in the same ball — the step that recovers fastest (t capped at the margin).
+  void fallback() {
+    const primer::PrimerParams& P = c_->governor.params;
+    for (int j = 0; j < n_; ++j) {
+      lbf_[std::size_t(j)] = lb_[std::size_t(j)];
+      ubf_[std::size_t(j)] = ub_[std::size_t(j)];
+      xf_[std::size_t(j)] = std::clamp(sigma_prev_(j), lb_[std::size_t(j)], ub_[std::size_t(j)]);
+    }
+    lbf_[std::size_t(n_)] = -2 * P.max_offset - 1.0;
+    ubf_[std::size_t(n_)] = margin_;
+    xf_[std::size_t(n_)] = std::clamp(worstMargin(xf_.data()), lbf_[std::size_t(n_)], ubf_[std::size_t(n_)]);
+    fb_.set_lower_bounds(lbf_);
+    fb_.set_upper_bounds(ubf_);
+    // Keep the better of the QP's iterate (σ_prev when the QP did not run) and the fallback's.
+    const double w_qp = worstMargin(x_.data());
+    double f = 0;
+    try {
+      fb_.optimize(xf_, f);
+    } catch (const std::exception&) {
+      // xf_ holds the last iterate (checked below)
+    }
+    bool ok = true;
+    for (int j = 0; j < n_; ++j) ok = ok && std::isfinite(xf_[std::size_t(j)]);
+    if (!ok) return;
+    intoBall(xf_);
+    if (worstMargin(xf_.data()) > w_qp)
+      for (int j = 0; j < n_; ++j) x_[std::size_t(j)] = xf_[std::size_t(j)];
+  }
+
+  /// Scales x − σ_prev (the first n_ entries) back onto the ball ‖x − σ_prev‖ ≤ r where SLSQP left
+  /// it outside within its tolerance (or at a corner of the box, when it gave up).
+  void intoBall(std::vector<double>& x) const {
+    double d2 = 0;
+    for (int j = 0; j < n_; ++j) d2 += (x[std::size_t(j)] - sigma_prev_(j)) * (x[std::size_t(j)] - sigma_prev_(j));
+    if (d2 <= radius_ * radius_) return;
+    const double f = radius_ / std::sqrt(d2);
+    for (int j = 0; j < n_; ++j) x[std::size_t(j)] = sigma_prev_(j) + f * (x[std::size_t(j)] - sigma_prev_(j));
+  }
+
+  /// ‖x − σ_prev‖² − r² ≤ 0 (the first n_ entries of x).
+  static double ballConstraint(unsigned n, const double* x, double* grad, void* data) {
+    auto* self = static_cast<OptimFilter*>(data);
+    double d2 = 0;
+    for (int j = 0; j < self->n_; ++j) {
+      const double e = x[j] - self->sigma_prev_(j);
+      d2 += e * e;
+      if (grad) grad[j] = 2 * e;
+    }
+    if (grad)
+      for (unsigned j = unsigned(self->n_); j < n; ++j) grad[j] = 0;
+    return d2 - self->radius_ * self->radius_;
+  }
+
+  /// fc_i = margin ‖g_i‖ − cmin_i − g_i (x − σ_prev) ≤ 0 for the rows i with an influence (‖g_i‖ >
+  /// 1e-9), −1 (inactive) for the others.
+  static void qpMarginConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+    auto* self = static_cast<OptimFilter*>(data);
+    for (unsigned r = 0; r < m; ++r) {
+      const int i = int(r);
+      if (!inactive(self, i, result[r], grad ? grad + r * n : nullptr, n)) continue;
+      double lin = self->pd_.cmin(i);
+      for (unsigned j = 0; j < n; ++j) {
+        lin += self->pd_.dcds(i, j) * (x[j] - self->sigma_prev_(j));
+        if (grad) grad[r * n + j] = -self->pd_.dcds(i, j);
+      }
+      result[r] = self->margin_ * self->gn_(i) - lin;
+    }
+  }
+
+  static double fbObjective(unsigned n, const double* x, double* grad, void*) {
+    if (grad) {
+      std::fill(grad, grad + n, 0.0);
+      grad[n - 1] = -1.0;
+    }
+    return -x[n - 1];
+  }
+
+  /// A row σ cannot influence: fc = −1 with zero gradient (returns false); true for the others.
+  static bool inactive(const OptimFilter* self, int i, double& result, double* grad, unsigned n) {
+    if (self->gn_(i) > 1e-9) return true;
+    result = -1.0;
+    if (grad) std::fill(grad, grad + n, 0.0);
+    return false;
+  }
+
+  /// fc_i = t ‖g_i‖ − cmin_i − g_i (σ − σ_prev) ≤ 0, x = (σ, t) (rows without influence inactive).
+  static void fbConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+    auto* self = static_cast<OptimFilter*>(data);
+    const int nn = self->n_;
+    for (unsigned r = 0; r < m; ++r) {
+      const int i = int(r);
+      if (!inactive(self, i, result[r], grad ? grad + r * n : nullptr, n)) continue;
+      double lin = self->pd_.cmin(i);
+      for (int j = 0; j < nn; ++j) {
+        lin += self->pd_.dcds(i, j) * (x[j] - self->sigma_prev_(j));
+        if (grad) grad[r * n + unsigned(j)] = -self->pd_.dcds(i, j);
+      }
+      if (grad) grad[r * n + unsigned(nn)] = self->gn_(i);
+      result[r] = x[nn] * self->gn_(i) - lin;
     }
   }
 
@@ -319,7 +570,11 @@ class OptimFilter {
   Eigen::MatrixXd C0_, C1_;
   std::vector<int> rows_, seg_start_;
   std::vector<double> x_, xp_, lb_, ub_, th_, thd_;
-  nlopt::opt opt_;
+  nlopt::opt opt_, fb_;
+  std::vector<double> xf_, lbf_, ubf_;
+  Eigen::VectorXd gn_;
+  double margin_ = 0, radius_ = 0;
+  long fallbacks_ = 0, field_steps_ = 0, ticks_ = 0;
   bool warm_ = false;
   double last_min_ = 0;
   long evaluations_ = 0;

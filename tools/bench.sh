@@ -21,7 +21,7 @@ scen_filter='BM_(Scenario_|ClosedLoop|Example_)'
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --quick) reps=3; scen_filter='BM_(Scenario_(Tick|TickExact|TickRoundRobin|ScalarRG|ScalarRGRecover|Optim_SLSQP|Unprimed)_|ClosedLoop|Example_)' ;;
+    --quick) reps=3; scen_filter='BM_(Scenario_(Tick|TickExact|TickRoundRobin|ScalarRG|ScalarRGRecover|Optim_SLSQP|Optim_QP|Optim_QPTuned|Unprimed)_|ClosedLoop|Example_)' ;;
     --no-scenarios) scenarios=0 ;;
     --) shift; extra=("$@"); break ;;
     -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;

@@ -463,6 +463,94 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
 }
 }  // namespace detail
 
+namespace detail {
+/// Steps 1-2 of a tick: predictMinima on the zero-dynamics table when it is enabled
+/// (PrimerParams::table_nodes > 0) and can serve the tick, else on the exact prediction from the
+/// start. Sets pd.report.tabulated; returns 0 or −1 on a fault (in the report).
+template <class D1>
+int predictTick(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, const PrimerGovernor& gov,
+                PrimerData& pd, const HzdData& ctrl, const Eigen::MatrixBase<D1>& u_free, bool all_columns,
+                int columns) {
+  int pr = kTableMiss;
+  if (gov.params.table_nodes > 0 && pd.table.begin(m, vc, g, pd.sigma))
+    pr = predictMinima(m, vc, g, gov, pd, ctrl, u_free, true, all_columns, columns);
+  pd.report.tabulated = pr != kTableMiss;
+  if (!pd.report.tabulated) pr = predictMinima(m, vc, g, gov, pd, ctrl, u_free, false, all_columns, columns);
+  return pr;
+}
+
+/// Step 3 of a tick: the navigation field pd.rho at pd.sigma, attraction to σ_r = 0 plus
+/// repulsion from each predicted boundary within the influence margin ζ (after predictTick).
+/// Sets pd.report.margin and .critical; returns whether a violation is predicted (cmin_i < 0).
+inline bool navigationField(const PrimerGovernor& gov, PrimerData& pd) {
+  const PrimerParams& P = gov.params;
+  PrimerReport& rep = pd.report;
+  pd.rho = -pd.sigma / std::max(pd.sigma.norm(), P.eta);
+  bool violated = false;
+  for (int i = 0; i < gov.constraints.size(); ++i) {
+    const double gn = pd.dcds.row(i).norm();
+    if (!(gn > 1e-9)) continue;  // σ cannot influence this constraint
+    const double ct = pd.cmin(i) / gn;  // distance to the boundary in σ units
+    if (ct < rep.margin) {
+      rep.margin = ct;
+      rep.critical = i;
+    }
+    if (ct < P.zeta) pd.rho += ((P.zeta - ct) / (P.zeta - P.delta)) * (pd.dcds.row(i).transpose() / gn);
+    if (pd.cmin(i) < 0) violated = true;
+  }
+  return violated;
+}
+
+/// Step 4 of a tick: the dynamic safety margin Δ = clamp(κ (1 − V / min_i Γ_i), 0, 1) at the
+/// current output error (after predictTick: pd.v0, pd.c0 at the current steady state). Sets
+/// pd.report.lyapunov = V; uses pd.z, pd.Pz, pd.gz, pd.Pgz, pd.c, pd.grad_v as scratch.
+inline double dynamicSafetyMargin(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov,
+                                  PrimerData& pd, const HzdData& ctrl) {
+  const int nC = gov.constraints.size(), n = vc.size();
+  for (int i = 0; i < n; ++i) {
+    pd.z(i) = ctrl.y(i) - pd.sigma(i);
+    pd.z(n + i) = ctrl.dy(i);
+  }
+  pd.Pz.noalias() = gov.P * pd.z;
+  pd.report.lyapunov = pd.z.dot(pd.Pz);
+  // Γ_i for the state constraints (those on q and q̇ only). Input and GRF constraints are
+  // evaluated on the steady state alone, transients ignored, as the paper prescribes (Section 4):
+  // through the IO-linearising law they react to the output error with gains K_p, K_d, so their
+  // linearised level sets say nothing useful about the transient of a moving gait.
+  double gamma = std::numeric_limits<double>::infinity();
+  const ConstraintLayout& L = gov.constraints.layout();
+  gov.constraints.evaluate(pd.v0, pd.c, &pd.grad_v);
+  for (int i = 0; i < nC; ++i) {
+    if (pd.grad_v.row(i).segment(L.u(0), m.nu() + m.nc()).squaredNorm() > 0) continue;
+    pd.gz.setZero();
+    for (int j = 0; j < n; ++j) {
+      pd.gz(j) = pd.grad_v(i, L.q(vc.outputs[j]));
+      pd.gz(n + j) = pd.grad_v(i, L.dq(vc.outputs[j]));
+    }
+    pd.Pgz.noalias() = gov.Pinv * pd.gz;
+    const double gPg = pd.gz.dot(pd.Pgz);
+    if (!(gPg > 1e-12)) continue;
+    gamma = std::min(gamma, pd.c0(i) < 0 ? 0.0 : pd.c0(i) * pd.c0(i) / gPg);
+  }
+  return !std::isfinite(gamma) ? 1.0 : gamma <= 0 ? 0.0 : std::clamp(gov.params.kappa * (1.0 - pd.report.lyapunov / gamma), 0.0, 1.0);
+}
+
+/// σ̇_max at phase θ, tapered linearly to 0 over the last impact_taper of the phase s: the
+/// deformed manifold is impact-invariant only if σ does not move through the impact.
+inline double taperedRate(const VirtualConstraints& vc, const PrimerParams& P, double theta) {
+  const double s_now = (theta - vc.theta_plus) / vc.dtheta();
+  return P.impact_taper > 0 ? P.max_rate * std::clamp((1.0 - s_now) / P.impact_taper, 0.0, 1.0) : P.max_rate;
+}
+
+/// The new rate σ̇ may differ from the last tick's pd.sigma_rate by at most max_accel·dt (in
+/// place; pd.sig_tmp as scratch).
+inline void limitAcceleration(const PrimerParams& P, PrimerData& pd, Eigen::VectorXd& rate, double dt) {
+  pd.sig_tmp = rate - pd.sigma_rate;
+  const double jump = pd.sig_tmp.norm(), allowed = P.max_accel * dt;
+  if (jump > allowed) rate = pd.sigma_rate + (allowed / jump) * pd.sig_tmp;
+}
+}  // namespace detail
+
 /// One governor tick of length dt at the measured state. `ctrl` is the controller workspace of
 /// this tick (after ioLinearizingControl at the same state), used for the internal state, the
 /// output error and the DSM gradients. Updates pd.sigma and pd.report; returns the status.
@@ -488,70 +576,25 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
   // 1-2. Predicted minima and their sensitivities, on the table when it is enabled; a tick it
   //      cannot serve is predicted exactly from the start.
   const int columns = all_columns ? n : P.sensitivity_outputs;
-  int pr = detail::kTableMiss;
-  if (P.table_nodes > 0 && pd.table.begin(m, vc, g, pd.sigma))
-    pr = detail::predictMinima(m, vc, g, gov, pd, ctrl, u_free, true, all_columns, columns);
-  rep.tabulated = pr != detail::kTableMiss;
-  if (!rep.tabulated) pr = detail::predictMinima(m, vc, g, gov, pd, ctrl, u_free, false, all_columns, columns);
-  if (pr < 0) return rep.status;
+  if (detail::predictTick(m, vc, g, gov, pd, ctrl, u_free, all_columns, columns) < 0) return rep.status;
   if (!all_columns) pd.next_output = (pd.next_output + columns) % n;
   // 3. Navigation field: attraction to σ_r = 0 plus repulsion from near boundaries.
   const double dist = pd.sigma.norm();
-  pd.rho = -pd.sigma / std::max(dist, P.eta);
-  bool violated = false, conflict = false;
-  for (int i = 0; i < nC; ++i) {
-    const double gn = pd.dcds.row(i).norm();
-    if (!(gn > 1e-9)) continue;  // σ cannot influence this constraint
-    const double ct = pd.cmin(i) / gn;  // distance to the boundary in σ units
-    if (ct < rep.margin) {
-      rep.margin = ct;
-      rep.critical = i;
-    }
-    if (ct < P.zeta) pd.rho += ((P.zeta - ct) / (P.zeta - P.delta)) * (pd.dcds.row(i).transpose() / gn);
-    if (pd.cmin(i) < 0) violated = true;
-  }
+  const bool violated = detail::navigationField(gov, pd);
+  bool conflict = false;
   if (violated)
     for (int i = 0; i < nC; ++i)
       if (pd.cmin(i) < 0 && pd.dcds.row(i).dot(pd.rho) <= 0) conflict = true;
   // 4. Dynamic safety margin from the Lyapunov level sets of the output error.
-  for (int i = 0; i < n; ++i) {
-    pd.z(i) = ctrl.y(i) - pd.sigma(i);
-    pd.z(n + i) = ctrl.dy(i);
-  }
-  pd.Pz.noalias() = gov.P * pd.z;
-  rep.lyapunov = pd.z.dot(pd.Pz);
-  // Γ_i for the state constraints (those on q and q̇ only). Input and GRF constraints are
-  // evaluated on the steady state alone, transients ignored, as the paper prescribes (Section 4):
-  // through the IO-linearising law they react to the output error with gains K_p, K_d, so their
-  // linearised level sets say nothing useful about the transient of a moving gait.
-  double gamma = std::numeric_limits<double>::infinity();
-  const ConstraintLayout& L = gov.constraints.layout();
-  gov.constraints.evaluate(pd.v0, pd.c, &pd.grad_v);
-  for (int i = 0; i < nC; ++i) {
-    if (pd.grad_v.row(i).segment(L.u(0), m.nu() + m.nc()).squaredNorm() > 0) continue;
-    pd.gz.setZero();
-    for (int j = 0; j < n; ++j) {
-      pd.gz(j) = pd.grad_v(i, L.q(vc.outputs[j]));
-      pd.gz(n + j) = pd.grad_v(i, L.dq(vc.outputs[j]));
-    }
-    pd.Pgz.noalias() = gov.Pinv * pd.gz;
-    const double gPg = pd.gz.dot(pd.Pgz);
-    if (!(gPg > 1e-12)) continue;
-    gamma = std::min(gamma, pd.c0(i) < 0 ? 0.0 : pd.c0(i) * pd.c0(i) / gPg);
-  }
-  rep.dsm = !std::isfinite(gamma) ? 1.0 : gamma <= 0 ? 0.0 : std::clamp(P.kappa * (1.0 - rep.lyapunov / gamma), 0.0, 1.0);
+  rep.dsm = detail::dynamicSafetyMargin(m, vc, gov, pd, ctrl);
   // 5. Update σ (explicit Euler at the control rate), the rate tapering to zero at the impact.
   const double rn = pd.rho.norm();
-  const double s_now = (ctrl.theta - vc.theta_plus) / vc.dtheta();
-  const double rate = P.impact_taper > 0 ? P.max_rate * std::clamp((1.0 - s_now) / P.impact_taper, 0.0, 1.0) : P.max_rate;
+  const double rate = detail::taperedRate(vc, P, ctrl.theta);
   rep.recovering = violated;
   if (violated && rn > 1e-12) pd.tmp_n = (rate / rn) * pd.rho;
   else if (violated) pd.tmp_n.setZero();
   else pd.tmp_n = (rate * rep.dsm / std::max(1.0, rn)) * pd.rho;
-  // The rate may change by at most max_accel·dt per tick.
-  pd.sig_tmp = pd.tmp_n - pd.sigma_rate;
-  const double jump = pd.sig_tmp.norm(), allowed = P.max_accel * dt;
-  if (jump > allowed) pd.tmp_n = pd.sigma_rate + (allowed / jump) * pd.sig_tmp;
+  detail::limitAcceleration(P, pd, pd.tmp_n, dt);
   if (!violated && rep.margin > P.zeta && dist <= rate * dt) {
     pd.sigma.setZero();  // attraction alone acts and reaches the target within this tick
     pd.sigma_rate.setZero();
