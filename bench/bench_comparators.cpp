@@ -25,7 +25,7 @@ namespace {
 using namespace primer;
 
 /// Optim_QPTuned's margin (σ units): the smallest of those tried (0.01, 0.02, 0.03, 0.035, 0.04,
-/// 0.045, 0.06) at which the QP filter's scenario violation fractions reach the primer's in both
+/// 0.045, 0.05, 0.06) at which the QP filter's scenario violation fractions reach the primer's in both
 /// scenarios (docs/benchmarks.md).
 constexpr double kTunedQpMargin = 0.045;
 
