@@ -67,3 +67,31 @@ TEST_CASE("Restriction dynamics equal the full closed loop on the manifold", "[h
     }
   }
 }
+
+TEST_CASE("The decoupling matrix' condition estimate: Eigen's rcond(), exact for 2 x 2", "[hzd][rcond]") {
+  // ioLinearizingControl refuses L_gL_fh when this is at most ControllerGains::min_rcond.
+  const Model m = vlip();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int n : {2, 3, 4}) {
+    HzdData ws(m, n);
+    for (int trial = 0; trial < 200; ++trial) {
+      Eigen::MatrixXd A(n, n);
+      for (int i = 0; i < A.size(); ++i) A(i) = u(rng) * std::pow(10.0, 3 * u(rng));
+      const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
+      const double rc = detail::rcondEstimate(A, lu, ws);
+      if (n == 2) {
+        const double exact = 1.0 / (A.cwiseAbs().colwise().sum().maxCoeff() *
+                                    A.inverse().cwiseAbs().colwise().sum().maxCoeff());
+        CHECK(rc == Approx(exact).epsilon(1e-10));
+        CHECK(rc <= lu.rcond() * (1 + 1e-12));  // Higham's estimate bounds ‖A⁻¹‖₁ from below
+      } else {
+        CHECK(rc == Approx(lu.rcond()).epsilon(1e-12));
+      }
+    }
+  }
+  HzdData ws(m, 2);
+  Eigen::MatrixXd S(2, 2);
+  S << 1, 2, 2, 4;  // rank 1
+  CHECK(detail::rcondEstimate(S, Eigen::PartialPivLU<Eigen::MatrixXd>(S), ws) == 0.0);
+}

@@ -511,7 +511,7 @@ inline double dynamicSafetyMargin(const Model& m, const VirtualConstraints& vc, 
     pd.z(i) = ctrl.y(i) - pd.sigma(i);
     pd.z(n + i) = ctrl.dy(i);
   }
-  pd.Pz.noalias() = gov.P * pd.z;
+  pd.Pz.noalias() = gov.P.lazyProduct(pd.z);
   pd.report.lyapunov = pd.z.dot(pd.Pz);
   // Γ_i for the state constraints (those on q and q̇ only). Input and GRF constraints are
   // evaluated on the steady state alone, transients ignored, as the paper prescribes (Section 4):
@@ -527,7 +527,7 @@ inline double dynamicSafetyMargin(const Model& m, const VirtualConstraints& vc, 
       pd.gz(j) = pd.grad_v(i, L.q(vc.outputs[j]));
       pd.gz(n + j) = pd.grad_v(i, L.dq(vc.outputs[j]));
     }
-    pd.Pgz.noalias() = gov.Pinv * pd.gz;
+    pd.Pgz.noalias() = gov.Pinv.lazyProduct(pd.gz);
     const double gPg = pd.gz.dot(pd.Pgz);
     if (!(gPg > 1e-12)) continue;
     gamma = std::min(gamma, pd.c0(i) < 0 ? 0.0 : pd.c0(i) * pd.c0(i) / gPg);

@@ -122,7 +122,8 @@ void evaluateOutputs(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
     ws.Jy(i, vc.outputs[i]) += 1.0;
     ws.y(i) = q(vc.outputs[i]) - ws.r(i);
   }
-  ws.dy.noalias() = ws.Jy * dq;
+  // lazyProduct here and below: a few rows, where Eigen's GEMV kernel costs more to dispatch than to run.
+  ws.dy.noalias() = ws.Jy.lazyProduct(dq);
 }
 
 /// Starts a post-impact transition at state (q, dq): the output reference becomes
@@ -188,6 +189,8 @@ namespace detail {
 /// Reciprocal 1-norm condition number estimate of A from its LU: the algorithm of Eigen's
 /// PartialPivLU::rcond() (Higham's estimator, Eigen/src/Core/ConditionEstimator.h; same result up
 /// to the summation order of ‖A‖₁), with the vectors preallocated in ws: Eigen's allocates.
+/// For 2 x 2 it is exact, |det A| / (‖A‖₁ ‖A‖_∞) (A⁻¹ = adj(A) / det A and ‖adj A‖₁ = ‖A‖_∞),
+/// at most the estimate (which bounds ‖A⁻¹‖₁ from below) and cheaper than its solves.
 inline double rcondEstimate(const Eigen::MatrixXd& A, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, HzdData& ws) {
   const Eigen::Index n = A.rows();
   if (n == 0) return std::numeric_limits<double>::infinity();
@@ -199,6 +202,10 @@ inline double rcondEstimate(const Eigen::MatrixXd& A, const Eigen::PartialPivLU<
   }
   if (matrix_norm == 0) return 0;
   if (n == 1) return 1;
+  if (n == 2) {
+    const double inf_norm = std::max(std::abs(A(0, 0)) + std::abs(A(0, 1)), std::abs(A(1, 0)) + std::abs(A(1, 1)));
+    return std::abs(A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0)) / (matrix_norm * inf_norm);
+  }
   Eigen::VectorXd &v = ws.rc_v, &t = ws.rc_t, &t2 = ws.rc_t2, &sign = ws.rc_sign, &old_sign = ws.rc_old;
   const auto solveT = [&](const Eigen::VectorXd& rhs) {  // v = A^-T rhs (A^T = U^T L^T P)
     t2 = rhs;
@@ -261,13 +268,13 @@ Status ioLinearizingControl(const Model& m, const VirtualConstraints& vc, const 
     if (!control && u_free(k) != 0.0) ws.tmp_q.noalias() += d.qdd_u.col(k) * u_free(k);
   }
   const double Dth = vc.dtheta();
-  ws.Lf2h.noalias() = ws.Jy * ws.tmp_q;
+  ws.Lf2h.noalias() = ws.Jy.lazyProduct(ws.tmp_q);
   ws.Lf2h -= ws.ddr * (ws.dtheta * ws.dtheta / (Dth * Dth));  // (d/dt ∂h/∂q) q̇
   const int n = vc.size();
-  for (int j = 0; j < n; ++j) ws.LgLfh.col(j).noalias() = ws.Jy * d.qdd_u.col(g.control_inputs[j]);
-  ws.v.noalias() = -g.Kp * ws.y;
+  for (int j = 0; j < n; ++j) ws.LgLfh.col(j).noalias() = ws.Jy.lazyProduct(d.qdd_u.col(g.control_inputs[j]));
+  ws.v.noalias() = -g.Kp.lazyProduct(ws.y);
   ws.tmp_o = ws.dy + omega;
-  ws.v.noalias() -= g.Kd * ws.tmp_o;
+  ws.v.noalias() -= g.Kd.lazyProduct(ws.tmp_o);
   ws.LgLfh_lu.compute(ws.LgLfh);
   if (!(detail::rcondEstimate(ws.LgLfh, ws.LgLfh_lu, ws) > g.min_rcond)) return Status::SingularDecoupling;
   ws.tmp_o = ws.v - ws.Lf2h;

@@ -307,9 +307,14 @@ class ZeroDynamicsTable {
   enum : char { kEmpty, kValid, kFailed };
 
   /// Node k valid near the current σ and linearised to it (once per σ: stamp_ holds the version).
-  bool ready(int k) {
+  /// Inlined check: every prediction point asks for its four stencil nodes.
+  EIGEN_ALWAYS_INLINE bool ready(int k) {
+    return (state_[std::size_t(k)] == kValid && stamp_[std::size_t(k)] == version_) || prepare(k);
+  }
+
+  /// ready's slow path: re-evaluates node k when σ has moved past its tolerance, then linearises.
+  bool prepare(int k) {
     char& s = state_[std::size_t(k)];
-    if (s == kValid && stamp_[std::size_t(k)] == version_) return true;
     // Failed nodes are retried (the fault may have been at another σ); a failure sends the
     // caller to the exact path, which reports it.
     if (s != kValid || (sigma_ - at_.col(k)).cwiseAbs().maxCoeff() > tol_[std::size_t(k)])
