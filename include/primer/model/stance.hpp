@@ -62,7 +62,7 @@ Status stanceDynamics(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q
     d.F0(r) = d.H(m.p1[r]);
     for (int k = 0; k < nu; ++k) d.Lambda(r, k) = -d.B(m.p1[r], k);
   }
-  d.F0.noalias() += d.Dcp.lazyProduct(d.rhs_p);
+  d.F0.noalias() += d.Dcp.lazyProduct(d.rhs_p);  // 2-3 rows: Eigen's GEMV costs more to dispatch
   if (nu > 0) d.Lambda.noalias() += d.Dcp * d.rhs_pu;
   if (!detail::allFinite(d.qdd0) || !detail::allFinite(d.F0)) return Status::SingularMassMatrix;
   return Status::Ok;
