@@ -28,11 +28,21 @@ VectorXd randomState(const Model& m, std::mt19937& rng, double p1_offset) {
 
 std::vector<Model> models() { return {vlip(), threeLinkBiped(), fiveLinkBiped()}; }
 
+/// Random joint velocities in [−2, 2] and accelerations in [−6, 6].
+void randomMotion(const Model& m, std::mt19937& rng, VectorXd& qd, VectorXd& qdd) {
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  qd.resize(m.nq);
+  qdd.resize(m.nq);
+  for (int i = 0; i < m.nq; ++i) {
+    qd(i) = u(rng);
+    qdd(i) = 3 * u(rng);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("World-coordinates algorithms equal the body-frame reference", "[world_dynamics]") {
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-2.0, 2.0);
   for (const Model& m : models()) {
     const bool is_planar = Data<double>(m).world.planar;
     // The bipeds move in the x-z plane and run the planar recursions; the 3D ones must agree too.
@@ -47,11 +57,8 @@ TEST_CASE("World-coordinates algorithms equal the body-frame reference", "[world
         INFO("p_1 offset " << offset);
         for (int s = 0; s < 50; ++s) {
           const VectorXd q = randomState(m, rng, offset);
-          VectorXd qd(m.nq), qdd(m.nq);
-          for (int i = 0; i < m.nq; ++i) {
-            qd(i) = u(rng);
-            qdd(i) = 3 * u(rng);
-          }
+          VectorXd qd, qdd;
+          randomMotion(m, rng, qd, qdd);
           worldKinematics(m, w, q);
           forwardKinematics(m, ref, q);
           // The 3D recursions repeat forwardKinematics' arithmetic; the planar ones compose 2x2 rotations.
@@ -183,14 +190,10 @@ TEST_CASE("Planar recursions equal the 3D ones with fixed rotations and offsets 
   REQUIRE(planar.world.planar);
   full.world.planar = false;
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-2.0, 2.0);
   for (int s = 0; s < 50; ++s) {
     const VectorXd q = randomState(m, rng, s % 2 ? 0.0 : 50.0);
-    VectorXd qd(m.nq), qdd(m.nq);
-    for (int i = 0; i < m.nq; ++i) {
-      qd(i) = u(rng);
-      qdd(i) = 3 * u(rng);
-    }
+    VectorXd qd, qdd;
+    randomMotion(m, rng, qd, qdd);
     worldKinematics(m, planar, q);
     worldKinematics(m, full, q);
     for (std::size_t i = 0; i < m.bodies.size(); ++i) {

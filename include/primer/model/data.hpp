@@ -12,16 +12,47 @@
 
 namespace primer {
 
+/// A body's spatial inertia about o in world axes without its mass: the first mass moment
+/// h = m (c − o) and the rotational inertia I about o.
+template <class T>
+struct WorldInertia {
+  Vec3<T> h = Vec3<T>::Zero();
+  Mat3<T> I = Mat3<T>::Zero();
+  void setZero() {
+    h.setZero();
+    I.setZero();
+  }
+  WorldInertia& operator+=(const WorldInertia& o) {
+    h += o.h;
+    I += o.I;
+    return *this;
+  }
+};
+
+/// Per-body state of the world-coordinates recursions in one algebra: motion subspaces S,
+/// velocities v, accelerations a, forces f, f2, f3 (Motion: spatial 6-vectors or planar
+/// 3-vectors) and inertias about o without the mass (body, composite).
+template <class MotionT, class InertiaT>
+struct RecursionState {
+  using Motion = MotionT;
+  using Inertia = InertiaT;
+  std::vector<Motion> S, v, a, f, f2, f3;
+  std::vector<Inertia> I, Ic;
+  void resize(std::size_t n, const Inertia& zero) {
+    for (auto* x : {&S, &v, &a, &f, &f2, &f3}) x->assign(n, Motion::Zero());
+    I.assign(n, zero);
+    Ic = I;
+  }
+};
+
 /// Workspace of the world-coordinates algorithms (world_dynamics.hpp), sized and flagged once
-/// from a Model: spatial quantities in world axes about the stance contact o, per body.
+/// from a Model: quantities in world axes about the stance contact o, per body.
 template <class T>
 struct WorldWorkspace {
   Vec3<T> o = Vec3<T>::Zero();  ///< reference point: the stance contact, world coordinates
-  std::vector<Vec6<T>> S;       ///< joint motion subspace [ω; v_o]
-  std::vector<Vec3<T>> h, hc;   ///< first mass moment m (c − o): body, composite
-  std::vector<Mat3<T>> I, Ic;   ///< rotational inertia about o, world axes: body, composite
+  /// Spatial algebra: S = [ω; v_o], inertias (h, I). Always sized (tests run it on planar models).
+  RecursionState<Vec6<T>, WorldInertia<T>> spatial;
   std::vector<double> mc;       ///< composite mass (constant)
-  std::vector<Vec6<T>> v, a, f, f2, f3;
   std::vector<Eigen::Matrix3d> K, K2;  ///< skew(axis) and its square (revolute joints)
   /// Per body: has mass; has rotational inertia about its COM; has mass at or below it; the
   /// joint's pre/post factors have a rotation / a translation; X_parent_body never rotates.
@@ -32,7 +63,8 @@ struct WorldWorkspace {
   // coordinates, so the recursions run on planar vectors — motion (ω_y, v_x, v_z), force
   // (n_y, f_x, f_z) — and inertias (I_yy about o, h_x, h_z): the 3D recursions restricted to the
   // plane, the same D, H, B up to rounding, with 2x2 rotations instead of 3x3 products.
-  /// The planar recursions are used. Set from the model; clearing it runs the 3D ones (tests).
+  /// The planar recursions are used. Set from the model; clearing it runs the 3D ones (tests;
+  /// both states are sized for a planar model).
   bool planar = false;
   /// Per body, constant: cos/sin of the pre and pre·post rotations about y, the revolute axis'
   /// sign along y (0: prismatic), the motion subspace (planar, body frame), the COM (x, z) and the
@@ -42,21 +74,10 @@ struct WorldWorkspace {
     Eigen::Vector3d S = Eigen::Vector3d::Zero();
   };
   std::vector<PlanarBody> pb;
-  std::vector<Vec3<T>> Sp, vp, ap, fp, fp2, fp3;  ///< planar S, v, a, f, f2, f3 (as S … f3 above)
-  std::vector<Vec3<T>> Ip, Ipc;  ///< planar inertia (I_yy about o, h_x, h_z): body, composite
+  RecursionState<Vec3<T>, Vec3<T>> plane;  ///< planar algebra, inertias (I_yy about o, h_x, h_z)
 
   explicit WorldWorkspace(const Model& m) {
     const std::size_t nb = m.bodies.size();
-    S.assign(nb, Vec6<T>::Zero());
-    h.assign(nb, Vec3<T>::Zero());
-    hc = h;
-    I.assign(nb, Mat3<T>::Zero());
-    Ic = I;
-    v.assign(nb, Vec6<T>::Zero());
-    a = v;
-    f = v;
-    f2 = v;
-    f3 = v;
     mc.assign(nb, 0.0);
     K.assign(nb, Eigen::Matrix3d::Zero());
     K2 = K;
@@ -108,7 +129,8 @@ struct WorldWorkspace {
       P.Iyy = b.inertia_com(1, 1);
     }
     if (!planar) pb.clear();
-    for (auto* vec : {&Sp, &vp, &ap, &fp, &fp2, &fp3, &Ip, &Ipc}) vec->assign(planar ? nb : 0, Vec3<T>::Zero());
+    spatial.resize(nb, WorldInertia<T>{});
+    plane.resize(planar ? nb : 0, Vec3<T>::Zero());
   }
 
  private:

@@ -13,7 +13,8 @@
 // tests/test_kdl.cpp); tests/test_world_dynamics.cpp checks these against it. After
 // worldKinematics, Data's R and p are valid (as after forwardKinematics), X, E, r, v, a, f are not.
 // Planar models (WorldWorkspace::planar: the bipeds) run the same recursions restricted to the
-// plane (world::planar): 3-vectors instead of spatial 6-vectors, 2x2 rotations instead of 3x3.
+// plane: the recursions (world::crba, rnea, restrictionTerms) are written once over either algebra,
+// 3-vectors instead of spatial 6-vectors; world::planar has the kinematics with 2x2 rotations.
 //
 // Spatial inertia about o in world axes, (m, h, I) with h = m (c − o) and I the rotational inertia
 // about o: I · (ω, v) = (I ω + h × v, m v − h × ω).
@@ -25,11 +26,11 @@ namespace world {
 
 /// I · x for the spatial inertia (mass, h, I) about o: (I ω + h × v, m v − h × ω).
 template <class S>
-EIGEN_ALWAYS_INLINE Vec6<S> inertiaTimes(double mass, const Vec3<S>& h, const Mat3<S>& I, const Vec6<S>& x) {
+EIGEN_ALWAYS_INLINE Vec6<S> inertiaTimes(double mass, const WorldInertia<S>& In, const Vec6<S>& x) {
   Vec6<S> f;
   const Vec3<S> w = x.template head<3>(), v = x.template tail<3>();
-  f.template head<3>() = I * w + h.cross(v);
-  f.template tail<3>() = mass * v - h.cross(w);
+  f.template head<3>() = In.I * w + In.h.cross(v);
+  f.template tail<3>() = mass * v - In.h.cross(w);
   return f;
 }
 
@@ -53,13 +54,13 @@ EIGEN_ALWAYS_INLINE Vec6<S> crossF(const Vec6<S>& v, const Vec6<S>& f) {
   return out;
 }
 
-/// The recursions of a planar model (WorldWorkspace::planar): motion vectors (ω_y, v_x, v_z),
-/// force vectors (n_y, f_x, f_z), inertias (I_yy about o, h_x, h_z) with the mass apart. Each
-/// function is its 3D namesake restricted to the plane.
-namespace planar {
-// Scalar chains accumulate into named Scalars (t = a; t += b; ...): Eigen's AutoDiffScalar can
-// give a constant (empty derivatives) the size of a variable's only when one operand of a sum
-// is a plain value, not when both are expressions. For double this is the same arithmetic.
+
+// The same three operations in the planar algebra of a planar model (WorldWorkspace::planar):
+// motion (ω_y, v_x, v_z), force (n_y, f_x, f_z), inertia (I_yy about o, h_x, h_z) with the mass
+// apart; each is its 3D namesake restricted to the plane. Scalar chains accumulate into named
+// Scalars (t = a; t += b; ...): Eigen's AutoDiffScalar can give a constant (empty derivatives) the
+// size of a variable's only when one operand of a sum is a plain value, not when both are
+// expressions. For double this is the same arithmetic.
 
 template <class S>
 EIGEN_ALWAYS_INLINE Vec3<S> inertiaTimes(double mass, const Vec3<S>& I, const Vec3<S>& x) {
@@ -88,6 +89,130 @@ EIGEN_ALWAYS_INLINE Vec3<S> crossF(const Vec3<S>& v, const Vec3<S>& f) {
   n -= v(1) * f(2);
   return Vec3<S>(n, v(0) * f(2), -(v(0) * f(1)));
 }
+
+/// −g scaled, as a motion vector of the algebra (the base acceleration that adds gravity).
+template <class Motion>
+Motion gravityMotion(const Model& m, double scale) {
+  using S = typename Motion::Scalar;
+  Motion a = Motion::Zero();
+  if constexpr (Motion::RowsAtCompileTime == 6) a.template tail<3>() = -(scale * m.gravity).cast<S>();
+  else a << S(0), S(-scale * m.gravity.x()), S(-scale * m.gravity.z());
+  return a;
+}
+
+// The recursions, written once for both algebras (R: WorldWorkspace's spatial or plane state,
+// after worldKinematics).
+
+/// Composite-rigid-body algorithm: D(q) into D.
+template <class S, class R>
+void crba(const Model& m, const WorldWorkspace<S>& w, R& r, MatX<S>& D) {
+  const int nb = int(m.bodies.size());
+  for (int i = 0; i < nb; ++i) {
+    if (w.massive[i]) r.Ic[i] = r.I[i];
+    else r.Ic[i].setZero();
+  }
+  for (int i = nb - 1; i >= 0; --i) {
+    const int p = m.bodies[i].parent;
+    if (p >= 0 && w.sub_massive[i]) r.Ic[p] += r.Ic[i];
+  }
+  for (int i = 0; i < nb; ++i) {
+    const int qi = m.bodies[i].joint.q_index;
+    if (!w.sub_massive[i]) {  // no mass at or below i: its row and column of D are zero
+      D(qi, qi) = S(0);
+      for (int j = m.bodies[i].parent; j >= 0; j = m.bodies[j].parent) {
+        const int qj = m.bodies[j].joint.q_index;
+        D(qi, qj) = D(qj, qi) = S(0);
+      }
+      continue;
+    }
+    const typename R::Motion F = inertiaTimes<S>(w.mc[i], r.Ic[i], r.S[i]);
+    D(qi, qi) = r.S[i].dot(F);
+    for (int j = m.bodies[i].parent; j >= 0; j = m.bodies[j].parent) {
+      const int qj = m.bodies[j].joint.q_index;
+      D(qi, qj) = r.S[j].dot(F);
+      D(qj, qi) = D(qi, qj);
+    }
+  }
+}
+
+/// Forward pass of the inverse dynamics: velocities, accelerations (base acceleration a0) and
+/// body forces at (qd, qdd); with `terms`, also f3 = I v (D qd's forces) and f2 = I a_g with
+/// a_g = −g (gravity's).
+template <class S, class R, class D1, class D2>
+void forwardPass(const Model& m, const WorldWorkspace<S>& w, R& r, const Eigen::MatrixBase<D1>& qd,
+                 const Eigen::MatrixBase<D2>& qdd, const typename R::Motion& a0, bool terms) {
+  using Motion = typename R::Motion;
+  const int nb = int(m.bodies.size());
+  const Motion ag = terms ? gravityMotion<Motion>(m, 1.0) : Motion::Zero();
+  for (int i = 0; i < nb; ++i) {
+    const Body& b = m.bodies[i];
+    const int k = b.joint.q_index;
+    const Motion vJ = r.S[i] * qd(k);
+    if (b.parent < 0) {
+      r.v[i] = vJ;
+      r.a[i] = a0 + r.S[i] * qdd(k);
+    } else {
+      r.v[i] = r.v[b.parent] + vJ;
+      r.a[i] = r.a[b.parent] + r.S[i] * qdd(k) + crossM<S>(r.v[i], vJ);
+    }
+    if (w.massive[i]) {
+      const Motion Iv = inertiaTimes<S>(b.mass, r.I[i], r.v[i]);
+      r.f[i] = inertiaTimes<S>(b.mass, r.I[i], r.a[i]) + crossF<S>(r.v[i], Iv);
+      if (terms) {
+        r.f3[i] = Iv;  // D qd: the inertia times the acceleration field qd (= the velocity field)
+        r.f2[i] = inertiaTimes<S>(b.mass, r.I[i], ag);
+      }
+    } else {
+      r.f[i].setZero();
+      if (terms) {
+        r.f2[i].setZero();
+        r.f3[i].setZero();
+      }
+    }
+  }
+}
+
+/// Inverse dynamics: tau = D(q) qdd + C(q, qd) qd + gravity_scale · G(q).
+template <class S, class R, class D1, class D2, class D3>
+void rnea(const Model& m, const WorldWorkspace<S>& w, R& r, const Eigen::MatrixBase<D1>& qd,
+          const Eigen::MatrixBase<D2>& qdd, double gravity_scale, Eigen::MatrixBase<D3>& tau) {
+  forwardPass(m, w, r, qd, qdd, gravityMotion<typename R::Motion>(m, gravity_scale), false);
+  for (int i = int(m.bodies.size()) - 1; i >= 0; --i) {
+    const Body& b = m.bodies[i];
+    tau(b.joint.q_index) = r.S[i].dot(r.f[i]);
+    if (b.parent >= 0 && w.sub_massive[i]) r.f[b.parent] += r.f[i];
+  }
+}
+
+/// worldRestrictionTerms' three inverse dynamics in one pass.
+template <class S, class R, class D1, class D2, class D3, class D4, class D5>
+void restrictionTerms(const Model& m, const WorldWorkspace<S>& w, R& r, const Eigen::MatrixBase<D1>& qd,
+                      const Eigen::MatrixBase<D2>& qdd, Eigen::MatrixBase<D3>& Dqd, Eigen::MatrixBase<D4>& bias,
+                      Eigen::MatrixBase<D5>& G) {
+  forwardPass(m, w, r, qd, qdd, R::Motion::Zero().eval(), true);
+  for (int i = int(m.bodies.size()) - 1; i >= 0; --i) {
+    const Body& b = m.bodies[i];
+    const int k = b.joint.q_index;
+    Dqd(k) = r.S[i].dot(r.f3[i]);
+    bias(k) = r.S[i].dot(r.f[i]);
+    G(k) = r.S[i].dot(r.f2[i]);
+    if (b.parent >= 0 && w.sub_massive[i]) {
+      r.f[b.parent] += r.f[i];
+      r.f2[b.parent] += r.f2[i];
+      r.f3[b.parent] += r.f3[i];
+    }
+  }
+}
+
+/// Thruster column of B: each joint from the thruster's body to the root transmits S_j · F of the
+/// unit thrust force F (about o).
+template <class R, class Force, class S>
+void thrustColumn(const Model& m, const R& r, const Force& F, int body, int col, MatX<S>& B) {
+  for (int j = body; j >= 0; j = m.bodies[j].parent) B(m.bodies[j].joint.q_index, col) = r.S[j].dot(F);
+}
+
+/// Planar kinematics (worldKinematics of a planar model) and the unit thrust force.
+namespace planar {
 
 /// (c x + s z, c z − s x): the x-z part of a rotation about y applied to (x, z).
 template <class S>
@@ -169,7 +294,7 @@ void kinematics(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& q)
     rotate(c, s, P.S(1), P.S(2), Sx, Sz);
     Sx -= rz * a;
     Sz += rx * a;
-    w.Sp[i] = Vec3<S>(S(a), Sx, Sz);
+    w.plane.S[i] = Vec3<S>(S(a), Sx, Sz);
     if (!w.massive[i]) continue;
     const double mass = m.bodies[i].mass;
     S cx, cz;  // COM relative to o
@@ -180,146 +305,27 @@ void kinematics(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& q)
     Iyy += cz * cz;
     Iyy *= mass;
     Iyy += P.Iyy;
-    w.Ip[i] = Vec3<S>(Iyy, cx * mass, cz * mass);
+    w.plane.I[i] = Vec3<S>(Iyy, cx * mass, cz * mass);
   }
 }
 
+
+/// A unit thrust of thruster th as a planar force about o: (moment n_y, f_x, f_z).
 template <class S>
-void massMatrix(const Model& m, Data<S>& d) {
-  WorldWorkspace<S>& w = d.world;
-  const int nb = int(m.bodies.size());
-  for (int i = 0; i < nb; ++i) {
-    if (w.massive[i]) w.Ipc[i] = w.Ip[i];
-    else w.Ipc[i].setZero();
-  }
-  for (int i = nb - 1; i >= 0; --i) {
-    const int p = m.bodies[i].parent;
-    if (p >= 0 && w.sub_massive[i]) w.Ipc[p] += w.Ipc[i];
-  }
-  for (int i = 0; i < nb; ++i) {
-    const int qi = m.bodies[i].joint.q_index;
-    if (!w.sub_massive[i]) {
-      d.D(qi, qi) = S(0);
-      for (int j = m.bodies[i].parent; j >= 0; j = m.bodies[j].parent) {
-        const int qj = m.bodies[j].joint.q_index;
-        d.D(qi, qj) = d.D(qj, qi) = S(0);
-      }
-      continue;
-    }
-    const Vec3<S> F = inertiaTimes<S>(w.mc[i], w.Ipc[i], w.Sp[i]);
-    d.D(qi, qi) = w.Sp[i].dot(F);
-    for (int j = m.bodies[i].parent; j >= 0; j = m.bodies[j].parent) {
-      const int qj = m.bodies[j].joint.q_index;
-      d.D(qi, qj) = w.Sp[j].dot(F);
-      d.D(qj, qi) = d.D(qi, qj);
-    }
-  }
-}
-
-/// Gravity as a planar acceleration: −g in the plane.
-template <class S>
-Vec3<S> gravityAcceleration(const Model& m, double scale) {
-  return Vec3<S>(S(0), S(-scale * m.gravity.x()), S(-scale * m.gravity.z()));
-}
-
-template <class S, class D1, class D2, class D3>
-void rnea(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd, const Eigen::MatrixBase<D2>& qdd,
-          double gravity_scale, Eigen::MatrixBase<D3>& tau) {
-  WorldWorkspace<S>& w = d.world;
-  const int nb = int(m.bodies.size());
-  const Vec3<S> a0 = gravityAcceleration<S>(m, gravity_scale);
-  for (int i = 0; i < nb; ++i) {
-    const Body& b = m.bodies[i];
-    const int k = b.joint.q_index;
-    const Vec3<S> vJ = w.Sp[i] * qd(k);
-    if (b.parent < 0) {
-      w.vp[i] = vJ;
-      w.ap[i] = a0 + w.Sp[i] * qdd(k);
-    } else {
-      w.vp[i] = w.vp[b.parent] + vJ;
-      w.ap[i] = w.ap[b.parent] + w.Sp[i] * qdd(k) + crossM<S>(w.vp[i], vJ);
-    }
-    if (w.massive[i]) {
-      const Vec3<S> Iv = inertiaTimes<S>(b.mass, w.Ip[i], w.vp[i]);
-      w.fp[i] = inertiaTimes<S>(b.mass, w.Ip[i], w.ap[i]) + crossF<S>(w.vp[i], Iv);
-    } else {
-      w.fp[i].setZero();
-    }
-  }
-  for (int i = nb - 1; i >= 0; --i) {
-    const Body& b = m.bodies[i];
-    tau(b.joint.q_index) = w.Sp[i].dot(w.fp[i]);
-    if (b.parent >= 0 && w.sub_massive[i]) w.fp[b.parent] += w.fp[i];
-  }
-}
-
-template <class S, class D1, class D2, class D3, class D4, class D5>
-void restrictionTerms(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd, const Eigen::MatrixBase<D2>& qdd,
-                      Eigen::MatrixBase<D3>& Dqd, Eigen::MatrixBase<D4>& bias, Eigen::MatrixBase<D5>& G) {
-  WorldWorkspace<S>& w = d.world;
-  const int nb = int(m.bodies.size());
-  const Vec3<S> a0 = gravityAcceleration<S>(m, 1.0);
-  for (int i = 0; i < nb; ++i) {
-    const Body& b = m.bodies[i];
-    const int k = b.joint.q_index;
-    const Vec3<S> vJ = w.Sp[i] * qd(k);
-    if (b.parent < 0) {
-      w.vp[i] = vJ;
-      w.ap[i] = w.Sp[i] * qdd(k);
-    } else {
-      w.vp[i] = w.vp[b.parent] + vJ;
-      w.ap[i] = w.ap[b.parent] + w.Sp[i] * qdd(k) + crossM<S>(w.vp[i], vJ);
-    }
-    if (w.massive[i]) {
-      const Vec3<S> Iv = inertiaTimes<S>(b.mass, w.Ip[i], w.vp[i]);
-      w.fp[i] = inertiaTimes<S>(b.mass, w.Ip[i], w.ap[i]) + crossF<S>(w.vp[i], Iv);
-      w.fp3[i] = Iv;
-      w.fp2[i] = inertiaTimes<S>(b.mass, w.Ip[i], a0);
-    } else {
-      w.fp[i].setZero();
-      w.fp2[i].setZero();
-      w.fp3[i].setZero();
-    }
-  }
-  for (int i = nb - 1; i >= 0; --i) {
-    const Body& b = m.bodies[i];
-    const int k = b.joint.q_index;
-    Dqd(k) = w.Sp[i].dot(w.fp3[i]);
-    bias(k) = w.Sp[i].dot(w.fp[i]);
-    G(k) = w.Sp[i].dot(w.fp2[i]);
-    if (b.parent >= 0 && w.sub_massive[i]) {
-      w.fp[b.parent] += w.fp[i];
-      w.fp2[b.parent] += w.fp2[i];
-      w.fp3[b.parent] += w.fp3[i];
-    }
-  }
-}
-
-template <class S>
-void inputMatrix(const Model& m, Data<S>& d) {
+Vec3<S> unitThrust(const Data<S>& d, const Thruster& th) {
   const WorldWorkspace<S>& w = d.world;
-  const int na = int(m.actuators.size());
-  for (std::size_t t = 0; t < m.thrusters.size(); ++t) {
-    const Thruster& th = m.thrusters[t];
-    const int bi = th.at.body;
-    const S c = d.R[bi](0, 0), s = d.R[bi](0, 2);
-    S x, z, dx, dz;  // the thrust's point relative to o, and its direction
-    rotate(c, s, th.at.point.x(), th.at.point.z(), x, z);
-    x += d.p[bi].x();
-    x -= w.o.x();
-    z += d.p[bi].z();
-    z -= w.o.z();
-    rotate(c, s, th.direction.x(), th.direction.z(), dx, dz);
-    S ny = z * dx;  // moment of a unit thrust about o
-    ny -= x * dz;
-    const int col = na + int(t);
-    for (int j = bi; j >= 0; j = m.bodies[j].parent) {
-      S Bj = w.Sp[j](0) * ny;
-      Bj += w.Sp[j](1) * dx;
-      Bj += w.Sp[j](2) * dz;
-      d.B(m.bodies[j].joint.q_index, col) = Bj;
-    }
-  }
+  const int bi = th.at.body;
+  const S c = d.R[bi](0, 0), s = d.R[bi](0, 2);
+  S x, z, dx, dz;  // the thrust's point relative to o, and its direction
+  rotate(c, s, th.at.point.x(), th.at.point.z(), x, z);
+  x += d.p[bi].x();
+  x -= w.o.x();
+  z += d.p[bi].z();
+  z -= w.o.z();
+  rotate(c, s, th.direction.x(), th.direction.z(), dx, dz);
+  S ny = z * dx;
+  ny -= x * dz;
+  return Vec3<S>(ny, dx, dz);
 }
 
 }  // namespace planar
@@ -327,7 +333,8 @@ void inputMatrix(const Model& m, Data<S>& d) {
 }  // namespace world
 
 /// Body poses (d.R, d.p, as forwardKinematics) and the world-frame quantities about the stance
-/// contact o: motion subspaces d.world.S and, for bodies with mass, d.world.h and d.world.I.
+/// contact o: motion subspaces and, for bodies with mass, inertias (d.world.spatial, or
+/// d.world.plane for a planar model).
 template <class S, class Derived>
 void worldKinematics(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& q) {
   detail::checkSize<S>(m, q, "q");
@@ -381,17 +388,17 @@ void worldKinematics(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived
     const Mat3<S>& R = d.R[i];
     const Vec3<S> r = d.p[i] - w.o;
     const Vec3<S> sa = R * b.S.head<3>().cast<S>();
-    Vec6<S>& Si = w.S[i];
+    Vec6<S>& Si = w.spatial.S[i];
     Si.template head<3>() = sa;
     Si.template tail<3>() = R * b.S.tail<3>().cast<S>() + r.cross(sa);
     if (!w.massive[i]) continue;
     const Vec3<S> cw = R * b.com.cast<S>() + r;
-    w.h[i] = b.mass * cw;
+    w.spatial.I[i].h = b.mass * cw;
     const S cc = cw.squaredNorm();
     Mat3<S> I = -b.mass * (cw * cw.transpose());
     I.diagonal().array() += b.mass * cc;
     if (w.rotational[i]) I += R * b.inertia_com.cast<S>() * R.transpose();
-    w.I[i] = I;
+    w.spatial.I[i].I = I;
   }
 }
 
@@ -399,46 +406,9 @@ void worldKinematics(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived
 /// (after worldKinematics).
 template <class S>
 const MatX<S>& worldMassMatrix(const Model& m, Data<S>& d) {
-  if (d.world.planar) {
-    world::planar::massMatrix(m, d);
-    return d.D;
-  }
   WorldWorkspace<S>& w = d.world;
-  const int nb = int(m.bodies.size());
-  for (int i = 0; i < nb; ++i) {
-    if (w.massive[i]) {
-      w.hc[i] = w.h[i];
-      w.Ic[i] = w.I[i];
-    } else {
-      w.hc[i].setZero();
-      w.Ic[i].setZero();
-    }
-  }
-  for (int i = nb - 1; i >= 0; --i) {
-    const int p = m.bodies[i].parent;
-    if (p >= 0 && w.sub_massive[i]) {
-      w.hc[p] += w.hc[i];
-      w.Ic[p] += w.Ic[i];
-    }
-  }
-  for (int i = 0; i < nb; ++i) {
-    const int qi = m.bodies[i].joint.q_index;
-    if (!w.sub_massive[i]) {  // no mass at or below i: its row and column of D are zero
-      d.D(qi, qi) = S(0);
-      for (int j = m.bodies[i].parent; j >= 0; j = m.bodies[j].parent) {
-        const int qj = m.bodies[j].joint.q_index;
-        d.D(qi, qj) = d.D(qj, qi) = S(0);
-      }
-      continue;
-    }
-    const Vec6<S> F = world::inertiaTimes<S>(w.mc[i], w.hc[i], w.Ic[i], w.S[i]);
-    d.D(qi, qi) = w.S[i].dot(F);
-    for (int j = m.bodies[i].parent; j >= 0; j = m.bodies[j].parent) {
-      const int qj = m.bodies[j].joint.q_index;
-      d.D(qi, qj) = w.S[j].dot(F);
-      d.D(qj, qi) = d.D(qi, qj);
-    }
-  }
+  if (w.planar) world::crba(m, w, w.plane, d.D);
+  else world::crba(m, w, w.spatial, d.D);
   return d.D;
 }
 
@@ -448,34 +418,9 @@ template <class S, class D1, class D2, class D3>
 void worldRnea(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd, const Eigen::MatrixBase<D2>& qdd,
                double gravity_scale, const Eigen::MatrixBase<D3>& tau_out) {
   auto& tau = const_cast<Eigen::MatrixBase<D3>&>(tau_out);
-  if (d.world.planar) return world::planar::rnea(m, d, qd, qdd, gravity_scale, tau);
   WorldWorkspace<S>& w = d.world;
-  const int nb = int(m.bodies.size());
-  Vec6<S> a0 = Vec6<S>::Zero();
-  a0.template tail<3>() = -(gravity_scale * m.gravity).cast<S>();
-  for (int i = 0; i < nb; ++i) {
-    const Body& b = m.bodies[i];
-    const int k = b.joint.q_index;
-    const Vec6<S> vJ = w.S[i] * qd(k);
-    if (b.parent < 0) {
-      w.v[i] = vJ;
-      w.a[i] = a0 + w.S[i] * qdd(k);
-    } else {
-      w.v[i] = w.v[b.parent] + vJ;
-      w.a[i] = w.a[b.parent] + w.S[i] * qdd(k) + world::crossM<S>(w.v[i], vJ);
-    }
-    if (w.massive[i]) {
-      const Vec6<S> Iv = world::inertiaTimes<S>(b.mass, w.h[i], w.I[i], w.v[i]);
-      w.f[i] = world::inertiaTimes<S>(b.mass, w.h[i], w.I[i], w.a[i]) + world::crossF<S>(w.v[i], Iv);
-    } else {
-      w.f[i].setZero();
-    }
-  }
-  for (int i = nb - 1; i >= 0; --i) {
-    const Body& b = m.bodies[i];
-    tau(b.joint.q_index) = w.S[i].dot(w.f[i]);
-    if (b.parent >= 0 && w.sub_massive[i]) w.f[b.parent] += w.f[i];
-  }
+  if (w.planar) world::rnea(m, w, w.plane, qd, qdd, gravity_scale, tau);
+  else world::rnea(m, w, w.spatial, qd, qdd, gravity_scale, tau);
 }
 
 /// The three inverse dynamics of the restriction dynamics in one pass (after worldKinematics):
@@ -489,45 +434,9 @@ void worldRestrictionTerms(const Model& m, Data<S>& d, const Eigen::MatrixBase<D
   auto& Dqd = const_cast<Eigen::MatrixBase<D3>&>(Dqd_out);
   auto& bias = const_cast<Eigen::MatrixBase<D4>&>(bias_out);
   auto& G = const_cast<Eigen::MatrixBase<D5>&>(G_out);
-  if (d.world.planar) return world::planar::restrictionTerms(m, d, qd, qdd, Dqd, bias, G);
   WorldWorkspace<S>& w = d.world;
-  const int nb = int(m.bodies.size());
-  const Vec3<S> a0 = -m.gravity.cast<S>();
-  for (int i = 0; i < nb; ++i) {
-    const Body& b = m.bodies[i];
-    const int k = b.joint.q_index;
-    const Vec6<S> vJ = w.S[i] * qd(k);
-    if (b.parent < 0) {
-      w.v[i] = vJ;
-      w.a[i] = w.S[i] * qdd(k);
-    } else {
-      w.v[i] = w.v[b.parent] + vJ;
-      w.a[i] = w.a[b.parent] + w.S[i] * qdd(k) + world::crossM<S>(w.v[i], vJ);
-    }
-    if (w.massive[i]) {
-      const Vec6<S> Iv = world::inertiaTimes<S>(b.mass, w.h[i], w.I[i], w.v[i]);
-      w.f[i] = world::inertiaTimes<S>(b.mass, w.h[i], w.I[i], w.a[i]) + world::crossF<S>(w.v[i], Iv);
-      w.f3[i] = Iv;  // D qd: the inertia times the acceleration field qd (= the velocity field)
-      w.f2[i].template head<3>() = w.h[i].cross(a0);
-      w.f2[i].template tail<3>() = b.mass * a0;
-    } else {
-      w.f[i].setZero();
-      w.f2[i].setZero();
-      w.f3[i].setZero();
-    }
-  }
-  for (int i = nb - 1; i >= 0; --i) {
-    const Body& b = m.bodies[i];
-    const int k = b.joint.q_index;
-    Dqd(k) = w.S[i].dot(w.f3[i]);
-    bias(k) = w.S[i].dot(w.f[i]);
-    G(k) = w.S[i].dot(w.f2[i]);
-    if (b.parent >= 0 && w.sub_massive[i]) {
-      w.f[b.parent] += w.f[i];
-      w.f2[b.parent] += w.f2[i];
-      w.f3[b.parent] += w.f3[i];
-    }
-  }
+  if (w.planar) world::restrictionTerms(m, w, w.plane, qd, qdd, Dqd, bias, G);
+  else world::restrictionTerms(m, w, w.spatial, qd, qdd, Dqd, bias, G);
 }
 
 /// Input matrix B(q) of eq 8 into d.B (after worldKinematics), as inputMatrix.
@@ -537,19 +446,18 @@ const MatX<S>& worldInputMatrix(const Model& m, Data<S>& d) {
   d.B.setZero();
   const int na = int(m.actuators.size());
   for (int k = 0; k < na; ++k) d.B(m.actuators[k].q_index, k) = S(1);
-  if (w.planar) {
-    world::planar::inputMatrix(m, d);
-    return d.B;
-  }
   for (std::size_t t = 0; t < m.thrusters.size(); ++t) {
     const Thruster& th = m.thrusters[t];
-    const int bi = th.at.body;
+    const int bi = th.at.body, col = na + int(t);
+    if (w.planar) {
+      world::thrustColumn(m, w.plane, world::planar::unitThrust(d, th), bi, col, d.B);
+      continue;
+    }
     const Vec3<S> x = d.R[bi] * th.at.point.cast<S>() + d.p[bi] - w.o;
-    const Vec3<S> dir = d.R[bi] * th.direction.cast<S>();
-    const Vec3<S> n = x.cross(dir);  // moment of a unit thrust about o
-    const int col = na + int(t);
-    for (int j = bi; j >= 0; j = m.bodies[j].parent)
-      d.B(m.bodies[j].joint.q_index, col) = w.S[j].template head<3>().dot(n) + w.S[j].template tail<3>().dot(dir);
+    Vec6<S> F;  // a unit thrust about o: (moment, force)
+    F.template tail<3>() = d.R[bi] * th.direction.cast<S>();
+    F.template head<3>() = x.cross(F.template tail<3>().eval());
+    world::thrustColumn(m, w.spatial, F, bi, col, d.B);
   }
   return d.B;
 }
