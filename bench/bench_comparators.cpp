@@ -29,6 +29,17 @@ using namespace primer;
 /// scenarios (docs/benchmarks.md).
 constexpr double kTunedQpMargin = 0.045;
 
+/// The soft NMPC's settings: margin δ (0.01 σ units), `segments` pieces. Tried: margins
+/// 0.005-0.1, 1-3 pieces, 20-100 evaluations, slack weights 1e3-1e5 (docs/benchmarks.md); no
+/// one setting reaches the primer's outcome in both scenarios, 3 pieces is the VLIP's best and
+/// 2 the five-link's.
+OptimParams softNmpc(int segments) {
+  OptimParams p;
+  p.qp_margin = 0.01;
+  p.segments = segments;
+  return p;
+}
+
 struct Comparator {
   std::string stage;
   GovernorFactory factory;  ///< empty: the primer
@@ -43,6 +54,8 @@ std::vector<Comparator> comparators() {
       {"Optim_SLSQP",
        [](const PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Slsqp, c); }},
       {"Optim_NMPC", [](const PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Nmpc, c); }},
+      {"Optim_NMPCSoft", [](const PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::NmpcSoft, c, softNmpc(3)); }},
+      {"Optim_NMPCSoft2", [](const PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::NmpcSoft, c, softNmpc(2)); }},
       {"Optim_QP", [](const PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Qp, c); }},
       {"Optim_QPTuned",
        [](const PrimedController& c) {

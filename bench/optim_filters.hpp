@@ -44,6 +44,16 @@
 // constraint gradients by forward differences of the prediction (re-predicted from the start of the
 // perturbed segment), SLSQP warm-started from the previous solution, at most max_eval evaluations.
 // The first segment is applied.
+//
+// Soft NMPC with the primer's rate shaping (Kind::NmpcSoft): the same NMPC, but the first piece in
+// the primer's ball ‖σ_1 − σ_prev‖ ≤ r dt (r = Δ σ̇_max tapered, the full σ̇_max when a violation
+// is predicted, as the QP filter), every point's constraints with a margin in σ units and a slack
+// t ≥ 0 that keeps the problem feasible,  c_ik ≥ (qp_margin − t) ‖∂cmin_i/∂σ‖  (the scales
+// ‖∂cmin_i/∂σ‖ from the primer's prediction at the start of the tick, rows σ cannot influence
+// inactive), and w_slack t² in the objective; then max_accel and the box. Without the slack
+// (the hard NMPC above) an infeasible tick applies SLSQP's last iterate, which diverges in both
+// scenarios once the margin is raised. It is an optimiser in every tick: nothing of the primer's
+// field step.
 #include <nlopt.hpp>
 
 #include <limits>
@@ -60,6 +70,7 @@ struct OptimParams {
   int segments = 3;         ///< NMPC: pieces of the horizon
   double w_rate = 10.0;     ///< NMPC: weight of the changes between pieces
   double margin = 0.0;      ///< NMPC: c_ik ≥ margin
+  double w_slack = 1e4;     ///< soft NMPC: weight of the slack t² (c_ik ≥ (m − t) ‖∂cmin_i/∂σ‖)
   /// QP: safety margin in σ units, cmin_i + g_i (σ − σ_prev) ≥ qp_margin ‖g_i‖; NaN: the
   /// primer's static margin δ (PrimerParams::delta)
   double qp_margin = std::numeric_limits<double>::quiet_NaN();
@@ -68,17 +79,24 @@ struct OptimParams {
 
 class OptimFilter {
  public:
-  enum class Kind { Slsqp, Nmpc, Qp };
+  enum class Kind { Slsqp, Nmpc, Qp, NmpcSoft };
 
   OptimFilter(Kind kind, const primer::PrimedController& c, OptimParams p = {})
       : kind_(kind), p_(p), n_(c.vc.size()), K_(c.governor.params.horizon_points),
         nC_(c.governor.constraints.size()),
         pd_(*c.model, c.vc, c.governor, primer::PrimedControllerData::tablePhases(c)), ws_(*c.model, c.vc.size()),
         v_(c.governor.constraints.layout().size()), cv_(c.governor.constraints.size()) {
-    const int nx = kind == Kind::Nmpc ? n_ * p_.segments : n_;
+    const int nx = kind == Kind::Nmpc ? n_ * p_.segments : kind == Kind::NmpcSoft ? n_ * p_.segments + 1 : n_;
     opt_ = nlopt::opt(nlopt::LD_SLSQP, unsigned(nx));
     opt_.set_maxeval(p_.max_eval);
     opt_.set_xtol_abs(p_.xtol_abs);
+    if (kind == Kind::NmpcSoft) {
+      opt_.set_min_objective(&OptimFilter::nmpcObjective, this);
+      opt_.add_inequality_constraint(&OptimFilter::ballConstraint, this, 1e-12);
+      opt_.add_inequality_mconstraint(&OptimFilter::nmpcConstraints, this,
+                                      std::vector<double>(std::size_t(K_ * nC_), 1e-6));
+      gn_.resize(nC_);
+    }
     if (kind == Kind::Qp) {  // the fallback's variables: σ and the worst margin t
       fb_ = nlopt::opt(nlopt::LD_SLSQP, unsigned(n_ + 1));
       fb_.set_maxeval(p_.max_eval);
@@ -113,7 +131,7 @@ class OptimFilter {
     d_ = &d;
     dt_ = dt;
     ++ticks_;
-    return kind_ == Kind::Slsqp ? slsqp() : kind_ == Kind::Qp ? qp() : nmpc();
+    return kind_ == Kind::Slsqp ? slsqp() : kind_ == Kind::Qp ? qp() : kind_ == Kind::Nmpc ? nmpc() : nmpcSoft();
   }
 
   /// The filter as a governor override (shared: the std::function is copied around).
@@ -217,22 +235,27 @@ class OptimFilter {
 
 
   // ---- QP safety filter on the primer's prediction and rate shaping -----------------------
-  primer::Status qp() {
+  /// What the QP and the soft NMPC take from the primer's pipeline, into pd_: steps 1-2 as
+  /// primerUpdate (predictTick: the table when enabled, every sensitivity column each tick), the
+  /// scales gn_i = ‖∂cmin_i/∂σ‖ with the rows σ influences (rows_) and the report's margin, and the
+  /// step radius_ = r dt of steps 4-5: Δ scales the tapered σ̇_max unless a violation is predicted
+  /// (recovery at the full tapered rate), a Euclidean ball like the primer's ‖σ̇‖ bound.
+  /// Returns −1 on a fault (the report copied to the controller's), else whether a violation is
+  /// predicted.
+  int shapeTick() {
     using namespace primer;
     const PrimedController& c = *c_;
-    const PrimerParams& P = c.governor.params;
     PrimerData& pd = d_->primer;
     const HzdData& ctrl = d_->ctrl;
-    const Model& m = *c.model;
     pd_.report = PrimerReport{};
     pd_.sigma = pd.sigma;
     pd_.sigma_rate = pd.sigma_rate;
-    // Steps 1-2 as primerUpdate: the table when enabled, every sensitivity column each tick.
-    if (primer::detail::predictTick(m, c.vc, c.gains, c.governor, pd_, ctrl, d_->u_free, true, n_) < 0) {
+    sigma_prev_ = pd.sigma;
+    if (primer::detail::predictTick(*c.model, c.vc, c.gains, c.governor, pd_, ctrl, d_->u_free, true, n_) < 0) {
       pd.report = pd_.report;
-      return pd.report.status;
+      return -1;
     }
-    margin_ = std::isfinite(p_.qp_margin) ? p_.qp_margin : P.delta;
+    margin_ = std::isfinite(p_.qp_margin) ? p_.qp_margin : c.governor.params.delta;
     rows_.clear();
     bool violated = false;
     for (int i = 0; i < nC_; ++i) {
@@ -246,12 +269,33 @@ class OptimFilter {
       }
       violated = violated || pd_.cmin(i) < 0;
     }
-    // Steps 4-5's rate: Δ scales σ̇_max unless a violation is predicted (recovery at the full,
-    // tapered rate), as for the primer; the step is a Euclidean ball like the primer's ‖σ̇‖ bound.
-    pd_.report.dsm = primer::detail::dynamicSafetyMargin(m, c.vc, c.governor, pd_, ctrl);
-    const double rate = primer::detail::taperedRate(c.vc, P, ctrl.theta);
+    pd_.report.dsm = primer::detail::dynamicSafetyMargin(*c.model, c.vc, c.governor, pd_, ctrl);
+    const double rate = primer::detail::taperedRate(c.vc, c.governor.params, ctrl.theta);
     radius_ = (violated ? rate : rate * pd_.report.dsm) * dt_;
-    sigma_prev_ = pd.sigma;
+    return violated ? 1 : 0;
+  }
+
+  /// The step to x_'s first n entries through max_accel and the box, as the primer's step 6,
+  /// into the controller's σ, σ̇ and report.
+  void applyStep(bool violated) {
+    const primer::PrimerParams& P = c_->governor.params;
+    primer::PrimerData& pd = d_->primer;
+    for (int j = 0; j < n_; ++j) pd_.tmp_n(j) = (x_[std::size_t(j)] - sigma_prev_(j)) / dt_;
+    primer::detail::limitAcceleration(P, pd_, pd_.tmp_n, dt_);
+    pd.sigma = (sigma_prev_ + dt_ * pd_.tmp_n).cwiseMax(-P.max_offset).cwiseMin(P.max_offset);
+    pd.sigma_rate = pd_.tmp_n;
+    pd.report = pd_.report;
+    pd.report.recovering = violated;
+  }
+
+  primer::Status qp() {
+    using namespace primer;
+    const PrimedController& c = *c_;
+    const PrimerParams& P = c.governor.params;
+    PrimerData& pd = d_->primer;
+    const int shaped = shapeTick();
+    if (shaped < 0) return pd.report.status;
+    const bool violated = shaped == 1;
     const double dist = pd.sigma.norm();
     sigma_des_ = dist <= radius_ ? Eigen::VectorXd::Zero(n_) : Eigen::VectorXd(pd.sigma * (1.0 - radius_ / dist));
     bool feasible = true;
@@ -280,13 +324,8 @@ class OptimFilter {
     } else {
       for (int j = 0; j < n_; ++j) x_[std::size_t(j)] = pd.sigma(j);  // the taper holds σ through the impact
     }
-    for (int j = 0; j < n_; ++j) pd_.tmp_n(j) = (x_[std::size_t(j)] - sigma_prev_(j)) / dt_;
-    primer::detail::limitAcceleration(P, pd_, pd_.tmp_n, dt_);
-    pd.sigma = (sigma_prev_ + dt_ * pd_.tmp_n).cwiseMax(-P.max_offset).cwiseMin(P.max_offset);
-    pd.sigma_rate = pd_.tmp_n;
+    applyStep(violated);
     fallbacks_ += !feasible;
-    pd.report = pd_.report;
-    pd.report.recovering = violated;
     return pd.report.status = feasible ? Status::Ok : Status::Infeasible;  // Infeasible: the QP had no solution
   }
 
@@ -448,6 +487,39 @@ class OptimFilter {
     return Status::Ok;
   }
 
+  // ---- Soft NMPC with the primer's rate shaping ---------------------------------------------
+  primer::Status nmpcSoft() {
+    using namespace primer;
+    const PrimerParams& P = c_->governor.params;
+    PrimerData& pd = d_->primer;
+    const int S = p_.segments;
+    const int shaped = shapeTick();  // the scales ‖∂cmin_i/∂σ‖ and the ball
+    if (shaped < 0) return pd.report.status;
+    for (int s = 0; s < S; ++s)
+      for (int j = 0; j < n_; ++j) {
+        const std::size_t k = std::size_t(s * n_ + j);
+        lb_[k] = s == 0 ? std::max(pd.sigma(j) - radius_, -P.max_offset) : -P.max_offset;
+        ub_[k] = s == 0 ? std::min(pd.sigma(j) + radius_, P.max_offset) : P.max_offset;
+        if (!warm_) x_[k] = pd.sigma(j);
+        x_[k] = std::clamp(x_[k], lb_[k], ub_[k]);
+      }
+    const std::size_t t = std::size_t(S * n_);  // the slack
+    lb_[t] = 0;
+    ub_[t] = 10 * P.max_offset;
+    x_[t] = 0;
+    warm_ = true;
+    if (radius_ > 0) {
+      opt_.set_lower_bounds(lb_);
+      opt_.set_upper_bounds(ub_);
+      solve();
+      intoBall(x_);
+    } else {
+      for (int j = 0; j < n_; ++j) x_[std::size_t(j)] = pd.sigma(j);  // the taper holds σ through the impact
+    }
+    applyStep(shaped == 1);
+    return Status::Ok;
+  }
+
   /// Prediction with σ piecewise constant (segment s on points [seg_start_s, seg_start_{s+1})),
   /// from point k0 on (th_/thd_ hold the path up to k0). Rows of C beyond a fault or the end of
   /// the step (without impact ratio) repeat the last valid row. Returns false on a fault at k0.
@@ -494,10 +566,16 @@ class OptimFilter {
   static double nmpcObjective(unsigned n, const double* x, double* grad, void* data) {
     auto* self = static_cast<OptimFilter*>(data);
     const int nn = self->n_;
+    const bool soft = self->kind_ == Kind::NmpcSoft;
+    const unsigned ns = soft ? n - 1 : n;  // σ's pieces, then (soft) the slack t
     double f = 0;
-    for (unsigned k = 0; k < n; ++k) {
+    for (unsigned k = 0; k < ns; ++k) {
       f += x[k] * x[k];
       if (grad) grad[k] = 2 * x[k];
+    }
+    if (soft) {
+      f += self->p_.w_slack * x[ns] * x[ns];
+      if (grad) grad[ns] = 2 * self->p_.w_slack * x[ns];
     }
     for (int s = 0; s < self->p_.segments; ++s)
       for (int j = 0; j < nn; ++j) {
@@ -526,14 +604,21 @@ class OptimFilter {
     }
     const int K = self->K_, nC = self->nC_;
     self->last_min_ = self->C0_.minCoeff();
+    const bool soft = self->kind_ == Kind::NmpcSoft;
+    // Soft: the margin in σ units less the slack, (m − t) ‖∂cmin_i/∂σ‖, and rows σ cannot influence
+    // inactive, as the QP's.
+    const auto inert = [&](int i) { return soft && !(self->gn_(i) > 1e-9); };
+    const auto margin = [&](int i) { return soft ? self->margin_ * self->gn_(i) : self->p_.margin; };
     for (int k = 0; k < K; ++k)
-      for (int i = 0; i < nC; ++i) result[k * nC + i] = self->p_.margin - self->C0_(k, i);
+      for (int i = 0; i < nC; ++i)
+        result[k * nC + i] = inert(i) ? -1.0 : margin(i) - self->C0_(k, i) - (soft ? x[n - 1] * self->gn_(i) : 0.0);
     if (!grad) return;
     const double eps = self->c_->governor.params.fd_step;
     self->xp_.assign(x, x + n);
     // The path up to a segment's start does not depend on it: keep the nominal th_/thd_ there.
     std::vector<double> th0 = self->th_, thd0 = self->thd_;
-    for (unsigned v = 0; v < n; ++v) {
+    const unsigned ns = soft ? n - 1 : n;  // the slack's gradient is analytic (below)
+    for (unsigned v = 0; v < ns; ++v) {
       const int s = int(v) / self->n_, k0 = self->seg_start_[std::size_t(s)];
       self->th_ = th0;
       self->thd_ = thd0;
@@ -546,6 +631,12 @@ class OptimFilter {
     }
     self->th_ = th0;
     self->thd_ = thd0;
+    for (int i = 0; i < nC && soft; ++i)
+      for (int k = 0; k < K; ++k) {
+        double* g = grad + std::size_t(k * nC + i) * n;
+        if (inert(i)) std::fill(g, g + n, 0.0);
+        else g[n - 1] = -self->gn_(i);
+      }
   }
 
   void solve() {
