@@ -18,7 +18,7 @@ target_link_libraries(primer_bench PRIVATE primer::primer primer_warnings benchm
 # scenario, closed-loop and NMPC benchmarks excluded), so that a benchmark that errors or crashes
 # fails ctest in a bench-enabled build. Timings come from tools/bench.sh, not from this.
 if(PRIMER_BUILD_TESTS)
-  add_test(NAME bench_smoke COMMAND primer_bench "--benchmark_filter=-Scenario_|ClosedLoop|Example_|NMPC"
+  add_test(NAME bench_smoke COMMAND primer_bench "--benchmark_filter=-Scenario_|ClosedLoop|Example|NMPC"
                                     --benchmark_min_time=0.001)
   # Google Benchmark exits 0 after SkipWithError; its console line says "ERROR OCCURRED".
   set_tests_properties(bench_smoke PROPERTIES FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")

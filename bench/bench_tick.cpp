@@ -18,7 +18,9 @@
 //                                   counter sim_s_per_wall_s = simulated seconds per wall second;
 //   BM_ClosedLoopTabulated_<model>  the same with the zero-dynamics table;
 //   BM_Example_<model>              the shipped example's primed scenario end to end (vlip_primer,
-//                                   five_link_primer), same counter.
+//                                   five_link_primer), same counter;
+//   BM_ExampleWalk_<model>          the walk example's simulation (three_link_walk,
+//                                   five_link_walk), same counter.
 #include <chrono>
 #include <map>
 #include <utility>
@@ -26,6 +28,7 @@
 #include "bench_common.hpp"
 
 #include "five_link_scenario.hpp"
+#include "walk_common.hpp"
 
 namespace primer_bench {
 namespace {
@@ -214,6 +217,25 @@ void exampleFiveLink(benchmark::State& st, Setup&) {
   });
 }
 
+/// A walk example's simulation (three_link_walk, five_link_walk: the IO-linearising controller
+/// alone, 20 steps) without its logs and plots.
+void exampleWalk(benchmark::State& st, const std::string& name) {
+  const Model m = name == "three_link" ? threeLinkBiped() : fiveLinkBiped();
+  const Gait g = loadGait(modelPath(name + "_gait.txt"), m);
+  double wall = 0, simulated = 0, steps = 0;
+  for (auto _ : st) {
+    WalkingBiped sys(m, g.vc, g.gains, g.relabeling);
+    const auto t0 = std::chrono::steady_clock::now();
+    const SimResult r = walk_example::walkSteps(sys, m, g, 20);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    simulated += r.t;
+    steps = double(sys.steps().size());
+    if (r.status != Status::Ok) st.SkipWithError(r.message.c_str());
+  }
+  st.counters["sim_s_per_wall_s"] = wall > 0 ? simulated / wall : 0.0;
+  st.counters["steps"] = steps;
+}
+
 }  // namespace
 
 void registerTicks() {
@@ -235,6 +257,10 @@ void registerTicks() {
   }
   add("Example", "vlip", exampleVlip)->Unit(benchmark::kMillisecond)->Iterations(1);
   add("Example", "five_link", exampleFiveLink)->Unit(benchmark::kMillisecond)->Iterations(1);
+  for (const std::string name : {"three_link", "five_link"})
+    add("ExampleWalk", name, [name](benchmark::State& st, Setup&) { exampleWalk(st, name); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
 }
 
 }  // namespace primer_bench

@@ -31,16 +31,28 @@ inline void runGnuplot(const std::filesystem::path& script, const std::string& w
     std::cerr << "warning: gnuplot failed on " << script << "\n";
 }
 
+/// The walk's start: on the manifold at θ⁺ with 5 % extra speed and a small torso/hip error.
+inline Eigen::VectorXd startState(const primer::Model& m, const primer::Gait& g) {
+  Eigen::VectorXd x0 = primer::stateOnManifold(m, g.vc, g.vc.theta_plus, 1.05 * g.dtheta_plus);
+  x0(g.vc.outputs[0]) += 0.01;
+  return x0;
+}
+
+/// `steps` steps of the walker from the start (1 kHz output grid): what the examples log and
+/// primer_bench times (ExampleWalk).
+inline primer::SimResult walkSteps(primer::WalkingBiped& sys, const primer::Model& m, const primer::Gait& g,
+                                   int steps) {
+  primer::SimOptions opt;
+  opt.max_events = steps;
+  return primer::simulate(sys, startState(m, g), 0.0, 100.0, 1e-3, opt);
+}
+
 inline int walk(const std::string& name, const primer::Model& m, const std::string& gait_file,
                 const std::vector<Chain>& chains, int steps, const std::filesystem::path& out) {
   using namespace primer;
   std::filesystem::create_directories(out);
   const Gait g = loadGait(gait_file, m);
   WalkingBiped sys(m, g.vc, g.gains, g.relabeling);
-
-  // Start on the manifold at θ⁺ with 5 % extra speed and a small torso/hip error.
-  Eigen::VectorXd x0 = stateOnManifold(m, g.vc, g.vc.theta_plus, 1.05 * g.dtheta_plus);
-  x0(g.vc.outputs[0]) += 0.01;
 
   std::vector<std::string> qn;
   for (const auto& c : m.coordinate_names) qn.push_back(c);
@@ -59,9 +71,7 @@ inline int walk(const std::string& name, const primer::Model& m, const std::stri
     if (tick++ % 5 == 0) log.row(t, w.phase(), x, w.input(), w.grf(), w.outputs());
     if (int(w.steps().size()) == stick_step) snapshots.emplace_back(t, x);
   };
-  SimOptions opt;
-  opt.max_events = steps;
-  const SimResult r = simulate(sys, x0, 0.0, 100.0, 1e-3, opt);
+  const SimResult r = walkSteps(sys, m, g, steps);
   if (r.status != Status::Ok) {
     std::cerr << name << ": simulation failed: " << r.message << "\n";
     return 1;

@@ -17,11 +17,11 @@ source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 
 reps=5
 scenarios=1
-scen_filter='BM_(Scenario_|ClosedLoop|Example_)'
+scen_filter='BM_(Scenario_|ClosedLoop|Example)'
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --quick) reps=3; scen_filter='BM_(Scenario_(Tick|TickExact|TickRoundRobin|ScalarRG|ScalarRGRecover|Optim_SLSQP|Optim_QP|Optim_QPTuned|Unprimed)_|ClosedLoop|Example_)' ;;
+    --quick) reps=3; scen_filter='BM_(Scenario_(Tick|TickExact|TickRoundRobin|ScalarRG|ScalarRGRecover|Optim_SLSQP|Optim_QP|Optim_QPTuned|Unprimed)_|ClosedLoop|Example)' ;;
     --no-scenarios) scenarios=0 ;;
     --) shift; extra=("$@"); break ;;
     -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
@@ -43,7 +43,7 @@ echo "Machine: ${model:-unknown CPU}, $(nproc) cores; $(date -u +%Y-%m-%d)"
 echo
 
 primer_log "micro-benchmarks ($reps repetitions)"
-"$bench" --benchmark_filter='-Scenario_|ClosedLoop|Example_' --benchmark_repetitions="$reps" \
+"$bench" --benchmark_filter='-Scenario_|ClosedLoop|Example' --benchmark_repetitions="$reps" \
   --benchmark_report_aggregates_only=true --benchmark_out="$dir/micro.json" --benchmark_out_format=json \
   "${extra[@]+"${extra[@]}"}" >/dev/null
 if [ "$scenarios" -eq 1 ]; then
