@@ -50,7 +50,9 @@
 // is predicted, as the QP filter), every point's constraints with a margin in σ units and a slack
 // t ≥ 0 that keeps the problem feasible,  c_ik ≥ (qp_margin − t) ‖∂cmin_i/∂σ‖  (the scales
 // ‖∂cmin_i/∂σ‖ from the primer's prediction at the start of the tick, rows σ cannot influence
-// inactive), and w_slack t² in the objective; then max_accel and the box. Without the slack
+// inactive), and w_slack t² in the objective; then max_accel and the box. A tick whose solution
+// relaxes the margin by more than 1 % (t > 0.01 m) returns Infeasible, as the primer does on a
+// conflict (counted by fallbacks()). Without the slack
 // (the hard NMPC above) an infeasible tick applies SLSQP's last iterate, which diverges in both
 // scenarios once the margin is raised. It is an optimiser in every tick: nothing of the primer's
 // field step.
@@ -144,7 +146,7 @@ class OptimFilter {
   }
 
   long evaluations() const { return evaluations_; }
-  long fallbacks() const { return fallbacks_; }  ///< Qp: ticks whose QP was infeasible
+  long fallbacks() const { return fallbacks_; }  ///< Qp: ticks whose QP was infeasible; NmpcSoft: with slack
   long fieldSteps() const { return field_steps_; }  ///< Qp: ticks that took the navigation field's step
   long ticks() const { return ticks_; }
 
@@ -517,7 +519,9 @@ class OptimFilter {
       for (int j = 0; j < n_; ++j) x_[std::size_t(j)] = pd.sigma(j);  // the taper holds σ through the impact
     }
     applyStep(shaped == 1);
-    return Status::Ok;
+    const bool softened = radius_ > 0 && x_[t] > 0.01 * margin_;  // the margin relaxed by more than 1 %
+    fallbacks_ += softened;
+    return pd.report.status = softened ? Status::Infeasible : Status::Ok;
   }
 
   /// Prediction with σ piecewise constant (segment s on points [seg_start_s, seg_start_{s+1})),
