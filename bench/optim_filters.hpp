@@ -52,10 +52,10 @@
 // ‖∂cmin_i/∂σ‖ from the primer's prediction at the start of the tick, rows σ cannot influence
 // inactive), and w_slack t² in the objective; then max_accel and the box. A tick whose solution
 // relaxes the margin by more than 1 % (t > 0.01 m) returns Infeasible, as the primer does on a
-// conflict (counted by fallbacks()). Without the slack
-// (the hard NMPC above) an infeasible tick applies SLSQP's last iterate, which diverges in both
-// scenarios once the margin is raised. It is an optimiser in every tick: nothing of the primer's
-// field step.
+// conflict (counted by fallbacks()). With hard constraints instead of the slack an infeasible
+// tick applies SLSQP's last iterate: 4 % (VLIP) and 3 % (five-link) violations at m = 0.01, and
+// non-finite inputs from m = 0.03 (VLIP) and at 0.045 (five-link). It is an optimiser in every
+// tick: nothing of the primer's field step.
 #include <nlopt.hpp>
 
 #include <limits>

@@ -38,7 +38,7 @@ inline Eigen::VectorXd startState(const primer::Model& m, const primer::Gait& g)
   return x0;
 }
 
-/// `steps` steps of the walker from the start (1 kHz output grid): what the examples log and
+/// `steps` steps of the walker from the start (RK4 at 1 ms): what the examples log and
 /// primer_bench times (ExampleWalk).
 inline primer::SimResult walkSteps(primer::WalkingBiped& sys, const primer::Model& m, const primer::Gait& g,
                                    int steps) {
