@@ -462,18 +462,8 @@ class OptimFilter {
     const PrimedController& c = *c_;
     const PrimerParams& P = c.governor.params;
     PrimerData& pd = d_->primer;
-    const int S = p_.segments, nx = n_ * S;
-    const double step = P.max_rate * dt_;
     sigma_prev_ = pd.sigma;
-    for (int s = 0; s < S; ++s)
-      for (int j = 0; j < n_; ++j) {
-        const std::size_t k = std::size_t(s * n_ + j);
-        lb_[k] = s == 0 ? std::max(pd.sigma(j) - step, -P.max_offset) : -P.max_offset;
-        ub_[k] = s == 0 ? std::min(pd.sigma(j) + step, P.max_offset) : P.max_offset;
-        if (!warm_) x_[k] = pd.sigma(j);
-        x_[k] = std::clamp(x_[k], lb_[k], ub_[k]);
-      }
-    warm_ = true;
+    pieceBounds(P.max_rate * dt_);
     opt_.set_lower_bounds(lb_);
     opt_.set_upper_bounds(ub_);
     opt_.set_min_objective(&OptimFilter::nmpcObjective, this);
@@ -481,7 +471,6 @@ class OptimFilter {
     opt_.add_inequality_mconstraint(&OptimFilter::nmpcConstraints, this,
                                     std::vector<double>(std::size_t(K_ * nC_), 1e-6));
     solve();
-    (void)nx;
     for (int j = 0; j < n_; ++j) pd.sigma(j) = x_[std::size_t(j)];
     pd.sigma_rate = (pd.sigma - sigma_prev_) / dt_;
     pd.report = PrimerReport{};
@@ -494,22 +483,13 @@ class OptimFilter {
     using namespace primer;
     const PrimerParams& P = c_->governor.params;
     PrimerData& pd = d_->primer;
-    const int S = p_.segments;
     const int shaped = shapeTick();  // the scales ‖∂cmin_i/∂σ‖ and the ball
     if (shaped < 0) return pd.report.status;
-    for (int s = 0; s < S; ++s)
-      for (int j = 0; j < n_; ++j) {
-        const std::size_t k = std::size_t(s * n_ + j);
-        lb_[k] = s == 0 ? std::max(pd.sigma(j) - radius_, -P.max_offset) : -P.max_offset;
-        ub_[k] = s == 0 ? std::min(pd.sigma(j) + radius_, P.max_offset) : P.max_offset;
-        if (!warm_) x_[k] = pd.sigma(j);
-        x_[k] = std::clamp(x_[k], lb_[k], ub_[k]);
-      }
-    const std::size_t t = std::size_t(S * n_);  // the slack
+    pieceBounds(radius_);
+    const std::size_t t = std::size_t(p_.segments * n_);  // the slack
     lb_[t] = 0;
     ub_[t] = 10 * P.max_offset;
     x_[t] = 0;
-    warm_ = true;
     if (radius_ > 0) {
       opt_.set_lower_bounds(lb_);
       opt_.set_upper_bounds(ub_);
@@ -522,6 +502,22 @@ class OptimFilter {
     const bool softened = radius_ > 0 && x_[t] > 0.01 * margin_;  // the margin relaxed by more than 1 %
     fallbacks_ += softened;
     return pd.report.status = softened ? Status::Infeasible : Status::Ok;
+  }
+
+  /// The NMPCs' box on σ's pieces: the first within `step` of σ_prev, all within max_offset; x_
+  /// warm-started from the last solution (σ_prev on the first tick) and clamped into the box.
+  void pieceBounds(double step) {
+    const primer::PrimerParams& P = c_->governor.params;
+    const Eigen::VectorXd& sigma = d_->primer.sigma;
+    for (int s = 0; s < p_.segments; ++s)
+      for (int j = 0; j < n_; ++j) {
+        const std::size_t k = std::size_t(s * n_ + j);
+        lb_[k] = s == 0 ? std::max(sigma(j) - step, -P.max_offset) : -P.max_offset;
+        ub_[k] = s == 0 ? std::min(sigma(j) + step, P.max_offset) : P.max_offset;
+        if (!warm_) x_[k] = sigma(j);
+        x_[k] = std::clamp(x_[k], lb_[k], ub_[k]);
+      }
+    warm_ = true;
   }
 
   /// Prediction with σ piecewise constant (segment s on points [seg_start_s, seg_start_{s+1})),
