@@ -14,11 +14,12 @@ target_include_directories(primer_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS
 target_link_libraries(primer_bench PRIVATE primer::primer primer_warnings benchmark::benchmark
                                            ${orocos_kdl_LIBRARIES} ${PRIMER_BENCH_NLOPT_LIBRARY})
 
-# With the tests on, a smoke run of the micro-benchmarks (a few iterations each; the slow
-# scenario, closed-loop and NMPC benchmarks excluded), so that a benchmark that errors or crashes
-# fails ctest in a bench-enabled build. Timings come from tools/bench.sh, not from this.
+# With the tests on, a smoke run of the micro-benchmarks (a few iterations each, the comparators'
+# included; the slow scenario, closed-loop and example benchmarks excluded), so that a benchmark
+# that errors or crashes fails ctest in a bench-enabled build. Timings come from tools/bench.sh,
+# not from this.
 if(PRIMER_BUILD_TESTS)
-  add_test(NAME bench_smoke COMMAND primer_bench "--benchmark_filter=-Scenario_|ClosedLoop|Example|NMPC"
+  add_test(NAME bench_smoke COMMAND primer_bench "--benchmark_filter=-Scenario_|ClosedLoop|Example"
                                     --benchmark_min_time=0.001)
   # Google Benchmark exits 0 after SkipWithError; its console line says "ERROR OCCURRED".
   set_tests_properties(bench_smoke PROPERTIES FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")
