@@ -226,12 +226,7 @@ class OptimFilter {
     for (unsigned r = 0; r < m; ++r) {
       const int i = self->rows_[r];
       const double gn = self->pd_.dcds.row(i).norm();
-      double lin = self->pd_.cmin(i);
-      for (unsigned j = 0; j < n; ++j) {
-        lin += self->pd_.dcds(i, j) * (x[j] - self->sigma_prev_(j));
-        if (grad) grad[r * n + j] = -self->pd_.dcds(i, j);
-      }
-      result[r] = delta * gn - lin;
+      result[r] = delta * gn - self->linearised(i, x, grad ? grad + r * n : nullptr);
     }
   }
 
@@ -262,7 +257,7 @@ class OptimFilter {
     bool violated = false;
     for (int i = 0; i < nC_; ++i) {
       gn_(i) = pd_.dcds.row(i).norm();
-      if (!(gn_(i) > 1e-9)) continue;  // σ cannot influence this constraint
+      if (!influences(i)) continue;
       rows_.push_back(i);
       const double ct = pd_.cmin(i) / gn_(i);
       if (ct < pd_.report.margin) {
@@ -331,12 +326,24 @@ class OptimFilter {
     return pd.report.status = feasible ? Status::Ok : Status::Infeasible;  // Infeasible: the QP had no solution
   }
 
+  /// σ can influence constraint i: ‖∂cmin_i/∂σ‖ = gn_(i) > 1e-9 (after shapeTick).
+  bool influences(int i) const { return gn_(i) > 1e-9; }
+
+  /// cmin_i + g_i (x − σ_prev): constraint i's predicted minimum linearised at σ = x (the first
+  /// n_ entries of x); with grad, the gradient of −lin, −g_i, into grad[0, n_).
+  double linearised(int i, const double* x, double* grad = nullptr) const {
+    double lin = pd_.cmin(i);
+    for (int j = 0; j < n_; ++j) {
+      lin += pd_.dcds(i, j) * (x[j] - sigma_prev_(j));
+      if (grad) grad[j] = -pd_.dcds(i, j);
+    }
+    return lin;
+  }
+
   /// x satisfies the QP's rows (within 1e-6 σ units).
   bool qpFeasible(const double* x) const {
     for (int i : rows_) {
-      double lin = pd_.cmin(i);
-      for (int j = 0; j < n_; ++j) lin += pd_.dcds(i, j) * (x[j] - sigma_prev_(j));
-      if (lin < margin_ * gn_(i) - 1e-6 * gn_(i)) return false;
+      if (linearised(i, x) < margin_ * gn_(i) - 1e-6 * gn_(i)) return false;
     }
     return true;
   }
@@ -345,9 +352,7 @@ class OptimFilter {
   double worstMargin(const double* x) const {
     double w = std::numeric_limits<double>::infinity();
     for (int i : rows_) {
-      double lin = pd_.cmin(i);
-      for (int j = 0; j < n_; ++j) lin += pd_.dcds(i, j) * (x[j] - sigma_prev_(j));
-      w = std::min(w, lin / gn_(i));
+      w = std::min(w, linearised(i, x) / gn_(i));
     }
     return w;
   }
@@ -414,12 +419,7 @@ class OptimFilter {
     for (unsigned r = 0; r < m; ++r) {
       const int i = int(r);
       if (!inactive(self, i, result[r], grad ? grad + r * n : nullptr, n)) continue;
-      double lin = self->pd_.cmin(i);
-      for (unsigned j = 0; j < n; ++j) {
-        lin += self->pd_.dcds(i, j) * (x[j] - self->sigma_prev_(j));
-        if (grad) grad[r * n + j] = -self->pd_.dcds(i, j);
-      }
-      result[r] = self->margin_ * self->gn_(i) - lin;
+      result[r] = self->margin_ * self->gn_(i) - self->linearised(i, x, grad ? grad + r * n : nullptr);
     }
   }
 
@@ -433,7 +433,7 @@ class OptimFilter {
 
   /// A row σ cannot influence: fc = −1 with zero gradient (returns false); true for the others.
   static bool inactive(const OptimFilter* self, int i, double& result, double* grad, unsigned n) {
-    if (self->gn_(i) > 1e-9) return true;
+    if (self->influences(i)) return true;
     result = -1.0;
     if (grad) std::fill(grad, grad + n, 0.0);
     return false;
@@ -446,11 +446,7 @@ class OptimFilter {
     for (unsigned r = 0; r < m; ++r) {
       const int i = int(r);
       if (!inactive(self, i, result[r], grad ? grad + r * n : nullptr, n)) continue;
-      double lin = self->pd_.cmin(i);
-      for (int j = 0; j < nn; ++j) {
-        lin += self->pd_.dcds(i, j) * (x[j] - self->sigma_prev_(j));
-        if (grad) grad[r * n + unsigned(j)] = -self->pd_.dcds(i, j);
-      }
+      const double lin = self->linearised(i, x, grad ? grad + r * n : nullptr);
       if (grad) grad[r * n + unsigned(nn)] = self->gn_(i);
       result[r] = x[nn] * self->gn_(i) - lin;
     }
@@ -607,7 +603,7 @@ class OptimFilter {
     const bool soft = self->kind_ == Kind::NmpcSoft;
     // Soft: the margin in σ units less the slack, (m − t) ‖∂cmin_i/∂σ‖, and rows σ cannot influence
     // inactive, as the QP's.
-    const auto inert = [&](int i) { return soft && !(self->gn_(i) > 1e-9); };
+    const auto inert = [&](int i) { return soft && !self->influences(i); };
     const auto margin = [&](int i) { return soft ? self->margin_ * self->gn_(i) : self->p_.margin; };
     for (int k = 0; k < K; ++k)
       for (int i = 0; i < nC; ++i)
