@@ -234,9 +234,10 @@ class OptimFilter {
   // ---- QP safety filter on the primer's prediction and rate shaping -----------------------
   /// What the QP and the soft NMPC take from the primer's pipeline, into pd_: steps 1-2 as
   /// primerUpdate (predictTick: the table when enabled, every sensitivity column each tick), the
-  /// scales gn_i = ‖∂cmin_i/∂σ‖ with the rows σ influences (rows_) and the report's margin, and the
-  /// step radius_ = r dt of steps 4-5: Δ scales the tapered σ̇_max unless a violation is predicted
-  /// (recovery at the full tapered rate), a Euclidean ball like the primer's ‖σ̇‖ bound.
+  /// navigation field pd_.rho and the report's margin (detail::navigationField), the scales
+  /// gn_i = ‖∂cmin_i/∂σ‖ with the rows σ influences (rows_), and the step radius_ = r dt of
+  /// steps 4-5: Δ scales the tapered σ̇_max unless a violation is predicted (recovery at the full
+  /// tapered rate), a Euclidean ball like the primer's ‖σ̇‖ bound.
   /// Returns −1 on a fault (the report copied to the controller's), else whether a violation is
   /// predicted.
   int shapeTick() {
@@ -253,18 +254,13 @@ class OptimFilter {
       return -1;
     }
     margin_ = std::isfinite(p_.qp_margin) ? p_.qp_margin : c.governor.params.delta;
+    // The field (for the QP's fallback step), the report's margin and whether a violation is
+    // predicted, as the primer's step 3.
+    const bool violated = primer::detail::navigationField(c.governor, pd_);
     rows_.clear();
-    bool violated = false;
     for (int i = 0; i < nC_; ++i) {
       gn_(i) = pd_.dcds.row(i).norm();
-      if (!influences(i)) continue;
-      rows_.push_back(i);
-      const double ct = pd_.cmin(i) / gn_(i);
-      if (ct < pd_.report.margin) {
-        pd_.report.margin = ct;
-        pd_.report.critical = i;
-      }
-      violated = violated || pd_.cmin(i) < 0;
+      if (influences(i)) rows_.push_back(i);
     }
     pd_.report.dsm = primer::detail::dynamicSafetyMargin(*c.model, c.vc, c.governor, pd_, ctrl);
     const double rate = primer::detail::taperedRate(c.vc, c.governor.params, ctrl.theta);
@@ -310,8 +306,7 @@ class OptimFilter {
         feasible = qpFeasible(x_.data());
       }
       if ((violated || !feasible) && p_.qp_field_fallback) {
-        primer::detail::navigationField(c.governor, pd_);  // pd_.sigma = σ_prev
-        ++field_steps_;
+        ++field_steps_;  // pd_.rho from shapeTick
         const double rn = pd_.rho.norm();
         const double r = violated ? (rn > 1e-12 ? radius_ / rn : 0.0) : radius_ / std::max(1.0, rn);
         for (int j = 0; j < n_; ++j) x_[std::size_t(j)] = std::clamp(sigma_prev_(j) + r * pd_.rho(j), -P.max_offset, P.max_offset);
