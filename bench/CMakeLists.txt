@@ -14,6 +14,12 @@ target_include_directories(primer_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS
 target_link_libraries(primer_bench PRIVATE primer::primer primer_warnings benchmark::benchmark
                                            ${orocos_kdl_LIBRARIES} ${PRIMER_BENCH_NLOPT_LIBRARY})
 
+# The primer tick's instruction count under callgrind (tools/bench.sh --instructions): the same
+# replayed ticks as BM_TickTabulated, without Google Benchmark's adaptive iteration counts.
+add_executable(primer_tick_instructions tick_instructions.cpp)
+target_include_directories(primer_tick_instructions PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+target_link_libraries(primer_tick_instructions PRIVATE primer::primer primer_warnings)
+
 # With the tests on, a smoke run of the micro-benchmarks (a few iterations each, the comparators'
 # included; the slow scenario, closed-loop and example benchmarks excluded), so that a benchmark
 # that errors or crashes fails ctest in a bench-enabled build. Timings come from tools/bench.sh,
@@ -23,4 +29,7 @@ if(PRIMER_BUILD_TESTS)
                                     --benchmark_min_time=0.001)
   # Google Benchmark exits 0 after SkipWithError; its console line says "ERROR OCCURRED".
   set_tests_properties(bench_smoke PROPERTIES FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")
+  foreach(model vlip three_link five_link)
+    add_test(NAME tick_instructions_${model} COMMAND primer_tick_instructions ${model} 1)
+  endforeach()
 endif()

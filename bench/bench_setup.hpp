@@ -14,6 +14,7 @@
 // error), σ alternating between 0 and a small deformation, and the ground alternating between good
 // friction and the low-friction patch, so that the governor's repulsion and recovery paths run.
 #include <cmath>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -269,6 +270,45 @@ inline primer::SimResult runClosedLoop(ClosedLoop& loop, double t_end) {
   const Eigen::VectorXd x0 = loop.initialState();
   loop.control(0.0, x0);
   return primer::simulate(loop, x0, 0.0, t_end, loop.s.control_dt);
+}
+
+/// Consecutive control ticks of the bench's closed loop (ClosedLoop, bench_setup.hpp; exact
+/// primer) from the start of a step through the low-friction patch: what a controller sees tick
+/// after tick. Recorded once per model. (The replay's controller does not get the loop's
+/// post-impact transitions, so its tracking errors after an impact are larger; the primer's
+/// work is the same.)
+inline const std::vector<TickState>& replayStates(const Setup& s) {
+  static std::map<std::string, std::vector<TickState>> cache;
+  auto it = cache.find(s.name);
+  if (it != cache.end()) return it->second;
+  struct Recorder {
+    ClosedLoop& loop;
+    std::vector<TickState>& out;
+    void flow(double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { loop.flow(t, x, dx); }
+    double guard(double t, const Eigen::VectorXd& x) { return loop.guard(t, x); }
+    void reset(double t, Eigen::VectorXd& x) { loop.reset(t, x); }
+    void afterStep(double t, const Eigen::VectorXd& x) {
+      loop.afterStep(t, x);
+      const int nq = loop.s.m().nq;
+      out.push_back(TickState{x.head(nq), x.tail(nq), loop.d.primer.sigma,
+                              t >= loop.s.patch_start ? loop.s.mu_patch : loop.s.mu_good});
+    }
+    primer::Status status() const { return loop.status(); }
+  };
+  std::vector<TickState> states;
+  ClosedLoop loop(s);
+  Recorder rec{loop, states};
+  const Eigen::VectorXd x0 = loop.initialState();
+  loop.control(0.0, x0);
+  primer::simulate(rec, x0, 0.0, s.patch_start + 1.0, s.control_dt);
+  return cache.emplace(s.name, std::move(states)).first->second;
+}
+
+/// One replayed tick: the ground's friction of state t, then controlTick at its (q, q̇).
+inline primer::Status replayTick(const Setup& s, primer::PrimedController& c, primer::PrimedControllerData& d,
+                                 const TickState& t) {
+  c.governor.constraints.setFriction(t.mu);
+  return primer::controlTick(c, d, t.q, t.dq, s.control_dt);
 }
 
 }  // namespace primer_bench

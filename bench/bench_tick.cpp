@@ -4,7 +4,8 @@
 //   BM_TickRoundRobin_<model>       the same with one sensitivity column per tick
 //                                   (PrimerParams::sensitivity_outputs = 1);
 //   BM_TickReplay_<model>           controlTick on consecutive ticks of a recorded closed loop
-//                                   (replayStates below), the governor's σ evolving as in a run;
+//                                   (replayStates, bench_setup.hpp), the governor's σ evolving as
+//                                   in a run;
 //   BM_TickTabulated_<model>        the same with the zero-dynamics table (table_nodes = 40), whose
 //                                   cost depends on how θ and σ move between ticks (counters:
 //                                   node evaluations per tick, fraction of ticks the table served);
@@ -22,7 +23,6 @@
 //   BM_ExampleWalk_<model>          the walk example's simulation (three_link_walk,
 //                                   five_link_walk), same counter.
 #include <chrono>
-#include <map>
 #include <utility>
 
 #include "bench_common.hpp"
@@ -56,38 +56,6 @@ struct ScopedParams {
   ~ScopedParams() { s.c().governor.params = saved; }
 };
 
-/// Consecutive control ticks of the bench's closed loop (ClosedLoop, bench_setup.hpp; exact
-/// primer) from the start of a step through the low-friction patch: what a controller sees tick
-/// after tick. Recorded once per model. (The replay's controller does not get the loop's
-/// post-impact transitions, so its tracking errors after an impact are larger; the primer's
-/// work is the same.)
-const std::vector<TickState>& replayStates(Setup& s) {
-  static std::map<std::string, std::vector<TickState>> cache;
-  auto it = cache.find(s.name);
-  if (it != cache.end()) return it->second;
-  struct Recorder {
-    ClosedLoop& loop;
-    std::vector<TickState>& out;
-    void flow(double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { loop.flow(t, x, dx); }
-    double guard(double t, const Eigen::VectorXd& x) { return loop.guard(t, x); }
-    void reset(double t, Eigen::VectorXd& x) { loop.reset(t, x); }
-    void afterStep(double t, const Eigen::VectorXd& x) {
-      loop.afterStep(t, x);
-      const int nq = loop.s.m().nq;
-      out.push_back(TickState{x.head(nq), x.tail(nq), loop.d.primer.sigma,
-                              t >= loop.s.patch_start ? loop.s.mu_patch : loop.s.mu_good});
-    }
-    Status status() const { return loop.status(); }
-  };
-  std::vector<TickState> states;
-  ClosedLoop loop(s);
-  Recorder rec{loop, states};
-  const Eigen::VectorXd x0 = loop.initialState();
-  loop.control(0.0, x0);
-  simulate(rec, x0, 0.0, s.patch_start + 1.0, s.control_dt);
-  return cache.emplace(s.name, std::move(states)).first->second;
-}
-
 /// controlTick of the setup's controller with these parameters on the replay, in order; the
 /// governor's own σ carries over from tick to tick (and from the end of the replay to its start).
 void replay(benchmark::State& st, Setup& s, int table_nodes, int sensitivity_outputs) {
@@ -100,9 +68,7 @@ void replay(benchmark::State& st, Setup& s, int table_nodes, int sensitivity_out
   long ticks = 0, tabulated = 0;
   const long evaluations0 = d.primer.table.nodeEvaluations();
   for (auto _ : st) {
-    const TickState& t = states[k];
-    c.governor.constraints.setFriction(t.mu);
-    const Status r = controlTick(c, d, t.q, t.dq, s.control_dt);
+    const Status r = replayTick(s, c, d, states[k]);
     benchmark::DoNotOptimize(d.ctrl.u.data());
     if (r != Status::Ok && r != Status::Infeasible) {
       st.SkipWithError(toString(r));

@@ -9,38 +9,64 @@
 #   tools/bench.sh                 all benchmarks (micro: 5 repetitions)
 #   tools/bench.sh --quick         micro-benchmarks with 3 repetitions, scenarios without NMPC
 #   tools/bench.sh --no-scenarios  micro-benchmarks only
+#   tools/bench.sh --instructions  instead of timings: instructions per primer tick under callgrind
+#                                  (primer_tick_instructions), which the host's load does not move
 #   tools/bench.sh -- ARGS         extra arguments for both primer_bench runs
 # Build directory: $PRIMER_BENCH_DIR (default build-bench/); JSON results in it (micro.json,
-# scenarios.json); CPU model and core count printed first.
+# scenarios.json; callgrind.<model>.out with --instructions); CPU model and core count printed first.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 
 reps=5
 scenarios=1
+instructions=0
 scen_filter='BM_(Scenario_|ClosedLoop|Example)'
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) reps=3; scen_filter='BM_(Scenario_(Tick|TickExact|TickRoundRobin|ScalarRG|ScalarRGRecover|Optim_SLSQP|Optim_QP|Optim_QPTuned|Unprimed)_|ClosedLoop|Example)' ;;
     --no-scenarios) scenarios=0 ;;
+    --instructions) instructions=1 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) primer_log "unknown argument '$1' (try --help)"; exit 2 ;;
   esac
   shift
 done
 
 command -v python3 >/dev/null 2>&1 || PRIMER_PACKAGES+=(python3)  # formats the tables
+[ "$instructions" -eq 1 ] && PRIMER_PACKAGES+=(valgrind)           # callgrind and its header
 primer_install_packages
 dir="${PRIMER_BENCH_DIR:-$PRIMER_ROOT/build-bench}"
-primer_log "build: $dir (Release, primer_bench)"
+target=primer_bench
+[ "$instructions" -eq 1 ] && target=primer_tick_instructions
+primer_log "build: $dir (Release, $target)"
 cmake -S "$PRIMER_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release -DPRIMER_BUILD_BENCH=ON >/dev/null
-cmake --build "$dir" -j"$(nproc)" --target primer_bench
+cmake --build "$dir" -j"$(nproc)" --target "$target"
 bench="$dir/bench/primer_bench"
 
 model="$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)"
 echo "Machine: ${model:-unknown CPU}, $(nproc) cores; $(date -u +%Y-%m-%d)"
 echo
+
+if [ "$instructions" -eq 1 ]; then
+  # BM_TickTabulated's replayed ticks, 3 passes after one that fills the table; callgrind's
+  # "Collected" count of the instrumented passes over the ticks.
+  echo "| model | ticks | instructions per tick | node evaluations per tick |"
+  echo "|---|---:|---:|---:|"
+  for m in vlip three_link five_link; do
+    primer_log "callgrind: $m"
+    out="$(valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$dir/callgrind.$m.out" \
+      "$dir/bench/primer_tick_instructions" "$m" 3 2>"$dir/callgrind.$m.log")" ||
+      { cat "$dir/callgrind.$m.log" >&2; exit 1; }
+    ir="$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$dir/callgrind.$m.log")"
+    ticks="$(awk '{print $3}' <<<"$out")"
+    evals="$(awk '{printf "%.3g", $5}' <<<"$out")"
+    [ -n "$ir" ] && [ "$ir" -gt 0 ] || { primer_log "callgrind collected nothing for $m"; exit 1; }
+    echo "| $m | $ticks | $((ir / ticks)) | $evals |"
+  done
+  exit 0
+fi
 
 primer_log "micro-benchmarks ($reps repetitions)"
 "$bench" --benchmark_filter='-Scenario_|ClosedLoop|Example' --benchmark_repetitions="$reps" \
