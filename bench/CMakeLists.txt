@@ -14,11 +14,11 @@ target_include_directories(primer_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS
 target_link_libraries(primer_bench PRIVATE primer::primer primer_warnings benchmark::benchmark
                                            ${orocos_kdl_LIBRARIES} ${PRIMER_BENCH_NLOPT_LIBRARY})
 
-# The primer tick's instruction count under callgrind (tools/bench.sh --instructions): the same
-# replayed ticks as BM_TickTabulated, without Google Benchmark's adaptive iteration counts.
-add_executable(primer_tick_instructions tick_instructions.cpp)
-target_include_directories(primer_tick_instructions PRIVATE ${PROJECT_SOURCE_DIR}/examples)
-target_link_libraries(primer_tick_instructions PRIVATE primer::primer primer_warnings)
+# Instruction counts under callgrind (tools/bench.sh --instructions): BM_TickTabulated's replayed
+# ticks and BM_ClosedLoopTabulated's run, without Google Benchmark's adaptive iteration counts.
+add_executable(primer_instructions instructions.cpp)
+target_include_directories(primer_instructions PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+target_link_libraries(primer_instructions PRIVATE primer::primer primer_warnings)
 
 # With the tests on, a smoke run of the micro-benchmarks (a few iterations each, the comparators'
 # included; the slow scenario, closed-loop and example benchmarks excluded), so that a benchmark
@@ -30,6 +30,7 @@ if(PRIMER_BUILD_TESTS)
   # Google Benchmark exits 0 after SkipWithError; its console line says "ERROR OCCURRED".
   set_tests_properties(bench_smoke PROPERTIES FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")
   foreach(model vlip three_link five_link)
-    add_test(NAME tick_instructions_${model} COMMAND primer_tick_instructions ${model} 1)
+    add_test(NAME instructions_tick_${model} COMMAND primer_instructions tick ${model} 1)
   endforeach()
+  add_test(NAME instructions_closed_loop_five_link COMMAND primer_instructions closed-loop five_link)
 endif()

@@ -9,11 +9,12 @@
 #   tools/bench.sh                 all benchmarks (micro: 5 repetitions)
 #   tools/bench.sh --quick         micro-benchmarks with 3 repetitions, scenarios without NMPC
 #   tools/bench.sh --no-scenarios  micro-benchmarks only
-#   tools/bench.sh --instructions  instead of timings: instructions per primer tick under callgrind
-#                                  (primer_tick_instructions), which the host's load does not move
+#   tools/bench.sh --instructions  instead of timings: instructions of the primer tick and of the
+#                                  closed loop under callgrind (primer_instructions), which the
+#                                  host's load does not move
 #   tools/bench.sh -- ARGS         extra arguments for both primer_bench runs
 # Build directory: $PRIMER_BENCH_DIR (default build-bench/); JSON results in it (micro.json,
-# scenarios.json; callgrind.<model>.out with --instructions); CPU model and core count printed first.
+# scenarios.json; callgrind.*.out with --instructions); CPU model and core count printed first.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 
@@ -39,7 +40,7 @@ command -v python3 >/dev/null 2>&1 || PRIMER_PACKAGES+=(python3)  # formats the 
 primer_install_packages
 dir="${PRIMER_BENCH_DIR:-$PRIMER_ROOT/build-bench}"
 target=primer_bench
-[ "$instructions" -eq 1 ] && target=primer_tick_instructions
+[ "$instructions" -eq 1 ] && target=primer_instructions
 primer_log "build: $dir (Release, $target)"
 cmake -S "$PRIMER_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release -DPRIMER_BUILD_BENCH=ON >/dev/null
 cmake --build "$dir" -j"$(nproc)" --target "$target"
@@ -50,20 +51,30 @@ echo "Machine: ${model:-unknown CPU}, $(nproc) cores; $(date -u +%Y-%m-%d)"
 echo
 
 if [ "$instructions" -eq 1 ]; then
-  # BM_TickTabulated's replayed ticks, 3 passes after one that fills the table; callgrind's
-  # "Collected" count of the instrumented passes over the ticks.
-  echo "| model | ticks | instructions per tick | node evaluations per tick |"
+  # callgrind's "Collected" count of what primer_instructions instruments (bench/instructions.cpp).
+  count() {  # count NAME ARGS...: prints the tool's output line; the count into $ir
+    local log="$dir/callgrind.$1.log"
+    out="$(valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$dir/callgrind.$1.out" \
+      "$dir/bench/primer_instructions" "${@:2}" 2>"$log")" || { cat "$log" >&2; exit 1; }
+    ir="$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$log")"
+    [ -n "$ir" ] && [ "$ir" -gt 0 ] || { primer_log "callgrind collected nothing for $1"; exit 1; }
+  }
+  echo "| tick (TickTabulated) | ticks | instructions per tick | node evaluations per tick |"
   echo "|---|---:|---:|---:|"
   for m in vlip three_link five_link; do
-    primer_log "callgrind: $m"
-    out="$(valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$dir/callgrind.$m.out" \
-      "$dir/bench/primer_tick_instructions" "$m" 3 2>"$dir/callgrind.$m.log")" ||
-      { cat "$dir/callgrind.$m.log" >&2; exit 1; }
-    ir="$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$dir/callgrind.$m.log")"
-    ticks="$(awk '{print $3}' <<<"$out")"
-    evals="$(awk '{printf "%.3g", $5}' <<<"$out")"
-    [ -n "$ir" ] && [ "$ir" -gt 0 ] || { primer_log "callgrind collected nothing for $m"; exit 1; }
-    echo "| $m | $ticks | $((ir / ticks)) | $evals |"
+    primer_log "callgrind: tick, $m"
+    count "tick.$m" tick "$m" 3
+    read -r _ _ ticks _ evals _ <<<"$out"
+    echo "| $m | $ticks | $((ir / ticks)) | $(printf '%.3g' "$evals") |"
+  done
+  echo
+  echo "| closed loop (ClosedLoopTabulated) | simulated s | instructions per 1 ms control period |"
+  echo "|---|---:|---:|"
+  for m in vlip three_link five_link; do
+    primer_log "callgrind: closed loop, $m"
+    count "closed_loop.$m" closed-loop "$m"
+    read -r _ _ sim _ <<<"$out"
+    echo "| $m | $sim | $(awk -v ir="$ir" -v t="$sim" 'BEGIN { printf "%.0f", ir / (t * 1000) }') |"
   done
   exit 0
 fi

@@ -78,13 +78,9 @@ Status controlTick(const PrimedController& c, PrimedControllerData& d, const Eig
   d.omega.noalias() = c.governor.deformation.omega_of_sigma * d.primer.sigma;  // eq 11 inverted
   st = ioLinearizingControl(m, c.vc, c.gains, d.ctrl, q, dq, d.omega, d.u_free);
   if (st != Status::Ok) return fault(st);
-  if (c.primer_enabled) {
-    const Status ps = c.governor_override ? c.governor_override(c, d, q, dq, dt)
-                                          : primerUpdate(m, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
-    if (ps != Status::Ok && ps != Status::Infeasible) return d.status = ps;
-    return d.status = ps;
-  }
-  return d.status = Status::Ok;
+  if (!c.primer_enabled) return d.status = Status::Ok;
+  return d.status = c.governor_override ? c.governor_override(c, d, q, dq, dt)
+                                        : primerUpdate(m, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
 }
 
 }  // namespace primer

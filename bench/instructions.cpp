@@ -1,0 +1,98 @@
+// primer_instructions: the machine instructions of the primer tick and of the closed loop, which
+// the host's load does not move (docs/benchmarks.md; tools/bench.sh --instructions runs it under
+// callgrind, whose "Collected" line is the count):
+//
+//   valgrind --tool=callgrind --instr-atstart=no primer_instructions tick MODEL [PASSES]
+//     BM_TickTabulated_<MODEL>'s replayed ticks (replayStates, bench_setup.hpp: the zero-dynamics
+//     table with 40 nodes, the governor's σ carried from tick to tick), once to fill the table,
+//     then PASSES times (default 3) counted; prints the ticks counted and the node evaluations
+//     per tick.
+//   valgrind --tool=callgrind --instr-atstart=no primer_instructions closed-loop MODEL
+//     BM_ClosedLoopTabulated_<MODEL>: 3 s of the bench's closed loop with the table, counted;
+//     prints the simulated seconds.
+//
+// Run natively it prints the wall time as well (and callgrind's macros do nothing).
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+
+#include "bench_setup.hpp"
+
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#else  // the count needs Debian's valgrind package (tools/bench.sh --instructions installs it)
+#define CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_STOP_INSTRUMENTATION
+#define PRIMER_NO_CALLGRIND
+#endif
+
+namespace {
+
+using namespace primer_bench;
+
+[[noreturn]] void fail(const std::string& what) {
+  std::cerr << "primer_instructions: " << what << "\n";
+  std::exit(1);
+}
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void tick(const Setup& s, int passes) {
+  const std::vector<TickState>& states = replayStates(s);  // recorded with the setup's controller
+  primer::PrimedController c = s.c();
+  c.governor.params.table_nodes = 40;  // as BM_TickTabulated
+  primer::PrimedControllerData d(c);
+  const auto run = [&] {
+    for (const TickState& t : states) {
+      const primer::Status st = replayTick(s, c, d, t);
+      if (st != primer::Status::Ok && st != primer::Status::Infeasible)
+        fail(s.name + ": control tick failed: " + primer::toString(st));
+    }
+  };
+  run();  // fills the table: the count is of a running controller, not of its first step
+  const long evaluations0 = d.primer.table.nodeEvaluations();
+  const auto t0 = std::chrono::steady_clock::now();
+  CALLGRIND_START_INSTRUMENTATION;
+  for (int p = 0; p < passes; ++p) run();
+  CALLGRIND_STOP_INSTRUMENTATION;
+  const double wall = since(t0);
+  const long ticks = long(states.size()) * passes;
+  std::cout << s.name << " ticks " << ticks << " node_evaluations_per_tick "
+            << double(d.primer.table.nodeEvaluations() - evaluations0) / double(ticks) << " ns_per_tick "
+            << 1e9 * wall / double(ticks) << "\n";
+}
+
+void closedLoop(Setup& s) {
+  s.c().governor.params.table_nodes = 40;  // as BM_ClosedLoopTabulated
+  ClosedLoop loop(s);
+  const auto t0 = std::chrono::steady_clock::now();
+  CALLGRIND_START_INSTRUMENTATION;
+  const primer::SimResult r = runClosedLoop(loop, 3.0);
+  CALLGRIND_STOP_INSTRUMENTATION;
+  const double wall = since(t0);
+  if (r.status != primer::Status::Ok) fail(s.name + ": closed loop stopped: " + r.message);
+  std::cout << s.name << " simulated_s " << r.t << " steps " << loop.steps << " sim_s_per_wall_s " << r.t / wall
+            << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string usage = "usage: primer_instructions tick MODEL [PASSES] | closed-loop MODEL "
+                            "(MODEL: vlip, three_link, five_link)";
+  if (argc < 3) fail(usage);
+  const std::string what = argv[1], name = argv[2];
+  if (name != "vlip" && name != "three_link" && name != "five_link") fail("unknown model '" + name + "'; " + usage);
+  int passes = 3;
+  if (what == "tick" && argc == 4) passes = std::atoi(argv[3]);
+  if (!((what == "tick" && argc <= 4 && passes > 0) || (what == "closed-loop" && argc == 3))) fail(usage);
+#ifdef PRIMER_NO_CALLGRIND
+  std::cerr << "primer_instructions: built without valgrind/callgrind.h; callgrind collects nothing\n";
+#endif
+  Setup s = makeSetup(name);
+  if (what == "tick") tick(s, passes);
+  else closedLoop(s);
+  return 0;
+}
