@@ -272,11 +272,11 @@ inline primer::SimResult runClosedLoop(ClosedLoop& loop, double t_end) {
   return primer::simulate(loop, x0, 0.0, t_end, loop.s.control_dt);
 }
 
-/// Consecutive control ticks of the bench's closed loop (ClosedLoop, bench_setup.hpp; exact
-/// primer) from the start of a step through the low-friction patch: what a controller sees tick
-/// after tick. Recorded once per model. (The replay's controller does not get the loop's
-/// post-impact transitions, so its tracking errors after an impact are larger; the primer's
-/// work is the same.)
+/// Consecutive control ticks of the bench's closed loop (ClosedLoop above, with the setup's
+/// controller: the exact primer) from the start of a step through the low-friction patch: what a
+/// controller sees tick after tick. Recorded once per model. (The replay's controller does not get
+/// the loop's post-impact transitions, so its tracking errors after an impact are larger; the
+/// primer's work is the same.)
 inline const std::vector<TickState>& replayStates(const Setup& s) {
   static std::map<std::string, std::vector<TickState>> cache;
   auto it = cache.find(s.name);
