@@ -57,7 +57,11 @@ if [ "$instructions" -eq 1 ]; then
     out="$(valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$dir/callgrind.$1.out" \
       "$dir/bench/primer_instructions" "${@:2}" 2>"$log")" || { cat "$log" >&2; exit 1; }
     ir="$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$log")"
-    [ -n "$ir" ] && [ "$ir" -gt 0 ] || { primer_log "callgrind collected nothing for $1"; exit 1; }
+    [ -n "$ir" ] && [ "$ir" -gt 0 ] || {
+      primer_log "callgrind collected nothing for $1: was primer_instructions built before valgrind" \
+        "(its header valgrind/callgrind.h) was installed? Touch bench/instructions.cpp and rerun."
+      exit 1
+    }
   }
   echo "| tick (TickTabulated) | ticks | instructions per tick | node evaluations per tick |"
   echo "|---|---:|---:|---:|"
