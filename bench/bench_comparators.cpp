@@ -29,10 +29,9 @@ using namespace primer;
 /// scenarios (docs/benchmarks.md).
 constexpr double kTunedQpMargin = 0.045;
 
-/// The soft NMPC's settings: margin δ (0.01 σ units), `segments` pieces. Tried: margins
-/// 0.005-0.1, 1-3 pieces, 20-100 evaluations, slack weights 1e3-1e5 (docs/benchmarks.md); no
-/// one setting reaches the primer's outcome in both scenarios, 3 pieces is the VLIP's best and
-/// 2 the five-link's.
+/// The soft NMPC's settings: margin 0.01 σ units, `segments` pieces. No setting tried (margins,
+/// 1-3 pieces, 20-100 evaluations, slack weights 1e3-1e5: docs/benchmarks.md lists them) reaches
+/// the primer's outcome in both scenarios; 3 pieces is the VLIP's best and 2 the five-link's.
 OptimParams softNmpc(int segments) {
   OptimParams p;
   p.qp_margin = 0.01;

@@ -230,7 +230,6 @@ class OptimFilter {
     }
   }
 
-
   // ---- QP safety filter on the primer's prediction and rate shaping -----------------------
   /// What the QP and the soft NMPC take from the primer's pipeline, into pd_: steps 1-2 as
   /// primerUpdate (predictTick: the table when enabled, every sensitivity column each tick), the

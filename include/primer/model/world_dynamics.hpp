@@ -54,7 +54,6 @@ EIGEN_ALWAYS_INLINE Vec6<S> crossF(const Vec6<S>& v, const Vec6<S>& f) {
   return out;
 }
 
-
 // The same three operations in the planar algebra of a planar model (WorldWorkspace::planar):
 // motion (ω_y, v_x, v_z), force (n_y, f_x, f_z), inertia (I_yy about o, h_x, h_z) with the mass
 // apart; each is its 3D namesake restricted to the plane. Scalar chains accumulate into named
@@ -308,7 +307,6 @@ void kinematics(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& q)
     w.plane.I[i] = Vec3<S>(Iyy, cx * mass, cz * mass);
   }
 }
-
 
 /// A unit thrust of thruster th as a planar force about o: (moment n_y, f_x, f_z).
 template <class S>
