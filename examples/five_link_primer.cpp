@@ -1,4 +1,4 @@
-// five_link_primer [OUT_DIR]: the primer on the full five-link biped (five_link_scenario.hpp).
+// five_link_primer [--help] [OUT_DIR]: the primer on the full five-link biped (five_link_scenario.hpp).
 // The shipped HZD gait, designed for good friction, walks onto a low-friction patch (μ 0.7 →
 // 0.3 at t = 1 s) under a knee-flexion bound, a minimum normal force, torque and thrust limits;
 // run unprimed (the same controller, primer off) and primed. Writes
@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "example_cli.hpp"
 #include "five_link_scenario.hpp"
 #include "primer/sim/csv_log.hpp"
 #include "walk_common.hpp"
@@ -43,6 +44,7 @@ Columns columns(const Result& r) {
   for (const auto& n : r.output_names) h.push_back("r_" + n);
   c.u0 = int(h.size()) + 1;
   for (const auto& n : r.input_names) h.push_back("u_" + n);
+  for (const auto& n : r.input_names) h.push_back("u_" + n + "_demand");
   c.F0 = int(h.size()) + 1;
   h.push_back("F_x");
   h.push_back("F_n");
@@ -54,7 +56,9 @@ Columns columns(const Result& r) {
 
 void writeCsv(const fs::path& file, const Result& r) {
   primer::CsvLog log(file.string(), columns(r).header);
-  for (const auto& s : r.samples) log.row(s.t, s.s, s.mu, s.q, s.dq, s.sigma, s.r, s.u, s.F, double(s.recovering), s.c);
+  for (const auto& s : r.samples)
+    log.row(s.t, s.s, s.mu, s.q, s.dq, s.sigma, s.r, s.u, s.u_demand, s.F, double(s.recovering), s.c);
+  log.close();
 }
 
 void writeSteps(const fs::path& file, const Result& r) {
@@ -63,6 +67,7 @@ void writeSteps(const fs::path& file, const Result& r) {
   for (const auto& s : r.steps)
     log.row(double(s.index), s.t_impact, s.period, s.step_length, s.step_length / s.period, s.s_minus, s.impulse,
             s.friction_ratio);
+  log.close();
 }
 
 /// A divisor that brings each constraint to a comparable scale for the plot.
@@ -130,16 +135,16 @@ void plot(const fs::path& out, const Result& primed, const five_link_scenario::C
 }  // namespace
 
 int main(int argc, char** argv) {
+  const fs::path out = example_cli::outputFolder(argc, argv, "five_link_primer",
+                                                 "RABBIT onto a low-friction patch, unprimed and primed");
   try {
-    const fs::path out = argc > 1 ? fs::path(argv[1]) : fs::path("out");
-    fs::create_directories(out);
     five_link_scenario::Config cfg;
     cfg.primer = false;
     const Result unprimed = five_link_scenario::run(cfg);
     cfg.primer = true;
     const Result primed = five_link_scenario::run(cfg);
     for (const auto* r : {&unprimed, &primed})
-      if (r->summary.status != primer::Status::Ok) {
+      if (scenario::ViolationStats::failed(r->summary.status)) {
         std::cerr << "five_link_primer: simulation failed: " << r->summary.message << "\n";
         return 1;
       }
@@ -161,10 +166,16 @@ int main(int argc, char** argv) {
                   r == &primed ? "primed" : "unprimed", r->summary.steps, r->summary.t_final, max_u, max_T, min_Fn,
                   r->summary.max_abs_sigma, r->summary.min_clearance);
     }
+    for (const auto* r : {&unprimed, &primed})
+      if (r->summary.falls)
+        std::printf("%s: fell at t = %.3f s (%s)\n", r == &primed ? "primed" : "unprimed", r->summary.fall_time,
+                    primer::toString(r->summary.status));
     std::printf("five_link_primer: unprimed_violation_fraction=%.4f primed_violation_fraction=%.4f "
-                "primed_max_violation=%.4g primed_recovery_ms=%.0f samples=%ld\n",
+                "primed_max_violation=%.4g primed_recovery_ms=%.0f samples=%ld primed_saturated_fraction=%.4f "
+                "primed_falls=%d unprimed_falls=%d\n",
                 unprimed.summary.violationFraction(), primed.summary.violationFraction(),
-                primed.summary.max_violation, 1e3 * primed.summary.longest_episode, primed.summary.samples);
+                primed.summary.max_violation, 1e3 * primed.summary.longest_episode, primed.summary.samples,
+                primed.summary.saturatedFraction(), primed.summary.falls, unprimed.summary.falls);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "five_link_primer: " << e.what() << "\n";

@@ -50,6 +50,7 @@ struct Config {
   double transition = 0.35;    ///< post-impact transition length (phase s)
   bool primer = true;          ///< run the governor (false: the target gait, unprimed)
   bool window = true;          ///< thruster window on
+  bool relief = true;          ///< primed: the torso thruster relieves the contact (contact_relief.hpp)
   double window_begin = 0.05, window_end = 0.4, window_gain = 15.0;
   double dtheta0_scale = 1.0;  ///< initial θ̇ as a multiple of the fixed point's θ̇⁺
   primer::PrimerParams params = defaultParams();
@@ -73,7 +74,7 @@ struct Config {
 /// One logged control tick.
 struct Sample {
   double t, s;
-  Eigen::VectorXd q, dq, sigma, u, F, c, r;  ///< r: undeformed reference r(s) of the outputs
+  Eigen::VectorXd q, dq, sigma, u, u_demand, F, c, r;  ///< u applied, u_demand the controller's; r: r(s)
   double mu;
   bool recovering;
 };
@@ -134,6 +135,7 @@ inline primer::PrimedController makeController(const primer::Model& m, const pri
   c.window.s_end = cfg.window_end;
   c.window.gain = cfg.window_gain;
   c.window.thrusters = {int(m.actuators.size())};  // the torso thruster (input index 4)
+  if (cfg.relief && cfg.primer && !cfg.forced_sigma) c.relief.thrusters = c.window.thrusters;
   c.window.orbit = OrbitTable::build(m, gait.vc, g, gait.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
   c.governor_override = cfg.governor_override;
   return c;
@@ -161,7 +163,7 @@ inline Result run(const Config& cfg = {}, bool keep_samples = true) {
   Data<double> dk(m);
   scenario::RecordedWalker<BipedWalker> sys{walker, [&](double t, const Eigen::VectorXd& x) {
     const Eigen::VectorXd& cv = walker.constraintValues();
-    sum.add(t, cv.minCoeff(), cfg.control_dt);
+    sum.add(t, cv.minCoeff(), cfg.control_dt, walker.saturated() > 0);
     if (walker.grf()(m.nc() - 1) > 0) ++sum.positive_normal;
     sum.max_abs_sigma = std::max(sum.max_abs_sigma, walker.data().primer.sigma.cwiseAbs().maxCoeff());
     const double s = (gait.vc.phase.dot(x.head(m.nq)) - gait.vc.theta_plus) / gait.vc.dtheta();
@@ -172,7 +174,7 @@ inline Result run(const Config& cfg = {}, bool keep_samples = true) {
     if (!keep_samples) return;
     bezier(gait.vc.alpha, s, r, dr, ddr);
     res.samples.push_back({t, s, x.head(m.nq), x.tail(m.nq), walker.data().primer.sigma, walker.input(),
-                           walker.grf(), cv, r, cfg.friction(t), walker.data().primer.report.recovering});
+                           walker.demand(), walker.grf(), cv, r, cfg.friction(t), walker.data().primer.report.recovering});
   }, {}, {}};
   if (cfg.forced_sigma) {  // an imposed deformation (governor off): σ(s) before each control update
     sys.before_control = [&](double, const Eigen::VectorXd& x) {
@@ -182,7 +184,7 @@ inline Result run(const Config& cfg = {}, bool keep_samples = true) {
     sys.before_reset = [&] { cfg.forced_sigma(0.0, walker.data().primer.sigma); };  // the new step's σ(0)
   }
   const SimResult sr = simulate(sys, x0, 0.0, cfg.t_end, cfg.control_dt);
-  sum.finish();
+  sum.finish(sr.status, walker.fallTime());
   sum.status = sr.status;
   sum.message = sr.message;
   sum.t_final = sr.t;

@@ -18,14 +18,20 @@ namespace scenario {
 struct ViolationStats {
   static constexpr double kTolerance = 1e-6;
   long samples = 0, violating = 0;
+  long saturated = 0;            ///< samples whose input demand the plant clamped
+  int falls = 0;                 ///< 1 when the walk ended in a lift-off or a slip
+  double fall_time = -1;         ///< s, when it did
   double max_violation = 0;      ///< largest −min_i c_i over the samples (0 if none)
   double longest_episode = 0;    ///< s, longest run of consecutive violating samples
   std::vector<double> episodes;  ///< s, length of every episode (the last one closed by finish())
   double violationFraction() const { return samples ? double(violating) / samples : 1.0; }
+  double saturatedFraction() const { return samples ? double(saturated) / samples : 0.0; }
 
-  /// The sample at time t of a run sampled every dt, whose smallest constraint value is cmin.
-  void add(double t, double cmin, double dt) {
+  /// The sample at time t of a run sampled every dt, whose smallest constraint value is cmin and
+  /// whose input was clamped or not.
+  void add(double t, double cmin, double dt, bool clamped = false) {
     ++samples;
+    saturated += clamped;
     end_ = t + dt;
     if (cmin < -kTolerance) {
       ++violating;
@@ -36,8 +42,19 @@ struct ViolationStats {
       close(t);
     }
   }
-  /// Closes an episode still open at the end of the run.
-  void finish() { close(end_); }
+  /// Closes an episode still open at the end of the run; a run that stopped with a lift-off or a
+  /// slip at time t counts as a fall.
+  void finish(primer::Status stop = primer::Status::Ok, double t = -1) {
+    close(end_);
+    if (stop == primer::Status::LiftOff || stop == primer::Status::Slip) {
+      falls = 1;
+      fall_time = t;
+    }
+  }
+  /// The walk ended in a fault other than a fall: the example cannot report on it.
+  static bool failed(primer::Status s) {
+    return s != primer::Status::Ok && s != primer::Status::LiftOff && s != primer::Status::Slip;
+  }
 
  private:
   void close(double t_end) {

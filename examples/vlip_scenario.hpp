@@ -18,17 +18,23 @@ namespace vlip_scenario {
 
 struct Config {
   double t_end = 3.0;          ///< s
-  double patch_start = 0.4;    ///< s, when the low-friction patch begins
+  double patch_start = 0.6;    ///< s, when the low-friction patch begins (mid-stance of step 2)
   double patch_end = 1e9;      ///< s, when it ends
-  double mu_good = 0.7, mu_patch = 0.25;
+  double mu_good = 0.7, mu_patch = 0.2;
   double min_pendulum_deg = 5.0, min_normal_force = 20.0;
   double wn = 40.0;            ///< output PD bandwidth, rad/s (Kp = wn², Kd = 2 wn)
   double control_dt = 1e-3;    ///< 1 kHz control, RK4 at the same step
   double transition = 0.2;     ///< post-touchdown transition length in s (0: none)
-  bool window = true;          ///< thruster window on
-  primer::VlipGaitSpec gait;   ///< LIP target: z = 0.8 m, w = 0.06 m, 1 m/s, 0.4 s steps
+  bool window = false;         ///< thruster window (off: docs/primer.md, "The VLIP under real limits")
+  double window_begin = 0.05, window_end = 0.4, window_gain = 15.0;
+  primer::VlipGaitSpec gait = targetGait();  ///< LIP target: z = 0.8 m, w = 0.06 m, 0.7 m/s, 0.4 s steps
   primer::PrimerParams params = defaultParams();
 
+  static primer::VlipGaitSpec targetGait() {
+    primer::VlipGaitSpec g;
+    g.speed = 0.7;  // the deformations the bounds need fit in 40 N of pitch thrust (docs/primer.md)
+    return g;
+  }
   static primer::PrimerParams defaultParams() {
     primer::PrimerParams p;
     p.horizon = 0.12;
@@ -49,10 +55,11 @@ struct Config {
 /// One logged control tick.
 struct Sample {
   double t;
-  Eigen::VectorXd q, dq, sigma, u, F, c;
+  Eigen::VectorXd q, dq, sigma, u, u_demand, F, c;
   Eigen::Vector3d mass_world;
   double mu, theta_target, L_target;  ///< undeformed reference r(φ)
   bool recovering;
+  primer::PrimerReport report;  ///< the governor's tick
 };
 
 struct Summary : scenario::ViolationStats {
@@ -67,12 +74,16 @@ struct Result {
   std::vector<std::string> constraint_names;
 };
 
-/// The constraint stack of the paper: pendulum angle ≥ 5°, friction cone in x and y, F_n ≥ 20 N.
+/// The constraint stack of the paper, pendulum angle ≥ 5°, friction, F_n ≥ 20 N, with the friction
+/// cone the physics imposes (circular; the paper writes it per axis, a pyramid up to √2 looser)
+/// and the inputs the robot has: the leg force and both thrusters within their URDF limits.
 inline primer::ConstraintStack paperConstraints(const primer::Model& m, const Config& cfg) {
   primer::ConstraintStack cs(m);
   cs.minCoordinate("pendulum", cfg.min_pendulum_deg * M_PI / 180, "pendulum angle")
       .frictionCone(cfg.mu_good)
-      .minNormalForce(cfg.min_normal_force);
+      .minNormalForce(cfg.min_normal_force)
+      .actuatorLimits()
+      .thrustLimits();
   return cs;
 }
 
@@ -88,6 +99,9 @@ inline primer::PrimedController makeController(const primer::Model& m, const pri
   g.control_inputs = {0, 1};  // leg force drives L, the pitch thruster drives θ
   PrimedController c{&m, gait.vc, g, PrimerGovernor(paperConstraints(m, cfg), g, cfg.params), ThrusterWindow{}, primed, cfg.window};
   c.window.thrusters = {2};  // the yaw thruster restores the orbit's φ̇ in the window
+  c.window.s_begin = cfg.window_begin;
+  c.window.s_end = cfg.window_end;
+  c.window.gain = cfg.window_gain;
   c.window.orbit = OrbitTable::build(m, gait.vc, g, gait.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
   c.governor_override = cfg.governor_override;
   return c;
@@ -116,17 +130,17 @@ inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true)
   Summary& sum = res.summary;
   Eigen::VectorXd r(2), dr(2), ddr(2);
   scenario::RecordedWalker<VlipWalker> sys{walker, [&](double t, const Eigen::VectorXd& x) {
-    sum.add(t, walker.constraintValues().minCoeff(), cfg.control_dt);
+    sum.add(t, walker.constraintValues().minCoeff(), cfg.control_dt, walker.saturated() > 0);
     if (!keep_samples) return;
     const double s = (x(m.qn) - gait.vc.theta_plus) / gait.vc.dtheta();
     bezier(gait.vc.alpha, s, r, dr, ddr);
     const Eigen::VectorXd& v = walker.constraintArgument();
     res.samples.push_back({t, x.head(m.nq), x.tail(m.nq), walker.data().primer.sigma, walker.input(),
-                           v.tail(m.nc()), walker.constraintValues(), walker.massWorld(x), cfg.friction(t), r(0),
-                           r(1), walker.data().primer.report.recovering});
+                           walker.demand(), v.tail(m.nc()), walker.constraintValues(), walker.massWorld(x), cfg.friction(t), r(0),
+                           r(1), walker.data().primer.report.recovering, walker.data().primer.report});
   }, {}, {}};
   const SimResult sr = simulate(sys, x0, 0.0, cfg.t_end, cfg.control_dt);
-  sum.finish();
+  sum.finish(sr.status, walker.fallTime());
   sum.status = sr.status;
   sum.message = sr.message;
   sum.steps = walker.steps();

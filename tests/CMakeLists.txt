@@ -87,3 +87,7 @@ target_include_directories(test_scalar_rg PRIVATE ${PROJECT_SOURCE_DIR}/examples
 # committed fuzz seeds (fuzz/corpus/) through both loaders in every build, sanitizers included.
 primer_add_test(test_loader_robustness test_loader_robustness.cpp)
 target_compile_definitions(test_loader_robustness PRIVATE PRIMER_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/fuzz/corpus")
+
+# The primer under real limits: input bounds and saturation, the circular friction cone, the control
+# tick's contract, contact checks, and the governor's parts (P, Γ_i, Δ, taper, rate, repulsion).
+primer_add_test(test_limits test_limits.cpp)

@@ -7,6 +7,8 @@ namespace primer::test {
 
 struct TableUse {
   long ticks = 0, tabulated = 0, evaluations = 0;  ///< evaluations: the table's rigid-body evaluations
+  long outside = 0, tabulated_outside = 0;  ///< ticks outside a post-impact transition (which the
+                                            ///< table cannot hold: those are predicted exactly)
 
   /// The hook; it refers to this counter, which must outlive the run.
   PrimedController::GovernorOverride hook() {
@@ -16,6 +18,10 @@ struct TableUse {
       const Status st = primerUpdate(*c.model, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
       ++ticks;
       tabulated += d.primer.report.tabulated;
+      if (!(d.ctrl.s < d.ctrl.transition_end)) {
+        ++outside;
+        tabulated_outside += d.primer.report.tabulated;
+      }
       evaluations += d.primer.table.nodeEvaluations() - e0;
       return st;
     };

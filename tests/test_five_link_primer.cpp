@@ -41,18 +41,23 @@ TEST_CASE("Five-link scenario: primed stays feasible and walks, unprimed violate
   const Result unprimed = five_link_scenario::run(cfg);
   cfg.primer = true;
   const Result primed = five_link_scenario::run(cfg);
-  REQUIRE(unprimed.summary.status == Status::Ok);
-  REQUIRE(primed.summary.status == Status::Ok);
   const auto& P = primed.summary;
   const auto& U = unprimed.summary;
-  INFO("unprimed " << U.violationFraction() << " primed " << P.violationFraction() << " longest episode "
-                   << P.longest_episode << " s, " << primed.summary.episodes.size() << " episodes, steps " << P.steps);
+  INFO("unprimed " << U.violationFraction() << " (" << U.message << ") primed " << P.violationFraction()
+                   << " longest episode " << P.longest_episode << " s, " << primed.summary.episodes.size()
+                   << " episodes, steps " << P.steps << " (" << P.message << ")");
+  REQUIRE(primed.summary.status == Status::Ok);
 
-  // The scenario is hard: the target gait violates in at least 10 % of the samples, both the
-  // friction cone on the patch and the knee bound.
+  // The scenario is hard: the target gait violates the knee bound in at least 10 % of the samples
+  // and slips on the patch (a fall: the walk ends there).
   CHECK(U.violationFraction() >= 0.10);
-  CHECK(violations(unprimed, "friction x -") > 100);
-  CHECK(violations(unprimed, "right_knee flexion") > 500);
+  CHECK(U.status == Status::Slip);
+  CHECK(U.falls == 1);
+  CHECK(U.fall_time >= cfg.patch_start);
+  CHECK(violations(unprimed, "friction x -") > 0);
+  CHECK(violations(unprimed, "right_knee flexion") > 200);
+  CHECK(P.falls == 0);
+  CHECK(P.saturatedFraction() <= 0.01);
   // Primed: at most 1 % of the samples violate, every violation episode ends within 50 ms.
   CHECK(P.violationFraction() <= 0.01);
   CHECK(P.longest_episode <= 0.050);
@@ -112,8 +117,10 @@ TEST_CASE("Five-link scenario: the zero-dynamics table serves the ticks at a fra
   REQUIRE(primed.summary.status == Status::Ok);
   CHECK(primed.summary.violationFraction() <= 0.01);
   REQUIRE(use.ticks > 5900);
-  INFO("tabulated " << use.tabulated << " of " << use.ticks << " ticks, " << use.evaluationsPerTick() << " evaluations a tick");
-  CHECK(use.tabulated >= 0.99 * use.ticks);
+  INFO("tabulated " << use.tabulated_outside << " of " << use.outside << " ticks outside transitions, "
+                    << use.evaluationsPerTick() << " evaluations a tick");
+  CHECK(use.tabulated_outside >= 0.99 * use.outside);
+  CHECK(use.outside >= 0.5 * use.ticks);
   CHECK(use.evaluationsPerTick() < 3.0);  // the exact prediction: (1 + n_out) × horizon_points = 50
 }
 
@@ -162,6 +169,7 @@ TEST_CASE("Five-link: the thruster window restores the step-to-step return of a 
   // step period and speed settle after two steps.
   Config cfg;
   cfg.t_end = 7.0;
+  cfg.mu_patch = cfg.mu_good;  // good ground throughout: this is about the window, not the patch
   cfg.forced_sigma = [](double s, Eigen::VectorXd& sigma) {
     const double b = std::sin(M_PI * std::clamp(s, 0.0, 1.0));
     sigma.setZero();

@@ -258,18 +258,24 @@ TEST_CASE("Thruster window drives the internal state to the target orbit", "[pri
 }
 
 TEST_CASE("VLIP scenario of the paper: primed satisfies the constraints, unprimed does not", "[primer][vlip]") {
+  // Inputs saturated at the URDF limits and counted as constraints, the circular cone, and a slip
+  // or lift-off ends the run (examples/vlip_scenario.hpp).
   const vlip_scenario::Config cfg;
   const auto unprimed = vlip_scenario::run(false, cfg, false);
   const auto primed = vlip_scenario::run(true, cfg, false);
-  REQUIRE(unprimed.summary.status == Status::Ok);
-  REQUIRE(primed.summary.status == Status::Ok);
-  INFO("unprimed " << unprimed.summary.violationFraction() << " primed " << primed.summary.violationFraction()
-                   << " longest episode " << primed.summary.longest_episode);
+  INFO("unprimed " << unprimed.summary.violationFraction() << " (" << unprimed.summary.message << ") primed "
+                   << primed.summary.violationFraction() << " longest episode " << primed.summary.longest_episode
+                   << " saturated " << primed.summary.saturatedFraction() << " (" << primed.summary.message << ")");
   CHECK(unprimed.summary.violationFraction() >= 0.10);  // the scenario really is hard
+  CHECK(unprimed.summary.falls == 1);                     // the target slips on the patch
+  REQUIRE(primed.summary.status == Status::Ok);
+  CHECK(primed.summary.falls == 0);
   CHECK(primed.summary.violationFraction() <= 0.01);
+  CHECK(primed.summary.saturatedFraction() <= 0.01);
   CHECK(primed.summary.longest_episode <= 0.050);
-  // Walking continues for the whole run: at least one step per 0.45 s.
-  CHECK(primed.summary.steps >= int(cfg.t_end / 0.45));
+  // Walking continues for the whole run: at least one step per 0.6 s (without the thruster window
+  // the deformed gait's steps lengthen from the target's 0.4 s).
+  CHECK(primed.summary.steps >= int(cfg.t_end / 0.6));
   CHECK(primed.summary.samples >= long(cfg.t_end / cfg.control_dt) - 2);
 }
 
@@ -298,7 +304,7 @@ TEST_CASE("Round-robin sensitivities: one column per tick, all after a step boun
     d.primer.sigma = sigma0;
     d.primer.sigma_rate.setZero();
     const Status st = controlTick(c, d, x.head(m.nq), x.tail(m.nq), 1e-3);
-    REQUIRE((st == Status::Ok || st == Status::Infeasible));
+    REQUIRE(!isFault(st));
     return d.primer.dcds;
   };
   auto same = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, int col) {
@@ -335,7 +341,7 @@ TEST_CASE("VLIP scenario with the exact prediction, and with round-robin sensiti
     REQUIRE(primed.summary.status == Status::Ok);
     CHECK(primed.summary.violationFraction() <= 0.01);
     CHECK(primed.summary.longest_episode <= 0.050);
-    CHECK(primed.summary.steps >= int(cfg.t_end / 0.45));
+    CHECK(primed.summary.steps >= int(cfg.t_end / 0.6));
   }
 }
 
@@ -348,7 +354,9 @@ TEST_CASE("VLIP scenario: the zero-dynamics table serves the ticks at a fraction
   REQUIRE(primed.summary.status == Status::Ok);
   CHECK(primed.summary.violationFraction() <= 0.01);
   REQUIRE(use.ticks > 2900);
-  INFO("tabulated " << use.tabulated << " of " << use.ticks << " ticks, " << use.evaluationsPerTick() << " evaluations a tick");
-  CHECK(use.tabulated >= 0.99 * use.ticks);
+  INFO("tabulated " << use.tabulated_outside << " of " << use.outside << " ticks outside transitions, "
+                    << use.evaluationsPerTick() << " evaluations a tick");
+  CHECK(use.tabulated_outside >= 0.99 * use.outside);
+  CHECK(use.outside >= 0.5 * use.ticks);
   CHECK(use.evaluationsPerTick() < 3.0);  // the exact prediction: (1 + n_out) × horizon_points = 30
 }

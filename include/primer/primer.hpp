@@ -3,6 +3,7 @@
 
 // Models and dynamics.
 #include "primer/model/dynamics.hpp"
+#include "primer/model/input_limits.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/model/stance.hpp"
 #include "primer/model/urdf_loader.hpp"
@@ -28,6 +29,7 @@
 
 // Simulation.
 #include "primer/sim/biped_walker.hpp"
+#include "primer/sim/contact.hpp"
 #include "primer/sim/csv_log.hpp"
 #include "primer/sim/hybrid_simulator.hpp"
 #include "primer/sim/rk4.hpp"

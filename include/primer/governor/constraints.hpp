@@ -1,7 +1,8 @@
 #pragma once
 // The constraint stack C_ineq(x, u, F) ≥ 0 (eq 4), evaluated on v = [q; q̇; u; F].
-// Built-in constraints are linear in v (friction cones are split into their two faces), each has
-// a name so logs and plots can say which one is active; users add their own with a gradient.
+// Built-in constraints are linear in v but for the circular friction cone of a spatial contact;
+// each has a name so logs and plots can say which one is active; users add their own with a
+// gradient.
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -27,13 +28,13 @@ struct ConstraintLayout {
 
 /// One scalar constraint c(v) ≥ 0.
 struct Constraint {
-  enum class Kind { Linear, Friction, Custom };
+  enum class Kind { Linear, Friction, FrictionCircle, Custom };
   std::string name;
   Kind kind = Kind::Linear;
   std::vector<std::pair<int, double>> terms;  ///< Linear: c = Σ coeff·v[index] + offset
   double offset = 0;
-  int normal = -1, tangent = -1;  ///< Friction: c = μ F_n + sign·F_t (a face of the cone)
-  double sign = 1;
+  int normal = -1, tangent = -1;  ///< Friction: c = μ F_n + sign·F_t (a face of the cone or pyramid)
+  double sign = 1;                ///< FrictionCircle: c = μ F_n − ‖(F_tangent, F_tangent+1)‖
   /// Custom: returns c(v) and writes ∂c/∂v into grad (size of v).
   std::function<double(const Eigen::VectorXd& v, GradientRef grad)> custom;
 };
@@ -64,7 +65,8 @@ class ConstraintStack {
     }
     return *this;
   }
-  /// |u_act| ≤ effort limit for every joint actuator.
+  /// |u_act| ≤ scale · effort limit for every joint actuator (scale 1: the limits the plant
+  /// saturates at, model/input_limits.hpp).
   ConstraintStack& actuatorLimits(double scale = 1.0) {
     for (std::size_t k = 0; k < model_->actuators.size(); ++k) {
       const auto& a = model_->actuators[k];
@@ -85,8 +87,23 @@ class ConstraintStack {
     }
     return *this;
   }
-  /// Friction cone |F_t| ≤ μ F_n per tangential direction: x (planar) or x and y (spatial).
+  /// The friction cone the physics imposes, ‖F_t‖ ≤ μ F_n: on a planar contact its two faces
+  /// μF_n ± F_x ≥ 0 ("friction x +", "friction x -"), on a spatial one the circular cone
+  /// μF_n − √(F_x² + F_y²) ≥ 0 ("friction cone"; gradient μ e_n at F_t = 0, a subgradient).
   ConstraintStack& frictionCone(double mu) {
+    setFriction(mu);
+    if (layout_.nc < 3) return frictionPyramid(mu);
+    Constraint c;
+    c.name = "friction cone";
+    c.kind = Constraint::Kind::FrictionCircle;
+    c.normal = layout_.F(layout_.nc - 1);
+    c.tangent = layout_.F(0);
+    items_.push_back(c);
+    return *this;
+  }
+  /// The paper's per-axis friction constraints |F_x| ≤ μ F_n, |F_y| ≤ μ F_n (a pyramid, up to √2
+  /// looser than the cone on a spatial contact): two faces per tangential direction.
+  ConstraintStack& frictionPyramid(double mu) {
     setFriction(mu);
     const int nc = layout_.nc, n = layout_.F(nc - 1);
     const char* axes[2] = {"x", "y"};
@@ -175,6 +192,18 @@ class ConstraintStack {
             (*grad)(i, k.tangent) = k.sign;
           }
           break;
+        case Constraint::Kind::FrictionCircle: {
+          const double fx = v(k.tangent), fy = v(k.tangent + 1), ft = std::hypot(fx, fy);
+          c(i) = mu_ * v(k.normal) - ft;
+          if (grad) {
+            (*grad)(i, k.normal) = mu_;
+            if (ft > 0) {
+              (*grad)(i, k.tangent) = -fx / ft;
+              (*grad)(i, k.tangent + 1) = -fy / ft;
+            }
+          }
+          break;
+        }
         case Constraint::Kind::Custom:
           if (grad) c(i) = k.custom(v, grad->row(i));
           else {
@@ -198,6 +227,10 @@ class ConstraintStack {
       }
       case Constraint::Kind::Friction:
         return mu_ * dv(k.normal) + k.sign * dv(k.tangent);
+      case Constraint::Kind::FrictionCircle: {
+        const double fx = v(k.tangent), fy = v(k.tangent + 1), ft = std::hypot(fx, fy);
+        return mu_ * dv(k.normal) - (ft > 0 ? (fx * dv(k.tangent) + fy * dv(k.tangent + 1)) / ft : 0.0);
+      }
       case Constraint::Kind::Custom:
         grad.setZero();
         k.custom(v, grad);

@@ -1,8 +1,11 @@
 #pragma once
-// The full control tick: thruster window, IO-linearising law (eq 7) with the primer ω (eq 6), and the
-// primer update (governor). One immutable PrimedController, one PrimedControllerData per thread.
+// The full control tick: thruster window, IO-linearising law (eq 7) with the primer ω (eq 6), the
+// input saturated at the model's limits, and the primer update (governor). One immutable
+// PrimedController, one PrimedControllerData per thread.
+#include <algorithm>
 #include <functional>
 
+#include "primer/governor/contact_relief.hpp"
 #include "primer/governor/primer_governor.hpp"
 #include "primer/governor/thruster_window.hpp"
 
@@ -30,18 +33,54 @@ struct PrimedController {
   /// Empty (the default): the primer (primerUpdate) runs. The default path never touches it
   /// beyond this emptiness test, so it stays allocation-free.
   GovernorOverride governor_override = {};
+  /// Thrusters that relieve the contact (contact_relief.hpp) against the governor's stack; empty:
+  /// off.
+  ContactRelief relief = {};
 };
 
+/// Throws InputError (or ModelError for the gait) naming what does not fit: the virtual
+/// constraints against the model, the gains and index sets the controller relies on, the
+/// governor's gains against the controller's (the governor's Lyapunov matrix and σ–ω map are
+/// built from them), its constraint stack against the model, the thruster window's inputs.
+/// PrimedControllerData calls it, so the tick itself has nothing left to throw about.
+inline void validate(const PrimedController& c) {
+  if (!c.model) throw InputError("PrimedController: no model");
+  const Model& m = *c.model;
+  c.vc.validate(m);
+  detail::checkControllerShape(m, c.vc, c.gains, c.vc.size(), m.nu());
+  const Deformation& d = c.governor.deformation;
+  if (d.Kp.rows() != c.gains.Kp.rows() || d.Kp.cols() != c.gains.Kp.cols() || d.Kd.rows() != c.gains.Kd.rows() ||
+      d.Kd.cols() != c.gains.Kd.cols() || d.Kp != c.gains.Kp || d.Kd != c.gains.Kd)
+    throw InputError(m.source + ": PrimedController: the governor was built with other gains than the controller's "
+                     "(build it as PrimerGovernor(stack, gains) with the same ControllerGains)");
+  const ConstraintLayout& L = c.governor.constraints.layout();
+  if (L.nq != m.nq || L.nu != m.nu() || L.nc != m.nc())
+    throw InputError(m.source + ": PrimedController: the constraint stack was built for another model");
+  checkWindow(m, c.window, m.nu());
+  const int na = int(m.actuators.size());
+  for (int k : c.relief.thrusters)
+    if (k < na || k >= m.nu())
+      throw InputError(m.source + ": contact relief: input " + std::to_string(k) + " is not a thruster");
+}
+
 struct PrimedControllerData {
-  HzdData ctrl;       ///< controller workspace (outputs, decoupling matrix, u)
+  HzdData ctrl;       ///< controller workspace (outputs, decoupling matrix; ctrl.u the law's demand)
   HzdData thrust_ws;  ///< thruster-window scratch
   PrimerData primer;
   Eigen::VectorXd u_free, omega;
+  Eigen::VectorXd u;  ///< the tick's command: ctrl.u saturated at the model's limits
+  int saturated = 0;  ///< inputs the last good tick clamped
+  long saturated_ticks = 0;  ///< good ticks with at least one input clamped, since construction
+  WindowState window = WindowState::Off;  ///< what the thruster window did in the last tick
+  ReliefState relief = ReliefState::Off;  ///< what the contact relief did in the last tick
+  ReliefData relief_data;
   Status status = Status::Ok;
 
   explicit PrimedControllerData(const PrimedController& c)
-      : ctrl(*c.model, c.vc.size()), thrust_ws(*c.model, c.vc.size()), primer(*c.model, c.vc, c.governor, tablePhases(c)),
-        u_free(Eigen::VectorXd::Zero(c.model->nu())), omega(Eigen::VectorXd::Zero(c.vc.size())) {}
+      : ctrl((validate(c), *c.model), c.vc.size()), thrust_ws(*c.model, c.vc.size()),
+        primer(*c.model, c.vc, c.governor, tablePhases(c)), u_free(Eigen::VectorXd::Zero(c.model->nu())),
+        omega(Eigen::VectorXd::Zero(c.vc.size())), u(Eigen::VectorXd::Zero(c.model->nu())),
+        relief_data(*c.model, c.vc.size(), c.governor.constraints.size()) {}
 
   /// The zero-dynamics table's nodes: spaced along the window's target orbit when it has one
   /// (OrbitTable::tablePhases: dense where θ̇ is slow), else uniform in s.
@@ -52,35 +91,57 @@ struct PrimedControllerData {
   }
 };
 
-/// One control tick at the measured stance state: writes the input into d.ctrl.u and advances the
-/// primer by dt. Never allocates for the built-in constraints; failures come back as a Status
-/// (the input is then the last valid one and the primer holds its value), and d.primer.report
-/// holds the status and the phase θ where it happened (docs/reliability.md).
+/// One control tick at the measured stance state: writes the command into d.u (the law's demand
+/// d.ctrl.u saturated at the model's limits, d.saturated entries clamped) and advances the primer by
+/// dt. Never throws, never aborts and never allocates for the built-in constraints: a state of the
+/// wrong size or dt <= 0 returns InvalidArgument, a NaN/Inf NonFiniteInput, a numerical failure its
+/// Status. On a fault (isFault) d.u and d.primer.sigma keep their last valid values; on
+/// Infeasible and Unreachable d.u is this tick's, finite and inside the limits, and σ has moved
+/// along the navigation field. d.primer.report holds the status and the phase θ where it happened
+/// (docs/reliability.md).
 template <class D1, class D2>
 Status controlTick(const PrimedController& c, PrimedControllerData& d, const Eigen::MatrixBase<D1>& q,
                    const Eigen::MatrixBase<D2>& dq, double dt) {
   const Model& m = *c.model;
-  if (!detail::allFinite(q) || !detail::allFinite(dq) || !std::isfinite(dt)) return d.status = Status::NonFiniteInput;
-  Status st = Status::Ok;
-  const double th = c.vc.phase.dot(q);
-  // A fault at the measured state (window, controller) is this tick's report, at this state's θ.
-  auto fault = [&](Status s) {
+  // A fault at the measured state (arguments, window, controller) is this tick's report.
+  auto fault = [&](Status s, double th) {
     d.primer.report = PrimerReport{};
     d.primer.report.status = s;
     d.primer.report.phase_at_fault = th;
     return d.status = s;
   };
-  if (c.window_enabled) {
-    const double thd = c.vc.phase.dot(dq);
-    st = windowThrust(m, c.vc, c.gains, c.window, d.thrust_ws, th, thd, d.primer.sigma, d.u_free);
-    if (st != Status::Ok) return fault(st);
+  if (q.size() != m.nq || dq.size() != m.nq) return fault(Status::InvalidArgument, 0.0);
+  if (!detail::allFinite(q) || !detail::allFinite(dq) || !std::isfinite(dt)) return fault(Status::NonFiniteInput, 0.0);
+  const double th = c.vc.phase.dot(q);
+  if (!(dt > 0)) return fault(Status::InvalidArgument, th);
+  try {  // validate() at construction leaves nothing to throw; a controller changed since is reported
+    Status st = Status::Ok;
+    if (c.window_enabled) {
+      const double thd = c.vc.phase.dot(dq);
+      detail::copyTransition(d.ctrl, d.thrust_ws);
+      st = windowThrust(m, c.vc, c.gains, c.window, d.thrust_ws, th, thd, d.primer.sigma, d.u_free, &d.window);
+      if (st != Status::Ok) return fault(st, th);
+    }
+    for (int k : c.relief.thrusters)  // the relief starts from the window's thrust, or none
+      if (std::find(c.window.thrusters.begin(), c.window.thrusters.end(), k) == c.window.thrusters.end() ||
+          !c.window_enabled)
+        d.u_free(k) = 0.0;
+    d.omega.noalias() = c.governor.deformation.omega_of_sigma * d.primer.sigma;  // eq 11 inverted
+    st = ioLinearizingControl(m, c.vc, c.gains, d.ctrl, q, dq, d.omega, d.u_free);
+    if (st != Status::Ok) return fault(st, th);
+    d.relief = contactRelief(m, c.gains, c.governor.constraints, c.relief, d.ctrl, d.relief_data, d.u_free, q, dq);
+    if (c.primer_enabled) {
+      st = c.governor_override ? c.governor_override(c, d, q, dq, dt)
+                               : primerUpdate(m, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
+      if (isFault(st)) return d.status = st;
+    }
+    d.u = d.ctrl.u;
+    d.saturated = saturate(m, d.u);
+    d.saturated_ticks += d.saturated > 0;
+    return d.status = st;
+  } catch (const std::exception&) {
+    return fault(Status::InvalidArgument, th);
   }
-  d.omega.noalias() = c.governor.deformation.omega_of_sigma * d.primer.sigma;  // eq 11 inverted
-  st = ioLinearizingControl(m, c.vc, c.gains, d.ctrl, q, dq, d.omega, d.u_free);
-  if (st != Status::Ok) return fault(st);
-  if (!c.primer_enabled) return d.status = Status::Ok;
-  return d.status = c.governor_override ? c.governor_override(c, d, q, dq, dt)
-                                        : primerUpdate(m, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
 }
 
 }  // namespace primer

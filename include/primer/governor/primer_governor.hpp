@@ -6,8 +6,9 @@
 //   σ̇ = σ̇_max · ρ / ‖ρ‖                        (a steady-state violation is predicted: recover)
 //
 // - Prediction: the internal state (θ, θ̇) is propagated along the restriction dynamics (eq 9) on
-//   Γ_σ over a short horizon; the constraints are evaluated on those steady-state points
-//   (inputs and GRF are algebraic there), transients ignored, as in Section 4 of the paper.
+//   Γ_σ (with the post-impact transition c(s) while the controller tracks it) over a short
+//   horizon; the constraints are evaluated on those steady-state points (inputs and GRF are
+//   algebraic there), transients ignored, as in Section 4 of the paper.
 // - Dynamic safety margin Δ = clamp(κ (1 − V / min_i Γ_i), 0, 1): V = z̃ᵀ P z̃ is a Lyapunov function of the
 //   output-error dynamics z̃ = (y − σ, ẏ), ż̃ = A z̃, A = [[0, I], [−K_p, −K_d]]; Γ_i the largest
 //   level set inside state constraint i linearised at the current steady state.
@@ -16,11 +17,18 @@
 // - The "extra condition" for convergence to Γ_σ with time-varying σ is the rate bound σ̇_max: the
 //   outputs follow σ through the stable filter K_p/(s² + K_d s + K_p), so the tracking error stays
 //   below ‖K_d K_p⁻¹‖ σ̇_max (scalar gains: k_d/k_p · σ̇_max) once transients decay (tested).
+// - Input-aware acceleration bound: through the same filter the output accelerations stay below
+//   sup ‖σ̈‖ (its impulse response is positive with unit gain), so the input a moving σ adds to the
+//   steady state is at most |(L_gL_fh)⁻¹| σ̈; σ̈ is bounded so that this fits in the margin the
+//   steady-state inputs leave to the model's limits, σ̇ so that it can reverse within the
+//   prediction horizon (a violation seen at its end is still met) and brake in time for the
+//   impact taper.
 #include <limits>
 
 #include "primer/governor/constraints.hpp"
 #include "primer/governor/deformation.hpp"
 #include "primer/hzd/zero_dynamics_table.hpp"
+#include "primer/model/input_limits.hpp"
 
 namespace primer {
 
@@ -39,6 +47,8 @@ struct PrimerParams {
   double max_offset = 0.5;  ///< box bound on each |σ_i|
   double max_accel = std::numeric_limits<double>::infinity();  ///< bound on ‖σ̈‖: limits the
       ///< output accelerations (and so the inputs) a moving deformation demands
+  bool input_aware = true;  ///< also bound ‖σ̈‖ by the steady-state inputs' margin to the model's
+      ///< limits (inputAccelBound), and brake σ̇ in time for the impact taper
   double impact_taper = 0.1;  ///< phase interval before the impact over which σ̇_max tapers to 0:
       ///< the deformed manifold is impact-invariant only if σ does not move through the impact
   int sensitivity_outputs = 0;  ///< outputs whose sensitivity columns ∂c/∂σ_j are re-differentiated
@@ -101,8 +111,11 @@ struct PrimerGovernor {
 struct PrimerReport {
   Status status = Status::Ok;
   bool recovering = false;  ///< a steady-state violation was predicted
+  int violations = 0;       ///< constraints whose predicted minimum is below zero
+  int unreachable = -1;     ///< a violated constraint σ cannot move (Status::Unreachable), or −1
   int critical = -1;        ///< constraint with the smallest normalised margin
   double margin = std::numeric_limits<double>::infinity();  ///< its margin in σ units
+  double accel_bound = std::numeric_limits<double>::infinity();  ///< the ‖σ̈‖ bound of this tick
   double dsm = 0;           ///< Δ
   double lyapunov = 0;      ///< V
   double phase_at_fault = 0;  ///< θ where a fault was found: the prediction point, or for lost
@@ -127,7 +140,7 @@ struct PrimerData {
   Eigen::VectorXd v0;          ///< v at the current internal state
   Eigen::MatrixXd dcds;        ///< ∂c_i/∂σ at those points (rows)
   Eigen::MatrixXd grad_v;      ///< ∂c/∂v at the current point
-  Eigen::VectorXd c0, sig_tmp, rho, z, Pz, gz, Pgz, tmp_n;
+  Eigen::VectorXd c0, sig_tmp, rho, z, Pz, gz, Pgz, tmp_n, unit, gain_col;
   // Tabulated prediction (table_nodes > 0): each point's state, stencil, coefficients, v and
   // tangents (rows 3j … 3j + 2: ∂θ, ∂θ̇, ∂θ̈ by σ_j), for the tangent-linear sensitivities.
   std::vector<TabulatedPoint> path;
@@ -155,7 +168,7 @@ struct PrimerData {
         dcds(gov.constraints.size(), vc.size()),
         grad_v(gov.constraints.size(), gov.constraints.layout().size()), c0(gov.constraints.size()),
         sig_tmp(vc.size()), rho(vc.size()), z(2 * vc.size()), Pz(2 * vc.size()), gz(2 * vc.size()),
-        Pgz(2 * vc.size()), tmp_n(vc.size()), tan_a(vc.size()), tan_b(vc.size()),
+        Pgz(2 * vc.size()), tmp_n(vc.size()), unit(vc.size()), gain_col(vc.size()), tan_a(vc.size()), tan_b(vc.size()),
         dv(gov.constraints.layout().size()), grad_row(gov.constraints.layout().size()),
         rows_needed(std::size_t(std::max(1, gov.params.horizon_points)), 0),
         table(m, vc.size(),
@@ -248,6 +261,12 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
   const int points = max_points < 0 ? P.horizon_points : std::min(max_points, P.horizon_points);
   const double h = P.horizon / std::max(1, P.horizon_points - 1);
   const double dir = vc.dtheta() > 0 ? 1.0 : -1.0;
+  // The post-impact transition in pd.hzd (predictTick) belongs to this step only.
+  struct RestoreTransition {
+    HzdData& ws;
+    double end;
+    ~RestoreTransition() { ws.transition_end = end; }
+  } restore{pd.hzd, pd.hzd.transition_end};
   ManifoldPoint mp;
   double prev_alpha = 0, prev_th = th;  // prev_alpha = 0: no previous point on this step
   int k = 0;
@@ -280,7 +299,10 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
     th += thd * h;
     const StepChange step = nextStep(vc, P, dir, th, thd);
     if (step == kEnd) return k + 1;
-    if (step == kNextStep) prev_alpha = 0;  // a new step: α of the old one is not comparable
+    if (step == kNextStep) {
+      prev_alpha = 0;  // a new step: α of the old one is not comparable
+      pd.hzd.transition_end = -1;
+    }
   }
   return k;
 }
@@ -465,14 +487,19 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
 
 namespace detail {
 /// Steps 1-2 of a tick: predictMinima on the zero-dynamics table when it is enabled
-/// (PrimerParams::table_nodes > 0) and can serve the tick, else on the exact prediction from the
-/// start. Sets pd.report.tabulated; returns 0 or −1 on a fault (in the report).
+/// (PrimerParams::table_nodes > 0) and can serve the tick, else (also during a post-impact
+/// transition) on the exact prediction from the start. Sets pd.report.tabulated; returns 0 or −1
+/// on a fault (in the report).
 template <class D1>
 int predictTick(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, const PrimerGovernor& gov,
                 PrimerData& pd, const HzdData& ctrl, const Eigen::MatrixBase<D1>& u_free, bool all_columns,
                 int columns) {
+  // The controller tracks r(s) + c(s) + σ during a post-impact transition: so does the prediction.
+  // The table holds Γ_σ only, so those ticks are predicted exactly.
+  copyTransition(ctrl, pd.hzd);
+  const bool transition = ctrl.s < ctrl.transition_end;
   int pr = kTableMiss;
-  if (gov.params.table_nodes > 0 && pd.table.begin(m, vc, g, pd.sigma))
+  if (gov.params.table_nodes > 0 && !transition && pd.table.begin(m, vc, g, pd.sigma))
     pr = predictMinima(m, vc, g, gov, pd, ctrl, u_free, true, all_columns, columns);
   pd.report.tabulated = pr != kTableMiss;
   if (!pd.report.tabulated) pr = predictMinima(m, vc, g, gov, pd, ctrl, u_free, false, all_columns, columns);
@@ -481,7 +508,8 @@ int predictTick(const Model& m, const VirtualConstraints& vc, const ControllerGa
 
 /// Step 3 of a tick: the navigation field pd.rho at pd.sigma, attraction to σ_r = 0 plus
 /// repulsion from each predicted boundary within the influence margin ζ (after predictTick).
-/// Sets pd.report.margin and .critical; returns whether a violation is predicted (cmin_i < 0).
+/// Sets pd.report.margin, .critical, .violations and .unreachable (a predicted violation of a
+/// constraint σ cannot influence); returns whether a violation is predicted (cmin_i < 0).
 inline bool navigationField(const PrimerGovernor& gov, PrimerData& pd) {
   const PrimerParams& P = gov.params;
   PrimerReport& rep = pd.report;
@@ -489,14 +517,20 @@ inline bool navigationField(const PrimerGovernor& gov, PrimerData& pd) {
   bool violated = false;
   for (int i = 0; i < gov.constraints.size(); ++i) {
     const double gn = pd.dcds.row(i).norm();
-    if (!(gn > 1e-9)) continue;  // σ cannot influence this constraint
+    if (pd.cmin(i) < 0) {
+      violated = true;
+      ++rep.violations;
+    }
+    if (!(gn > 1e-9)) {  // σ cannot influence this constraint
+      if (pd.cmin(i) < 0 && rep.unreachable < 0) rep.unreachable = i;
+      continue;
+    }
     const double ct = pd.cmin(i) / gn;  // distance to the boundary in σ units
     if (ct < rep.margin) {
       rep.margin = ct;
       rep.critical = i;
     }
     if (ct < P.zeta) pd.rho += ((P.zeta - ct) / (P.zeta - P.delta)) * (pd.dcds.row(i).transpose() / gn);
-    if (pd.cmin(i) < 0) violated = true;
   }
   return violated;
 }
@@ -542,11 +576,46 @@ inline double taperedRate(const VirtualConstraints& vc, const PrimerParams& P, d
   return P.impact_taper > 0 ? P.max_rate * std::clamp((1.0 - s_now) / P.impact_taper, 0.0, 1.0) : P.max_rate;
 }
 
-/// The new rate σ̇ may differ from the last tick's pd.sigma_rate by at most max_accel·dt (in
-/// place; pd.sig_tmp as scratch).
-inline void limitAcceleration(const PrimerParams& P, PrimerData& pd, Eigen::VectorXd& rate, double dt) {
+/// The largest ‖σ̈‖ whose input demand fits the model's limits: output accelerations stay below
+/// ‖σ̈‖ (the outputs follow σ through K_p/(s² + K_d s + K_p)), control input j then moves by at most
+/// Σ_i |M_ji| ‖σ̈‖ from its steady-state value u_j (pd.v0), M = (L_gL_fh)⁻¹ at the measured state,
+/// and its margin to the nearer limit is min(u_max − u_j, u_j − u_min). 0 when a steady-state
+/// input is at or beyond its limit; ∞ without control inputs.
+inline double inputAccelBound(const Model& m, const ControllerGains& g, PrimerData& pd, const HzdData& ctrl,
+                              const ConstraintLayout& L) {
+  const int n = int(g.control_inputs.size());
+  double bound = std::numeric_limits<double>::infinity();
+  pd.gain_col.setZero();  // Σ_i |M_ji| for each control input j
+  for (int i = 0; i < n; ++i) {
+    pd.unit.setZero();
+    pd.unit(i) = 1.0;
+    pd.tmp_n = ctrl.LgLfh_lu.solve(pd.unit);  // column i of M
+    pd.gain_col += pd.tmp_n.cwiseAbs();
+  }
+  for (int j = 0; j < n; ++j) {
+    const int k = g.control_inputs[std::size_t(j)];
+    const double u = pd.v0(L.u(k)), margin = std::min(inputUpper(m, k) - u, u - inputLower(m, k));
+    if (!(margin > 0)) return 0.0;
+    if (pd.gain_col(j) > 0) bound = std::min(bound, margin / pd.gain_col(j));
+  }
+  return bound;
+}
+
+/// The rate from which σ̇ can still brake to zero at acceleration `accel` before the impact
+/// (‖σ̇‖ ≤ √(2 accel τ), τ the time to θ⁻ at the current θ̇): with the taper, σ stops moving by
+/// the impact also when its acceleration is bounded. ∞ when θ̇ does not advance the phase.
+inline double brakingRate(const VirtualConstraints& vc, double theta, double dtheta, double accel) {
+  const double ds = dtheta / vc.dtheta();  // ṡ
+  if (!(ds > 0) || !std::isfinite(accel)) return std::numeric_limits<double>::infinity();
+  const double tau = std::max(0.0, 1.0 - (theta - vc.theta_plus) / vc.dtheta()) / ds;
+  return std::sqrt(2.0 * accel * tau);
+}
+
+/// The new rate σ̇ may differ from the last tick's pd.sigma_rate by at most accel·dt (in place;
+/// pd.sig_tmp as scratch).
+inline void limitAcceleration(double accel, PrimerData& pd, Eigen::VectorXd& rate, double dt) {
   pd.sig_tmp = rate - pd.sigma_rate;
-  const double jump = pd.sig_tmp.norm(), allowed = P.max_accel * dt;
+  const double jump = pd.sig_tmp.norm(), allowed = accel * dt;
   if (jump > allowed) rate = pd.sigma_rate + (allowed / jump) * pd.sig_tmp;
 }
 }  // namespace detail
@@ -568,8 +637,8 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
   pd.last_theta = ctrl.theta;
   const bool all_columns = P.sensitivity_outputs <= 0 || P.sensitivity_outputs >= n || !pd.dcds_valid;
   pd.dcds_valid = false;  // until this tick completes
-  if (!std::isfinite(dt)) {
-    rep.status = Status::NonFiniteInput;
+  if (!std::isfinite(dt) || !(dt > 0)) {
+    rep.status = std::isfinite(dt) ? Status::InvalidArgument : Status::NonFiniteInput;
     rep.phase_at_fault = ctrl.theta;
     return rep.status;
   }
@@ -587,14 +656,21 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
       if (pd.cmin(i) < 0 && pd.dcds.row(i).dot(pd.rho) <= 0) conflict = true;
   // 4. Dynamic safety margin from the Lyapunov level sets of the output error.
   rep.dsm = detail::dynamicSafetyMargin(m, vc, gov, pd, ctrl);
-  // 5. Update σ (explicit Euler at the control rate), the rate tapering to zero at the impact.
+  // 5. Update σ (explicit Euler at the control rate), the rate tapering to zero at the impact and
+  //    its change bounded by the inputs' margin.
   const double rn = pd.rho.norm();
-  const double rate = detail::taperedRate(vc, P, ctrl.theta);
+  rep.accel_bound = P.input_aware ? std::min(P.max_accel, detail::inputAccelBound(m, g, pd, ctrl, gov.constraints.layout()))
+                                  : P.max_accel;
+  double rate = detail::taperedRate(vc, P, ctrl.theta);
+  if (P.input_aware)  // a rate it can reverse within the horizon, and stop from before the impact
+    rate = std::min({rate, 0.5 * rep.accel_bound * P.horizon,
+                     detail::brakingRate(vc, ctrl.theta, ctrl.dtheta, rep.accel_bound)});
   rep.recovering = violated;
-  if (violated && rn > 1e-12) pd.tmp_n = (rate / rn) * pd.rho;
+  const bool stalled = violated && !(rn > 1e-12);  // the field vanishes at a predicted violation
+  if (violated && !stalled) pd.tmp_n = (rate / rn) * pd.rho;
   else if (violated) pd.tmp_n.setZero();
   else pd.tmp_n = (rate * rep.dsm / std::max(1.0, rn)) * pd.rho;
-  detail::limitAcceleration(P, pd, pd.tmp_n, dt);
+  detail::limitAcceleration(rep.accel_bound, pd, pd.tmp_n, dt);
   if (!violated && rep.margin > P.zeta && dist <= rate * dt) {
     pd.sigma.setZero();  // attraction alone acts and reaches the target within this tick
     pd.sigma_rate.setZero();
@@ -603,7 +679,7 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
     pd.sigma_rate = pd.tmp_n;
   }
   pd.sigma = pd.sigma.cwiseMax(-P.max_offset).cwiseMin(P.max_offset);
-  rep.status = conflict ? Status::Infeasible : Status::Ok;
+  rep.status = rep.unreachable >= 0 ? Status::Unreachable : conflict || stalled ? Status::Infeasible : Status::Ok;
   pd.dcds_valid = true;
   return rep.status;
 }

@@ -89,6 +89,24 @@ struct OrbitTable {
   }
 };
 
+/// What the window did in a tick.
+enum class WindowState {
+  Off,        ///< outside the window (or no window thrusters): thrust off
+  Acting,     ///< the window thrust drives (θ, θ̇) to the target orbit
+  Saturated,  ///< acting, with at least one thruster clamped at its limit
+  CannotAct,  ///< inside the window, but the thrusters have no effect on θ here (B* B_T ≈ 0)
+};
+
+inline const char* toString(WindowState s) {
+  switch (s) {
+    case WindowState::Off: return "off";
+    case WindowState::Acting: return "acting";
+    case WindowState::Saturated: return "saturated";
+    case WindowState::CannotAct: return "cannot act (the thrusters do not move the phase here)";
+  }
+  return "unknown";
+}
+
 struct ThrusterWindow {
   double s_begin = 0.05, s_end = 0.4;  ///< window in the normalised phase s
   double gain = 15.0;                  ///< k, 1/s
@@ -96,18 +114,31 @@ struct ThrusterWindow {
   OrbitTable orbit;
 };
 
-/// Thrust for the window (written into the thruster entries of u_free, others untouched).
-/// Outside the window the thrusters are off. Returns the status of the manifold evaluation, or
-/// NonFiniteInput for a NaN/Inf state, gain or thrust limit (u_free is then left with the thrust off).
-/// Throws InputError when a window input is not a thruster or the orbit table was never built.
+/// Throws InputError when a window input is not a thruster of m, u_free does not have nu
+/// entries, or the orbit table was never built while the window has thrusters.
+inline void checkWindow(const Model& m, const ThrusterWindow& w, Eigen::Index u_free_size) {
+  const int na = int(m.actuators.size());
+  for (int k : w.thrusters)
+    if (k < na || k >= m.nu() || u_free_size != m.nu())
+      throw InputError(m.source + ": thruster window: input " + std::to_string(k) + " is not a thruster");
+  if (!w.thrusters.empty() && w.orbit.xi.size() < 2)
+    throw InputError(m.source + ": thruster window: the target orbit table is empty (build it with OrbitTable::build)");
+}
+
+/// Thrust for the window (written into the thruster entries of u_free, others untouched) and what
+/// the window did (*state_out, if given). Outside the window the thrusters are off. Returns the status of the
+/// manifold evaluation, or NonFiniteInput for a NaN/Inf state, gain or thrust limit (u_free is
+/// then left with the thrust off). Throws InputError for a window checkWindow refuses (the control
+/// tick checks it once, when its data is built).
 template <class D>
 Status windowThrust(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                     const ThrusterWindow& w, HzdData& ws, double theta, double dtheta,
-                    const Eigen::MatrixBase<D>& sigma, Eigen::VectorXd& u_free) {
+                    const Eigen::MatrixBase<D>& sigma, Eigen::VectorXd& u_free, WindowState* state_out = nullptr) {
+  checkWindow(m, w, u_free.size());
   const int na = int(m.actuators.size());
-  for (int k : w.thrusters)
-    if (k < na || k >= m.nu() || u_free.size() != m.nu())
-      throw InputError(m.source + ": thruster window: input " + std::to_string(k) + " is not a thruster");
+  WindowState dummy;
+  WindowState& state = state_out ? *state_out : dummy;
+  state = WindowState::Off;
   for (int k : w.thrusters) u_free(k) = 0.0;
   if (!std::isfinite(theta) || !std::isfinite(dtheta)) return Status::NonFiniteInput;
   const double s = (theta - vc.theta_plus) / vc.dtheta();
@@ -133,12 +164,18 @@ Status windowThrust(const Model& m, const VirtualConstraints& vc, const Controll
     const double b = bT(k);
     bb += b * b;
   }
-  if (!(bb > 1e-12)) return Status::Ok;  // the thrusters cannot act on θ here
+  if (!(bb > 1e-12)) {  // the thrusters cannot act on θ here
+    state = WindowState::CannotAct;
+    return Status::Ok;
+  }
   if (!std::isfinite(need) || !std::isfinite(w.gain)) return Status::NonFiniteInput;
+  state = WindowState::Acting;
   for (int k : w.thrusters) {
     const double b = bT(k);
     const Thruster& t = m.thrusters[k - na];
-    u_free(k) = std::clamp(need * b / bb, t.reversible ? -t.max_thrust : 0.0, t.max_thrust);
+    const double want = need * b / bb;
+    u_free(k) = std::clamp(want, t.reversible ? -t.max_thrust : 0.0, t.max_thrust);
+    if (u_free(k) != want) state = WindowState::Saturated;
   }
   return Status::Ok;
 }

@@ -100,6 +100,26 @@ struct HzdData {
   }
 };
 
+namespace detail {
+/// Adds the post-impact transition c(s) and its s-derivatives to ws.r, ws.dr, ws.ddr at ws.s
+/// while it is active (s < transition_end): the reference the controller tracks is r + c.
+inline void addTransition(HzdData& ws) {
+  if (!(ws.s < ws.transition_end)) return;
+  const double x = std::max(0.0, ws.s - ws.transition_begin);
+  const auto& c = ws.transition;
+  ws.r += c.col(0) + x * (c.col(1) + x * (c.col(2) + x * c.col(3)));
+  ws.dr += c.col(1) + x * (2 * c.col(2) + 3 * x * c.col(3));
+  ws.ddr += 2 * c.col(2) + 6 * x * c.col(3);
+}
+
+/// Copies the post-impact transition of `from` into `to` (no allocation: both sized for n_out).
+inline void copyTransition(const HzdData& from, HzdData& to) {
+  to.transition = from.transition;
+  to.transition_begin = from.transition_begin;
+  to.transition_end = from.transition_end;
+}
+}  // namespace detail
+
 /// Outputs y, ẏ and ∂h/∂q for state (q, dq) into ws (eq 3).
 template <class D1, class D2>
 void evaluateOutputs(const VirtualConstraints& vc, HzdData& ws, const Eigen::MatrixBase<D1>& q,
@@ -109,13 +129,7 @@ void evaluateOutputs(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
   ws.dtheta = vc.phase.dot(dq);
   ws.s = (ws.theta - vc.theta_plus) / Dth;
   bezier(vc.alpha, ws.s, ws.r, ws.dr, ws.ddr);
-  if (ws.s < ws.transition_end) {
-    const double x = std::max(0.0, ws.s - ws.transition_begin);
-    const auto& c = ws.transition;
-    ws.r += c.col(0) + x * (c.col(1) + x * (c.col(2) + x * c.col(3)));
-    ws.dr += c.col(1) + x * (2 * c.col(2) + 3 * x * c.col(3));
-    ws.ddr += 2 * c.col(2) + 6 * x * c.col(3);
-  }
+  detail::addTransition(ws);
   const int n = vc.size();
   ws.Jy.noalias() = -(ws.dr / Dth) * vc.phase.transpose();
   for (int i = 0; i < n; ++i) {

@@ -3,7 +3,8 @@
 //
 //   state   x = [q; q̇] (size 2 nq) in stance, p_1 held fixed (its rows have q̈ = 0);
 //   flow    q̈ = qdd0 + qdd_u u (stance dynamics, eq 1 with p̈_1 = 0), u from the IO-linearising
-//           controller (ioLinearizingControl, virtual_constraints.hpp) with the primer input ω;
+//           controller (ioLinearizingControl, virtual_constraints.hpp) with the primer input ω,
+//           saturated at the model's limits;
 //   guard   swing-foot height above the ground, armed only past phase s > arm_phase and while the
 //           swing foot moves down (so lift-off and mid-step scuffing do not trigger it);
 //   reset   rigid impact (impactMap) followed by leg relabelling (relabel), impact.hpp.
@@ -16,6 +17,7 @@
 
 #include "primer/hzd/impact.hpp"
 #include "primer/hzd/zero_dynamics.hpp"
+#include "primer/model/input_limits.hpp"
 
 namespace primer {
 
@@ -123,7 +125,7 @@ class WalkingBiped {
                const Relabeling& rl)
       : omega(Eigen::VectorXd::Zero(vc.size())), u_free(Eigen::VectorXd::Zero(m.nu())),
         m_(m), vc_(vc), g_(g), rl_(rl), ws_(m, vc.size()), dg_(m), di_(m), u_(Eigen::VectorXd::Zero(m.nu())),
-        F_(Eigen::VectorXd::Zero(m.nc())), y_(Eigen::VectorXd::Zero(vc.size())) {
+        F_(Eigen::VectorXd::Zero(m.nc())), y_(Eigen::VectorXd::Zero(vc.size())), u_flow_(Eigen::VectorXd::Zero(m.nu())) {
     vc.validate(m);
   }
 
@@ -152,7 +154,9 @@ class WalkingBiped {
     }
     dx.head(n) = x.tail(n);
     dx.tail(n) = ws_.model.qdd0;
-    dx.tail(n).noalias() += ws_.model.qdd_u * ws_.u;
+    u_flow_ = ws_.u;
+    saturate(m_, u_flow_);  // the motors and thrusters apply at most their limits
+    dx.tail(n).noalias() += ws_.model.qdd_u * u_flow_;
   }
 
   /// Swing-foot height while armed (s > arm_phase and the foot moving down), else +1.
@@ -182,6 +186,7 @@ class WalkingBiped {
       return;
     }
     u_ = ws_.u;
+    saturate(m_, u_);
     F_ = ws_.model.F0;
     F_.noalias() += ws_.model.Lambda * u_;
     y_ = ws_.y;
@@ -224,7 +229,7 @@ class WalkingBiped {
   Relabeling rl_;
   HzdData ws_;
   Data<double> dg_, di_;
-  Eigen::VectorXd u_, F_, y_;
+  Eigen::VectorXd u_, F_, y_, u_flow_;
   double s_ = 0;
   double t_step_start_ = 0;
   std::vector<StepRecord> steps_;

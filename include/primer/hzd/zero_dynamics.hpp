@@ -24,12 +24,15 @@ struct ManifoldPoint {
 
 /// Configuration and velocity on the manifold Γ_σ at (θ, θ̇) into ws.q, ws.dq, ws.nu, ws.dnu.
 /// p_1 is taken from ws.q (set it to the stance foot position; dynamics do not depend on it).
+/// While ws holds an active post-impact transition c(s) (beginTransition, copyTransition), the
+/// manifold is the one the controller tracks then, q_out = r(s) + c(s) + σ.
 template <class D1>
 void manifoldState(const Model& m, const VirtualConstraints& vc, HzdData& ws, double theta,
                    double dtheta, const Eigen::MatrixBase<D1>& sigma) {
   const double Dth = vc.dtheta();
   ws.s = (theta - vc.theta_plus) / Dth;
   bezier(vc.alpha, ws.s, ws.r, ws.dr, ws.ddr);
+  detail::addTransition(ws);
   const int n = vc.size();
   const double cn = vc.phase(m.qn);
   double rest = theta, nu_c = 0, dnu_c = 0;

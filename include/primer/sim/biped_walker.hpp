@@ -10,17 +10,23 @@
 //              post-impact transition (beginTransition) so that the output error a deformed gait
 //              leaves at the impact does not produce torque and force spikes;
 //   afterStep  one control tick (controlTick, governor/primed_controller.hpp): thruster window,
-//              IO-linearising law with the primer, primer update; then the true constraint
-//              values at the actual state, input and GRF (not the governor's steady state).
+//              IO-linearising law with the primer, primer update; the plant applies the command
+//              saturated at the model's limits (motors and thrusters cannot do more); then the
+//              true constraint values at the actual state and GRF, with the input constraints on
+//              the controller's demand (so a demand beyond a limit counts as a violation), and
+//              the contact: a negative normal force (lift-off) or a friction demand above μ
+//              (slip) stops the walk, a fall.
 // A World callback says what the ground asks at time t (e.g. its friction coefficient under the
 // stance foot, BipedWalker::friction); it is applied to the governor's constraints and to the
 // true ones alike, as in VlipWalker.
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "primer/governor/primed_controller.hpp"
 #include "primer/hzd/walking_biped.hpp"
+#include "primer/sim/contact.hpp"
 
 namespace primer {
 
@@ -88,38 +94,51 @@ class BipedWalker {
   void control(double t, const Eigen::VectorXd& x) {
     const Model& m = *c_.model;
     const int nq = m.nq;
+    t_control_ = t;
     if (world_) {
       world_(t, c_.governor.constraints);
       world_(t, truth_);
     }
     const Status st = controlTick(c_, d_, x.head(nq), x.tail(nq), dt_);
-    if (st != Status::Ok && st != Status::Infeasible) {
+    if (isFault(st)) {
       fail(st, "control tick failed");
       return;
     }
     infeasible_ticks_ += st == Status::Infeasible;
-    u_ = d_.ctrl.u;
+    u_ = d_.u;
+    saturated_ = saturate(m, u_) + d_.saturated;  // the plant's own clamp (a no-op after controlTick's)
     const Data<double>& dd = d_.ctrl.model;  // stance dynamics at x, from the controller
     F_ = dd.F0;
     F_.noalias() += dd.Lambda * u_;
-    v_ << x.head(nq), x.tail(nq), u_, F_;
+    v_ << x.head(nq), x.tail(nq), d_.ctrl.u, F_;
     truth_.evaluate(v_, values_, nullptr);
     stats_.add(m, u_, F_, d_.ctrl.y);
+    if (contact_checks_) {
+      const Status c = contactStatus(F_, truth_.friction());
+      if (c != Status::Ok) fail(c, c == Status::LiftOff ? "the stance foot lifts off" : "the stance foot slips");
+    }
   }
 
   /// Control period (s): the input is computed once per accepted integration step and held.
   void setControlPeriod(double dt) { dt_ = dt; }
   /// Length of the post-impact transition in phase s (0 disables it).
   void setTransition(double length) { transition_ = length; }
+  /// Whether lift-off and slip stop the walk (on by default; off: the foot stays pinned whatever
+  /// the GRF, as in a simulator that cannot fall).
+  void setContactChecks(bool on) { contact_checks_ = on; }
 
   const PrimedController& controller() const { return c_; }
   const PrimedControllerData& data() const { return d_; }
   /// Mutable controller state (e.g. to impose a deformation σ while the governor is off).
   PrimedControllerData& data() { return d_; }
+  /// The input the plant applies (saturated), and the controller's demand before saturation.
   const Eigen::VectorXd& input() const { return u_; }
+  const Eigen::VectorXd& demand() const { return d_.ctrl.u; }
+  /// Inputs clamped at the last control tick.
+  int saturated() const { return saturated_; }
   /// GRF on the robot at p_1, world [x, z], at the last control tick.
   const Eigen::VectorXd& grf() const { return F_; }
-  /// True constraint values c(v) ≥ 0 at the last tick, v = [q; q̇; u; F] (constraintArgument).
+  /// True constraint values c(v) ≥ 0 at the last tick, v = [q; q̇; u_demand; F] (constraintArgument).
   const Eigen::VectorXd& constraintValues() const { return values_; }
   const Eigen::VectorXd& constraintArgument() const { return v_; }
   const ConstraintStack& constraints() const { return truth_; }
@@ -127,12 +146,15 @@ class BipedWalker {
   const WalkStats& stats() const { return stats_; }
   /// Control ticks in which the governor found no admissible direction (Status::Infeasible).
   long infeasibleTicks() const { return infeasible_ticks_; }
+  /// Time of the fall (lift-off or slip) that stopped the walk, or NaN.
+  double fallTime() const { return fall_time_; }
 
  private:
   void fail(Status st, const std::string& what) {
     if (status_ != Status::Ok) return;
     status_ = st;
     message_ = what + " at phase s = " + std::to_string(d_.ctrl.s) + ": " + toString(st);
+    if (st == Status::LiftOff || st == Status::Slip) fall_time_ = t_control_;
   }
 
   PrimedController& c_;
@@ -149,7 +171,11 @@ class BipedWalker {
   double dt_ = 1e-3;
   double transition_ = 0.2;
   double t_step_start_ = 0;
+  double t_control_ = 0;
+  double fall_time_ = std::numeric_limits<double>::quiet_NaN();
   long infeasible_ticks_ = 0;
+  int saturated_ = 0;
+  bool contact_checks_ = true;
 };
 
 }  // namespace primer

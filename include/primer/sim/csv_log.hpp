@@ -1,7 +1,9 @@
 #pragma once
-// Minimal CSV writer for simulation logs: one header row, then rows of doubles. A row is built
-// from any mix of doubles and Eigen vectors (t, state, inputs, GRF, ...); its width must match
-// the header, so a mislabelled column fails loudly instead of shifting the file.
+// Minimal CSV writer for simulation logs: one header row, then rows of doubles at full precision
+// (17 significant digits: a value read back is the value written). A row is built from any mix of
+// doubles and Eigen vectors (t, state, inputs, GRF, ...); its width must match the header, so a
+// mislabelled column fails loudly instead of shifting the file. A failed write (a full disk, a
+// removed folder) throws Error naming the file; close() reports one that shows only at the flush.
 #include <cstdio>
 #include <fstream>
 #include <initializer_list>
@@ -42,6 +44,16 @@ class CsvLog {
                        std::to_string(width_));
     buf_ += '\n';
     out_ << buf_;
+    if (!out_) throw Error(path_ + ": write failed");
+  }
+
+  /// Flushes and closes the file; throws Error naming it if anything could not be written.
+  void close() {
+    if (!out_.is_open()) return;
+    out_.flush();
+    const bool ok = bool(out_);
+    out_.close();
+    if (!ok || out_.fail()) throw Error(path_ + ": write failed");
   }
 
   /// Header names "prefix[name]" for a list of names (e.g. coordinate names).
@@ -54,7 +66,7 @@ class CsvLog {
  private:
   void value(double v) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.10g", v);
+    std::snprintf(buf, sizeof buf, "%.17g", v);
     if (n_) buf_ += ',';
     buf_ += buf;
     ++n_;

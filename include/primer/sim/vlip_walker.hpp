@@ -1,11 +1,15 @@
 #pragma once
 // The 3D VLIP walking under the primed controller, as a hybrid system for simulate()
 // (hybrid_simulator.hpp): stance flow with the input held over each control period (1 kHz
-// digital control), step end when the phase reaches θ⁻, mirrored touchdown.
+// digital control) and saturated at the model's limits, step end when the phase reaches θ⁻,
+// mirrored touchdown. As in BipedWalker, the true constraints count the controller's input demand
+// and a lift-off or a slip of the stance foot stops the walk (a fall).
 #include <functional>
+#include <limits>
 
 #include "primer/governor/primed_controller.hpp"
 #include "primer/hzd/impact.hpp"
+#include "primer/sim/contact.hpp"
 
 namespace primer {
 
@@ -16,7 +20,8 @@ class VlipWalker {
   using World = std::function<void(double, ConstraintStack&)>;
   VlipWalker(PrimedController& c, World world = {})
       : c_(c), d_(c), dyn_(*c.model), truth_(c.governor.constraints), world_(std::move(world)),
-        u_(Eigen::VectorXd::Zero(c.model->nu())), v_(truth_.layout().size()), values_(truth_.size()) {}
+        u_(Eigen::VectorXd::Zero(c.model->nu())), F_(Eigen::VectorXd::Zero(c.model->nc())),
+        v_(truth_.layout().size()), values_(truth_.size()) {}
 
   void flow(double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
     const int nq = c_.model->nq;
@@ -50,27 +55,45 @@ class VlipWalker {
 
   /// Runs the control tick at (t, x): sets the held input and evaluates the true constraints.
   void control(double t, const Eigen::VectorXd& x) {
-    const int nq = c_.model->nq;
+    const Model& m = *c_.model;
+    const int nq = m.nq;
     if (world_) {
       world_(t, c_.governor.constraints);
       world_(t, truth_);
     }
     const Status st = controlTick(c_, d_, x.head(nq), x.tail(nq), dt_);
-    if (st != Status::Ok && st != Status::Infeasible) {
+    if (isFault(st)) {
       status_ = st;
       return;
     }
-    u_ = d_.ctrl.u;
-    // True constraint values at the actual state and input (not the steady state).
+    u_ = d_.u;
+    saturated_ = saturate(m, u_) + d_.saturated;  // the plant's own clamp (a no-op after controlTick's)
+    // True constraint values at the actual state and GRF (not the steady state), inputs as demanded.
     const Data<double>& dd = d_.ctrl.model;
-    v_ << x.head(nq), x.tail(nq), u_, dd.F0 + dd.Lambda * u_;
+    F_ = dd.F0;
+    F_.noalias() += dd.Lambda * u_;
+    v_ << x.head(nq), x.tail(nq), d_.ctrl.u, F_;
     truth_.evaluate(v_, values_, nullptr);
+    if (contact_checks_ && status_ == Status::Ok) {
+      status_ = contactStatus(F_, truth_.friction());
+      if (status_ != Status::Ok) fall_time_ = t;
+    }
   }
 
   void setControlPeriod(double dt) { dt_ = dt; }
   /// Length (in s) of the post-touchdown transition that removes the output error the touchdown
   /// of a deformed gait leaves (0 disables it).
   void setTransition(double length) { transition_ = length; }
+  /// Whether lift-off and slip stop the walk (on by default).
+  void setContactChecks(bool on) { contact_checks_ = on; }
+  /// Time of the fall (lift-off or slip) that stopped the walk, or NaN.
+  double fallTime() const { return fall_time_; }
+  /// The input the plant applies (saturated), the controller's demand, and how many inputs the
+  /// last tick clamped.
+  const Eigen::VectorXd& demand() const { return d_.ctrl.u; }
+  int saturated() const { return saturated_; }
+  /// GRF on the mass at the foot, stance frame [x, y, z] (y mirrored at every touchdown).
+  const Eigen::VectorXd& grf() const { return F_; }
   const PrimedControllerData& data() const { return d_; }
   const Eigen::VectorXd& input() const { return u_; }
   const Eigen::VectorXd& constraintValues() const { return values_; }
@@ -91,8 +114,11 @@ class VlipWalker {
   Data<double> dyn_;
   ConstraintStack truth_;
   World world_;
-  Eigen::VectorXd u_, v_, values_;
+  Eigen::VectorXd u_, F_, v_, values_;
   Status status_ = Status::Ok;
+  double fall_time_ = std::numeric_limits<double>::quiet_NaN();
+  int saturated_ = 0;
+  bool contact_checks_ = true;
   double dt_ = 1e-3;
   double transition_ = 0.2;
   int steps_ = 0;

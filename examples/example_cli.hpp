@@ -1,0 +1,58 @@
+#pragma once
+// The command line every example shares: `NAME [--help] [OUT_DIR]`. The output folder (default
+// out/) is created and checked for writing before any work, so a run that could not save its
+// results fails at once, with one line and exit status 2.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+namespace example_cli {
+
+/// The output folder from argv, or exits: 0 after --help (usage printed), 2 for an unknown
+/// option, extra arguments, or a folder that cannot be created or written.
+inline std::filesystem::path outputFolder(int argc, char** argv, const char* name, const char* what) {
+  namespace fs = std::filesystem;
+  const auto usage = [&](std::ostream& os) {
+    os << "usage: " << name << " [--help] [OUT_DIR]\n  " << what
+       << "\n  OUT_DIR  folder for the CSV and PNG files (default: out); created if missing\n";
+  };
+  fs::path out = "out";
+  int positional = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      usage(std::cout);
+      std::exit(0);
+    }
+    if (!a.empty() && a[0] == '-') {
+      std::cerr << name << ": unknown option '" << a << "' (try --help)\n";
+      std::exit(2);
+    }
+    if (++positional > 1) {
+      std::cerr << name << ": more than one output folder given (try --help)\n";
+      std::exit(2);
+    }
+    out = a;
+  }
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  const fs::path probe = out / ".primer_write_test";
+  bool ok = !ec;
+  if (ok) {
+    std::ofstream f(probe);
+    ok = bool(f << "ok\n");
+  }
+  if (!ok) {
+    std::cerr << name << ": cannot write to the output folder '" << out.string()
+              << "' (" << (ec ? ec.message() : std::string("permission denied or not a folder"))
+              << "); give another folder as the first argument\n";
+    std::exit(2);
+  }
+  fs::remove(probe, ec);
+  return out;
+}
+
+}  // namespace example_cli

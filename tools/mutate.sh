@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# Mutation check (docs/reliability.md): for each deliberate fault in the list below, builds the
+# tests that must catch it against a copy of the sources carrying that fault alone, runs them, and
+# prints one line per mutation ending in `killed` (a test failed) or `survived` (all passed).
+# Exits 1 if any mutation survived, 2 if one no longer applies to the code or does not build.
+#   tools/mutate.sh            every mutation (about 25 minutes on 2 cores, ccache helps)
+#   tools/mutate.sh NAME...    only these
+#   tools/mutate.sh --list     the mutations and the tests that must kill them
+# Work folder: build-mutate/ (or $PRIMER_MUTATE_DIR).
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+
+work="${PRIMER_MUTATE_DIR:-$PRIMER_ROOT/build-mutate}"
+
+# name | file | text to replace (must occur exactly once) | replacement | test target | Catch filter
+read -r -d '' MUTATIONS <<'EOF' || true
+dsm_one|include/primer/governor/primer_governor.hpp|rep.dsm = detail::dynamicSafetyMargin(m, vc, gov, pd, ctrl);|detail::dynamicSafetyMargin(m, vc, gov, pd, ctrl); rep.dsm = 1.0;|test_limits|[erg]
+no_taper|include/primer/governor/primer_governor.hpp|return P.impact_taper > 0 ? P.max_rate * std::clamp((1.0 - s_now) / P.impact_taper, 0.0, 1.0) : P.max_rate;|(void)s_now; return P.max_rate;|test_limits|[erg]
+no_repulsion|include/primer/governor/primer_governor.hpp|if (ct < P.zeta) pd.rho +=|if (false) pd.rho +=|test_limits|[erg]
+flip_sensitivity_exact|include/primer/governor/primer_governor.hpp|pd.dcds(i, j) = (pd.C1(k, i) - pd.C0(k, i)) / P.fd_step;|pd.dcds(i, j) = -(pd.C1(k, i) - pd.C0(k, i)) / P.fd_step;|test_limits|[erg]
+flip_sensitivity_table|include/primer/governor/primer_governor.hpp|pd.dcds(i, j) = gov.constraints.derivative(i, pd.v, pd.dv, pd.grad_row);|pd.dcds(i, j) = -gov.constraints.derivative(i, pd.v, pd.dv, pd.grad_row);|test_zero_dynamics_table|
+no_impact_prediction|include/primer/governor/primer_governor.hpp|if (!std::isfinite(P.impact_velocity_ratio)) return kEnd;|return kEnd;|test_limits|[prediction]
+no_transition_prediction|include/primer/governor/primer_governor.hpp|copyTransition(ctrl, pd.hzd);|pd.hzd.transition_end = -1;|test_limits|[prediction]
+no_input_aware_accel|include/primer/governor/primer_governor.hpp|rep.accel_bound = P.input_aware ?|rep.accel_bound = false ?|test_limits|[erg]
+no_saturation|include/primer/model/input_limits.hpp|const double v = std::clamp(u(k), inputLower(m, k), inputUpper(m, k));|const double v = u(k);|test_limits|[limits]
+no_circular_cone|include/primer/governor/constraints.hpp|if (layout_.nc < 3) return frictionPyramid(mu);|return frictionPyramid(mu);|test_limits|[cone]
+no_slip_check|include/primer/sim/contact.hpp|if (ft > mu * fn + kTolerance) return Status::Slip;|(void)ft;|test_limits|[contact]
+no_relief|include/primer/governor/contact_relief.hpp|    u_free(k) = T;
+    ctrl.u(k) = T;|    (void)T;|test_limits|[relief]
+no_dt_check|include/primer/governor/primed_controller.hpp|if (!(dt > 0)) return fault(Status::InvalidArgument, th);|(void)0;|test_limits|[tick]
+EOF
+
+# Multi-line replacements are written with a literal newline inside the field; join them back.
+mapfile -t LINES < <(python3 - "$MUTATIONS" <<'PY'
+import sys
+rows, cur = [], ""
+for line in sys.argv[1].split("\n"):
+    cur = line if not cur else cur + "\\n" + line
+    if cur.count("|") >= 5:
+        rows.append(cur)
+        cur = ""
+print("\n".join(rows))
+PY
+)
+
+names=()
+for row in "${LINES[@]}"; do names+=("${row%%|*}"); done
+
+if [ "${1:-}" = "--list" ]; then
+  for row in "${LINES[@]}"; do
+    IFS='|' read -r name file _ _ target filter <<<"$row"
+    printf '%-26s %-48s %s %s\n' "$name" "$file" "$target" "$filter"
+  done
+  exit 0
+fi
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,10p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0; fi
+selected=("$@")
+for s in "${selected[@]+"${selected[@]}"}"; do
+  printf '%s\n' "${names[@]}" | grep -qx "$s" || { primer_log "no mutation named '$s' (try --list)"; exit 2; }
+done
+
+primer_install_packages
+src="$work/src"
+mkdir -p "$work"
+rm -rf "$src"
+mkdir -p "$src"
+(cd "$PRIMER_ROOT" && git ls-files -z | xargs -0 cp --parents -t "$src")
+launcher=()
+command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S "$src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DPRIMER_BUILD_EXAMPLES=OFF \
+  "${launcher[@]+"${launcher[@]}"}" >"$work/configure.log" 2>&1 || { cat "$work/configure.log"; exit 2; }
+
+apply() {  # apply FILE OLD NEW: replaces the one occurrence of OLD (with \n for newlines) in FILE
+  python3 - "$1" "$2" "$3" <<'PY'
+import sys
+path, old, new = sys.argv[1], sys.argv[2].replace("\\n", "\n"), sys.argv[3].replace("\\n", "\n")
+text = open(path).read()
+n = text.count(old)
+if n != 1:
+    sys.exit(f"{path}: the mutated text occurs {n} times (expected once): {old!r}")
+open(path, "w").write(text.replace(old, new))
+PY
+}
+
+survived=0
+broken=0
+for row in "${LINES[@]}"; do
+  IFS='|' read -r name file old new target filter <<<"$row"
+  if [ "${#selected[@]}" -gt 0 ] && ! printf '%s\n' "${selected[@]}" | grep -qx "$name"; then continue; fi
+  cp "$PRIMER_ROOT/$file" "$src/$file"
+  if ! apply "$src/$file" "$old" "$new"; then
+    echo "$name: no longer applies"
+    broken=1
+    continue
+  fi
+  log="$work/$name.log"
+  if ! cmake --build "$work/build" -j"$(nproc)" --target "$target" >"$log" 2>&1; then
+    echo "$name: does not build (see $log)"
+    broken=1
+  elif "$work/build/tests/$target" ${filter:+"$filter"} >>"$log" 2>&1; then
+    echo "$name: survived ($target $filter)"
+    survived=1
+  else
+    echo "$name: killed ($target $filter)"
+  fi
+  cp "$PRIMER_ROOT/$file" "$src/$file"
+done
+[ "$broken" -eq 0 ] || exit 2
+[ "$survived" -eq 0 ] || exit 1
