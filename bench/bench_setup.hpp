@@ -250,14 +250,14 @@ struct ClosedLoop {
     s.c().governor.constraints.setFriction(mu);
     truth.setFriction(mu);
     const primer::Status ts = primer::controlTick(s.c(), d, x.head(nq), x.tail(nq), s.control_dt);
-    if (ts != primer::Status::Ok && ts != primer::Status::Infeasible) {
+    if (primer::isFault(ts)) {
       st = ts;
       return;
     }
-    u = d.ctrl.u;
+    u = d.u;  // saturated at the model's limits; the input constraints count the demand
     F = d.ctrl.model.F0;
     F.noalias() += d.ctrl.model.Lambda * u;
-    v << x.head(nq), x.tail(nq), u, F;
+    v << x.head(nq), x.tail(nq), d.ctrl.u, F;
     truth.evaluate(v, values, nullptr);
   }
   primer::Status status() const { return st; }

@@ -273,7 +273,7 @@ class OptimFilter {
     const primer::PrimerParams& P = c_->governor.params;
     primer::PrimerData& pd = d_->primer;
     for (int j = 0; j < n_; ++j) pd_.tmp_n(j) = (x_[std::size_t(j)] - sigma_prev_(j)) / dt_;
-    primer::detail::limitAcceleration(P, pd_, pd_.tmp_n, dt_);
+    primer::detail::limitAcceleration(P.max_accel, pd_, pd_.tmp_n, dt_);
     pd.sigma = (sigma_prev_ + dt_ * pd_.tmp_n).cwiseMax(-P.max_offset).cwiseMin(P.max_offset);
     pd.sigma_rate = pd_.tmp_n;
     pd.report = pd_.report;

@@ -3,24 +3,22 @@
 // (tests/test_five_link_primer.cpp). The RABBIT-like five-link biped (32 kg) with a reversible
 // 120 N torso thruster walks its shipped HZD gait (models/five_link_gait.txt, designed for good
 // ground: |F_t|/F_n <= 0.5) and at t = 1 s reaches a low-friction patch, μ 0.7 -> 0.3. Walker:
-// sim/biped_walker.hpp (1 kHz zero-order-hold control, RK4 at the same step, rigid impacts).
-// Unprimed: the same controller with primer_enabled = false.
+// sim/biped_walker.hpp (1 kHz zero-order-hold control, RK4 at the same step, rigid impacts, inputs
+// saturated at the URDF limits, a lift-off or slip ends the walk). Unprimed: the same controller
+// with primer_enabled = false and no contact relief.
 //
-// Constraints, true values on the actual state, input and GRF (the governor uses the same stack
-// on its steady-state predictions):
+// Constraints, true values on the actual state and GRF, the inputs as the controller demands them
+// (the governor uses the same stack on its steady-state predictions):
 //   friction cone |F_x| <= μ(t) F_n (both faces);
 //   F_n >= 136 N: the paper's 20 N for the 4.7 kg VLIP scaled to the 32 kg robot (0.43 m g);
 //   |u| <= 150 N m per joint (the URDF efforts) and |T| <= 120 N (the URDF thrust);
 //   knee flexion <= 0.95 rad on both knees: a state constraint, the five-link counterpart of the
 //   paper's "pendulum angle >= 5°" (the target's swing knee peaks at 1.03 rad mid-swing).
-// Why the knee bound: the friction patch alone cannot make the target violate in >= 10 % of the
-// samples while a primed walk stays feasible. The target exceeds μ = 0.3 only in the last ~5 % of
-// each step (3.5 % of the samples; μ = 0.2 gives 9 %, 0.15 gives 15 %), but constant deformations
-// σ of this gait cannot bring the steady-state max |F_x|/F_n over the end of the step below ~0.33
-// (~0.2 only by moving the impact much earlier), and primed walks violate in 3-20 % of the
-// samples or fall at μ = 0.25 (0.28: 3.3 %), depending on the governor's rate and horizon.
-// The torque and normal-force bounds are not active for the target (21.9 N m, 165 N) and the
-// primed walk peaks at ~60 N m and 160 N, so they do not make the test harder.
+// Why the knee bound: the target exceeds μ = 0.3 only in the last ~5 % of each step, too little for
+// a scenario the target visibly fails. And why the contact relief: deformations σ of this gait
+// cannot bring the steady-state |F_x|/F_n at the end of the step below ~0.33 (~0.2 only by moving
+// the impact much earlier), so the governor alone slips at the first impact on the patch; the
+// torso thruster supplies the tangential force the ground cannot (governor/contact_relief.hpp).
 // Post-impact transition: 0.35 in s (0.2 leaves large post-impact GRF spikes on this robot).
 #include <algorithm>
 #include <cmath>

@@ -1,9 +1,13 @@
 #pragma once
 // The paper's simulation scenario (Section 5), shared by the vlip_primer example and its test:
 // the 3D VLIP with thrusters walks a LIP target gait designed for good ground (μ = 0.7); at
-// t = 0.4 s it reaches a low-friction patch (μ = 0.25). The target gait also passes the foot
-// closer than the 5° pendulum-angle bound and unloads the leg below 20 N in places, so unprimed
-// it violates all four constraints of the paper; primed, the governor deforms it.
+// t = 0.6 s, in mid-stance, the ground under the foot turns to a low-friction patch (μ = 0.2).
+// The target passes the foot closer than the 5° pendulum-angle bound at every mid-stance and
+// leans past atan μ at the end of each step on the patch, so unprimed it violates the pendulum
+// bound and then slips (a fall: the walker stops); primed, the governor deforms it. Inputs are
+// saturated at the URDF limits (400 N leg, 40 N thrusters) and counted as constraints, and the
+// friction cone is the circular one. Why the gait walks at 0.7 m/s and the thruster window is off
+// here: docs/primer.md, "The VLIP under real limits".
 #include <functional>
 #include <string>
 #include <vector>
@@ -40,7 +44,7 @@ struct Config {
     p.horizon = 0.12;
     p.horizon_points = 10;
     p.impact_velocity_ratio = 1.0;  // the mirrored touchdown keeps φ̇
-    p.table_nodes = 40;  // tabulated zero dynamics (docs/primer.md): the exact prediction's outcome, ~3x faster
+    p.table_nodes = 64;  // tabulated zero dynamics (docs/primer.md), 4 nodes per Bezier degree
     return p;
   }
   double friction(double t) const { return t >= patch_start && t < patch_end ? mu_patch : mu_good; }

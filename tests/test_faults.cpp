@@ -142,10 +142,13 @@ TEST_CASE("Faults: a NaN gain or gait coefficient gives NonFiniteInput, not a si
   const Eigen::VectorXd q = x.head(nq), dq = x.tail(nq);
   for (double bad : {kNaN, kInf}) {
     INFO("bad = " << bad);
-    {  // a gain
+    {  // a gain: refused when the data is built; set afterwards, the tick reports it
       PrimedController c = *v.c;
       c.gains.Kd(1, 1) = bad;
+      CHECK_THROWS_AS(PrimedControllerData(c), InputError);
+      c = *v.c;
       PrimedControllerData d(c);
+      c.gains.Kd(1, 1) = bad;
       CHECK(controlTick(c, d, q, dq, 1e-3) == Status::NonFiniteInput);
       CHECK(d.ctrl.u.allFinite());
       ControllerGains g = v.g;
@@ -155,7 +158,10 @@ TEST_CASE("Faults: a NaN gain or gait coefficient gives NonFiniteInput, not a si
     {  // a Bezier coefficient of the gait (in and outside the thruster window)
       PrimedController c = *v.c;
       c.vc.alpha(0, 3) = bad;
+      CHECK_THROWS_AS(PrimedControllerData(c), ModelError);
+      c = *v.c;
       PrimedControllerData d(c);
+      c.vc.alpha(0, 3) = bad;
       CHECK(controlTick(c, d, q, dq, 1e-3) == Status::NonFiniteInput);
       const Eigen::VectorXd y = v.state(0.6);
       CHECK(controlTick(c, d, y.head(nq), y.tail(nq), 1e-3) == Status::NonFiniteInput);

@@ -151,10 +151,11 @@ TEST_CASE("Five-link: after a constraint-active phase σ returns to 0", "[primer
   REQUIRE(r.summary.status == Status::Ok);
   CHECK(maxSigma(r, 0.0, 1.0) == 0.0);   // good ground: the target gait
   CHECK(maxSigma(r, 1.0, 3.0) > 0.05);   // the patch: the primer deforms the gait
-  CHECK(maxSigma(r, 3.0, 10.0) == 0.0);  // good ground again: exactly the target gait
+  // Good ground again: within one step (σ returns at a bounded rate) exactly the target gait.
+  const double T_design = 0.53846342292959015;  // models/five_link_gait.txt, info period
+  CHECK(maxSigma(r, 3.0 + T_design, 10.0) == 0.0);
   CHECK(r.summary.violationFraction() <= 0.01);
   // Back on the target gait, the walk returns to the designed fixed point.
-  const double T_design = 0.53846342292959015;  // models/five_link_gait.txt, info period
   REQUIRE(r.steps.size() >= 3);
   CHECK(r.steps.back().t_impact > 3.5);
   CHECK(r.steps.back().period == Approx(T_design).margin(2e-3));

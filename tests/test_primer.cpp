@@ -44,8 +44,8 @@ TEST_CASE("Constant primer: outputs converge to the steady state of eqs 11-12", 
     const Deformation def(s.gains.Kp, s.gains.Kd);
     Eigen::VectorXd omega(n);
     for (int i = 0; i < n; ++i) omega(i) = (i % 2 ? -1.0 : 1.0) * 0.4;  // rad/s (m/s for the leg)
+    // The closed loop itself says where the outputs settle (below): σ from eq 12 must be that.
     const Eigen::VectorXd sigma = def.steadyOutput(omega);
-    CHECK((sigma + s.gains.Kp.inverse() * s.gains.Kd * omega).norm() < 1e-12);
     // Start on the undeformed manifold; after 0.4 s (8 time constants of the PD) y = σ, ẏ = 0.
     const double dth = s.model.stance == StanceKind::Spatial ? -3.0 : 0.4;  // stays inside the step
     const Eigen::VectorXd x = closedLoop(s, omega, manifoldStart(s, Eigen::VectorXd::Zero(n), dth), 0.4);
@@ -118,7 +118,7 @@ TEST_CASE("Extra condition: a rate-bounded primer keeps the outputs within the p
 TEST_CASE("Constraint stack: names, values and gradients", "[primer][constraints]") {
   const Model m = vlip();
   ConstraintStack cs(m);
-  cs.minCoordinate("pendulum", 0.1, "pendulum angle").frictionCone(0.5).minNormalForce(20).thrustLimits().actuatorLimits();
+  cs.minCoordinate("pendulum", 0.1, "pendulum angle").frictionPyramid(0.5).minNormalForce(20).thrustLimits().actuatorLimits();
   cs.add("leg below 0.9 m", [&](const Eigen::VectorXd& v, GradientRef g) {
     g.setZero();
     g(cs.layout().q(m.coordinate("leg"))) = -2 * v(cs.layout().q(m.coordinate("leg")));

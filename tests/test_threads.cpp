@@ -163,7 +163,7 @@ Trace walkBiped(const Model& m, const Gait& gait, double kick, double t_end) {
 TEST_CASE("Threads: two primed VLIP controllers on two threads sharing one Model match the single-threaded runs",
           "[threads][vlip]") {
   const VlipShared s;
-  const auto good = s.controller(0.7), slippery = s.controller(0.25);
+  const auto good = s.controller(0.7), slippery = s.controller(0.3);  // 0.3: near, not past, the target's 0.28
   const double T = 0.5;  // one touchdown at 0.4 s
   const Trace ref_good = walkVlip(s, *good, T), ref_slip = walkVlip(s, *slippery, T);
   REQUIRE(ref_good.status == Status::Ok);

@@ -57,7 +57,7 @@ void sampleTable(const primer_bench::Setup& s, int nodes, double tol, const Eige
 
 }  // namespace
 
-TEST_CASE("Zero-dynamics table: its coefficients and configuration reproduce restrictionDynamics exactly", "[table]") {
+TEST_CASE("Zero-dynamics table: its coefficients reproduce restrictionDynamics exactly", "[table]") {
   std::mt19937 rng(7);
   for (const std::string& name : kModels) {
     INFO(name);
@@ -85,11 +85,6 @@ TEST_CASE("Zero-dynamics table: its coefficients and configuration reproduce res
       const double su = 1.0 + ws.u.cwiseAbs().maxCoeff(), sf = 1.0 + ws.F.cwiseAbs().maxCoeff();
       CHECK((u - ws.u).cwiseAbs().maxCoeff() / su < 1e-10);
       CHECK((F - ws.F).cwiseAbs().maxCoeff() / sf < 1e-10);
-      // The configuration from the power-form polynomials equals manifoldState's (Bezier form).
-      Eigen::VectorXd q = ws.q, dq = Eigen::VectorXd::Constant(m.nq, 7.0);
-      t.configuration(m, c.vc, th, thd, st.sigma, q, dq);
-      CHECK((q - ws.q).cwiseAbs().maxCoeff() < 1e-10);  // the power form of degree 10 loses a few digits
-      CHECK((dq - ws.dq).cwiseAbs().maxCoeff() < 1e-11 * (1 + ws.dq.cwiseAbs().maxCoeff()));
     }
   }
 }
@@ -150,7 +145,8 @@ TEST_CASE("Tabulated primer: the table moves the prediction less than refining i
     INFO(name);
     primer_bench::Setup s = primer_bench::makeSetup(name, 32);
     PrimedController exact = s.c(), tab = s.c(), fine = s.c();
-    tab.governor.params.table_nodes = 40;
+    // At least 4 nodes per Bezier degree (the interpolated inputs depend on r''), as the scenarios.
+    tab.governor.params.table_nodes = std::max(40, 4 * int(tab.vc.alpha.cols() - 1));
     fine.governor.params.horizon_points = 37;  // a quarter of the time step
     PrimedControllerData de(exact), dt(tab), df(fine);
     int tabulated = 0;

@@ -74,14 +74,16 @@ ReliefState contactRelief(const Model& m, const ControllerGains& g, const Constr
     double lo = inputLower(m, k), hi = inputUpper(m, k);
     bool active = false;
     for (int i = 0; i < nC; ++i) {
-      const double gi = cs.derivative(i, rd.v, rd.dv, rd.grad);
+      double ci = rd.c(i), gi = cs.derivative(i, rd.v, rd.dv, rd.grad);
+      const Constraint& k = cs[i];
+      if (k.kind == Constraint::Kind::Friction || k.kind == Constraint::Kind::FrictionCircle) {
+        // The cone narrowed by the margin: c − ε μ F_n ≥ 0, with F_n moving with T too.
+        ci -= relief.friction_margin * cs.friction() * rd.v(k.normal);
+        gi -= relief.friction_margin * cs.friction() * rd.dv(k.normal);
+      }
       if (!(std::abs(gi) > 1e-12)) continue;
-      const Constraint& ci = cs[i];
-      double margin = 0;
-      if (ci.kind == Constraint::Kind::Friction || ci.kind == Constraint::Kind::FrictionCircle)
-        margin = relief.friction_margin * cs.friction() * std::max(0.0, rd.v(ci.normal));
-      const double T = T0 + (margin - rd.c(i)) / gi;  // where c_i reaches its margin
-      if (rd.c(i) < margin) active = true;
+      const double T = T0 - ci / gi;  // where it reaches zero
+      if (ci < 0) active = true;
       if (gi > 0) lo = std::max(lo, T);
       else hi = std::min(hi, T);
     }

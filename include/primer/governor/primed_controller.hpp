@@ -48,6 +48,7 @@ inline void validate(const PrimedController& c) {
   const Model& m = *c.model;
   c.vc.validate(m);
   detail::checkControllerShape(m, c.vc, c.gains, c.vc.size(), m.nu());
+  if (!detail::gainsFinite(c.gains)) throw InputError(m.source + ": PrimedController: the gains are not finite");
   const Deformation& d = c.governor.deformation;
   if (d.Kp.rows() != c.gains.Kp.rows() || d.Kp.cols() != c.gains.Kp.cols() || d.Kd.rows() != c.gains.Kd.rows() ||
       d.Kd.cols() != c.gains.Kd.cols() || d.Kp != c.gains.Kp || d.Kd != c.gains.Kd)

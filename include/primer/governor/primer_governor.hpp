@@ -342,7 +342,7 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
     const double ddth = T.ddtheta(w, thd, u_free, alpha);  // eq 9
     if (k == 0) alpha0 = alpha;
     if (!(alpha * alpha0 > 0) || !(std::abs(alpha) > 1e-9) || !std::isfinite(ddth)) return kTableMiss;
-    T.configuration(m, vc, th, thd, sigma, pd.hzd.q, pd.hzd.dq);
+    manifoldState(m, vc, pd.hzd, th, thd, sigma);  // q, q̇ = ν θ̇ on Γ_σ
     T.inputsAndForces(w, g, ddth, thd, u_free, pd.hzd.u, pd.hzd.F);
     packManifold(m, pd.hzd, pd.v);
     gov.constraints.evaluate(pd.v, pd.c, nullptr);
@@ -404,7 +404,7 @@ void tabulatedSensitivities(const Model& m, const VirtualConstraints& vc, const 
     const auto w = pd.path_w.col(k);
     pd.v = pd.path_v.col(k);
     T.differentiate(pt.stencil, T.size(), first, columns);
-    T.configuration(m, vc, pt.theta, pt.dtheta, sigma, pd.hzd.q, pd.hzd.dq, &pd.hzd.nu, &pd.hzd.dnu);
+    manifoldState(m, vc, pd.hzd, pt.theta, pt.dtheta, sigma);  // and ν, ν'
     const double thd = pt.dtheta, z[3] = {pt.ddtheta, thd * thd, 1.0};
     for (int r = 0; r < columns; ++r) {
       const int j = (first + r) % n;
@@ -498,6 +498,7 @@ int predictTick(const Model& m, const VirtualConstraints& vc, const ControllerGa
   // The table holds Γ_σ only, so those ticks are predicted exactly.
   copyTransition(ctrl, pd.hzd);
   const bool transition = ctrl.s < ctrl.transition_end;
+  if (!transition) pd.hzd.transition_end = -1;  // over: not to be applied again past an impact
   int pr = kTableMiss;
   if (gov.params.table_nodes > 0 && !transition && pd.table.begin(m, vc, g, pd.sigma))
     pr = predictMinima(m, vc, g, gov, pd, ctrl, u_free, true, all_columns, columns);

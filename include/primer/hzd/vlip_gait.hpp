@@ -16,8 +16,8 @@ struct VlipGaitSpec {
   double lateral = 0.06;    ///< w: mass-to-foot lateral distance at mid-stance, m
   double speed = 1.0;       ///< forward speed at mid-stance, m/s
   double duration = 0.4;    ///< stance time T, s
-  int degree = 20;          ///< Bezier degree M (docs/primer.md: degree 10 leaves a fit whose
-                            ///< manifold needs up to 40 N of pitch thrust, degree 20 about 1 N)
+  int degree = 16;          ///< Bezier degree M: the fit's error, not the LIP, costs thrust on the
+                            ///< manifold (docs/primer.md: at 1 m/s degree 10 needs up to 40 N)
 };
 
 struct VlipGait {

@@ -115,7 +115,6 @@ class ZeroDynamicsTable {
       free_.clear();
       for (int k = 0; k < m.nu(); ++k)
         if (std::find(g.control_inputs.begin(), g.control_inputs.end(), k) == g.control_inputs.end()) free_.push_back(k);
-      powerBasis(vc);
     }
     if (!(sigma_ == sigma)) {  // a new offset: every node is checked and linearised again
       sigma_ = sigma;
@@ -215,45 +214,6 @@ class ZeroDynamicsTable {
       for (int f = 0; f < nf_; ++f) v += w(3 + nf_ + (3 + f) * rows + r) * u_free(free_[std::size_t(f)]);
       if (r < n_) u(g.control_inputs[std::size_t(r)]) = v;
       else F(r - n_) = v;
-    }
-  }
-
-  /// q (outputs and q_n; p_1 untouched) and q̇ = ν θ̇ on Γ_σ at (θ, θ̇), as manifoldState computes
-  /// them, from the gait's Bezier polynomials in power form (Horner; set up by begin()). With
-  /// dnu, also ν = ∂q/∂θ and ν' = ∂ν/∂θ into nu and dnu (outputs and q_n; independent of σ).
-  template <class D>
-  void configuration(const Model& m, const VirtualConstraints& vc, double theta, double dtheta,
-                     const Eigen::MatrixBase<D>& sigma, Eigen::VectorXd& q, Eigen::VectorXd& dq,
-                     Eigen::VectorXd* nu = nullptr, Eigen::VectorXd* dnu = nullptr) const {
-    const double Dth = vc.dtheta(), x = (theta - vc.theta_plus) / Dth;
-    const int M = int(power_.cols()) - 1;
-    double rest = theta, nu_c = 0, dnu_c = 0;
-    dq.setZero();
-    for (int i = 0; i < n_; ++i) {
-      double r = power_(i, M), dr = 0, ddr = 0;
-      for (int j = M - 1; j >= 0; --j) {
-        ddr = ddr * x + 2 * dr;
-        dr = dr * x + r;
-        r = r * x + power_(i, j);
-      }
-      const int k = vc.outputs[std::size_t(i)];
-      q(k) = r + sigma(i);
-      const double nu_k = dr / Dth;
-      dq(k) = nu_k * dtheta;
-      rest -= vc.phase(k) * q(k);
-      nu_c += vc.phase(k) * nu_k;
-      if (dnu) {
-        (*nu)(k) = nu_k;
-        (*dnu)(k) = ddr / (Dth * Dth);
-        dnu_c += vc.phase(k) * (*dnu)(k);
-      }
-    }
-    const double cn = vc.phase(m.qn);
-    q(m.qn) = rest / cn;
-    dq(m.qn) = (1.0 - nu_c) / cn * dtheta;
-    if (dnu) {
-      (*nu)(m.qn) = (1.0 - nu_c) / cn;
-      (*dnu)(m.qn) = -dnu_c / cn;
     }
   }
 
@@ -364,18 +324,6 @@ class ZeroDynamicsTable {
     return true;
   }
 
-  /// power_(i, j): coefficient of s^j of output i's Bezier polynomial,
-  /// Σ_{k ≤ j} α_ik C(M, k) C(M − k, j − k) (−1)^(j − k).
-  void powerBasis(const VirtualConstraints& vc) {
-    const int M = int(vc.alpha.cols()) - 1;
-    if (M + 1 > detail::BinomialTable::kSize) throw InputError("ZeroDynamicsTable: Bezier degree above 31");
-    power_.setZero(vc.alpha.rows(), M + 1);
-    const auto& C = detail::kBinomials.c;
-    for (int j = 0; j <= M; ++j)
-      for (int k = 0; k <= j; ++k)
-        power_.col(j) += ((j - k) % 2 ? -1.0 : 1.0) * C[M][k] * C[M - k][j - k] * vc.alpha.col(k);
-  }
-
   static double checksum(const VirtualConstraints& vc, const ControllerGains& g) {
     double s = vc.theta_plus + 3.0 * vc.theta_minus;
     for (Eigen::Index c = 0; c < vc.alpha.cols(); ++c)
@@ -396,7 +344,6 @@ class ZeroDynamicsTable {
   Eigen::MatrixXd dsig_;     ///< ∂w/∂σ (differentiate)
   Stencil stencil_;          ///< of the last interpolate
   Eigen::VectorXd scale_;    ///< largest |value| of each coefficient over the nodes computed
-  Eigen::MatrixXd power_;    ///< the gait's Bezier polynomials in power form (configuration)
   std::vector<double> tol_;  ///< σ tolerance of each node
   std::vector<int> free_;
   std::vector<char> state_;
