@@ -34,3 +34,19 @@ endif()
 # and primed on a low-friction patch under a knee-flexion bound; CSV + PNG and a summary line.
 add_executable(five_link_primer five_link_primer.cpp)
 target_link_libraries(five_link_primer PRIVATE primer::primer primer_warnings)
+
+if(PRIMER_BUILD_TESTS)
+  # The two primer scenarios end to end (CSV, plots, summary line), and the command line every
+  # example shares: --help, and an output folder that cannot be written (one line, exit 2, before
+  # any work: the time-out would catch a run that simulated first).
+  foreach(ex vlip_primer five_link_primer)
+    add_test(NAME example_${ex} COMMAND ${ex} ${CMAKE_CURRENT_BINARY_DIR}/out)
+    set_tests_properties(example_${ex} PROPERTIES PASS_REGULAR_EXPRESSION "${ex}: unprimed_violation_fraction=")
+  endforeach()
+  add_test(NAME example_help COMMAND vlip_primer --help)
+  set_tests_properties(example_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: vlip_primer \\[--help\\] \\[OUT_DIR\\]")
+  add_test(NAME example_unwritable_folder COMMAND five_link_primer /dev/null/out)
+  set_tests_properties(example_unwritable_folder PROPERTIES WILL_FAIL TRUE TIMEOUT 5)
+  add_test(NAME example_unknown_option COMMAND three_link_walk --frobnicate)
+  set_tests_properties(example_unknown_option PROPERTIES WILL_FAIL TRUE TIMEOUT 5)
+endif()

@@ -2,7 +2,7 @@
 // masses and the stance ground reaction force in a static pose, then lets the three-link biped
 // fall passively about its stance foot (u = 0) for 1 s with RK4 on the pinned stance dynamics.
 //
-//   model_tour [OUT_DIR]     (default OUT_DIR = out)
+//   model_tour [--help] [OUT_DIR]     (default OUT_DIR = out)
 //
 // Writes OUT_DIR/model_tour.csv (t, q, qd, GRF) and, when gnuplot is installed, OUT_DIR/model_tour.png.
 #include <cstdio>
@@ -13,6 +13,7 @@
 #include <iostream>
 #include <string>
 
+#include "example_cli.hpp"
 #include "primer/model/dynamics.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/model/stance.hpp"
@@ -74,7 +75,8 @@ void printModel(const std::string& title, const Model& m, const Eigen::VectorXd&
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::filesystem::path out = argc > 1 ? argv[1] : "out";
+  const std::filesystem::path out = example_cli::outputFolder(
+      argc, argv, "model_tour", "the three shipped models, and a passive fall of the three-link biped");
   try {
     const Model five = primer::fiveLinkBiped();
     const Model three = primer::threeLinkBiped();

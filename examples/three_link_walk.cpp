@@ -1,9 +1,12 @@
-// three_link_walk [OUT_DIR]: the Grizzle-Abba-Plestan three-link biped walks 20 steps on its
+// three_link_walk [--help] [OUT_DIR]: the Grizzle-Abba-Plestan three-link biped walks 20 steps on its
 // shipped HZD gait (models/three_link_gait.txt) under the IO-linearising controller; writes
 // OUT_DIR/three_link_*.csv and, with gnuplot, joint, phase-portrait and stick-figure plots.
+#include "example_cli.hpp"
 #include "walk_common.hpp"
 
 int main(int argc, char** argv) {
+  const std::filesystem::path out =
+      example_cli::outputFolder(argc, argv, "three_link_walk", "the three-link biped walks 20 steps on its shipped HZD gait");
   try {
     const primer::Model m = primer::threeLinkBiped();
     const Eigen::Vector3d o = Eigen::Vector3d::Zero();
@@ -11,7 +14,7 @@ int main(int argc, char** argv) {
         {{"left_leg", {0, 0, -1}}, {"left_leg", o}, {"right_leg", {0, 0, -1}}},
         {{"torso", o}, {"torso", {0, 0, 0.5}}}};
     return walk_example::walk("three_link", m, primer::modelPath("three_link_gait.txt"), chains, 20,
-                              argc > 1 ? argv[1] : "out");
+                              out);
   } catch (const std::exception& e) {
     std::cerr << "three_link_walk: " << e.what() << "\n";
     return 2;

@@ -84,6 +84,8 @@ inline int walk(const std::string& name, const primer::Model& m, const std::stri
     sl.row(double(s.index), s.t_impact, s.period, s.step_length, s.impulse, s.friction_ratio, s.s_minus);
     dist += s.step_length;
   }
+  sl.close();
+  log.close();
   // Stick figure: segments of every chain at 10 evenly spaced snapshots of one step.
   {
     std::ofstream st(out / (name + "_stick.csv"));
@@ -101,6 +103,8 @@ inline int walk(const std::string& name, const primer::Model& m, const std::stri
         st << "\n";  // gnuplot: break the polyline
       }
     }
+    st.close();
+    if (!st) throw Error((out / (name + "_stick.csv")).string() + ": write failed");
   }
   const auto& last = sys.steps().back();
   const double T = sys.steps().back().t_impact - sys.steps().front().t_impact;
