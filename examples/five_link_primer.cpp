@@ -166,16 +166,7 @@ int main(int argc, char** argv) {
                   r == &primed ? "primed" : "unprimed", r->summary.steps, r->summary.t_final, max_u, max_T, min_Fn,
                   r->summary.max_abs_sigma, r->summary.min_clearance);
     }
-    for (const auto* r : {&unprimed, &primed})
-      if (r->summary.falls)
-        std::printf("%s: fell at t = %.3f s (%s)\n", r == &primed ? "primed" : "unprimed", r->summary.fall_time,
-                    primer::toString(r->summary.status));
-    std::printf("five_link_primer: unprimed_violation_fraction=%.4f primed_violation_fraction=%.4f "
-                "primed_max_violation=%.4g primed_recovery_ms=%.0f samples=%ld primed_saturated_fraction=%.4f "
-                "primed_falls=%d unprimed_falls=%d\n",
-                unprimed.summary.violationFraction(), primed.summary.violationFraction(),
-                primed.summary.max_violation, 1e3 * primed.summary.longest_episode, primed.summary.samples,
-                primed.summary.saturatedFraction(), primed.summary.falls, unprimed.summary.falls);
+    scenario::printSummary("five_link_primer", unprimed.summary, primed.summary);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "five_link_primer: " << e.what() << "\n";

@@ -3,6 +3,7 @@
 // bookkeeping of their summaries and the hybrid system that runs a walker and records every
 // control period.
 #include <algorithm>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -63,6 +64,22 @@ struct ViolationStats {
   }
   double start_ = -1, end_ = 0;
 };
+
+/// Prints the falls of a pair of runs (summaries derived from ViolationStats, with the run's stop
+/// `status`) and the examples' summary line (docs/primer.md):
+///   NAME: unprimed_violation_fraction=F1 primed_violation_fraction=F2 primed_max_violation=V
+///         primed_recovery_ms=R samples=N primed_saturated_fraction=S primed_falls=K1 unprimed_falls=K2
+template <class Summary>
+void printSummary(const char* name, const Summary& unprimed, const Summary& primed) {
+  for (const Summary* r : {&unprimed, &primed})
+    if (r->falls)
+      std::printf("%s: fell at t = %.3f s (%s)\n", r == &primed ? "primed" : "unprimed", r->fall_time,
+                  primer::toString(r->status));
+  std::printf("%s: unprimed_violation_fraction=%.4f primed_violation_fraction=%.4f primed_max_violation=%.4g "
+              "primed_recovery_ms=%.0f samples=%ld primed_saturated_fraction=%.4f primed_falls=%d unprimed_falls=%d\n",
+              name, unprimed.violationFraction(), primed.violationFraction(), primed.max_violation,
+              1e3 * primed.longest_episode, primed.samples, primed.saturatedFraction(), primed.falls, unprimed.falls);
+}
 
 /// The hybrid system of simulate() (sim/hybrid_simulator.hpp) for a walker (VlipWalker,
 /// BipedWalker), with hooks: before_control runs before the walker's control update of each

@@ -98,16 +98,8 @@ int main(int argc, char** argv) {
     writeCsv(out / "vlip_primer_unprimed.csv", unprimed);
     writeCsv(out / "vlip_primer_primed.csv", primed);
     plot(out, primed.constraint_names, primer::vlip());
-    for (const auto* r : {&unprimed, &primed})
-      if (r->summary.falls)
-        std::printf("%s: fell at t = %.3f s (%s)\n", r == &primed ? "primed" : "unprimed", r->summary.fall_time,
-                    primer::toString(r->summary.status));
     std::printf("steps: unprimed %d, primed %d in %.1f s\n", unprimed.summary.steps, primed.summary.steps, cfg.t_end);
-    std::printf("vlip_primer: unprimed_violation_fraction=%.4f primed_violation_fraction=%.4f primed_max_violation=%.4g "
-                "primed_recovery_ms=%.0f samples=%ld primed_saturated_fraction=%.4f primed_falls=%d unprimed_falls=%d\n",
-                unprimed.summary.violationFraction(), primed.summary.violationFraction(), primed.summary.max_violation,
-                1e3 * primed.summary.longest_episode, primed.summary.samples, primed.summary.saturatedFraction(),
-                primed.summary.falls, unprimed.summary.falls);
+    scenario::printSummary("vlip_primer", unprimed.summary, primed.summary);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "vlip_primer: " << e.what() << "\n";
