@@ -178,6 +178,12 @@ TEST_CASE("Tick contract: wrong sizes and dt <= 0 return InvalidArgument, keep u
   // And the tick goes on normally afterwards.
   CHECK(!isFault(controlTick(*v.c, d, x.head(nq), x.tail(nq), 1e-3)));
   CHECK(d.primer.sigma.allFinite());
+  // The contract is the tick's, not the governor's: without the primer dt <= 0 is refused too.
+  PrimedController plain = *v.c;
+  plain.primer_enabled = false;
+  PrimedControllerData dp(plain);
+  CHECK(controlTick(plain, dp, x.head(nq), x.tail(nq), 0.0) == Status::InvalidArgument);
+  CHECK(dp.u == Eigen::VectorXd::Zero(v.m.nu()));  // no valid tick yet: the input is still zero
 }
 
 TEST_CASE("The tick's command is inside the limits, with a count of the clamped inputs", "[limits][tick]") {

@@ -24,7 +24,7 @@ no_transition_prediction|include/primer/governor/primer_governor.hpp|copyTransit
 no_input_aware_accel|include/primer/governor/primer_governor.hpp|rep.accel_bound = P.input_aware ?|rep.accel_bound = false ?|test_limits|[erg]
 no_saturation|include/primer/model/input_limits.hpp|const double v = std::clamp(u(k), inputLower(m, k), inputUpper(m, k));|const double v = u(k);|test_limits|[limits]
 no_circular_cone|include/primer/governor/constraints.hpp|if (layout_.nc < 3) return frictionPyramid(mu);|return frictionPyramid(mu);|test_limits|[cone]
-no_slip_check|include/primer/sim/contact.hpp|if (ft > mu * fn + kTolerance) return Status::Slip;|(void)ft;|test_limits|[contact]
+no_slip_check|include/primer/sim/contact.hpp|if (ft > mu * fn + kTolerance) return Status::Slip;|(void)ft; (void)mu;|test_limits|[contact]
 no_relief|include/primer/governor/contact_relief.hpp|    u_free(k) = T;
     ctrl.u(k) = T;|    (void)T;|test_limits|[relief]
 no_dt_check|include/primer/governor/primed_controller.hpp|if (!(dt > 0)) return fault(Status::InvalidArgument, th);|(void)0;|test_limits|[tick]
