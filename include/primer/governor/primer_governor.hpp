@@ -17,7 +17,7 @@
 // - The "extra condition" for convergence to Γ_σ with time-varying σ is the rate bound σ̇_max: the
 //   outputs follow σ through the stable filter K_p/(s² + K_d s + K_p), so the tracking error stays
 //   below ‖K_d K_p⁻¹‖ σ̇_max (scalar gains: k_d/k_p · σ̇_max) once transients decay (tested).
-// - Input-aware acceleration bound: through the same filter the output accelerations stay below
+// - Input-aware acceleration bound: through the same filter (eq 6, eq:output-dyn) the outputs' ÿ stay below
 //   sup ‖σ̈‖ (its impulse response is positive with unit gain), so the input a moving σ adds to the
 //   steady state is at most |(L_gL_fh)⁻¹| σ̈; σ̈ is bounded so that this fits in the margin the
 //   steady-state inputs leave to the model's limits, σ̇ so that it can reverse within the
