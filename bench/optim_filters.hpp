@@ -13,7 +13,7 @@
 // apply) and δ the primer's static safety margin (σ units). Solved by NLopt's SLSQP with exact
 // gradients, warm-started at σ_prev.
 //
-// It reacts only at δ, with the ∞-norm rate box, no Δ, no impact taper and no handling of an
+// It reacts only at δ, with the ∞-norm rate box, no impact taper and no handling of an
 // infeasible QP (SLSQP's last iterate, often a box corner, is applied). In the scenarios that
 // makes it violate in 15 % (VLIP, normal force: σ_L driven at the full rate excites the leg-force
 // transient) and 7 % (five-link, friction; σ wanders to the box) of the samples.
@@ -23,14 +23,14 @@
 // PrimerData (the controller's table phases):
 //   1-2. detail::predictTick: the tabulated prediction with tangent-linear sensitivities when
 //        PrimerParams::table_nodes > 0 (exact with finite differences otherwise), every column;
-//   4.   Δ = detail::dynamicSafetyMargin, σ̇_max = detail::taperedRate (0 through the impact);
+//   4.   σ̇_max = detail::taperedRate (0 through the impact);
 //   the QP  min ‖σ − σ_des‖²  s.t.  cmin_i + g_i (σ − σ_prev) ≥ m ‖g_i‖  (rows with g_i ≠ 0),
 //                                   ‖σ − σ_prev‖₂ ≤ r dt,  |σ_j| ≤ max_offset,
-//   r = Δ σ̇_max (the primer's ‖σ̇‖ bound), σ_des = σ_prev moved toward 0 by r dt, m = qp_margin
+//   r = σ̇_max (the primer's ‖σ̇‖ bound), σ_des = σ_prev moved toward 0 by r dt, m = qp_margin
 //   (default δ; tuned between δ and ζ). When a violation is predicted (some cmin_i < 0), or the
 //   QP has no solution in the ball (a row inside m by more than the step can regain), it takes
 //   the primer's own step 5 on the navigation field (detail::navigationField: recovery at the
-//   full rate σ̇_max ρ/‖ρ‖, else Δ σ̇_max ρ / max(1, ‖ρ‖)); qp_field_fallback = false instead
+//   full rate σ̇_max ρ/‖ρ‖, else σ̇_max ρ / max(1, ‖ρ‖)); qp_field_fallback = false instead
 //   maximises the worst linearised margin in the ball (max t s.t. cmin_i + g_i Δσ ≥ t ‖g_i‖),
 //   which lets σ wander (σ_L in the VLIP, the knee in the five-link) and does not reach the
 //   primer's outcome. Then max_accel (detail::limitAcceleration) and the box, as the primer.
@@ -46,7 +46,7 @@
 // The first segment is applied.
 //
 // Soft NMPC with the primer's rate shaping (Kind::NmpcSoft): the same NMPC, but the first piece in
-// the primer's ball ‖σ_1 − σ_prev‖ ≤ r dt (r = Δ σ̇_max tapered, the full σ̇_max when a violation
+// the primer's ball ‖σ_1 − σ_prev‖ ≤ r dt (r = σ̇_max tapered, the full σ̇_max when a violation
 // is predicted, as the QP filter), every point's constraints with a margin in σ units and a slack
 // t ≥ 0 that keeps the problem feasible,  c_ik ≥ (qp_margin − t) ‖∂cmin_i/∂σ‖  (the scales
 // ‖∂cmin_i/∂σ‖ from the primer's prediction at the start of the tick, rows σ cannot influence
@@ -234,9 +234,8 @@ class OptimFilter {
   /// What the QP and the soft NMPC take from the primer's pipeline, into pd_: steps 1-2 as
   /// primerUpdate (predictTick: the table when enabled, every sensitivity column each tick), the
   /// navigation field pd_.rho and the report's margin (detail::navigationField), the scales
-  /// gn_i = ‖∂cmin_i/∂σ‖ with the rows σ influences (rows_), and the step radius_ = r dt of
-  /// steps 4-5: Δ scales the tapered σ̇_max unless a violation is predicted (recovery at the full
-  /// tapered rate), a Euclidean ball like the primer's ‖σ̇‖ bound.
+  /// gn_i = ‖∂cmin_i/∂σ‖ with the rows σ influences (rows_), and the step radius_ = r dt, r the
+  /// tapered σ̇_max: a Euclidean ball like the primer's ‖σ̇‖ bound.
   /// Returns −1 on a fault (the report copied to the controller's), else whether a violation is
   /// predicted.
   int shapeTick() {
@@ -261,9 +260,8 @@ class OptimFilter {
       gn_(i) = pd_.dcds.row(i).norm();
       if (influences(i)) rows_.push_back(i);
     }
-    pd_.report.dsm = primer::detail::dynamicSafetyMargin(*c.model, c.vc, c.governor, pd_, ctrl);
     const double rate = primer::detail::taperedRate(c.vc, c.governor.params, ctrl.theta);
-    radius_ = (violated ? rate : rate * pd_.report.dsm) * dt_;
+    radius_ = rate * dt_;
     return violated ? 1 : 0;
   }
 

@@ -35,7 +35,14 @@ endif()
 add_executable(five_link_primer five_link_primer.cpp)
 target_link_libraries(five_link_primer PRIVATE primer::primer primer_warnings)
 
+# five_link_kicks [OUT_DIR]: the primed five-link biped kicked toward its knee bound, with and
+# without the output transient in the prediction; CSV + PNG and a summary line.
+add_executable(five_link_kicks five_link_kicks.cpp)
+target_link_libraries(five_link_kicks PRIVATE primer::primer primer_warnings)
+
 if(PRIMER_BUILD_TESTS)
+  add_test(NAME example_five_link_kicks COMMAND five_link_kicks ${CMAKE_CURRENT_BINARY_DIR}/out)
+  set_tests_properties(example_five_link_kicks PROPERTIES PASS_REGULAR_EXPRESSION "five_link_kicks: cases=63 ")
   # The two primer scenarios end to end (CSV, plots, summary line), and the command line every
   # example shares: --help, and an output folder that cannot be written (one line, exit 2, before
   # any work: the time-out would catch a run that simulated first).

@@ -51,6 +51,11 @@ struct Config {
   bool relief = true;          ///< primed: the torso thruster relieves the contact (contact_relief.hpp)
   double window_begin = 0.05, window_end = 0.4, window_gain = 15.0;
   double dtheta0_scale = 1.0;  ///< initial θ̇ as a multiple of the fixed point's θ̇⁺
+  /// Optional: a kick, the velocity of one coordinate jumping by kick_velocity at kick_time (as
+  /// a blow on that link would give it; the contact keeps the stance foot), < 0: none.
+  double kick_time = -1;
+  std::string kick_coordinate = "right_knee";  ///< the swing knee (coordinates are relabelled at impact)
+  double kick_velocity = 0;                    ///< rad/s
   primer::PrimerParams params = defaultParams();
   /// Optional: a fixed deformation σ(s) imposed every step instead of the governor's (used by
   /// the hybrid-invariance test; the governor is then off).
@@ -181,7 +186,17 @@ inline Result run(const Config& cfg = {}, bool keep_samples = true) {
     };
     sys.before_reset = [&] { cfg.forced_sigma(0.0, walker.data().primer.sigma); };  // the new step's σ(0)
   }
-  const SimResult sr = simulate(sys, x0, 0.0, cfg.t_end, cfg.control_dt);
+  SimResult sr;
+  if (cfg.kick_time >= 0 && cfg.kick_time < cfg.t_end) {
+    sr = simulate(sys, x0, 0.0, cfg.kick_time, cfg.control_dt);
+    if (sr.status == Status::Ok) {
+      x0 = sr.x;
+      x0(m.nq + m.coordinate(cfg.kick_coordinate)) += cfg.kick_velocity;
+      sr = simulate(sys, x0, sr.t, cfg.t_end, cfg.control_dt);
+    }
+  } else {
+    sr = simulate(sys, x0, 0.0, cfg.t_end, cfg.control_dt);
+  }
   sum.finish(sr.status, walker.fallTime());
   sum.status = sr.status;
   sum.message = sr.message;

@@ -89,5 +89,5 @@ primer_add_test(test_loader_robustness test_loader_robustness.cpp)
 target_compile_definitions(test_loader_robustness PRIVATE PRIMER_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/fuzz/corpus")
 
 # The primer under real limits: input bounds and saturation, the circular friction cone, the control
-# tick's contract, contact checks, and the governor's parts (P, Γ_i, Δ, taper, rate, repulsion).
+# tick's contract, contact checks, and the governor's parts (output transient, taper, rate, repulsion).
 primer_add_test(test_limits test_limits.cpp)

@@ -161,6 +161,41 @@ TEST_CASE("Five-link: after a constraint-active phase σ returns to 0", "[primer
   CHECK(r.steps.back().period == Approx(T_design).margin(2e-3));
 }
 
+TEST_CASE("Five-link: kicked toward the knee bound, the prediction with the output transient violates less",
+          "[primer][five_link][transient]") {
+  // The swing knee's velocity jumps by v toward flexion in mid-swing (good ground). The steady
+  // state alone does not see where the transient takes the knee; with the transient the governor
+  // deforms the gait earlier. Summed over the cases, the violations are shallower by a third or
+  // more (examples/five_link_kicks.cpp runs the whole family; docs/primer.md).
+  double depth[2] = {0, 0};
+  int violating[2] = {0, 0};
+  for (int transient = 0; transient < 2; ++transient)
+    for (double t_kick : {1.34, 1.38, 1.42, 1.46})
+      for (double v : {2.0, 3.0}) {
+        Config cfg;
+        cfg.mu_patch = cfg.mu_good;
+        cfg.t_end = 1.7;
+        cfg.kick_time = t_kick;
+        cfg.kick_velocity = v;
+        cfg.params.output_transient = transient == 1;
+        const Result r = five_link_scenario::run(cfg);
+        INFO("t_kick " << t_kick << ", v " << v << ", transient " << transient);
+        CHECK(r.summary.falls == 0);
+        double c = 1e9;
+        for (const auto& s : r.samples)
+          if (s.t >= t_kick)
+            for (std::size_t i = 0; i < r.constraint_names.size(); ++i)
+              if (r.constraint_names[i].find("knee") != std::string::npos) c = std::min(c, s.c(Eigen::Index(i)));
+        if (c < 0) {
+          depth[transient] += c;
+          ++violating[transient];
+        }
+      }
+  REQUIRE(depth[0] < -0.01);  // the kicks do reach the bound without the transient
+  CHECK(depth[1] > 0.75 * depth[0]);
+  CHECK(violating[1] <= violating[0]);
+}
+
 TEST_CASE("Five-link: the thruster window restores the step-to-step return of a deformed gait",
           "[primer][five_link][window]") {
   // The same deformation every step (governor off): a mid-stance bump of the stance hip,

@@ -1,6 +1,6 @@
 // The primer under real limits (docs/primer.md, docs/reliability.md): input bounds and saturation,
 // the circular friction cone, the control tick's contract, the contact a pinned-foot walker hides,
-// and the explicit-reference-governor parts (P, Γ_i, Δ, the taper, the rate bound, the repulsion)
+// and the governor's parts (the output transient, the taper, the rate bound, the repulsion)
 // tested where they live, against closed forms.
 #include <catch2/catch.hpp>
 
@@ -211,7 +211,7 @@ TEST_CASE("Infeasible: u finite and inside the limits; a violation σ cannot mov
     PrimedControllerData d(c);
     const Eigen::VectorXd x = v.state(0.3);
     bool infeasible = false;
-    for (int k = 0; k < 400; ++k) {  // σ climbs toward θ ≥ 0.5 until θ ≤ 0.2 pulls back
+    for (int k = 0; k < 800; ++k) {  // σ climbs toward θ ≥ 0.5 until θ ≤ 0.2 pulls back
       const Status st = controlTick(c, d, x.head(v.m.nq), x.tail(v.m.nq), 1e-3);
       REQUIRE(!isFault(st));
       infeasible = infeasible || st == Status::Infeasible;
@@ -285,23 +285,43 @@ TEST_CASE("The thruster window says what it did", "[limits][window]") {
 
 // ---- The explicit reference governor's parts, against closed forms -------------------------
 
-TEST_CASE("ERG: the Lyapunov matrix solves AᵀP + PA = −I, in closed form for one output", "[limits][erg]") {
-  const Model m = vlip();
+TEST_CASE("Output transient: e^{At} against the critically damped closed form and an eigendecomposition",
+          "[limits][transient]") {
   for (double wn : {5.0, 40.0}) {
-    ControllerGains g = Vlip::gains(wn);
-    const PrimerGovernor gov(ConstraintStack(m), g);
-    // One output: A = [[0, 1], [−k, −d]], P = [[d/(2k) + (1 + k)/(2d), 1/(2k)], [1/(2k), (1 + k)/(2dk)]].
-    const double k = wn * wn, dd = 2 * wn;
-    const double a = dd / (2 * k) + (1 + k) / (2 * dd), b = 1 / (2 * k), c = (1 + k) / (2 * dd * k);
-    // Outputs are decoupled: P's blocks for output i are at (i, i), (i, n+i), (n+i, n+i).
-    for (int i = 0; i < 2; ++i) {
-      CHECK(gov.P(i, i) == Approx(a));
-      CHECK(gov.P(i, 2 + i) == Approx(b));
-      CHECK(gov.P(2 + i, 2 + i) == Approx(c));
+    const ControllerGains g = Vlip::gains(wn);
+    const double h = 0.01;
+    const OutputTransient tr(g.Kp, g.Kd, h, 8);
+    REQUIRE(tr.phi.size() == 8);
+    for (int k = 0; k < 8; ++k) {
+      // ë + 2w ė + w² e = 0: e(t) = e^{−wt} ((1 + wt) e0 + t ė0), ė(t) = e^{−wt} (−w² t e0 + (1 − wt) ė0).
+      const double t = k * h, x = std::exp(-wn * t);
+      const Eigen::MatrixXd& P = tr.phi[std::size_t(k)];
+      for (int i = 0; i < 2; ++i) {
+        CHECK(P(i, i) == Approx(x * (1 + wn * t)).margin(1e-12));
+        CHECK(P(i, 2 + i) == Approx(x * t).margin(1e-12));
+        CHECK(P(2 + i, i) == Approx(-x * wn * wn * t).margin(1e-9));
+        CHECK(P(2 + i, 2 + i) == Approx(x * (1 - wn * t)).margin(1e-12));
+      }
+      CHECK(std::abs(P(0, 1)) < 1e-14);  // decoupled outputs
     }
-    CHECK(std::abs(gov.P(0, 1)) < 1e-12);
-    CHECK((gov.P * gov.Pinv - Eigen::MatrixXd::Identity(4, 4)).norm() < 1e-9);
   }
+  // Coupled gains: against V e^{Λt} V⁻¹ from the eigendecomposition of A.
+  ControllerGains g = Vlip::gains(20.0);
+  g.Kp(0, 1) = 90.0;
+  g.Kd(1, 0) = -6.0;
+  const Eigen::MatrixXd A = errorDynamicsMatrix(g.Kp, g.Kd);
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+  const OutputTransient tr(g.Kp, g.Kd, 0.02, 4);
+  for (int k = 0; k < 4; ++k) {
+    const double t = 0.02 * k;
+    const Eigen::VectorXcd l = (es.eigenvalues() * t).array().exp();
+    const Eigen::MatrixXd ref = (es.eigenvectors() * l.asDiagonal() * es.eigenvectors().inverse()).real();
+    CHECK((tr.phi[std::size_t(k)] - ref).norm() < 1e-9 * (1 + ref.norm()));
+  }
+  // Gains whose output error does not decay are refused.
+  ControllerGains bad = Vlip::gains(10.0);
+  bad.Kd *= -1.0;
+  CHECK_THROWS_WITH(PrimerGovernor(ConstraintStack(vlip()), bad), Catch::Matchers::Contains("not stable"));
 }
 
 namespace {
@@ -337,36 +357,65 @@ struct OneBound {
 };
 }  // namespace
 
-TEST_CASE("ERG: Γ_i and the dynamic safety margin Δ against the one-dimensional closed form", "[limits][erg]") {
+TEST_CASE("Output transient: the predicted state constraint carries the error's closed-form decay",
+          "[limits][transient]") {
   PrimerParams p = Vlip::params();
-  p.horizon_points = 1;  // the current steady state only
   p.input_aware = false;
-  OneBound ob(0.02, p);
-  const PrimerGovernor& gov = *ob.gov;
-  // Γ = c² / (gᵀ P⁻¹ g), g = e_θ (θ is output 0): the largest level set inside θ ≥ lower.
-  const double gamma = ob.margin * ob.margin / gov.Pinv(0, 0);
-  // Δ = clamp(κ (1 − V/Γ), 0, 1), V = z̃ᵀ P z̃ with z̃ = (e, 0, 0, 0) for a position error e.
-  const auto V = [&](double e) { return gov.P(0, 0) * e * e; };
-  for (double frac : {0.0, 0.5, 0.9, 0.95, 1.0, 1.5}) {
-    INFO("V/Γ = " << frac);
-    const double e = std::sqrt(frac * gamma / gov.P(0, 0));
-    ob.pd->sigma.setZero();
-    ob.tick(e, 0.0);
-    CHECK(ob.pd->report.lyapunov == Approx(V(e)).margin(1e-12));
-    CHECK(ob.pd->report.dsm == Approx(std::clamp(gov.params.kappa * (1 - frac), 0.0, 1.0)).margin(1e-6));
+  const double wn = 40.0, h = p.horizon / (p.horizon_points - 1);
+  for (double de : {0.0, -1.5}) {
+    INFO("velocity error " << de);
+    const double e = 0.004;  // θ − σ: the output starts above σ, moving down toward the bound at de
+    OneBound on(0.02, p);
+    on.tick(e, de);
+    p.output_transient = false;
+    OneBound off(0.02, p);
+    off.tick(e, de);
+    p.output_transient = true;
+    // c = θ − lower with ∂c/∂θ = 1: its transient share is e(t_k) of the closed form (the
+    // present point, k = 0, keeps the steady state).
+    CHECK(on.pd->T(0, 0) == 0.0);
+    for (int k = 0; k < p.horizon_points; ++k) {
+      const double t = k * h, x = std::exp(-wn * t);
+      if (k > 0) CHECK(on.pd->T(k, 0) == Approx(x * ((1 + wn * t) * e + t * de)).margin(1e-12));
+      CHECK(off.pd->T(k, 0) == 0.0);
+      CHECK(on.pd->C0(k, 0) == Approx(off.pd->C0(k, 0)).margin(1e-12));  // the same steady state
+    }
+    const int K = p.horizon_points;
+    CHECK(on.pd->cmin(0) == Approx((on.pd->C0.col(0).head(K) + on.pd->T.col(0).head(K)).minCoeff()).margin(1e-12));
+    CHECK(off.pd->cmin(0) == Approx(off.pd->C0.col(0).head(K).minCoeff()).margin(1e-12));
+    if (de < 0) CHECK(on.pd->cmin(0) < off.pd->cmin(0) - 0.005);  // heading for the bound: seen earlier
   }
-  // Δ = 0 when V ≥ Γ: σ does not move (no violation is predicted at the steady state). At
-  // σ_θ = 0.01 the steady state is 0.01 farther from the bound.
-  ob.pd->sigma << 0.01, 0.0;
-  const Eigen::VectorXd before = ob.pd->sigma;
-  const double gamma_shifted = (ob.margin + 0.01) * (ob.margin + 0.01) / gov.Pinv(0, 0);
-  const double e = 1.01 * std::sqrt(gamma_shifted / gov.P(0, 0));
-  REQUIRE(ob.tick(0.01 + e, 0.0) == Status::Ok);  // y − σ = e
-  CHECK(ob.pd->report.dsm == 0.0);
-  CHECK(ob.pd->sigma == before);
-  // And with a small error it moves, toward the target σ_r = 0.
-  ob.tick(0.01, 0.0);
-  CHECK(ob.pd->sigma.norm() < before.norm());
+}
+
+TEST_CASE("Output transient: the sensitivities are the derivatives of the predicted minima", "[limits][transient]") {
+  PrimerParams p = Vlip::params();
+  p.input_aware = false;
+  // ∂cmin/∂σ by central differences of whole predictions (fresh data each time, the same measured
+  // state, so that y − σ moves with σ) against pd.dcds, which adds the transient's share −Φ_kᵀ g
+  // to the steady state's.
+  const Eigen::Vector2d s0(0.003, 0.0);
+  const double y = s0(0) + 0.004, dy = -1.5, eps = 1e-5;
+  OneBound at(0.02, p);
+  at.pd->sigma = s0;
+  at.tick(y, dy);
+  for (int j = 0; j < 2; ++j) {
+    OneBound a(0.02, p), b(0.02, p);
+    a.pd->sigma = s0 + eps * Eigen::Vector2d::Unit(j);
+    b.pd->sigma = s0 - eps * Eigen::Vector2d::Unit(j);
+    a.tick(y, dy);
+    b.tick(y, dy);
+    const double fd = (a.pd->cmin(0) - b.pd->cmin(0)) / (2 * eps);
+    INFO("column " << j);
+    CHECK(at.pd->dcds(0, j) == Approx(fd).margin(2e-3 * (1 + std::abs(fd))));
+  }
+  // The steady state alone would say σ_θ moves this minimum one for one; near the transient's
+  // minimum the output has hardly begun to follow σ.
+  p.output_transient = false;
+  OneBound off(0.02, p);
+  off.pd->sigma = s0;
+  off.tick(y, dy);
+  CHECK(off.pd->dcds(0, 0) == Approx(1.0).margin(0.1));
+  CHECK(at.pd->dcds(0, 0) < off.pd->dcds(0, 0) - 0.1);
 }
 
 TEST_CASE("ERG: the rate bound ‖σ̇‖ <= σ̇_max holds per tick, and the taper stops σ at the impact", "[limits][erg]") {

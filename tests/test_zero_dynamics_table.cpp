@@ -188,6 +188,7 @@ TEST_CASE("Tabulated primer: the tangent-linear sensitivities are the derivative
     PrimedController c = s.c();
     c.governor.params.table_nodes = 40;
     c.governor.params.table_tolerance = 1.0;
+    c.governor.params.output_transient = false;  // the steady-state prediction's tangents (its transient: test_limits)
     // The benchmark constraints are on u and F; one on the velocities covers ∂q̇ as well.
     const ConstraintLayout& L = c.governor.constraints.layout();
     c.governor.constraints.linear("velocity", {{L.dq(c.vc.outputs[0]), 1.0}, {L.dq(c.model->qn), 1.0}}, 100.0);

@@ -9,7 +9,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 dir="${PRIMER_BUILD_DIR:-$PRIMER_ROOT/build}"
 primer_install_packages
 primer_log "build: $dir (Release)"
-primer_configure_build "$dir" Release ""
+PRIMER_BUILD_TARGETS="vlip_primer model_tour" primer_configure_build "$dir" Release ""  # the demo only
 
 demo=""
 for name in vlip_primer model_tour; do

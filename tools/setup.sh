@@ -54,11 +54,12 @@ primer_install_packages() {
 }
 
 # primer_configure_build BUILD_DIR BUILD_TYPE CXX_FLAGS [extra cmake args...]
+# (PRIMER_BUILD_TARGETS, if set: only these targets, space-separated)
 # Configures (CMAKE_CXX_FLAGS is set explicitly every time, so switching flags in an existing
 # build directory takes effect) and builds with all cores.
 primer_configure_build() {
   local dir="$1" type="$2" flags="$3"
   shift 3
   cmake -S "$PRIMER_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE="$type" -DCMAKE_CXX_FLAGS="$flags" "$@" &&
-    cmake --build "$dir" -j"$(nproc)"
+    cmake --build "$dir" -j"$(nproc)" ${PRIMER_BUILD_TARGETS:+--target $PRIMER_BUILD_TARGETS}
 }

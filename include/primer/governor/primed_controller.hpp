@@ -40,8 +40,8 @@ struct PrimedController {
 
 /// Throws InputError (or ModelError for the gait) naming what does not fit: the virtual
 /// constraints against the model, the gains and index sets the controller relies on, the
-/// governor's gains against the controller's (the governor's Lyapunov matrix and σ–ω map are
-/// built from them), its constraint stack against the model, the thruster window's inputs.
+/// governor's gains against the controller's (the governor's σ–ω map and the output transient
+/// are built from them), its constraint stack against the model, the thruster window's inputs.
 /// PrimedControllerData calls it, so the tick itself has nothing left to throw about.
 inline void validate(const PrimedController& c) {
   if (!c.model) throw InputError("PrimedController: no model");

@@ -2,16 +2,15 @@
 // The primer update law: an optimization-free explicit reference governor (ERG; Nicotra and
 // Garone) acting on the manifold offset σ (eq 11), as laid out in docs/primer.md.
 //
-//   σ̇ = σ̇_max · Δ(x, σ) · ρ(σ) / max(1, ‖ρ‖)   (no violation predicted)
-//   σ̇ = σ̇_max · ρ / ‖ρ‖                        (a steady-state violation is predicted: recover)
+//   σ̇ = σ̇_max · ρ(σ) / max(1, ‖ρ‖)   (no violation predicted)
+//   σ̇ = σ̇_max · ρ / ‖ρ‖              (a violation is predicted: recover)
 //
 // - Prediction: the internal state (θ, θ̇) is propagated along the restriction dynamics (eq 9) on
 //   Γ_σ (with the post-impact transition c(s) while the controller tracks it) over a short
 //   horizon; the constraints are evaluated on those steady-state points (inputs and GRF are
-//   algebraic there), transients ignored, as in Section 4 of the paper.
-// - Dynamic safety margin Δ = clamp(κ (1 − V / min_i Γ_i), 0, 1): V = z̃ᵀ P z̃ is a Lyapunov function of the
-//   output-error dynamics z̃ = (y − σ, ẏ), ż̃ = A z̃, A = [[0, I], [−K_p, −K_d]]; Γ_i the largest
-//   level set inside state constraint i linearised at the current steady state.
+//   algebraic there, as in Section 4 of the paper), and the state constraints also carry the
+//   output error's closed-form decay e^{At} z̃ (output_transient.hpp), which replaces the ERG's
+//   dynamic safety margin (docs/theory.md, "The output transient").
 // - Navigation field ρ: attraction to the target σ_r = 0 (the undeformed gait) plus repulsion from
 //   each predicted constraint boundary within the influence margin ζ, along its σ-gradient.
 // - The "extra condition" for convergence to Γ_σ with time-varying σ is the rate bound σ̇_max: the
@@ -27,6 +26,7 @@
 
 #include "primer/governor/constraints.hpp"
 #include "primer/governor/deformation.hpp"
+#include "primer/governor/output_transient.hpp"
 #include "primer/hzd/zero_dynamics_table.hpp"
 #include "primer/model/input_limits.hpp"
 
@@ -34,9 +34,9 @@ namespace primer {
 
 struct PrimerParams {
   double horizon = 0.08;    ///< s, prediction of the internal state
-  int horizon_points = 8;   ///< evaluation points over the horizon
+  int horizon_points = 8;   ///< evaluation points over the horizon (horizon and points are read
+                            ///< when PrimerData is built)
   double max_rate = 1.5;    ///< σ̇_max, output units per second (the "extra condition")
-  double kappa = 5.0;       ///< DSM gain: full rate until V reaches (1 − 1/κ) Γ
   double impact_velocity_ratio = std::numeric_limits<double>::quiet_NaN();  ///< θ̇⁺/θ̇⁻ of the
       ///< gait's phase reset; when set, the prediction continues into the next step
   double eta = 0.01;        ///< attraction smoothing radius (σ units)
@@ -47,6 +47,8 @@ struct PrimerParams {
   double max_offset = 0.5;  ///< box bound on each |σ_i|
   double max_accel = std::numeric_limits<double>::infinity();  ///< bound on ‖σ̈‖: limits the
       ///< output accelerations (and so the inputs) a moving deformation demands
+  bool output_transient = true;  ///< add the output error's decay e^{At} z̃ to the predicted state
+      ///< constraints (output_transient.hpp)
   bool input_aware = true;  ///< also bound ‖σ̈‖ by the steady-state inputs' margin to the model's
       ///< limits (inputAccelBound), and brake σ̇ in time for the impact taper
   double impact_taper = 0.1;  ///< phase interval before the impact over which σ̇_max tapers to 0:
@@ -66,36 +68,18 @@ struct PrimerParams {
       ///< tolerance aims at (measured at each re-evaluation; within table_tolerance / 64 … table_tolerance)
 };
 
-/// Immutable governor description: constraints, parameters and the Lyapunov matrix P.
+/// Immutable governor description: constraints, parameters and the σ–ω map.
 struct PrimerGovernor {
   ConstraintStack constraints;
   PrimerParams params;
   Deformation deformation;
-  Eigen::MatrixXd P, Pinv;  ///< AᵀP + PA = −I for the output-error dynamics
 
   PrimerGovernor(ConstraintStack c, const ControllerGains& g, PrimerParams p = {})
       : constraints(std::move(c)), params(p), deformation(checkedGains(g).Kp, g.Kd) {
-    const int n = int(g.Kp.rows());
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
-    A.topRightCorner(n, n).setIdentity();
-    A.bottomLeftCorner(n, n) = -g.Kp;
-    A.bottomRightCorner(n, n) = -g.Kd;
-    // Lyapunov equation by Kronecker products: (I⊗Aᵀ + Aᵀ⊗I) vec(P) = −vec(I).
-    const int N = 2 * n;
-    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(N * N, N * N);
-    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(N, N);
-    for (int i = 0; i < N; ++i)
-      for (int j = 0; j < N; ++j) {
-        K.block(i * N, j * N, N, N) += I(i, j) * A.transpose();
-        K.block(i * N, j * N, N, N) += A(j, i) * I;
-      }
-    const Eigen::VectorXd vecP = K.fullPivLu().solve(-Eigen::Map<const Eigen::VectorXd>(I.data(), N * N));
-    P = Eigen::Map<const Eigen::MatrixXd>(vecP.data(), N, N);
-    P = 0.5 * (P + P.transpose());
-    if (!P.allFinite() || Eigen::LLT<Eigen::MatrixXd>(P).info() != Eigen::Success)
+    const Eigen::VectorXcd eig = Eigen::EigenSolver<Eigen::MatrixXd>(errorDynamicsMatrix(g.Kp, g.Kd), false).eigenvalues();
+    if (!(eig.real().maxCoeff() < 0))
       throw InputError("PrimerGovernor: the output-error dynamics are not stable for these gains "
-                       "(no positive definite Lyapunov matrix)");
-    Pinv = P.inverse();
+                       "(A = [[0, I], [-Kp, -Kd]] has an eigenvalue with real part >= 0)");
   }
 
  private:
@@ -116,8 +100,6 @@ struct PrimerReport {
   int critical = -1;        ///< constraint with the smallest normalised margin
   double margin = std::numeric_limits<double>::infinity();  ///< its margin in σ units
   double accel_bound = std::numeric_limits<double>::infinity();  ///< the ‖σ̈‖ bound of this tick
-  double dsm = 0;           ///< Δ
-  double lyapunov = 0;      ///< V
   double phase_at_fault = 0;  ///< θ where a fault was found: the prediction point, or for lost
                               ///< transversality the θ at which α crosses zero
   bool tabulated = false;     ///< the prediction used the zero-dynamics table (table_nodes > 0)
@@ -136,11 +118,12 @@ struct PrimerData {
   Eigen::VectorXd sigma_rate;  ///< σ̇ of the last tick
   Eigen::VectorXd v, c, cmin;  ///< constraint argument, values, horizon minima
   Eigen::MatrixXd C0, C1;      ///< constraint values along the nominal / perturbed prediction
+  Eigen::MatrixXd T;           ///< the output transient's share of C0 (state constraints)
   std::vector<int> kmin;       ///< horizon index of each constraint's minimum
   Eigen::VectorXd v0;          ///< v at the current internal state
   Eigen::MatrixXd dcds;        ///< ∂c_i/∂σ at those points (rows)
   Eigen::MatrixXd grad_v;      ///< ∂c/∂v at the current point
-  Eigen::VectorXd c0, sig_tmp, rho, z, Pz, gz, Pgz, tmp_n, unit, gain_col;
+  Eigen::VectorXd c0, sig_tmp, rho, z, gz, phiz, tmp_n, unit, gain_col;
   // Tabulated prediction (table_nodes > 0): each point's state, stencil, coefficients, v and
   // tangents (rows 3j … 3j + 2: ∂θ, ∂θ̇, ∂θ̈ by σ_j), for the tangent-linear sensitivities.
   std::vector<TabulatedPoint> path;
@@ -150,9 +133,11 @@ struct PrimerData {
   PrimerReport report;
   bool dcds_valid = false;  ///< dcds holds every column from this step (sensitivity_outputs > 0)
   int next_output = 0;      ///< the round-robin's next column
+  int step_rows = 0;        ///< prediction points before the next impact (the transient ends there)
   double last_theta = 0;    ///< θ of the last tick (a step boundary invalidates dcds)
   std::vector<char> rows_needed;  ///< horizon points whose perturbed constraints the sensitivities use
   ZeroDynamicsTable table;        ///< tabulated zero dynamics (used when table_nodes > 0)
+  OutputTransient transient;      ///< e^{A t_k} at the prediction's points
 
   /// table_phases: node phases of the zero-dynamics table (used when params.table_nodes > 0);
   /// empty: table_nodes nodes uniform in s (PrimedControllerData passes OrbitTable::tablePhases
@@ -163,17 +148,20 @@ struct PrimerData {
         v(Eigen::VectorXd::Zero(gov.constraints.layout().size())), c(gov.constraints.size()),
         cmin(gov.constraints.size()),
         C0(std::max(1, gov.params.horizon_points), gov.constraints.size()),
-        C1(std::max(1, gov.params.horizon_points), gov.constraints.size()), kmin(gov.constraints.size()),
+        C1(std::max(1, gov.params.horizon_points), gov.constraints.size()),
+        T(std::max(1, gov.params.horizon_points), gov.constraints.size()), kmin(gov.constraints.size()),
         v0(gov.constraints.layout().size()),
         dcds(gov.constraints.size(), vc.size()),
         grad_v(gov.constraints.size(), gov.constraints.layout().size()), c0(gov.constraints.size()),
-        sig_tmp(vc.size()), rho(vc.size()), z(2 * vc.size()), Pz(2 * vc.size()), gz(2 * vc.size()),
-        Pgz(2 * vc.size()), tmp_n(vc.size()), unit(vc.size()), gain_col(vc.size()), tan_a(vc.size()), tan_b(vc.size()),
+        sig_tmp(vc.size()), rho(vc.size()), z(2 * vc.size()), gz(2 * vc.size()), phiz(2 * vc.size()),
+        tmp_n(vc.size()), unit(vc.size()), gain_col(vc.size()), tan_a(vc.size()), tan_b(vc.size()),
         dv(gov.constraints.layout().size()), grad_row(gov.constraints.layout().size()),
         rows_needed(std::size_t(std::max(1, gov.params.horizon_points)), 0),
         table(m, vc.size(),
               table_phases.empty() ? ZeroDynamicsTable::uniformPhases(gov.params.table_nodes) : std::move(table_phases),
-              gov.params.table_tolerance, gov.params.table_accuracy) {
+              gov.params.table_tolerance, gov.params.table_accuracy),
+        transient(gov.deformation.Kp, gov.deformation.Kd,
+                  gov.params.horizon / std::max(1, gov.params.horizon_points - 1), gov.params.horizon_points) {
     const int points = std::max(1, gov.params.horizon_points);
     path.resize(std::size_t(points));
     path_w.resize(table.size(), points);
@@ -300,6 +288,7 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
     const StepChange step = nextStep(vc, P, dir, th, thd);
     if (step == kEnd) return k + 1;
     if (step == kNextStep) {
+      if (pd.step_rows > k + 1) pd.step_rows = k + 1;
       prev_alpha = 0;  // a new step: α of the old one is not comparable
       pd.hzd.transition_end = -1;
     }
@@ -377,7 +366,10 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
     th += thd * h;
     const StepChange step = nextStep(vc, P, dir, th, thd);
     if (step == kEnd) return k + 1;
-    if (step == kNextStep) pd.tan_b *= P.impact_velocity_ratio;
+    if (step == kNextStep) {
+      pd.tan_b *= P.impact_velocity_ratio;
+      if (pd.step_rows > k + 1) pd.step_rows = k + 1;
+    }
   }
   return k;
 }
@@ -436,6 +428,45 @@ void tabulatedSensitivities(const Model& m, const VirtualConstraints& vc, const 
 }  // namespace detail
 
 namespace detail {
+/// The output transient's share of the prediction (PrimerParams::output_transient): for each
+/// state constraint i and point 0 < k before the next impact, T(k, i) = g_iᵀ Φ_k z̃ with z̃ =
+/// (y − σ, ẏ) measured now and g_i its gradient in z̃ at the current steady state
+/// (output_transient.hpp). Point 0 keeps the steady state: with its transient it would be the
+/// measured state itself, which no σ changes. After the impact the post-impact transition takes
+/// the error over.
+inline void predictTransient(const VirtualConstraints& vc, const PrimerGovernor& gov, PrimerData& pd,
+                             const HzdData& ctrl, int K) {
+  pd.T.setZero();
+  if (!gov.params.output_transient) return;
+  const int n = vc.size(), rows = std::min(K, pd.step_rows);
+  for (int j = 0; j < n; ++j) {
+    pd.z(j) = ctrl.y(j) - pd.sigma(j);
+    pd.z(n + j) = ctrl.dy(j);
+  }
+  gov.constraints.evaluate(pd.v0, pd.c, &pd.grad_v);
+  for (int i = 0; i < gov.constraints.size(); ++i) {
+    if (!stateConstraintGradient(gov.constraints.layout(), vc.outputs, pd.grad_v.row(i), pd.gz)) continue;
+    for (int k = 1; k < rows; ++k) {
+      pd.phiz.noalias() = pd.transient.phi[std::size_t(k)] * pd.z;
+      pd.T(k, i) = pd.gz.dot(pd.phiz);
+    }
+  }
+}
+
+/// The transient's share of ∂c_i/∂σ at each minimum: z̃ moves by −σ, so ∂T/∂σ_j = −(Φ_kᵀ g_i)_j
+/// (the first n entries; after predictTransient, which left pd.grad_v at the current point).
+inline void transientSensitivities(const VirtualConstraints& vc, const PrimerGovernor& gov, PrimerData& pd, int K) {
+  if (!gov.params.output_transient) return;
+  const int n = vc.size(), rows = std::min(K, pd.step_rows);
+  for (int i = 0; i < gov.constraints.size(); ++i) {
+    const int k = pd.kmin[std::size_t(i)];
+    if (k == 0 || k >= rows || !stateConstraintGradient(gov.constraints.layout(), vc.outputs, pd.grad_v.row(i), pd.gz))
+      continue;
+    pd.phiz.noalias() = pd.transient.phi[std::size_t(k)].transpose() * pd.gz;
+    pd.dcds.row(i) -= pd.phiz.head(n).transpose();
+  }
+}
+
 /// Steps 1-2 of primerUpdate: the nominal prediction on Γ_σ (each constraint's minimum over the
 /// horizon, pd.cmin, and where it occurs, pd.kmin; pd.c0 and pd.v0 at the current point), then
 /// the sensitivities ∂c_i/∂σ of those minima, pd.dcds: σ moves the steady state *and* the internal
@@ -451,23 +482,26 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
   const PrimerParams& P = gov.params;
   const int nC = gov.constraints.size(), n = vc.size();
   const int first = all_columns ? 0 : pd.next_output;
+  pd.step_rows = P.horizon_points;
   const int K = tabulated
                     ? predictTabulated(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0, first, columns)
                     : predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0, -1, &pd.v0);
   if (K < 0) return K;
   if (tabulated) pd.v0 = pd.path_v.col(0);
   pd.c0 = pd.C0.row(0).transpose();
+  predictTransient(vc, gov, pd, ctrl, K);
   std::fill(pd.rows_needed.begin(), pd.rows_needed.end(), 0);
   int needed = 1;
   for (int i = 0; i < nC; ++i) {
     int kmin = 0;
-    pd.cmin(i) = pd.C0.col(i).head(K).minCoeff(&kmin);
+    pd.cmin(i) = (pd.C0.col(i).head(K) + pd.T.col(i).head(K)).minCoeff(&kmin);
     pd.kmin[std::size_t(i)] = kmin;
     pd.rows_needed[std::size_t(kmin)] = 1;
     needed = std::max(needed, kmin + 1);
   }
   if (tabulated) {
     tabulatedSensitivities(m, vc, g, gov, pd, K, pd.sigma, u_free, first, columns);
+    transientSensitivities(vc, gov, pd, K);
     return 0;
   }
   for (int r = 0; r < columns; ++r) {
@@ -481,6 +515,7 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
       pd.dcds(i, j) = (pd.C1(k, i) - pd.C0(k, i)) / P.fd_step;
     }
   }
+  transientSensitivities(vc, gov, pd, K);
   return 0;
 }
 }  // namespace detail
@@ -536,40 +571,6 @@ inline bool navigationField(const PrimerGovernor& gov, PrimerData& pd) {
   return violated;
 }
 
-/// Step 4 of a tick: the dynamic safety margin Δ = clamp(κ (1 − V / min_i Γ_i), 0, 1) at the
-/// current output error (after predictTick: pd.v0, pd.c0 at the current steady state). Sets
-/// pd.report.lyapunov = V; uses pd.z, pd.Pz, pd.gz, pd.Pgz, pd.c, pd.grad_v as scratch.
-inline double dynamicSafetyMargin(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov,
-                                  PrimerData& pd, const HzdData& ctrl) {
-  const int nC = gov.constraints.size(), n = vc.size();
-  for (int i = 0; i < n; ++i) {
-    pd.z(i) = ctrl.y(i) - pd.sigma(i);
-    pd.z(n + i) = ctrl.dy(i);
-  }
-  pd.Pz.noalias() = gov.P.lazyProduct(pd.z);
-  pd.report.lyapunov = pd.z.dot(pd.Pz);
-  // Γ_i for the state constraints (those on q and q̇ only). Input and GRF constraints are
-  // evaluated on the steady state alone, transients ignored, as the paper prescribes (Section 4):
-  // through the IO-linearising law they react to the output error with gains K_p, K_d, so their
-  // linearised level sets say nothing useful about the transient of a moving gait.
-  double gamma = std::numeric_limits<double>::infinity();
-  const ConstraintLayout& L = gov.constraints.layout();
-  gov.constraints.evaluate(pd.v0, pd.c, &pd.grad_v);
-  for (int i = 0; i < nC; ++i) {
-    if (pd.grad_v.row(i).segment(L.u(0), m.nu() + m.nc()).squaredNorm() > 0) continue;
-    pd.gz.setZero();
-    for (int j = 0; j < n; ++j) {
-      pd.gz(j) = pd.grad_v(i, L.q(vc.outputs[j]));
-      pd.gz(n + j) = pd.grad_v(i, L.dq(vc.outputs[j]));
-    }
-    pd.Pgz.noalias() = gov.Pinv.lazyProduct(pd.gz);
-    const double gPg = pd.gz.dot(pd.Pgz);
-    if (!(gPg > 1e-12)) continue;
-    gamma = std::min(gamma, pd.c0(i) < 0 ? 0.0 : pd.c0(i) * pd.c0(i) / gPg);
-  }
-  return !std::isfinite(gamma) ? 1.0 : gamma <= 0 ? 0.0 : std::clamp(gov.params.kappa * (1.0 - pd.report.lyapunov / gamma), 0.0, 1.0);
-}
-
 /// σ̇_max at phase θ, tapered linearly to 0 over the last impact_taper of the phase s: the
 /// deformed manifold is impact-invariant only if σ does not move through the impact.
 inline double taperedRate(const VirtualConstraints& vc, const PrimerParams& P, double theta) {
@@ -623,7 +624,7 @@ inline void limitAcceleration(double accel, PrimerData& pd, Eigen::VectorXd& rat
 
 /// One governor tick of length dt at the measured state. `ctrl` is the controller workspace of
 /// this tick (after ioLinearizingControl at the same state), used for the internal state, the
-/// output error and the DSM gradients. Updates pd.sigma and pd.report; returns the status.
+/// output error and the transient. Updates pd.sigma and pd.report; returns the status.
 template <class D1>
 Status primerUpdate(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                     const PrimerGovernor& gov, PrimerData& pd, const HzdData& ctrl,
@@ -655,9 +656,7 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
   if (violated)
     for (int i = 0; i < nC; ++i)
       if (pd.cmin(i) < 0 && pd.dcds.row(i).dot(pd.rho) <= 0) conflict = true;
-  // 4. Dynamic safety margin from the Lyapunov level sets of the output error.
-  rep.dsm = detail::dynamicSafetyMargin(m, vc, gov, pd, ctrl);
-  // 5. Update σ (explicit Euler at the control rate), the rate tapering to zero at the impact and
+  // 4. Update σ (explicit Euler at the control rate), the rate tapering to zero at the impact and
   //    its change bounded by the inputs' margin.
   const double rn = pd.rho.norm();
   rep.accel_bound = P.input_aware ? std::min(P.max_accel, detail::inputAccelBound(m, g, pd, ctrl, gov.constraints.layout()))
@@ -670,7 +669,7 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
   const bool stalled = violated && !(rn > 1e-12);  // the field vanishes at a predicted violation
   if (violated && !stalled) pd.tmp_n = (rate / rn) * pd.rho;
   else if (violated) pd.tmp_n.setZero();
-  else pd.tmp_n = (rate * rep.dsm / std::max(1.0, rn)) * pd.rho;
+  else pd.tmp_n = (rate / std::max(1.0, rn)) * pd.rho;
   detail::limitAcceleration(rep.accel_bound, pd, pd.tmp_n, dt);
   if (!violated && rep.margin > P.zeta && dist <= rate * dt) {
     pd.sigma.setZero();  // attraction alone acts and reaches the target within this tick
