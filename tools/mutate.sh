@@ -14,7 +14,7 @@ work="${PRIMER_MUTATE_DIR:-$PRIMER_ROOT/build-mutate}"
 
 # name | file | text to replace (must occur exactly once) | replacement | test target | Catch filter
 read -r -d '' MUTATIONS <<'EOF' || true
-no_output_transient|include/primer/governor/primer_governor.hpp|  predictTransient(vc, gov, pd, ctrl, K);|  pd.T.setZero();|test_limits|[transient]
+no_output_transient|include/primer/governor/primer_governor.hpp|  predictTransient(vc, gov, pd, ctrl, transient_rows);|  pd.T.setZero();|test_limits|[transient]
 no_transient_sensitivity|include/primer/governor/primer_governor.hpp|pd.dcds.row(i) -= pd.phiz.head(n).transpose();|(void)n;|test_limits|[transient]
 no_taper|include/primer/governor/primer_governor.hpp|return P.impact_taper > 0 ? P.max_rate * std::clamp((1.0 - s_now) / P.impact_taper, 0.0, 1.0) : P.max_rate;|(void)s_now; return P.max_rate;|test_limits|[erg]
 no_repulsion|include/primer/governor/primer_governor.hpp|if (ct < P.zeta) pd.rho +=|if (false) pd.rho +=|test_limits|[erg]

@@ -435,10 +435,10 @@ namespace detail {
 /// measured state itself, which no σ changes. After the impact the post-impact transition takes
 /// the error over.
 inline void predictTransient(const VirtualConstraints& vc, const PrimerGovernor& gov, PrimerData& pd,
-                             const HzdData& ctrl, int K) {
+                             const HzdData& ctrl, int rows) {
   pd.T.setZero();
   if (!gov.params.output_transient) return;
-  const int n = vc.size(), rows = std::min(K, pd.step_rows);
+  const int n = vc.size();
   for (int j = 0; j < n; ++j) {
     pd.z(j) = ctrl.y(j) - pd.sigma(j);
     pd.z(n + j) = ctrl.dy(j);
@@ -455,9 +455,10 @@ inline void predictTransient(const VirtualConstraints& vc, const PrimerGovernor&
 
 /// The transient's share of ∂c_i/∂σ at each minimum: z̃ moves by −σ, so ∂T/∂σ_j = −(Φ_kᵀ g_i)_j
 /// (the first n entries; after predictTransient, which left pd.grad_v at the current point).
-inline void transientSensitivities(const VirtualConstraints& vc, const PrimerGovernor& gov, PrimerData& pd, int K) {
+inline void transientSensitivities(const VirtualConstraints& vc, const PrimerGovernor& gov, PrimerData& pd,
+                                  int rows) {
   if (!gov.params.output_transient) return;
-  const int n = vc.size(), rows = std::min(K, pd.step_rows);
+  const int n = vc.size();
   for (int i = 0; i < gov.constraints.size(); ++i) {
     const int k = pd.kmin[std::size_t(i)];
     if (k == 0 || k >= rows || !stateConstraintGradient(gov.constraints.layout(), vc.outputs, pd.grad_v.row(i), pd.gz))
@@ -489,7 +490,8 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
   if (K < 0) return K;
   if (tabulated) pd.v0 = pd.path_v.col(0);
   pd.c0 = pd.C0.row(0).transpose();
-  predictTransient(vc, gov, pd, ctrl, K);
+  const int transient_rows = std::min(K, pd.step_rows);  // before the sensitivities' predictions
+  predictTransient(vc, gov, pd, ctrl, transient_rows);
   std::fill(pd.rows_needed.begin(), pd.rows_needed.end(), 0);
   int needed = 1;
   for (int i = 0; i < nC; ++i) {
@@ -501,7 +503,7 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
   }
   if (tabulated) {
     tabulatedSensitivities(m, vc, g, gov, pd, K, pd.sigma, u_free, first, columns);
-    transientSensitivities(vc, gov, pd, K);
+    transientSensitivities(vc, gov, pd, transient_rows);
     return 0;
   }
   for (int r = 0; r < columns; ++r) {
@@ -515,7 +517,7 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
       pd.dcds(i, j) = (pd.C1(k, i) - pd.C0(k, i)) / P.fd_step;
     }
   }
-  transientSensitivities(vc, gov, pd, K);
+  transientSensitivities(vc, gov, pd, transient_rows);
   return 0;
 }
 }  // namespace detail
