@@ -51,8 +51,8 @@ struct Config {
   bool relief = true;          ///< primed: the torso thruster relieves the contact (contact_relief.hpp)
   double window_begin = 0.05, window_end = 0.4, window_gain = 15.0;
   double dtheta0_scale = 1.0;  ///< initial θ̇ as a multiple of the fixed point's θ̇⁺
-  /// Optional: a kick, the velocity of one coordinate jumping by kick_velocity at kick_time (as
-  /// a blow on that link would give it; the contact keeps the stance foot), < 0: none.
+  /// Optional: a kick, the velocity of one coordinate jumping by kick_velocity at kick_time (an
+  /// impulse on that coordinate alone; the stance foot stays pinned); kick_time < 0: none.
   double kick_time = -1;
   std::string kick_coordinate = "right_knee";  ///< the swing knee (coordinates are relabelled at impact)
   double kick_velocity = 0;                    ///< rad/s

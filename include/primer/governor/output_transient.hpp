@@ -7,6 +7,7 @@
 // to its prediction (primer_governor.hpp), so that a transient heading for a state bound is seen
 // before it gets there. Input and GRF constraints are left to the steady state (docs/theory.md,
 // "The output transient").
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
