@@ -3,7 +3,7 @@
 # tests that must catch it against a copy of the sources carrying that fault alone, runs them, and
 # prints one line per mutation ending in `killed` (a test failed) or `survived` (all passed).
 # Exits 1 if any mutation survived, 2 if one no longer applies to the code or does not build.
-#   tools/mutate.sh            every mutation (about 25 minutes on 2 cores, ccache helps)
+#   tools/mutate.sh            every mutation (about 35 minutes on 2 cores, ccache helps)
 #   tools/mutate.sh NAME...    only these
 #   tools/mutate.sh --list     the mutations and the tests that must kill them
 # Work folder: build-mutate/ (or $PRIMER_MUTATE_DIR).
