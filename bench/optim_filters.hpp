@@ -516,7 +516,7 @@ class OptimFilter {
     const PrimedController& c = *c_;
     const PrimerParams& P = c.governor.params;
     const Model& m = *c.model;
-    const double h = P.horizon / std::max(1, P.horizon_points - 1);
+    const double h = primer::predictionStep(P);
     const double dir = c.vc.dtheta() > 0 ? 1.0 : -1.0;
     double th = th_[std::size_t(k0)], thd = thd_[std::size_t(k0)];
     int s = 0;

@@ -28,16 +28,6 @@ struct Tally {
   double depth = 0, worst = 0;
 };
 
-/// The smallest value of the knee-flexion constraints from t on.
-double kneeMargin(const five_link_scenario::Result& r, double t) {
-  double c = 1e9;
-  for (const auto& s : r.samples)
-    if (s.t >= t)
-      for (std::size_t i = 0; i < r.constraint_names.size(); ++i)
-        if (r.constraint_names[i].find("knee") != std::string::npos) c = std::min(c, s.c(Eigen::Index(i)));
-  return c;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -57,7 +47,7 @@ int main(int argc, char** argv) {
           cfg.kick_velocity = v;
           cfg.params.output_transient = transient == 1;
           const five_link_scenario::Result r = five_link_scenario::run(cfg);
-          const double c = kneeMargin(r, cfg.kick_time);
+          const double c = five_link_scenario::smallestConstraint(r, "knee", cfg.kick_time);
           Tally& t = tally[transient];
           ++t.cases;
           t.falls += r.summary.falls;

@@ -112,6 +112,16 @@ inline primer::ConstraintStack constraints(const primer::Model& m, const Config&
   return cs;
 }
 
+/// The smallest value from time t on of the constraints whose name contains `part` (e.g. "knee").
+inline double smallestConstraint(const Result& r, const std::string& part, double t) {
+  double c = 1e9;
+  for (const auto& s : r.samples)
+    if (s.t >= t)
+      for (std::size_t i = 0; i < r.constraint_names.size(); ++i)
+        if (r.constraint_names[i].find(part) != std::string::npos) c = std::min(c, s.c(Eigen::Index(i)));
+  return c;
+}
+
 /// θ̇⁺/θ̇⁻ of the gait's zero dynamics (the phase-velocity reset of the fixed point).
 inline double impactVelocityRatio(const primer::Model& m, const primer::Gait& g) {
   const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(m.nu());

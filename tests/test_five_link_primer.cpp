@@ -181,11 +181,7 @@ TEST_CASE("Five-link: kicked toward the knee bound, the prediction with the outp
         const Result r = five_link_scenario::run(cfg);
         INFO("t_kick " << t_kick << ", v " << v << ", transient " << transient);
         CHECK(r.summary.falls == 0);
-        double c = 1e9;
-        for (const auto& s : r.samples)
-          if (s.t >= t_kick)
-            for (std::size_t i = 0; i < r.constraint_names.size(); ++i)
-              if (r.constraint_names[i].find("knee") != std::string::npos) c = std::min(c, s.c(Eigen::Index(i)));
+        const double c = five_link_scenario::smallestConstraint(r, "knee", t_kick);
         if (c < 0) {
           depth[transient] += c;
           ++violating[transient];

@@ -68,6 +68,9 @@ struct PrimerParams {
       ///< tolerance aims at (measured at each re-evaluation; within table_tolerance / 64 … table_tolerance)
 };
 
+/// The prediction's time step: horizon_points points over the horizon.
+inline double predictionStep(const PrimerParams& P) { return P.horizon / std::max(1, P.horizon_points - 1); }
+
 /// Immutable governor description: constraints, parameters and the σ–ω map.
 struct PrimerGovernor {
   ConstraintStack constraints;
@@ -161,7 +164,7 @@ struct PrimerData {
               table_phases.empty() ? ZeroDynamicsTable::uniformPhases(gov.params.table_nodes) : std::move(table_phases),
               gov.params.table_tolerance, gov.params.table_accuracy),
         transient(gov.deformation.Kp, gov.deformation.Kd,
-                  gov.params.horizon / std::max(1, gov.params.horizon_points - 1), gov.params.horizon_points) {
+                  predictionStep(gov.params), gov.params.horizon_points) {
     const int points = std::max(1, gov.params.horizon_points);
     path.resize(std::size_t(points));
     path_w.resize(table.size(), points);
@@ -247,7 +250,7 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
                        Eigen::MatrixXd& C, int max_points = -1, Eigen::VectorXd* v_first = nullptr) {
   const PrimerParams& P = gov.params;
   const int points = max_points < 0 ? P.horizon_points : std::min(max_points, P.horizon_points);
-  const double h = P.horizon / std::max(1, P.horizon_points - 1);
+  const double h = predictionStep(P);
   const double dir = vc.dtheta() > 0 ? 1.0 : -1.0;
   // The post-impact transition in pd.hzd (predictTick) belongs to this step only.
   struct RestoreTransition {
@@ -314,7 +317,7 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
                      const Eigen::MatrixBase<D1>& sigma, const Eigen::MatrixBase<D2>& u_free, Eigen::MatrixXd& C,
                      int first = 0, int columns = 0) {
   const PrimerParams& P = gov.params;
-  const double h = P.horizon / std::max(1, P.horizon_points - 1);
+  const double h = predictionStep(P);
   const double dir = vc.dtheta() > 0 ? 1.0 : -1.0;
   ZeroDynamicsTable& T = pd.table;
   const int n = vc.size(), nf = T.dynamicsSize() - 3;
