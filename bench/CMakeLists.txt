@@ -1,7 +1,7 @@
 # primer_bench: Google Benchmark suite (docs/benchmarks.md; tools/bench.sh builds and runs it).
 # Baselines in the same binary: KDL dynamics (tests/kdl_from_urdf.hpp), the scalar reference
-# governor (include/primer/governor/scalar_reference_governor.hpp) and NLopt-based per-tick
-# filters (bench/optim_filters.hpp, bench-only).
+# governor (include/primer/compare/scalar_reference_governor.hpp) and NLopt-based per-tick
+# filters (compare/optim_filters.hpp, bench-only).
 find_package(benchmark REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_library(PRIMER_BENCH_NLOPT_LIBRARY nlopt REQUIRED)
@@ -17,7 +17,7 @@ target_link_libraries(primer_bench PRIVATE primer::primer primer_warnings benchm
 # Instruction counts under callgrind (tools/bench.sh --instructions): BM_TickTabulated's replayed
 # ticks and BM_ClosedLoopTabulated's run, without Google Benchmark's adaptive iteration counts.
 add_executable(primer_instructions instructions.cpp)
-target_include_directories(primer_instructions PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+target_include_directories(primer_instructions PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(primer_instructions PRIVATE primer::primer primer_warnings)
 
 # With the tests on, a smoke run of the micro-benchmarks (a few iterations each, the comparators'

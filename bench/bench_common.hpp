@@ -1,5 +1,5 @@
 #pragma once
-// Shared pieces of primer_bench: one cached Setup per model (bench_setup.hpp), the model names and
+// Shared pieces of primer_bench: one cached Setup per model (tests/controller_setups.hpp), the model names and
 // the registration helpers. Names follow BM_<Stage>_<model> so that a filter selects a stage
 // (--benchmark_filter=Tick: the primer's control ticks; ScalarRG; Optim; KDL) or a model.
 #include <benchmark/benchmark.h>
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "bench_setup.hpp"
+#include "controller_setups.hpp"
 
 namespace primer_bench {
 

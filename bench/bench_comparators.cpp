@@ -1,9 +1,9 @@
 // Comparators of the primer, in the same binary, on the same states and scenarios:
 //   BM_ScalarRG_<model>           controlTick with the classic scalar reference governor
-//                                 (governor/scalar_reference_governor.hpp) in place of the primer;
+//                                 (compare/scalar_reference_governor.hpp) in place of the primer;
 //   BM_ScalarRGRecover_<model>    the same with its recovery extension;
 //   BM_Optim_SLSQP_<model>        controlTick with the NLopt SLSQP per-tick safety filter
-//                                 (bench/optim_filters.hpp);
+//                                 (compare/optim_filters.hpp);
 //   BM_Optim_NMPC_<model>         controlTick with the short-horizon NMPC (SLSQP);
 //   BM_Optim_QP_<model>           controlTick with the QP filter on the primer's prediction and rate
 //                                 shaping, margin δ (untuned); BM_Optim_QPTuned_<model> margin
@@ -16,8 +16,8 @@
 // TickRoundRobin: tabulated, one sensitivity column per tick).
 #include "bench_common.hpp"
 #include "bench_scenarios.hpp"
-#include "optim_filters.hpp"
-#include "primer/governor/scalar_reference_governor.hpp"
+#include "primer/compare/optim_filters.hpp"
+#include "primer/compare/scalar_reference_governor.hpp"
 
 namespace primer_bench {
 namespace {

@@ -5,15 +5,15 @@
 // deviation of the outputs from the undeformed target r(s), and the governor's time per tick
 // (each call timed; the primer is run through the same timed wrapper around primerUpdate, the
 // default path's computation). The runs are the examples' own: vlip_scenario::run
-// (examples/vlip_scenario.hpp) and five_link_scenario::run (examples/five_link_scenario.hpp).
+// (include/primer/sim/vlip_scenario.hpp) and five_link_scenario::run (include/primer/sim/five_link_scenario.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <vector>
 
-#include "five_link_scenario.hpp"
-#include "vlip_scenario.hpp"
+#include "primer/sim/five_link_scenario.hpp"
+#include "primer/sim/vlip_scenario.hpp"
 
 namespace primer_bench {
 

@@ -1,10 +1,10 @@
 // The control tick and the closed loop, per model:
 //   BM_Tick_<model>                 controlTick (thruster window + IO-linearising law + primer
-//                                   update) on the setup's states (bench_setup.hpp), cycling;
+//                                   update) on the setup's states (tests/controller_setups.hpp), cycling;
 //   BM_TickRoundRobin_<model>       the same with one sensitivity column per tick
 //                                   (PrimerParams::sensitivity_outputs = 1);
 //   BM_TickReplay_<model>           controlTick on consecutive ticks of a recorded closed loop
-//                                   (replayStates, bench_setup.hpp), the governor's σ evolving as
+//                                   (replayStates, tests/controller_setups.hpp), the governor's σ evolving as
 //                                   in a run;
 //   BM_TickTabulated_<model>        the same with the zero-dynamics table (table_nodes = 40), whose
 //                                   cost depends on how θ and σ move between ticks (counters:
@@ -14,7 +14,7 @@
 //                                   (the primer's inner loop: (1 + n_out) × horizon_points a tick);
 //   BM_IOControl_<model>            the IO-linearising law alone (stance dynamics included);
 //   BM_SimStep_<model>              one closed-loop RK4 step: 4 stance-dynamics flows, the guard
-//                                   and one control tick (ClosedLoop, bench_setup.hpp);
+//                                   and one control tick (ClosedLoop, tests/controller_setups.hpp);
 //   BM_ClosedLoop_<model>           3 s of closed-loop walking at 1 kHz control (RK4 at 1 ms):
 //                                   counter sim_s_per_wall_s = simulated seconds per wall second;
 //   BM_ClosedLoopTabulated_<model>  the same with the zero-dynamics table;
@@ -27,7 +27,7 @@
 
 #include "bench_common.hpp"
 
-#include "five_link_scenario.hpp"
+#include "primer/sim/five_link_scenario.hpp"
 #include "walk_common.hpp"
 
 namespace primer_bench {
@@ -190,7 +190,7 @@ void exampleWalk(benchmark::State& st, const std::string& name) {
   const Gait g = loadGait(modelPath(name + "_gait.txt"), m);
   double wall = 0, simulated = 0, steps = 0;
   for (auto _ : st) {
-    WalkingBiped sys(m, g.vc, g.gains, g.relabeling);
+    HzdClosedLoop sys(m, g.vc, g.gains, g.relabeling);
     const auto t0 = std::chrono::steady_clock::now();
     const SimResult r = walk_example::walkSteps(sys, m, g, 20);
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

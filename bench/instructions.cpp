@@ -3,7 +3,7 @@
 // callgrind, whose "Collected" line is the count):
 //
 //   valgrind --tool=callgrind --instr-atstart=no primer_instructions tick MODEL [PASSES]
-//     BM_TickTabulated_<MODEL>'s replayed ticks (replayStates, bench_setup.hpp: the zero-dynamics
+//     BM_TickTabulated_<MODEL>'s replayed ticks (replayStates, tests/controller_setups.hpp: the zero-dynamics
 //     table with 40 nodes, the governor's σ carried from tick to tick), once to fill the table,
 //     then PASSES times (default 3) counted; prints the ticks counted and the node evaluations
 //     per tick.
@@ -16,7 +16,7 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "bench_setup.hpp"
+#include "controller_setups.hpp"
 
 #if __has_include(<valgrind/callgrind.h>)
 #include <valgrind/callgrind.h>

@@ -16,8 +16,8 @@
 #include <iostream>
 
 #include "example_cli.hpp"
-#include "five_link_scenario.hpp"
-#include "primer/sim/csv_log.hpp"
+#include "primer/sim/five_link_scenario.hpp"
+#include "primer/integrate/csv_log.hpp"
 
 namespace fs = std::filesystem;
 
@@ -40,14 +40,14 @@ int main(int argc, char** argv) {
     for (int transient = 0; transient < 2; ++transient)
       for (int k = 0; k <= 20; ++k)
         for (double v : {1.0, 2.0, 3.0}) {  // 4 rad/s slips the stance foot at once
-          five_link_scenario::Config cfg;
+          primer::five_link_scenario::Config cfg;
           cfg.mu_patch = cfg.mu_good;  // good ground: the knee bound is what the kick tests
           cfg.t_end = 1.7;
           cfg.kick_time = 1.30 + 0.01 * k;
           cfg.kick_velocity = v;
           cfg.params.output_transient = transient == 1;
-          const five_link_scenario::Result r = five_link_scenario::run(cfg);
-          const double c = five_link_scenario::smallestConstraint(r, "knee", cfg.kick_time);
+          const primer::five_link_scenario::Result r = primer::five_link_scenario::run(cfg);
+          const double c = primer::five_link_scenario::smallestConstraint(r, "knee", cfg.kick_time);
           Tally& t = tally[transient];
           ++t.cases;
           t.falls += r.summary.falls;

@@ -15,12 +15,12 @@
 #include <iostream>
 
 #include "example_cli.hpp"
-#include "five_link_scenario.hpp"
-#include "primer/sim/csv_log.hpp"
+#include "primer/sim/five_link_scenario.hpp"
+#include "primer/integrate/csv_log.hpp"
 #include "walk_common.hpp"
 
 namespace fs = std::filesystem;
-using five_link_scenario::Result;
+using primer::five_link_scenario::Result;
 
 namespace {
 
@@ -78,7 +78,7 @@ double plotScale(const std::string& name, double weight, double torque_limit, do
   return 1.0;  // state constraints (rad)
 }
 
-void plot(const fs::path& out, const Result& primed, const five_link_scenario::Config& cfg, double weight,
+void plot(const fs::path& out, const Result& primed, const primer::five_link_scenario::Config& cfg, double weight,
           double max_thrust) {
   const Columns c = columns(primed);
   const std::string P = (out / "five_link_primer_primed.csv").string(),
@@ -138,13 +138,13 @@ int main(int argc, char** argv) {
   const fs::path out = example_cli::outputFolder(argc, argv, "five_link_primer",
                                                  "RABBIT onto a low-friction patch, unprimed and primed");
   try {
-    five_link_scenario::Config cfg;
+    primer::five_link_scenario::Config cfg;
     cfg.primer = false;
-    const Result unprimed = five_link_scenario::run(cfg);
+    const Result unprimed = primer::five_link_scenario::run(cfg);
     cfg.primer = true;
-    const Result primed = five_link_scenario::run(cfg);
+    const Result primed = primer::five_link_scenario::run(cfg);
     for (const auto* r : {&unprimed, &primed})
-      if (scenario::ViolationStats::failed(r->summary.status)) {
+      if (primer::scenario::ViolationStats::failed(r->summary.status)) {
         std::cerr << "five_link_primer: simulation failed: " << r->summary.message << "\n";
         return 1;
       }
@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
                   r == &primed ? "primed" : "unprimed", r->summary.steps, r->summary.t_final, max_u, max_T, min_Fn,
                   r->summary.max_abs_sigma, r->summary.min_clearance);
     }
-    scenario::printSummary("five_link_primer", unprimed.summary, primed.summary);
+    primer::scenario::printSummary("five_link_primer", unprimed.summary, primed.summary);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "five_link_primer: " << e.what() << "\n";

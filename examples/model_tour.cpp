@@ -17,7 +17,7 @@
 #include "primer/model/dynamics.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/model/stance.hpp"
-#include "primer/sim/rk4.hpp"
+#include "primer/integrate/rk4.hpp"
 
 namespace {
 

@@ -13,8 +13,8 @@
 #include <iostream>
 
 #include "example_cli.hpp"
-#include "primer/sim/csv_log.hpp"
-#include "vlip_scenario.hpp"
+#include "primer/integrate/csv_log.hpp"
+#include "primer/sim/vlip_scenario.hpp"
 #include "walk_common.hpp"
 
 namespace fs = std::filesystem;
@@ -24,7 +24,7 @@ namespace {
 // 1-based columns of the sample CSV, for the gnuplot script.
 constexpr int kDemand = 15, kF = 18, kMu = 21, kC = 26;
 
-void writeCsv(const fs::path& file, const vlip_scenario::Result& r) {
+void writeCsv(const fs::path& file, const primer::vlip_scenario::Result& r) {
   std::vector<std::string> h = {"t", "theta", "L", "phi", "dtheta", "dL", "dphi", "theta_target", "L_target",
                                 "sigma_theta", "sigma_L", "u_leg", "u_pitch", "u_yaw", "u_leg_demand",
                                 "u_pitch_demand", "u_yaw_demand", "F_x_stance_frame", "F_y_stance_frame",
@@ -87,11 +87,11 @@ int main(int argc, char** argv) {
   const fs::path out = example_cli::outputFolder(argc, argv, "vlip_primer",
                                                  "the paper's VLIP simulation onto a low-friction patch, unprimed and primed");
   try {
-    const vlip_scenario::Config cfg;
-    const auto unprimed = vlip_scenario::run(false, cfg);
-    const auto primed = vlip_scenario::run(true, cfg);
+    const primer::vlip_scenario::Config cfg;
+    const auto unprimed = primer::vlip_scenario::run(false, cfg);
+    const auto primed = primer::vlip_scenario::run(true, cfg);
     for (const auto* r : {&unprimed, &primed})
-      if (scenario::ViolationStats::failed(r->summary.status)) {
+      if (primer::scenario::ViolationStats::failed(r->summary.status)) {
         std::cerr << "vlip_primer: simulation failed: " << r->summary.message << "\n";
         return 1;
       }
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
     writeCsv(out / "vlip_primer_primed.csv", primed);
     plot(out, primed.constraint_names, primer::vlip());
     std::printf("steps: unprimed %d, primed %d in %.1f s\n", unprimed.summary.steps, primed.summary.steps, cfg.t_end);
-    scenario::printSummary("vlip_primer", unprimed.summary, primed.summary);
+    primer::scenario::printSummary("vlip_primer", unprimed.summary, primed.summary);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "vlip_primer: " << e.what() << "\n";

@@ -16,7 +16,7 @@
 #include "primer/hzd/gait.hpp"
 #include "primer/hzd/poincare.hpp"
 #include "primer/model/robots.hpp"
-#include "primer/sim/csv_log.hpp"
+#include "primer/integrate/csv_log.hpp"
 
 namespace walk_example {
 
@@ -40,7 +40,7 @@ inline Eigen::VectorXd startState(const primer::Model& m, const primer::Gait& g)
 
 /// `steps` steps of the walker from the start (RK4 at 1 ms): what the examples log and
 /// primer_bench times (ExampleWalk).
-inline primer::SimResult walkSteps(primer::WalkingBiped& sys, const primer::Model& m, const primer::Gait& g,
+inline primer::SimResult walkSteps(primer::HzdClosedLoop& sys, const primer::Model& m, const primer::Gait& g,
                                    int steps) {
   primer::SimOptions opt;
   opt.max_events = steps;
@@ -52,7 +52,7 @@ inline int walk(const std::string& name, const primer::Model& m, const std::stri
   using namespace primer;
   std::filesystem::create_directories(out);
   const Gait g = loadGait(gait_file, m);
-  WalkingBiped sys(m, g.vc, g.gains, g.relabeling);
+  HzdClosedLoop sys(m, g.vc, g.gains, g.relabeling);
 
   std::vector<std::string> qn;
   for (const auto& c : m.coordinate_names) qn.push_back(c);
@@ -67,7 +67,7 @@ inline int walk(const std::string& name, const primer::Model& m, const std::stri
   // Stick figure: 10 snapshots of step `stick_step`.
   const int stick_step = std::min(10, steps - 1);
   std::vector<std::pair<double, Eigen::VectorXd>> snapshots;
-  sys.on_step = [&](double t, const Eigen::VectorXd& x, const WalkingBiped& w) {
+  sys.on_step = [&](double t, const Eigen::VectorXd& x, const HzdClosedLoop& w) {
     if (tick++ % 5 == 0) log.row(t, w.phase(), x, w.input(), w.grf(), w.outputs());
     if (int(w.steps().size()) == stick_step) snapshots.emplace_back(t, x);
   };

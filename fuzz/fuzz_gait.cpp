@@ -14,7 +14,7 @@
 
 #include "primer/hzd/gait.hpp"
 #include "primer/hzd/transversality.hpp"
-#include "primer/hzd/walking_biped.hpp"
+#include "primer/hzd/closed_loop.hpp"
 #include "primer/model/robots.hpp"
 
 namespace {

@@ -13,6 +13,10 @@ function(primer_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
+# The layers include only downward (docs/architecture.md): cmake/check_layers.cmake.
+add_test(NAME include_layers COMMAND ${CMAKE_COMMAND} -DPRIMER_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include
+                                     -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+
 primer_add_test(test_model test_model.cpp)
 primer_add_test(test_hzd test_hzd.cpp)
 
@@ -46,23 +50,21 @@ primer_add_test(test_walking test_walking.cpp)
 
 # The primer layer: deformation, constraints, governor, thruster window, the paper's VLIP scenario.
 primer_add_test(test_primer test_primer.cpp)
-target_include_directories(test_primer PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+
 
 # Tabulated zero dynamics against the exact restriction dynamics and prediction (controllers and
-# states from bench/bench_setup.hpp).
+# states from controller_setups.hpp).
 primer_add_test(test_zero_dynamics_table test_zero_dynamics_table.cpp)
-target_include_directories(test_zero_dynamics_table PRIVATE ${PROJECT_SOURCE_DIR}/bench ${PROJECT_SOURCE_DIR}/examples)
 
 # The control tick does not allocate (EIGEN_RUNTIME_NO_MALLOC plus an operator-new counter, asserts
-# active in every build type); controllers and states from bench/bench_setup.hpp.
+# active in every build type); controllers and states from controller_setups.hpp.
 primer_add_test(test_no_malloc test_no_malloc.cpp)
-target_include_directories(test_no_malloc PRIVATE ${PROJECT_SOURCE_DIR}/bench ${PROJECT_SOURCE_DIR}/examples)
 target_compile_options(test_no_malloc PRIVATE -UNDEBUG)
 
-# The primer on the five-link biped: the five_link_primer scenario (examples/five_link_scenario.hpp),
+# The primer on the five-link biped: the five_link_primer scenario (include/primer/sim/five_link_scenario.hpp),
 # feasible target, return to zero, and the thruster window's hybrid invariance.
 primer_add_test(test_five_link_primer test_five_link_primer.cpp)
-target_include_directories(test_five_link_primer PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+
 
 # The world-coordinates fast path of the control tick (model/world_dynamics.hpp) against the
 # body-frame reference algorithms, and stance/restriction dynamics against their definitions.
@@ -80,9 +82,9 @@ endif()
 find_package(Threads REQUIRED)
 primer_add_test(test_threads test_threads.cpp LIBS Threads::Threads)
 
-# The scalar reference governor (the benchmarks' comparator, governor/scalar_reference_governor.hpp).
+# The scalar reference governor (the benchmarks' comparator, compare/scalar_reference_governor.hpp).
 primer_add_test(test_scalar_rg test_scalar_rg.cpp)
-target_include_directories(test_scalar_rg PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+
 # Loader robustness: what urdfdom rejects is named by primer, fuzz regressions, and a replay of the
 # committed fuzz seeds (fuzz/corpus/) through both loaders in every build, sanitizers included.
 primer_add_test(test_loader_robustness test_loader_robustness.cpp)

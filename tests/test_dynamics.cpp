@@ -1,5 +1,5 @@
 // Physics tests of the model layer (model/dynamics.hpp, model/stance.hpp, model/kinematics.hpp,
-// sim/rk4.hpp) on the three shipped models. Every check is a physical invariant or a comparison
+// integrate/rk4.hpp) on the three shipped models. Every check is a physical invariant or a comparison
 // with an independent computation (finite differences, AutoDiff, closed forms, Newton's laws);
 // no number is copied from a run. Random states come from std::mt19937 with fixed seeds.
 //
@@ -22,10 +22,12 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "primer/model/christoffel.hpp"
+
 #include "primer/model/dynamics.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/model/stance.hpp"
-#include "primer/sim/rk4.hpp"
+#include "primer/integrate/rk4.hpp"
 #include "random_states.hpp"
 
 using namespace primer;

@@ -4,17 +4,20 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <functional>
+#include <utility>
+#include <vector>
 #include <limits>
 #include <memory>
 #include <string>
 
 #include "primer/hzd/gait.hpp"
 #include "primer/hzd/vlip_gait.hpp"
-#include "primer/hzd/walking_biped.hpp"
+#include "primer/hzd/closed_loop.hpp"
 #include "primer/governor/primed_controller.hpp"
 #include "primer/hzd/transversality.hpp"
 #include "primer/primer.hpp"
-#include "primer/sim/hybrid_simulator.hpp"
+#include "primer/integrate/hybrid_simulator.hpp"
 #include "hzd_fixtures.hpp"
 
 using namespace primer;
@@ -25,7 +28,7 @@ namespace {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
-/// The VLIP under the primed controller, built as in examples/vlip_scenario.hpp: LIP target gait,
+/// The VLIP under the primed controller, built as in include/primer/sim/vlip_scenario.hpp: LIP target gait,
 /// the paper's constraints (pendulum ≥ 5°, friction cone μ = 0.7, F_n ≥ 20 N), thruster window.
 struct VlipSetup {
   Model m = vlip();
@@ -228,12 +231,37 @@ TEST_CASE("Faults: a NaN friction coefficient, bound or custom constraint is ref
           "[faults][nan]") {
   VlipSetup v;
   ConstraintStack cs = v.paper();
-  CHECK_THROWS_AS(cs.setFriction(kNaN), InputError);
-  CHECK_THROWS_AS(cs.setFriction(-0.1), InputError);
-  CHECK_THROWS_WITH(cs.setOffset(cs.index("pendulum angle"), kInf), Contains("pendulum angle"));
   CHECK_THROWS_WITH(ConstraintStack(v.m).minNormalForce(kNaN), Contains("normal force"));
   CHECK_THROWS_AS(ConstraintStack(v.m).frictionCone(kNaN), InputError);
-  CHECK(cs.friction() == 0.7);  // unchanged by the refused values
+  CHECK_THROWS_AS(ConstraintStack(v.m).frictionCone(-0.1), InputError);
+  CHECK(cs.defaults().friction == 0.7);
+  {
+    // Run-time values the tick cannot use: reported, u and σ keep the last valid tick's.
+    VlipSetup w(&cs);
+    PrimedControllerData d(*w.c);
+    const Eigen::VectorXd x = w.state(0.6);
+    const auto tick = [&] { return controlTick(*w.c, d, x.head(w.m.nq), x.tail(w.m.nq), 1e-3); };
+    REQUIRE_FALSE(isFault(tick()));
+    const Eigen::VectorXd u_good = d.u, sigma_good = d.primer.sigma;
+    const ConstraintValues good = d.primer.constraint_values;
+    const int bound = cs.index("pendulum angle");
+    const std::vector<std::pair<std::function<void(ConstraintValues&)>, Status>> bad = {
+        {[](ConstraintValues& c) { c.friction = kNaN; }, Status::NonFiniteInput},
+        {[](ConstraintValues& c) { c.friction = -0.1; }, Status::InvalidArgument},
+        {[bound](ConstraintValues& c) { c.offset(bound) = kInf; }, Status::NonFiniteInput},
+        {[](ConstraintValues& c) { c.offset.resize(2); }, Status::InvalidArgument},
+    };
+    for (const auto& [spoil, expected] : bad) {
+      d.primer.constraint_values = good;
+      spoil(d.primer.constraint_values);
+      CHECK(tick() == expected);
+      CHECK(d.primer.report.status == expected);
+      CHECK(sameBits(d.u, u_good));
+      CHECK(sameBits(d.primer.sigma, sigma_good));
+    }
+    d.primer.constraint_values = good;
+    CHECK_FALSE(isFault(tick()));
+  }
   // A custom constraint that returns NaN: the governor reports NonFiniteInput with the phase.
   ConstraintStack custom = v.paper();
   custom.add("broken sensor", [](const Eigen::VectorXd&, GradientRef grad) {

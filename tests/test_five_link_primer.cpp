@@ -1,4 +1,4 @@
-// The primer on the full five-link biped (examples/five_link_scenario.hpp): the shipped HZD gait
+// The primer on the full five-link biped (include/primer/sim/five_link_scenario.hpp): the shipped HZD gait
 // walks onto a low-friction patch under a knee-flexion bound; primed it stays feasible and keeps
 // walking, unprimed it violates. Plus the hybrid-invariance role of the thruster window and the
 // governor's return to the target gait.
@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "five_link_scenario.hpp"
+#include "primer/sim/five_link_scenario.hpp"
 #include "table_use.hpp"
 
 using namespace primer;

@@ -1,4 +1,4 @@
-// HybridSimulator (sim/hybrid_simulator.hpp) and CsvLog (sim/csv_log.hpp) on systems with
+// HybridSimulator (integrate/hybrid_simulator.hpp) and CsvLog (integrate/csv_log.hpp) on systems with
 // known solutions: a falling ball (RK4 is exact for its quadratic trajectory, so the event time
 // is known to rounding), a bouncing ball, a blow-up, and a stop requested by the system.
 #include <catch2/catch.hpp>
@@ -8,8 +8,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "primer/sim/csv_log.hpp"
-#include "primer/sim/hybrid_simulator.hpp"
+#include "primer/integrate/csv_log.hpp"
+#include "primer/integrate/hybrid_simulator.hpp"
 
 using namespace primer;
 

@@ -4,6 +4,8 @@
 // tested where they live, against closed forms.
 #include <catch2/catch.hpp>
 
+#include <random>
+
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -324,6 +326,42 @@ TEST_CASE("Output transient: e^{At} against the critically damped closed form an
   CHECK_THROWS_WITH(PrimerGovernor(ConstraintStack(vlip()), bad), Catch::Matchers::Contains("not stable"));
 }
 
+TEST_CASE("Gain check: the Routh-Hurwitz test agrees with the eigenvalues of A", "[transient][gains]") {
+  // Random (coupled, non-symmetric) gains of 1 to 4 outputs, scaled like real ones (ω_n up to
+  // 60 rad/s), against the largest real part from Eigen's eigensolver; cases within 1e-6 of the
+  // imaginary axis are skipped (either answer is right there).
+  std::mt19937 rng(20);
+  std::uniform_real_distribution<double> u(-1, 1), w(1, 60);
+  int stable = 0, unstable = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int n = 1 + trial % 4;
+    const double wn = w(rng);
+    Eigen::MatrixXd Kp = wn * wn * Eigen::MatrixXd::Identity(n, n), Kd = 2 * wn * Eigen::MatrixXd::Identity(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        Kp(i, j) += 0.8 * wn * wn * u(rng);
+        Kd(i, j) += 1.5 * wn * u(rng);
+      }
+    const Eigen::MatrixXd A = errorDynamicsMatrix(Kp, Kd);
+    const double re = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues().real().maxCoeff();
+    if (std::abs(re) < 1e-6 * wn) continue;
+    INFO("trial " << trial << ", n = " << n << ", max Re λ = " << re);
+    CHECK(isHurwitz(A) == (re < 0));
+    (re < 0 ? stable : unstable)++;
+  }
+  CHECK(stable > 100);  // both answers are exercised
+  CHECK(unstable > 20);
+  // Closed forms: λ² + k_d λ + k_p is stable iff k_p > 0 and k_d > 0.
+  for (double kp : {-1.0, 0.0, 1e-3, 400.0})
+    for (double kd : {-1.0, 0.0, 1e-3, 40.0}) {
+      INFO("kp = " << kp << ", kd = " << kd);
+      CHECK(isHurwitz(errorDynamicsMatrix(Eigen::MatrixXd::Constant(1, 1, kp), Eigen::MatrixXd::Constant(1, 1, kd))) ==
+            (kp > 0 && kd > 0));
+    }
+  CHECK_FALSE(isHurwitz(Eigen::MatrixXd::Zero(2, 2)));
+  CHECK_FALSE(isHurwitz(Eigen::MatrixXd::Constant(2, 2, std::nan(""))));
+}
+
 namespace {
 /// A governor with one state constraint θ ≥ lower (Γ_i's one-dimensional case) at a VLIP state on
 /// the manifold, with output error e in θ (position) and de (velocity).
@@ -424,7 +462,7 @@ TEST_CASE("ERG: the rate bound ‖σ̇‖ <= σ̇_max holds per tick, and the ta
   // Tapered rate: full until 1 − taper, linear to 0 at s = 1.
   const Vlip v(p);
   const VirtualConstraints& vc = v.gait.vc;
-  const auto at = [&](double s) { return detail::taperedRate(vc, p, vc.theta_plus + s * vc.dtheta()); };
+  const auto at = [&](double s) { return taperedRate(vc, p, vc.theta_plus + s * vc.dtheta()); };
   CHECK(at(0.5) == p.max_rate);
   CHECK(at(1 - p.impact_taper) == Approx(p.max_rate));
   CHECK(at(1 - p.impact_taper / 2) == Approx(p.max_rate / 2));

@@ -1,5 +1,5 @@
 // The control tick does not allocate: controller and workspace are built outside, then
-// controlTick runs repeatedly on realistic states (bench/bench_setup.hpp: every phase of the step,
+// controlTick runs repeatedly on realistic states (tests/controller_setups.hpp: every phase of the step,
 // tracking errors, deformations, good and low-friction ground) for the VLIP and both bipeds with
 // heap allocation forbidden. Two independent detectors:
 //   - Eigen's EIGEN_RUNTIME_NO_MALLOC check (any Eigen heap allocation asserts; the assertion is
@@ -29,7 +29,7 @@ struct EigenAssertion : std::logic_error {
 
 #include <atomic>
 
-#include "bench_setup.hpp"
+#include "controller_setups.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};

@@ -4,7 +4,7 @@
 
 #include "hzd_fixtures.hpp"
 #include "table_use.hpp"
-#include "vlip_scenario.hpp"
+#include "primer/sim/vlip_scenario.hpp"
 
 using namespace primer;
 
@@ -140,7 +140,7 @@ TEST_CASE("Constraint stack: names, values and gradients", "[primer][constraints
   CHECK(c(4) == Approx(0.5 * Fn - Fy));
   CHECK(c(5) == Approx(Fn - 20));
   CHECK(c(cs.size() - 1) == Approx(0.81 - 0.64));
-  // Gradients against central differences, and friction follows setFriction.
+  // Gradients against central differences.
   for (int j = 0; j < v.size(); ++j) {
     Eigen::VectorXd vp = v, vm = v;
     vp(j) += 1e-6;
@@ -149,9 +149,20 @@ TEST_CASE("Constraint stack: names, values and gradients", "[primer][constraints
     cs.evaluate(vm, c2, nullptr);
     CHECK(((c - c2) / 2e-6 - G.col(j)).norm() < 1e-6);
   }
-  cs.setFriction(0.2);
-  cs.evaluate(v, c, nullptr);
+  // Run-time values: μ and a bound from ConstraintValues; the stack keeps its own.
+  ConstraintValues values = cs.defaults();
+  CHECK(values.friction == 0.5);
+  values.friction = 0.2;
+  values.offset(0) = -0.3;
+  cs.evaluate(v, values, c, nullptr);
   CHECK(c(1) == Approx(0.2 * Fn + Fx));
+  CHECK(c(0) == Approx(v(m.coordinate("pendulum")) - 0.3));
+  Eigen::RowVectorXd scratch(v.size());
+  const Eigen::VectorXd dv = Eigen::VectorXd::Unit(v.size(), cs.layout().F(2));
+  CHECK(cs.derivative(1, v, values, dv, scratch) == Approx(0.2));
+  CHECK(cs.derivative(1, v, dv, scratch) == Approx(0.5));
+  cs.evaluate(v, c, nullptr);
+  CHECK(c(1) == Approx(0.5 * Fn + Fx));
   CHECK_THROWS_AS(cs.index("no such constraint"), Error);
 }
 
@@ -259,7 +270,7 @@ TEST_CASE("Thruster window drives the internal state to the target orbit", "[pri
 
 TEST_CASE("VLIP scenario of the paper: primed satisfies the constraints, unprimed does not", "[primer][vlip]") {
   // Inputs saturated at the URDF limits and counted as constraints, the circular cone, and a slip
-  // or lift-off ends the run (examples/vlip_scenario.hpp).
+  // or lift-off ends the run (include/primer/sim/vlip_scenario.hpp).
   const vlip_scenario::Config cfg;
   const auto unprimed = vlip_scenario::run(false, cfg, false);
   const auto primed = vlip_scenario::run(true, cfg, false);

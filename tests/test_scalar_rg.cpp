@@ -1,10 +1,10 @@
-// The classic scalar reference governor (governor/scalar_reference_governor.hpp), the benchmarks'
+// The classic scalar reference governor (compare/scalar_reference_governor.hpp), the benchmarks'
 // comparator of the primer: largest admissible step toward the target by bisection, rate limit,
 // classic behaviour on an inadmissible v and the recovery extension, σ = 0 on a feasible target.
 #include <catch2/catch.hpp>
 
-#include "primer/governor/scalar_reference_governor.hpp"
-#include "vlip_scenario.hpp"
+#include "primer/compare/scalar_reference_governor.hpp"
+#include "primer/sim/vlip_scenario.hpp"
 
 using namespace primer;
 

@@ -15,11 +15,11 @@
 
 #include "primer/hzd/gait.hpp"
 #include "primer/hzd/vlip_gait.hpp"
-#include "primer/hzd/walking_biped.hpp"
+#include "primer/hzd/closed_loop.hpp"
 #include "primer/governor/primed_controller.hpp"
 #include "primer/hzd/transversality.hpp"
 #include "primer/primer.hpp"
-#include "primer/sim/hybrid_simulator.hpp"
+#include "primer/integrate/hybrid_simulator.hpp"
 #include "primer/sim/vlip_walker.hpp"
 
 using namespace primer;
@@ -77,7 +77,7 @@ std::pair<Trace, Trace> onTwoThreads(F fa, F fb) {
 }
 
 // ------------------------------------------------------------------------------------- VLIP
-/// Shared, immutable: the VLIP model, its target gait and gains (examples/vlip_scenario.hpp).
+/// Shared, immutable: the VLIP model, its target gait and gains (include/primer/sim/vlip_scenario.hpp).
 struct VlipShared {
   Model m = vlip();
   VlipGait gait = designVlipGait(m, VlipGaitSpec{});
@@ -105,11 +105,10 @@ struct VlipShared {
   }
 };
 
-/// The VLIP walking under controller c (shared, not modified: no World callback) for t_end s,
-/// with this thread's own walker (controller data, dynamics workspace) and simulator.
-Trace walkVlip(const VlipShared& s, const PrimedController& c, double t_end) {
-  PrimedController& cc = const_cast<PrimedController&>(c);  // VlipWalker only reads it without a World
-  VlipWalker walker(cc);
+/// The VLIP walking under controller c (shared, read only) for t_end s, with this thread's own
+/// walker (controller data with its run-time μ, dynamics workspace) and simulator.
+Trace walkVlip(const VlipShared& s, const PrimedController& c, double t_end, VlipWalker::World world = {}) {
+  VlipWalker walker(c, std::move(world));
   walker.setControlPeriod(1e-3);
   HzdData ws(s.m, 2);
   manifoldState(s.m, s.gait.vc, ws, s.gait.vc.theta_plus, s.gait.dtheta_plus, Eigen::VectorXd::Zero(2));
@@ -140,12 +139,12 @@ Trace walkVlip(const VlipShared& s, const PrimedController& c, double t_end) {
 }
 
 // ----------------------------------------------------------------------------------- bipeds
-/// A planar biped walking its shipped gait (WalkingBiped, the model shared) from a start state
+/// A planar biped walking its shipped gait (HzdClosedLoop, the model shared) from a start state
 /// perturbed by `kick` on θ̇, for t_end s.
 Trace walkBiped(const Model& m, const Gait& gait, double kick, double t_end) {
-  WalkingBiped w(m, gait.vc, gait.gains, gait.relabeling);
+  HzdClosedLoop w(m, gait.vc, gait.gains, gait.relabeling);
   Trace tr;
-  w.on_step = [&tr](double t, const Eigen::VectorXd& x, const WalkingBiped& b) {
+  w.on_step = [&tr](double t, const Eigen::VectorXd& x, const HzdClosedLoop& b) {
     tr.t.push_back(t);
     tr.x.push_back(x);
     tr.u.push_back(b.input());
@@ -186,6 +185,29 @@ TEST_CASE("Threads: two primed VLIP controllers on two threads sharing one Model
     CHECK(compare(ra, ref_good) == "");
     CHECK(compare(rb, ref_good) == "");
   }
+}
+
+TEST_CASE("Threads: one shared PrimedController, the ground's μ changing differently on each thread",
+          "[threads][vlip][friction]") {
+  // μ is a run-time value held in each thread's PrimedControllerData (ConstraintValues), never in
+  // the shared description: each thread's run equals its single-threaded run bit for bit.
+  const VlipShared s;
+  const auto c = s.controller(0.7);
+  const auto ground = [](double mu0, double t_switch, double mu1) {
+    return [=](double t, ConstraintValues& v) { v.friction = t < t_switch ? mu0 : mu1; };
+  };
+  const double T = 0.5;
+  const Trace ref_a = walkVlip(s, *c, T, ground(0.7, 0.15, 0.3)), ref_b = walkVlip(s, *c, T, ground(0.5, 0.3, 0.35));
+  REQUIRE(ref_a.status == Status::Ok);
+  REQUIRE(ref_b.status == Status::Ok);
+  REQUIRE_FALSE(compare(ref_a, ref_b).empty());
+  // Each ground deforms the gait differently from the constant μ = 0.7 of the shared description.
+  REQUIRE_FALSE(compare(ref_a, walkVlip(s, *c, T)).empty());
+  std::function<Trace()> a = [&] { return walkVlip(s, *c, T, ground(0.7, 0.15, 0.3)); };
+  std::function<Trace()> b = [&] { return walkVlip(s, *c, T, ground(0.5, 0.3, 0.35)); };
+  const auto [ra, rb] = onTwoThreads(a, b);
+  CHECK(compare(ra, ref_a) == "");
+  CHECK(compare(rb, ref_b) == "");
 }
 
 TEST_CASE("Threads: controlTick on two threads with one shared PrimedController, own data", "[threads][tick]") {

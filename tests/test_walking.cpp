@@ -120,7 +120,7 @@ TEST_CASE("Shipped gaits are hybrid invariant with admissible impacts", "[walk][
     CHECK(imp.impulse(1) > 0);                 // impulsive normal force pushes up
     CHECK(imp.liftoff_velocity > 0);           // old stance foot leaves the ground
     // Closed loop from a perturbed post-impact state: every impact admissible on μ = 0.6.
-    WalkingBiped sys(m, g.vc, g.gains, g.relabeling);
+    HzdClosedLoop sys(m, g.vc, g.gains, g.relabeling);
     Eigen::VectorXd x = stateOnManifold(m, g.vc, g.vc.theta_plus, 1.03 * g.dtheta_plus);
     SimOptions o;
     o.max_events = 5;
@@ -300,7 +300,7 @@ TEST_CASE("Both bipeds walk 50 steps from perturbed states", "[walk][sim]") {
     INFO(b.name);
     const Model& m = b.model;
     const Gait& g = b.gait;
-    WalkingBiped sys(m, g.vc, g.gains, g.relabeling);
+    HzdClosedLoop sys(m, g.vc, g.gains, g.relabeling);
     Eigen::VectorXd x = stateOnManifold(m, g.vc, g.vc.theta_plus, g.dtheta_plus);
     // Perturb the outputs (a few hundredths of a radian) and all velocities (±5 %).
     for (int k : g.vc.outputs) x(k) += std::uniform_real_distribution<double>(-0.02, 0.02)(rng);

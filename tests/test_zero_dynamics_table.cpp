@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <random>
 
-#include "bench_setup.hpp"
+#include "controller_setups.hpp"
 #include "hzd_fixtures.hpp"
 #include "random_states.hpp"
 
@@ -204,7 +204,7 @@ TEST_CASE("Tabulated primer: the tangent-linear sensitivities are the derivative
       REQUIRE(ioLinearizingControl(m, c.vc, c.gains, d.ctrl, st.q, st.dq,
                                    c.governor.deformation.omega_of_sigma * pd.sigma, d.u_free) == Status::Ok);
       REQUIRE(pd.table.begin(m, c.vc, c.gains, pd.sigma));
-      if (detail::predictMinima(m, c.vc, c.gains, c.governor, pd, d.ctrl, d.u_free, true, true, n) != 0) continue;
+      if (predictMinima(m, c.vc, c.gains, c.governor, pd, d.ctrl, d.u_free, true, true, n) != 0) continue;
       const Eigen::MatrixXd tangent = pd.dcds;
       const Eigen::VectorXd sigma = pd.sigma;
       const std::vector<int> kmin = pd.kmin;

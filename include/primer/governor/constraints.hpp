@@ -39,6 +39,22 @@ struct Constraint {
   std::function<double(const Eigen::VectorXd& v, GradientRef grad)> custom;
 };
 
+/// The stack's run-time values: the friction coefficient μ of the ground under the stance foot and
+/// the offset (bound) of every linear constraint. The stack is immutable once built;
+/// ConstraintStack::defaults() gives the values it was built with, and the governor reads the ones
+/// in its workspace (PrimerData::constraint_values), which a caller may change between ticks.
+struct ConstraintValues {
+  double friction = 1.0;   ///< μ, finite and ≥ 0
+  Eigen::VectorXd offset;  ///< one per constraint, finite (read for linear constraints only)
+
+  /// Ok, NonFiniteInput (NaN or Inf), or InvalidArgument (μ < 0, or not one offset per constraint).
+  Status check(int constraints) const {
+    if (offset.size() != constraints) return Status::InvalidArgument;
+    if (!std::isfinite(friction) || !offset.allFinite()) return Status::NonFiniteInput;
+    return friction >= 0 ? Status::Ok : Status::InvalidArgument;
+  }
+};
+
 class ConstraintStack {
  public:
   explicit ConstraintStack(const Model& m) : model_(&m) {
@@ -147,19 +163,14 @@ class ConstraintStack {
     return *this;
   }
 
-  /// Moves the bound of linear constraint i (c = a·v + offset), e.g. a requirement that changes.
-  void setOffset(int i, double offset) {
-    if (!std::isfinite(offset)) throw InputError("constraint '" + items_.at(i).name + "': bound is not finite");
-    items_.at(i).offset = offset;
+  /// The values the stack was built with: μ of frictionCone (1 without one) and every offset.
+  ConstraintValues defaults() const {
+    ConstraintValues v;
+    v.friction = mu_;
+    v.offset.resize(size());
+    for (int i = 0; i < size(); ++i) v.offset(i) = items_[std::size_t(i)].offset;
+    return v;
   }
-
-  /// Friction coefficient of the ground under the stance foot (may change at run time).
-  void setFriction(double mu) {
-    if (!(std::isfinite(mu) && mu >= 0))
-      throw InputError("friction coefficient must be finite and >= 0, got " + std::to_string(mu));
-    mu_ = mu;
-  }
-  double friction() const { return mu_; }
 
   int size() const { return int(items_.size()); }
   const Constraint& operator[](int i) const { return items_[i]; }
@@ -170,14 +181,38 @@ class ConstraintStack {
     throw Error("no constraint named '" + name + "'");
   }
 
-  /// c = C(v); if grad is non-null, its rows are ∂c_i/∂v. No allocation for built-in constraints.
+  /// c = C(v) with the run-time values `values` (μ, offsets); if grad is non-null, its rows are
+  /// ∂c_i/∂v. No allocation for built-in constraints.
+  void evaluate(const Eigen::VectorXd& v, const ConstraintValues& values, Eigen::VectorXd& c,
+                Eigen::MatrixXd* grad) const {
+    evaluateWith(v, values.friction, [&values](int i) { return values.offset(i); }, c, grad);
+  }
+  /// C(v) with the values the stack was built with (defaults()).
   void evaluate(const Eigen::VectorXd& v, Eigen::VectorXd& c, Eigen::MatrixXd* grad) const {
+    evaluateWith(v, mu_, [this](int i) { return items_[std::size_t(i)].offset; }, c, grad);
+  }
+
+  /// ∂c_i/∂v · dv at v with the run-time values: the change of constraint i along dv. grad:
+  /// scratch of v's size (a custom constraint writes its gradient there). No allocation.
+  double derivative(int i, const Eigen::VectorXd& v, const ConstraintValues& values, const Eigen::VectorXd& dv,
+                    Eigen::RowVectorXd& grad) const {
+    return derivativeWith(i, v, values.friction, dv, grad);
+  }
+  /// The same with the values the stack was built with.
+  double derivative(int i, const Eigen::VectorXd& v, const Eigen::VectorXd& dv, Eigen::RowVectorXd& grad) const {
+    return derivativeWith(i, v, mu_, dv, grad);
+  }
+
+ private:
+  template <class Offset>
+  void evaluateWith(const Eigen::VectorXd& v, double mu, const Offset& offset, Eigen::VectorXd& c,
+                    Eigen::MatrixXd* grad) const {
     if (grad) grad->setZero();
     for (int i = 0; i < size(); ++i) {
       const Constraint& k = items_[i];
       switch (k.kind) {
         case Constraint::Kind::Linear: {
-          double s = k.offset;
+          double s = offset(i);
           for (const auto& [j, a] : k.terms) {
             s += a * v(j);
             if (grad) (*grad)(i, j) = a;
@@ -186,17 +221,17 @@ class ConstraintStack {
           break;
         }
         case Constraint::Kind::Friction:
-          c(i) = mu_ * v(k.normal) + k.sign * v(k.tangent);
+          c(i) = mu * v(k.normal) + k.sign * v(k.tangent);
           if (grad) {
-            (*grad)(i, k.normal) = mu_;
+            (*grad)(i, k.normal) = mu;
             (*grad)(i, k.tangent) = k.sign;
           }
           break;
         case Constraint::Kind::FrictionCircle: {
           const double fx = v(k.tangent), fy = v(k.tangent + 1), ft = std::hypot(fx, fy);
-          c(i) = mu_ * v(k.normal) - ft;
+          c(i) = mu * v(k.normal) - ft;
           if (grad) {
-            (*grad)(i, k.normal) = mu_;
+            (*grad)(i, k.normal) = mu;
             if (ft > 0) {
               (*grad)(i, k.tangent) = -fx / ft;
               (*grad)(i, k.tangent + 1) = -fy / ft;
@@ -215,9 +250,8 @@ class ConstraintStack {
     }
   }
 
-  /// ∂c_i/∂v · dv at v: the change of constraint i along dv. grad: scratch of v's size (a custom
-  /// constraint writes its gradient there). No allocation.
-  double derivative(int i, const Eigen::VectorXd& v, const Eigen::VectorXd& dv, Eigen::RowVectorXd& grad) const {
+  double derivativeWith(int i, const Eigen::VectorXd& v, double mu, const Eigen::VectorXd& dv,
+                        Eigen::RowVectorXd& grad) const {
     const Constraint& k = items_[std::size_t(i)];
     switch (k.kind) {
       case Constraint::Kind::Linear: {
@@ -226,10 +260,10 @@ class ConstraintStack {
         return s;
       }
       case Constraint::Kind::Friction:
-        return mu_ * dv(k.normal) + k.sign * dv(k.tangent);
+        return mu * dv(k.normal) + k.sign * dv(k.tangent);
       case Constraint::Kind::FrictionCircle: {
         const double fx = v(k.tangent), fy = v(k.tangent + 1), ft = std::hypot(fx, fy);
-        return mu_ * dv(k.normal) - (ft > 0 ? (fx * dv(k.tangent) + fy * dv(k.tangent + 1)) / ft : 0.0);
+        return mu * dv(k.normal) - (ft > 0 ? (fx * dv(k.tangent) + fy * dv(k.tangent + 1)) / ft : 0.0);
       }
       case Constraint::Kind::Custom:
         grad.setZero();
@@ -239,7 +273,12 @@ class ConstraintStack {
     return 0;
   }
 
- private:
+  void setFriction(double mu) {
+    if (!(std::isfinite(mu) && mu >= 0))
+      throw InputError("friction coefficient must be finite and >= 0, got " + std::to_string(mu));
+    mu_ = mu;
+  }
+
   const Model* model_;
   ConstraintLayout layout_;
   std::vector<Constraint> items_;

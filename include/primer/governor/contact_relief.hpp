@@ -48,7 +48,7 @@ struct ReliefData {
 /// No allocation.
 template <class D1, class D2>
 ReliefState contactRelief(const Model& m, const ControllerGains& g, const ConstraintStack& cs,
-                          const ContactRelief& relief, HzdData& ctrl, ReliefData& rd, Eigen::VectorXd& u_free,
+                          const ConstraintValues& values, const ContactRelief& relief, HzdData& ctrl, ReliefData& rd, Eigen::VectorXd& u_free,
                           const Eigen::MatrixBase<D1>& q, const Eigen::MatrixBase<D2>& dq) {
   if (relief.thrusters.empty()) return ReliefState::Off;
   const ConstraintLayout& L = cs.layout();
@@ -69,17 +69,17 @@ ReliefState contactRelief(const Model& m, const ControllerGains& g, const Constr
     rd.dv(L.u(k)) = 1.0;
     for (int j = 0; j < n; ++j) rd.dv(L.u(g.control_inputs[std::size_t(j)])) = rd.du_c(j);
     rd.dv.segment(L.F(0), m.nc()).noalias() = d.Lambda * rd.dv.segment(L.u(0), m.nu());
-    cs.evaluate(rd.v, rd.c, nullptr);
+    cs.evaluate(rd.v, values, rd.c, nullptr);
     const double T0 = u_free(k);
     double lo = inputLower(m, k), hi = inputUpper(m, k);
     bool active = false;
     for (int i = 0; i < nC; ++i) {
-      double ci = rd.c(i), gi = cs.derivative(i, rd.v, rd.dv, rd.grad);
+      double ci = rd.c(i), gi = cs.derivative(i, rd.v, values, rd.dv, rd.grad);
       const Constraint& k = cs[i];
       if (k.kind == Constraint::Kind::Friction || k.kind == Constraint::Kind::FrictionCircle) {
         // The cone narrowed by the margin: c − ε μ F_n ≥ 0, with F_n moving with T too.
-        ci -= relief.friction_margin * cs.friction() * rd.v(k.normal);
-        gi -= relief.friction_margin * cs.friction() * rd.dv(k.normal);
+        ci -= relief.friction_margin * values.friction * rd.v(k.normal);
+        gi -= relief.friction_margin * values.friction * rd.dv(k.normal);
       }
       if (!(std::abs(gi) > 1e-12)) continue;
       const double T = T0 - ci / gi;  // where it reaches zero

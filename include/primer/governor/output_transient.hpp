@@ -4,7 +4,7 @@
 //   ż̃ = A z̃,   A = [[0, I], [−K_p, −K_d]],
 // exactly while σ is held, so z̃(t) = e^{At} z̃(0). A state constraint c(q, q̇) then follows its
 // steady-state value on Γ_σ plus ∂c/∂(q, q̇)_out · z̃(t) to first order: the governor adds that term
-// to its prediction (primer_governor.hpp), so that a transient heading for a state bound is seen
+// to its prediction (transient_prediction.hpp), so that a transient heading for a state bound is seen
 // before it gets there. Input and GRF constraints are left to the steady state (docs/theory.md,
 // "The output transient").
 #include <algorithm>
@@ -23,6 +23,41 @@ inline Eigen::MatrixXd errorDynamicsMatrix(const Eigen::MatrixXd& Kp, const Eige
   A.bottomLeftCorner(n, n) = -Kp;
   A.bottomRightCorner(n, n) = -Kd;
   return A;
+}
+
+/// Whether every eigenvalue of the square matrix A has a negative real part: the Routh–Hurwitz
+/// test on its characteristic polynomial det(λI − A), whose coefficients come from the
+/// Faddeev–LeVerrier recursion. For the small A of the output-error dynamics (2 n_out ≤ ~12);
+/// λ is scaled by a bound on the roots' modulus first so that the coefficients stay near 1.
+inline bool isHurwitz(const Eigen::MatrixXd& A) {
+  const Eigen::Index N = A.rows();
+  if (N == 0 || A.cols() != N || !A.allFinite()) return false;
+  // p(λ) = Σ_k a_k λ^{N−k}, a_0 = 1.
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(N + 1);
+  a(0) = 1;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(N, N), AM(N, N);
+  for (Eigen::Index k = 1; k <= N; ++k) {
+    M.diagonal().array() += a(k - 1);
+    AM.noalias() = A * M;
+    a(k) = -AM.trace() / double(k);
+    M = AM;
+  }
+  double scale = 0;  // Fujiwara's bound on the roots' modulus
+  for (Eigen::Index k = 1; k <= N; ++k) scale = std::max(scale, std::pow(std::abs(a(k)), 1.0 / double(k)));
+  if (!(scale > 0)) return false;  // every root is 0
+  for (Eigen::Index k = 1; k <= N; ++k) a(k) /= std::pow(scale, double(k));
+  // Routh array, two rows at a time: stable iff its first column stays positive.
+  const Eigen::Index w = N / 2 + 1;
+  Eigen::VectorXd r0 = Eigen::VectorXd::Zero(w + 1), r1 = Eigen::VectorXd::Zero(w + 1), r2(w + 1);
+  for (Eigen::Index k = 0; k <= N; ++k) (k % 2 == 0 ? r0 : r1)(k / 2) = a(k);
+  for (Eigen::Index row = 1; row <= N; ++row) {
+    if (!(r1(0) > 1e-12 * r0.cwiseAbs().maxCoeff())) return false;
+    r2.setZero();
+    for (Eigen::Index j = 0; j < w; ++j) r2(j) = r0(j + 1) - r0(0) / r1(0) * r1(j + 1);
+    r0 = r1;
+    r1 = r2;
+  }
+  return true;
 }
 
 /// e^{X} by scaling and squaring of the Taylor series (‖X / 2^s‖_∞ ≤ 1/4, 16 terms: rounding

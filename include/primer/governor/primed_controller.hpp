@@ -6,7 +6,7 @@
 #include <functional>
 
 #include "primer/governor/contact_relief.hpp"
-#include "primer/governor/primer_governor.hpp"
+#include "primer/governor/primer_update.hpp"
 #include "primer/governor/thruster_window.hpp"
 
 namespace primer {
@@ -15,7 +15,7 @@ struct PrimedControllerData;
 
 struct PrimedController {
   /// Replaces the primer update (step 3 of controlTick) by another governor, e.g. a comparator
-  /// of the benchmarks (governor/scalar_reference_governor.hpp, bench/optim_filters.hpp). It is
+  /// of the benchmarks (compare/scalar_reference_governor.hpp, compare/optim_filters.hpp). It is
   /// called after the IO-linearising control at the tick's state (d.ctrl is filled: θ, θ̇, y,
   /// ẏ, stance dynamics), with the free inputs d.u_free; it must update d.primer.sigma (the
   /// applied offset σ) and return Ok, Infeasible or a fault like primerUpdate does.
@@ -115,6 +115,8 @@ Status controlTick(const PrimedController& c, PrimedControllerData& d, const Eig
   if (!detail::allFinite(q) || !detail::allFinite(dq) || !std::isfinite(dt)) return fault(Status::NonFiniteInput, 0.0);
   const double th = c.vc.phase.dot(q);
   if (!(dt > 0)) return fault(Status::InvalidArgument, th);
+  const Status values = d.primer.constraint_values.check(c.governor.constraints.size());
+  if (values != Status::Ok) return fault(values, th);
   try {  // validate() at construction leaves nothing to throw; a controller changed since is reported
     Status st = Status::Ok;
     if (c.window_enabled) {
@@ -130,7 +132,7 @@ Status controlTick(const PrimedController& c, PrimedControllerData& d, const Eig
     d.omega.noalias() = c.governor.deformation.omega_of_sigma * d.primer.sigma;  // eq 11 inverted
     st = ioLinearizingControl(m, c.vc, c.gains, d.ctrl, q, dq, d.omega, d.u_free);
     if (st != Status::Ok) return fault(st, th);
-    d.relief = contactRelief(m, c.gains, c.governor.constraints, c.relief, d.ctrl, d.relief_data, d.u_free, q, dq);
+    d.relief = contactRelief(m, c.gains, c.governor.constraints, d.primer.constraint_values, c.relief, d.ctrl, d.relief_data, d.u_free, q, dq);
     if (c.primer_enabled) {
       st = c.governor_override ? c.governor_override(c, d, q, dq, dt)
                                : primerUpdate(m, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);

@@ -21,8 +21,8 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "primer/hzd/walking_biped.hpp"
-#include "primer/sim/hybrid_simulator.hpp"
+#include "primer/hzd/closed_loop.hpp"
+#include "primer/integrate/hybrid_simulator.hpp"
 
 namespace primer {
 
@@ -422,14 +422,14 @@ class FullStatePoincare {
 
   static Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& J) { return eigenvaluesOf(J); }
 
-  WalkingBiped& system() { return sys_; }
+  HzdClosedLoop& system() { return sys_; }
   double max_step_time = 5.0;  ///< a step longer than this counts as a failure
   double residual = 0;         ///< |P(z) − z| at the last fixedPoint iterate
   std::string message;
 
  private:
   const Model& m_;
-  WalkingBiped sys_;
+  HzdClosedLoop sys_;
   HybridSimulator sim_;
   double h_;
   std::vector<int> pinned_;

@@ -171,4 +171,17 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
   return Status::Ok;
 }
 
+/// Configuration and velocity [q; q̇] on the manifold Γ_σ at (θ, θ̇), p_1 = 0.
+inline Eigen::VectorXd stateOnManifold(const Model& m, const VirtualConstraints& vc, double theta,
+                                       double dtheta, const Eigen::VectorXd& sigma = Eigen::VectorXd()) {
+  HzdData ws(m, vc.size());
+  ws.q.setZero();
+  const Eigen::VectorXd sg = sigma.size() ? sigma : Eigen::VectorXd::Zero(vc.size());
+  manifoldState(m, vc, ws, theta, dtheta, sg);
+  Eigen::VectorXd x(2 * m.nq);
+  x << ws.q, ws.dq;
+  for (int k : m.p1) x(k) = 0.0;
+  return x;
+}
+
 }  // namespace primer

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "primer/model/errors.hpp"
+#include "primer/model/finite.hpp"
+#include "primer/model/status.hpp"
 #include "primer/model/spatial.hpp"
 
 namespace primer {

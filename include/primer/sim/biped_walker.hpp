@@ -5,8 +5,8 @@
 //   flow       stance dynamics q̈ = qdd0 + qdd_u u with the input u held over each control
 //              period (zero-order hold: digital control at the integration step);
 //   guard      swing-foot height, armed past mid-step while the foot moves down
-//              (swingFootGuard, hzd/walking_biped.hpp);
-//   reset      rigid impact and relabelling (impactReset, hzd/walking_biped.hpp), then a
+//              (swingFootGuard, hzd/closed_loop.hpp);
+//   reset      rigid impact and relabelling (impactReset, hzd/closed_loop.hpp), then a
 //              post-impact transition (beginTransition) so that the output error a deformed gait
 //              leaves at the impact does not produce torque and force spikes;
 //   afterStep  one control tick (controlTick, governor/primed_controller.hpp): thruster window,
@@ -25,24 +25,25 @@
 #include <vector>
 
 #include "primer/governor/primed_controller.hpp"
-#include "primer/hzd/walking_biped.hpp"
+#include "primer/hzd/closed_loop.hpp"
 #include "primer/sim/contact.hpp"
 
 namespace primer {
 
 class BipedWalker {
  public:
-  /// world(t, constraints): what the world asks at time t, applied to both constraint stacks.
-  using World = std::function<void(double, ConstraintStack&)>;
+  /// world(t, values): what the world asks at time t (μ under the stance foot, bounds), applied to
+  /// the governor's values (what it is told) and to the plant's (the truth) alike.
+  using World = std::function<void(double, ConstraintValues&)>;
   /// The World of a ground whose friction coefficient under the stance foot is mu(t).
   static World friction(std::function<double(double)> mu) {
-    return [mu = std::move(mu)](double t, ConstraintStack& cs) { cs.setFriction(mu(t)); };
+    return [mu = std::move(mu)](double t, ConstraintValues& v) { v.friction = mu(t); };
   }
 
-  BipedWalker(PrimedController& c, const Relabeling& rl, World world = {})
-      : c_(c), rl_(rl), d_(c), dyn_(*c.model), dg_(*c.model), di_(*c.model), truth_(c.governor.constraints),
+  BipedWalker(const PrimedController& c, const Relabeling& rl, World world = {})
+      : c_(c), rl_(rl), d_(c), dyn_(*c.model), dg_(*c.model), di_(*c.model), truth_(c.governor.constraints.defaults()),
         world_(std::move(world)), u_(Eigen::VectorXd::Zero(c.model->nu())),
-        F_(Eigen::VectorXd::Zero(c.model->nc())), v_(truth_.layout().size()), values_(truth_.size()) {
+        F_(Eigen::VectorXd::Zero(c.model->nc())), v_(c.governor.constraints.layout().size()), values_(c.governor.constraints.size()) {
     c.vc.validate(*c.model);
     if (c.model->stance != StanceKind::Planar) throw ModelError("BipedWalker: planar models only");
   }
@@ -96,7 +97,7 @@ class BipedWalker {
     const int nq = m.nq;
     t_control_ = t;
     if (world_) {
-      world_(t, c_.governor.constraints);
+      world_(t, d_.primer.constraint_values);
       world_(t, truth_);
     }
     const Status st = controlTick(c_, d_, x.head(nq), x.tail(nq), dt_);
@@ -111,10 +112,10 @@ class BipedWalker {
     F_ = dd.F0;
     F_.noalias() += dd.Lambda * u_;
     v_ << x.head(nq), x.tail(nq), d_.ctrl.u, F_;
-    truth_.evaluate(v_, values_, nullptr);
+    c_.governor.constraints.evaluate(v_, truth_, values_, nullptr);
     stats_.add(m, u_, F_, d_.ctrl.y);
     if (contact_checks_) {
-      const Status c = contactStatus(F_, truth_.friction());
+      const Status c = contactStatus(F_, truth_.friction);
       if (c != Status::Ok) fail(c, c == Status::LiftOff ? "the stance foot lifts off" : "the stance foot slips");
     }
   }
@@ -141,7 +142,9 @@ class BipedWalker {
   /// True constraint values c(v) ≥ 0 at the last tick, v = [q; q̇; u_demand; F] (constraintArgument).
   const Eigen::VectorXd& constraintValues() const { return values_; }
   const Eigen::VectorXd& constraintArgument() const { return v_; }
-  const ConstraintStack& constraints() const { return truth_; }
+  const ConstraintStack& constraintStack() const { return c_.governor.constraints; }
+  /// The values the plant's contact check and constraintValues() use (the World's truth).
+  const ConstraintValues& trueValues() const { return truth_; }
   const std::vector<StepRecord>& steps() const { return steps_; }
   const WalkStats& stats() const { return stats_; }
   /// Control ticks in which the governor found no admissible direction (Status::Infeasible).
@@ -157,11 +160,11 @@ class BipedWalker {
     if (st == Status::LiftOff || st == Status::Slip) fall_time_ = t_control_;
   }
 
-  PrimedController& c_;
+  const PrimedController& c_;
   Relabeling rl_;
   PrimedControllerData d_;
   Data<double> dyn_, dg_, di_;
-  ConstraintStack truth_;
+  ConstraintValues truth_;
   World world_;
   Eigen::VectorXd u_, F_, v_, values_;
   std::vector<StepRecord> steps_;

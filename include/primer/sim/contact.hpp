@@ -4,7 +4,7 @@
 // slide.
 #include <Eigen/Core>
 
-#include "primer/model/errors.hpp"
+#include "primer/model/status.hpp"
 
 namespace primer {
 

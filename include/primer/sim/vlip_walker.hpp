@@ -15,13 +15,13 @@ namespace primer {
 
 class VlipWalker {
  public:
-  /// world(t, constraints): what the world asks at time t (e.g. the friction coefficient of the
-  /// ground under the foot), applied to the governor's constraints and to the true ones alike.
-  using World = std::function<void(double, ConstraintStack&)>;
-  VlipWalker(PrimedController& c, World world = {})
-      : c_(c), d_(c), dyn_(*c.model), truth_(c.governor.constraints), world_(std::move(world)),
+  /// world(t, values): what the world asks at time t (μ under the foot, bounds), applied to the
+  /// governor's values (what it is told) and to the plant's (the truth) alike.
+  using World = std::function<void(double, ConstraintValues&)>;
+  VlipWalker(const PrimedController& c, World world = {})
+      : c_(c), d_(c), dyn_(*c.model), truth_(c.governor.constraints.defaults()), world_(std::move(world)),
         u_(Eigen::VectorXd::Zero(c.model->nu())), F_(Eigen::VectorXd::Zero(c.model->nc())),
-        v_(truth_.layout().size()), values_(truth_.size()) {}
+        v_(c.governor.constraints.layout().size()), values_(c.governor.constraints.size()) {}
 
   void flow(double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
     const int nq = c_.model->nq;
@@ -58,7 +58,7 @@ class VlipWalker {
     const Model& m = *c_.model;
     const int nq = m.nq;
     if (world_) {
-      world_(t, c_.governor.constraints);
+      world_(t, d_.primer.constraint_values);
       world_(t, truth_);
     }
     const Status st = controlTick(c_, d_, x.head(nq), x.tail(nq), dt_);
@@ -73,9 +73,9 @@ class VlipWalker {
     F_ = dd.F0;
     F_.noalias() += dd.Lambda * u_;
     v_ << x.head(nq), x.tail(nq), d_.ctrl.u, F_;
-    truth_.evaluate(v_, values_, nullptr);
+    c_.governor.constraints.evaluate(v_, truth_, values_, nullptr);
     if (contact_checks_ && status_ == Status::Ok) {
-      status_ = contactStatus(F_, truth_.friction());
+      status_ = contactStatus(F_, truth_.friction);
       if (status_ != Status::Ok) fall_time_ = t;
     }
   }
@@ -98,7 +98,9 @@ class VlipWalker {
   const Eigen::VectorXd& input() const { return u_; }
   const Eigen::VectorXd& constraintValues() const { return values_; }
   const Eigen::VectorXd& constraintArgument() const { return v_; }
-  const ConstraintStack& constraints() const { return truth_; }
+  const ConstraintStack& constraintStack() const { return c_.governor.constraints; }
+  /// The values the plant's contact check and constraintValues() use (the World's truth).
+  const ConstraintValues& trueValues() const { return truth_; }
   int steps() const { return steps_; }
   /// World position of the mass for state x (undoing the mirrored frames).
   Eigen::Vector3d massWorld(const Eigen::VectorXd& x) {
@@ -109,10 +111,10 @@ class VlipWalker {
   const Eigen::Vector3d& footWorld() const { return foot_world_; }
 
  private:
-  PrimedController& c_;
+  const PrimedController& c_;
   PrimedControllerData d_;
   Data<double> dyn_;
-  ConstraintStack truth_;
+  ConstraintValues truth_;
   World world_;
   Eigen::VectorXd u_, F_, v_, values_;
   Status status_ = Status::Ok;

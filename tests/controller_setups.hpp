@@ -1,10 +1,11 @@
 #pragma once
-// Realistic controllers and states for the benchmarks (bench/) and tests/test_no_malloc.cpp.
+// Realistic controllers and states shared by the tests (test_no_malloc, test_zero_dynamics_table)
+// and the benchmarks (bench/).
 //
 //   vlip        the paper's scenario controller, built by vlip_scenario::makeController
-//               (examples/vlip_scenario.hpp): LIP target gait, paper constraint stack.
+//               (include/primer/sim/vlip_scenario.hpp): LIP target gait, paper constraint stack.
 //   three_link  the shipped HZD gaits (models/*_gait.txt, loadGait) with a constraint stack like
-//   five_link   examples/five_link_scenario.hpp's: friction cone, F_n >= 20 N, joint torque limits,
+//   five_link   include/primer/sim/five_link_scenario.hpp's: friction cone, F_n >= 20 N, joint torque limits,
 //               thrust limits; the torso thruster in the window; the prediction continues through
 //               the impact with the zero dynamics' phase-velocity ratio. Gains: the gait file's
 //               for the three-link, wn = 35 rad/s for the five-link (as the five-link scenario).
@@ -21,11 +22,11 @@
 
 #include "primer/hzd/gait.hpp"
 #include "primer/hzd/vlip_gait.hpp"
-#include "primer/hzd/walking_biped.hpp"
+#include "primer/hzd/closed_loop.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/primer.hpp"
-#include "primer/sim/hybrid_simulator.hpp"
-#include "vlip_scenario.hpp"
+#include "primer/integrate/hybrid_simulator.hpp"
+#include "primer/sim/vlip_scenario.hpp"
 
 namespace primer_bench {
 
@@ -91,7 +92,7 @@ inline void makeStates(Setup& s, int count, double sigma_scale, double error_sca
 inline Setup vlipSetup(int states = 64) {
   Setup s;
   s.name = "vlip";
-  vlip_scenario::Config cfg;
+  primer::vlip_scenario::Config cfg;
   cfg.params.table_nodes = 0;  // the exact prediction, like the bipeds' (tabulated variants set it)
   s.model = std::make_unique<primer::Model>(primer::vlip());
   const primer::VlipGait gait = primer::designVlipGait(*s.model, cfg.gait);
@@ -100,7 +101,7 @@ inline Setup vlipSetup(int states = 64) {
   s.mu_patch = cfg.mu_patch;
   s.patch_start = cfg.patch_start;
   s.control_dt = cfg.control_dt;
-  s.controller = std::make_unique<primer::PrimedController>(vlip_scenario::makeController(*s.model, gait, cfg, true));
+  s.controller = std::make_unique<primer::PrimedController>(primer::vlip_scenario::makeController(*s.model, gait, cfg, true));
   makeStates(s, states, 0.03, 0.005);
   return s;
 }
@@ -159,11 +160,12 @@ inline Setup makeSetup(const std::string& name, int states = 64) {
   return bipedSetup(name == "five_link", states);
 }
 
-/// Applies state k to the controller (friction) and the data (σ); returns the state.
+/// Applies state k to the data (the ground's friction, σ); returns the state.
 inline const TickState& prepare(const Setup& s, primer::PrimedController& c, primer::PrimedControllerData& d,
                                 std::size_t k) {
   const TickState& t = s.states[k % s.states.size()];
-  c.governor.constraints.setFriction(t.mu);
+  (void)c;
+  d.primer.constraint_values.friction = t.mu;
   d.primer.sigma = t.sigma;
   d.primer.sigma_rate.setZero();
   return t;
@@ -180,16 +182,16 @@ struct ClosedLoop {
   const Setup& s;
   primer::PrimedControllerData d;
   primer::Data<double> dyn, dg;
-  primer::ConstraintStack truth;
+  primer::ConstraintValues truth;  ///< the ground's true μ and bounds
   Eigen::VectorXd u, F, v, values, qa, dqa, qb, dqb, r, dr, ddr;
   primer::Status st = primer::Status::Ok;
   long samples = 0, violating = 0, steps = 0;
   double output_sq = 0;  ///< Σ ‖y‖² over the samples (deviation from the target gait)
 
   explicit ClosedLoop(const Setup& setup)
-      : s(setup), d(setup.c()), dyn(setup.m()), dg(setup.m()), truth(setup.c().governor.constraints),
+      : s(setup), d(setup.c()), dyn(setup.m()), dg(setup.m()), truth(setup.c().governor.constraints.defaults()),
         u(Eigen::VectorXd::Zero(setup.m().nu())), F(Eigen::VectorXd::Zero(setup.m().nc())),
-        v(truth.layout().size()), values(truth.size()), qa(setup.m().nq), dqa(setup.m().nq), qb(setup.m().nq),
+        v(setup.c().governor.constraints.layout().size()), values(setup.c().governor.constraints.size()), qa(setup.m().nq), dqa(setup.m().nq), qb(setup.m().nq),
         dqb(setup.m().nq), r(setup.c().vc.size()), dr(setup.c().vc.size()), ddr(setup.c().vc.size()) {}
 
   /// Initial state on the target orbit at the start of a step.
@@ -247,8 +249,8 @@ struct ClosedLoop {
   void control(double t, const Eigen::VectorXd& x) {
     const int nq = s.m().nq;
     const double mu = t >= s.patch_start ? s.mu_patch : s.mu_good;
-    s.c().governor.constraints.setFriction(mu);
-    truth.setFriction(mu);
+    d.primer.constraint_values.friction = mu;
+    truth.friction = mu;
     const primer::Status ts = primer::controlTick(s.c(), d, x.head(nq), x.tail(nq), s.control_dt);
     if (primer::isFault(ts)) {
       st = ts;
@@ -258,7 +260,7 @@ struct ClosedLoop {
     F = d.ctrl.model.F0;
     F.noalias() += d.ctrl.model.Lambda * u;
     v << x.head(nq), x.tail(nq), d.ctrl.u, F;
-    truth.evaluate(v, values, nullptr);
+    s.c().governor.constraints.evaluate(v, truth, values, nullptr);
   }
   primer::Status status() const { return st; }
   double violationFraction() const { return samples ? double(violating) / samples : 1.0; }
@@ -307,7 +309,7 @@ inline const std::vector<TickState>& replayStates(const Setup& s) {
 /// One replayed tick: the ground's friction of state t, then controlTick at its (q, q̇).
 inline primer::Status replayTick(const Setup& s, primer::PrimedController& c, primer::PrimedControllerData& d,
                                  const TickState& t) {
-  c.governor.constraints.setFriction(t.mu);
+  d.primer.constraint_values.friction = t.mu;
   return primer::controlTick(c, d, t.q, t.dq, s.control_dt);
 }
 

@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "primer/hzd/vlip_gait.hpp"
-#include "primer/primer.hpp"
-#include "primer/sim/hybrid_simulator.hpp"
+#include "primer/model/robots.hpp"
+#include "primer/integrate/hybrid_simulator.hpp"
 #include "primer/sim/vlip_walker.hpp"
-#include "scenario_stats.hpp"
+#include "primer/sim/scenario_stats.hpp"
 
-namespace vlip_scenario {
+namespace primer::vlip_scenario {
 
 struct Config {
   double t_end = 3.0;          ///< s
@@ -96,7 +96,6 @@ inline primer::ConstraintStack paperConstraints(const primer::Model& m, const Co
 /// constraint stack, the yaw thruster in the window, cfg.governor_override (if any).
 inline primer::PrimedController makeController(const primer::Model& m, const primer::VlipGait& gait,
                                                const Config& cfg, bool primed) {
-  using namespace primer;
   ControllerGains g;
   g.Kp = cfg.wn * cfg.wn * Eigen::MatrixXd::Identity(2, 2);
   g.Kd = 2 * cfg.wn * Eigen::MatrixXd::Identity(2, 2);
@@ -112,13 +111,13 @@ inline primer::PrimedController makeController(const primer::Model& m, const pri
 }
 
 inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true) {
-  using namespace primer;
   const Model m = vlip();
   const VlipGait gait = designVlipGait(m, cfg.gait);
   PrimedController c = makeController(m, gait, cfg, primed);
-  VlipWalker walker(c, [&](double t, ConstraintStack& cs) {
-    cs.setFriction(cfg.friction(t));
-    if (cfg.pendulum_bound_deg) cs.setOffset(cs.index("pendulum angle"), -cfg.pendulum_bound_deg(t) * M_PI / 180);
+  const int pendulum = c.governor.constraints.index("pendulum angle");
+  VlipWalker walker(c, [&](double t, ConstraintValues& v) {
+    v.friction = cfg.friction(t);
+    if (cfg.pendulum_bound_deg) v.offset(pendulum) = -cfg.pendulum_bound_deg(t) * M_PI / 180;
   });
   walker.setControlPeriod(cfg.control_dt);
   walker.setTransition(cfg.transition);
@@ -130,7 +129,7 @@ inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true)
   walker.control(0.0, x0);
 
   Result res;
-  for (int i = 0; i < walker.constraints().size(); ++i) res.constraint_names.push_back(walker.constraints()[i].name);
+  for (int i = 0; i < walker.constraintStack().size(); ++i) res.constraint_names.push_back(walker.constraintStack()[i].name);
   Summary& sum = res.summary;
   Eigen::VectorXd r(2), dr(2), ddr(2);
   scenario::RecordedWalker<VlipWalker> sys{walker, [&](double t, const Eigen::VectorXd& x) {
@@ -151,4 +150,4 @@ inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true)
   return res;
 }
 
-}  // namespace vlip_scenario
+}  // namespace primer::vlip_scenario

@@ -9,7 +9,7 @@
 // with v the manifold offset σ (eq 11), r = 0 the target (the undeformed gait), and "admissible"
 // meaning every constraint of the stack, evaluated on the steady states along the internal-state
 // path predicted by the restriction dynamics (eq 9) over the governor's horizon, is ≥ margin
-// (detail::predictConstraints, the primer's own prediction; transients ignored as in Section 4).
+// (predictConstraints, the primer's own prediction; transients ignored as in Section 4).
 // κ_max = min(1, σ̇_max dt / ‖r − v‖) when rate_limited: the same bound on σ̇ as the primer's
 // "extra condition" (PrimerParams::max_rate), so that the outputs can follow v.
 //
@@ -96,7 +96,7 @@ Status scalarReferenceGovernorUpdate(const Model& m, const VirtualConstraints& v
         rep.recovering = true;
         if (rp.recover) {
           // Gradients of the violated predicted minima (forward differences of the prediction).
-          const int K = detail::predictConstraints(m, vc, g, gov, pd, th, thd, pd.sigma, u_free, pd.C0);
+          const int K = predictConstraints(m, vc, g, gov, pd, th, thd, pd.sigma, u_free, pd.C0);
           if (K < 1) return rep.status = pd.report.status;
           const int nC = gov.constraints.size(), n = vc.size();
           for (int i = 0; i < nC; ++i) {
@@ -104,16 +104,8 @@ Status scalarReferenceGovernorUpdate(const Model& m, const VirtualConstraints& v
             pd.cmin(i) = pd.C0.col(i).head(K).minCoeff(&k);
             pd.kmin[i] = k;
           }
-          for (int j = 0; j < n; ++j) {
-            pd.sig_tmp = pd.sigma;
-            pd.sig_tmp(j) += P.fd_step;
-            const int Kj = detail::predictConstraints(m, vc, g, gov, pd, th, thd, pd.sig_tmp, u_free, pd.C1);
-            if (Kj < 1) return rep.status = pd.report.status;
-            for (int i = 0; i < nC; ++i) {
-              const int k = std::min(pd.kmin[i], Kj - 1);
-              pd.dcds(i, j) = (pd.C1(k, i) - pd.C0(k, i)) / P.fd_step;
-            }
-          }
+          if (finiteDifferenceSensitivities(m, vc, g, gov, pd, th, thd, pd.sigma, u_free, 0, n) < 0)
+            return rep.status = pd.report.status;
           pd.rho.setZero();
           for (int i = 0; i < nC; ++i) {
             const double gn = pd.dcds.row(i).norm();

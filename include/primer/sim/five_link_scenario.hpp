@@ -28,12 +28,11 @@
 
 #include "primer/hzd/gait.hpp"
 #include "primer/model/robots.hpp"
-#include "primer/primer.hpp"
 #include "primer/sim/biped_walker.hpp"
-#include "primer/sim/hybrid_simulator.hpp"
-#include "scenario_stats.hpp"
+#include "primer/integrate/hybrid_simulator.hpp"
+#include "primer/sim/scenario_stats.hpp"
 
-namespace five_link_scenario {
+namespace primer::five_link_scenario {
 
 struct Config {
   double t_end = 6.0;          ///< s
@@ -135,7 +134,6 @@ inline double impactVelocityRatio(const primer::Model& m, const primer::Gait& g)
 /// from cfg.wn, the constraint stack above, the torso thruster in the window,
 /// cfg.governor_override (if any); the governor is on when cfg.primer and no forced σ.
 inline primer::PrimedController makeController(const primer::Model& m, const primer::Gait& gait, const Config& cfg) {
-  using namespace primer;
   const int n = gait.vc.size();
   ControllerGains g = gait.gains;
   g.Kp = cfg.wn * cfg.wn * Eigen::MatrixXd::Identity(n, n);
@@ -155,7 +153,6 @@ inline primer::PrimedController makeController(const primer::Model& m, const pri
 }
 
 inline Result run(const Config& cfg = {}, bool keep_samples = true) {
-  using namespace primer;
   const Model m = fiveLinkBiped();
   const Gait gait = loadGait(modelPath("five_link_gait.txt"), m);
   const int n = gait.vc.size();
@@ -166,7 +163,7 @@ inline Result run(const Config& cfg = {}, bool keep_samples = true) {
 
   Eigen::VectorXd x0 = stateOnManifold(m, gait.vc, gait.vc.theta_plus, cfg.dtheta0_scale * gait.dtheta_plus);
   Result res;
-  for (int i = 0; i < walker.constraints().size(); ++i) res.constraint_names.push_back(walker.constraints()[i].name);
+  for (int i = 0; i < walker.constraintStack().size(); ++i) res.constraint_names.push_back(walker.constraintStack()[i].name);
   res.coordinate_names = m.coordinate_names;
   for (const auto& a : m.actuators) res.input_names.push_back(a.name);
   for (const auto& t : m.thrusters) res.input_names.push_back(t.name);
@@ -216,4 +213,4 @@ inline Result run(const Config& cfg = {}, bool keep_samples = true) {
   return res;
 }
 
-}  // namespace five_link_scenario
+}  // namespace primer::five_link_scenario

@@ -27,7 +27,8 @@
 #include <Eigen/Dense>
 
 #include "primer/model/errors.hpp"
-#include "primer/sim/rk4.hpp"
+#include "primer/model/status.hpp"
+#include "primer/integrate/rk4.hpp"
 
 namespace primer {
 

@@ -1,7 +1,7 @@
 #pragma once
 // Optimization-based per-tick filters: the "Optim" comparators of the benchmarks (bench-only code,
 // NLopt; not part of the header-only library). All act on the manifold offset σ like the primer
-// and use its prediction (detail::predictConstraints / restriction dynamics) and constraint stack,
+// and use its prediction (predictConstraints / restriction dynamics) and constraint stack,
 // so that they differ from it only in how σ is chosen.
 //
 // SLSQP safety filter (Kind::Slsqp). Per tick the nominal prediction and its finite-difference
@@ -21,19 +21,19 @@
 // QP safety filter on the primer's prediction and rate shaping (Kind::Qp): differs from the
 // primer (governor/primer_governor.hpp) only in how σ is chosen. Per tick, with the filter's own
 // PrimerData (the controller's table phases):
-//   1-2. detail::predictTick: the tabulated prediction with tangent-linear sensitivities when
+//   1-2. predictTick: the tabulated prediction with tangent-linear sensitivities when
 //        PrimerParams::table_nodes > 0 (exact with finite differences otherwise), every column;
-//   4.   σ̇_max = detail::taperedRate (0 through the impact);
+//   4.   σ̇_max = taperedRate (0 through the impact);
 //   the QP  min ‖σ − σ_des‖²  s.t.  cmin_i + g_i (σ − σ_prev) ≥ m ‖g_i‖  (rows with g_i ≠ 0),
 //                                   ‖σ − σ_prev‖₂ ≤ r dt,  |σ_j| ≤ max_offset,
 //   r = σ̇_max (the primer's ‖σ̇‖ bound), σ_des = σ_prev moved toward 0 by r dt, m = qp_margin
 //   (default δ; tuned between δ and ζ). When a violation is predicted (some cmin_i < 0), or the
 //   QP has no solution in the ball (a row inside m by more than the step can regain), it takes
-//   the primer's own step 5 on the navigation field (detail::navigationField: recovery at the
+//   the primer's own step 5 on the navigation field (navigationField: recovery at the
 //   full rate σ̇_max ρ/‖ρ‖, else σ̇_max ρ / max(1, ‖ρ‖)); qp_field_fallback = false instead
 //   maximises the worst linearised margin in the ball (max t s.t. cmin_i + g_i Δσ ≥ t ‖g_i‖),
 //   which lets σ wander (σ_L in the VLIP, the knee in the five-link) and does not reach the
-//   primer's outcome. Then max_accel (detail::limitAcceleration) and the box, as the primer.
+//   primer's outcome. Then max_accel (limitAcceleration) and the box, as the primer.
 //   fieldSteps() counts the ticks that took the field's step: with the tuned margin they are most
 //   of them (docs/benchmarks.md), so its outcome is largely the primer's.
 //
@@ -160,7 +160,7 @@ class OptimFilter {
     const HzdData& ctrl = d_->ctrl;
     const Model& m = *c.model;
     // Nominal prediction and forward-difference sensitivities, as primerUpdate steps 1-2.
-    const int K = primer::detail::predictConstraints(m, c.vc, c.gains, c.governor, pd_, ctrl.theta, ctrl.dtheta, pd.sigma,
+    const int K = primer::predictConstraints(m, c.vc, c.gains, c.governor, pd_, ctrl.theta, ctrl.dtheta, pd.sigma,
                                              d_->u_free, pd_.C0);
     if (K < 0) return pd.report.status = pd_.report.status;
     for (int i = 0; i < nC_; ++i) {
@@ -168,17 +168,9 @@ class OptimFilter {
       pd_.cmin(i) = pd_.C0.col(i).head(K).minCoeff(&k);
       pd_.kmin[std::size_t(i)] = k;
     }
-    for (int j = 0; j < n_; ++j) {
-      pd_.sig_tmp = pd.sigma;
-      pd_.sig_tmp(j) += P.fd_step;
-      const int Kj = primer::detail::predictConstraints(m, c.vc, c.gains, c.governor, pd_, ctrl.theta, ctrl.dtheta,
-                                                pd_.sig_tmp, d_->u_free, pd_.C1);
-      if (Kj < 0) return pd.report.status = pd_.report.status;
-      for (int i = 0; i < nC_; ++i) {
-        const int k = std::min(pd_.kmin[std::size_t(i)], Kj - 1);
-        pd_.dcds(i, j) = (pd_.C1(k, i) - pd_.C0(k, i)) / P.fd_step;
-      }
-    }
+    if (finiteDifferenceSensitivities(m, c.vc, c.gains, c.governor, pd_, ctrl.theta, ctrl.dtheta, pd.sigma, d_->u_free,
+                                      0, n_) < 0)
+      return pd.report.status = pd_.report.status;
     // The QP.
     const double step = P.max_rate * dt_;
     const double dist = pd.sigma.norm();
@@ -233,7 +225,7 @@ class OptimFilter {
   // ---- QP safety filter on the primer's prediction and rate shaping -----------------------
   /// What the QP and the soft NMPC take from the primer's pipeline, into pd_: steps 1-2 as
   /// primerUpdate (predictTick: the table when enabled, every sensitivity column each tick), the
-  /// navigation field pd_.rho and the report's margin (detail::navigationField), the scales
+  /// navigation field pd_.rho and the report's margin (navigationField), the scales
   /// gn_i = ‖∂cmin_i/∂σ‖ with the rows σ influences (rows_), and the step radius_ = r dt, r the
   /// tapered σ̇_max: a Euclidean ball like the primer's ‖σ̇‖ bound.
   /// Returns −1 on a fault (the report copied to the controller's), else whether a violation is
@@ -247,20 +239,20 @@ class OptimFilter {
     pd_.sigma = pd.sigma;
     pd_.sigma_rate = pd.sigma_rate;
     sigma_prev_ = pd.sigma;
-    if (primer::detail::predictTick(*c.model, c.vc, c.gains, c.governor, pd_, ctrl, d_->u_free, true, n_) < 0) {
+    if (primer::predictTick(*c.model, c.vc, c.gains, c.governor, pd_, ctrl, d_->u_free, true, n_) < 0) {
       pd.report = pd_.report;
       return -1;
     }
     margin_ = std::isfinite(p_.qp_margin) ? p_.qp_margin : c.governor.params.delta;
     // The field (for the QP's fallback step), the report's margin and whether a violation is
     // predicted, as the primer's step 3.
-    const bool violated = primer::detail::navigationField(c.governor, pd_);
+    const bool violated = primer::navigationField(c.governor, pd_);
     rows_.clear();
     for (int i = 0; i < nC_; ++i) {
       gn_(i) = pd_.dcds.row(i).norm();
       if (influences(i)) rows_.push_back(i);
     }
-    const double rate = primer::detail::taperedRate(c.vc, c.governor.params, ctrl.theta);
+    const double rate = primer::taperedRate(c.vc, c.governor.params, ctrl.theta);
     radius_ = rate * dt_;
     return violated ? 1 : 0;
   }
@@ -271,7 +263,7 @@ class OptimFilter {
     const primer::PrimerParams& P = c_->governor.params;
     primer::PrimerData& pd = d_->primer;
     for (int j = 0; j < n_; ++j) pd_.tmp_n(j) = (x_[std::size_t(j)] - sigma_prev_(j)) / dt_;
-    primer::detail::limitAcceleration(P.max_accel, pd_, pd_.tmp_n, dt_);
+    primer::limitAcceleration(P.max_accel, pd_, pd_.tmp_n, dt_);
     pd.sigma = (sigma_prev_ + dt_ * pd_.tmp_n).cwiseMax(-P.max_offset).cwiseMin(P.max_offset);
     pd.sigma_rate = pd_.tmp_n;
     pd.report = pd_.report;
@@ -532,8 +524,8 @@ class OptimFilter {
         for (int r = k; r < K_; ++r) C.row(r) = C.row(k - 1);
         return true;
       }
-      primer::detail::packManifold(m, ws_, v_);
-      c.governor.constraints.evaluate(v_, cv_, nullptr);
+      primer::packManifold(m, ws_, v_);
+      c.governor.constraints.evaluate(v_, d_->primer.constraint_values, cv_, nullptr);
       C.row(k) = cv_.transpose();
       th_[std::size_t(k)] = th;
       thd_[std::size_t(k)] = thd;

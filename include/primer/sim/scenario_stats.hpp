@@ -10,9 +10,9 @@
 
 #include <Eigen/Core>
 
-#include "primer/model/errors.hpp"
+#include "primer/model/status.hpp"
 
-namespace scenario {
+namespace primer::scenario {
 
 /// Constraint violations over the samples of a run: a sample violates when its smallest true
 /// constraint value is below −kTolerance; an episode is a run of consecutive violating samples.
@@ -81,7 +81,7 @@ void printSummary(const char* name, const Summary& unprimed, const Summary& prim
               1e3 * primed.longest_episode, primed.samples, primed.saturatedFraction(), primed.falls, unprimed.falls);
 }
 
-/// The hybrid system of simulate() (sim/hybrid_simulator.hpp) for a walker (VlipWalker,
+/// The hybrid system of simulate() (integrate/hybrid_simulator.hpp) for a walker (VlipWalker,
 /// BipedWalker), with hooks: before_control runs before the walker's control update of each
 /// period, before_reset before each impact reset, record after each period.
 template <class Walker>
@@ -106,4 +106,4 @@ struct RecordedWalker {
   std::string message() const { return w.message(); }
 };
 
-}  // namespace scenario
+}  // namespace primer::scenario
