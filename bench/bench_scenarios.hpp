@@ -4,8 +4,8 @@
 // the actual state, input and GRF, as the examples count them), the largest violation, the RMS
 // deviation of the outputs from the undeformed target r(s), and the governor's time per tick
 // (each call timed; the primer is run through the same timed wrapper around primerUpdate, the
-// default path's computation). The runs are the examples' own: vlip_scenario::run
-// (include/primer/sim/vlip_scenario.hpp) and five_link_scenario::run (include/primer/sim/five_link_scenario.hpp).
+// default path's computation). The runs are the examples' own: primer::vlip_scenario::run
+// (include/primer/sim/vlip_scenario.hpp) and primer::five_link_scenario::run (include/primer/sim/five_link_scenario.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -100,29 +100,29 @@ ScenarioOutcome timedRun(const GovernorFactory& factory, Config cfg, Proto proto
 
 /// The vlip_primer scenario (primed = false: the target, unprimed).
 inline ScenarioOutcome runVlipScenario(const GovernorFactory& factory, bool primed = true,
-                                       const vlip_scenario::Config& cfg = {}) {
+                                       const primer::vlip_scenario::Config& cfg = {}) {
   using namespace primer;
   const Model m = vlip();
   const VlipGait gait = designVlipGait(m, cfg.gait);
   return detail::timedRun(
-      factory, cfg, [&](const vlip_scenario::Config& c) { return vlip_scenario::makeController(m, gait, c, primed); },
-      [&](const vlip_scenario::Config& c) { return vlip_scenario::run(primed, c, true); },
-      [](const vlip_scenario::Sample& s) {
+      factory, cfg, [&](const primer::vlip_scenario::Config& c) { return primer::vlip_scenario::makeController(m, gait, c, primed); },
+      [&](const primer::vlip_scenario::Config& c) { return primer::vlip_scenario::run(primed, c, true); },
+      [](const primer::vlip_scenario::Sample& s) {
         return std::pow(s.q(0) - s.theta_target, 2) + std::pow(s.q(1) - s.L_target, 2);
       });
 }
 
 /// The five_link_primer scenario (primed = false: the target, unprimed).
 inline ScenarioOutcome runFiveLinkScenario(const GovernorFactory& factory, bool primed = true,
-                                           five_link_scenario::Config cfg = {}) {
+                                           primer::five_link_scenario::Config cfg = {}) {
   using namespace primer;
   cfg.primer = primed;
   const Model m = fiveLinkBiped();
   const Gait gait = loadGait(modelPath("five_link_gait.txt"), m);
   return detail::timedRun(
-      factory, cfg, [&](const five_link_scenario::Config& c) { return five_link_scenario::makeController(m, gait, c); },
-      [](const five_link_scenario::Config& c) { return five_link_scenario::run(c, true); },
-      [&](const five_link_scenario::Sample& s) {
+      factory, cfg, [&](const primer::five_link_scenario::Config& c) { return primer::five_link_scenario::makeController(m, gait, c); },
+      [](const primer::five_link_scenario::Config& c) { return primer::five_link_scenario::run(c, true); },
+      [&](const primer::five_link_scenario::Sample& s) {
         double d = 0;
         for (int i = 0; i < gait.vc.size(); ++i) d += std::pow(s.q(gait.vc.outputs[i]) - s.r(i), 2);
         return d;

@@ -61,7 +61,7 @@ void printModel(const std::string& title, const Model& m, const Eigen::VectorXd&
   std::cout << "   GRF with u = 0: F0 = " << d.F0.transpose().format(Eigen::IOFormat(4))
             << " N  (" << (m.stance == primer::StanceKind::Planar ? "[x, z]" : "[x, y, z]") << ")\n";
   // Input that holds the pose: q̈ = 0 on the pinned coordinates. With a thruster every shipped
-  // model has as many inputs as pinned coordinates (the thrusters actuate q_n, eq 8).
+  // model has as many inputs as pinned coordinates (the thrusters actuate q_n, eq 9 (eq:ctrl-matrix)).
   const Eigen::MatrixXd A = d.qdd_u(d.pinned, Eigen::all);
   const Eigen::VectorXd b = -d.qdd0(d.pinned);
   if (A.rows() == A.cols() && A.fullPivLu().isInvertible()) {

@@ -40,7 +40,7 @@ void exercise(const primer::Model& m, const primer::Gait& g) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n), uf = Eigen::VectorXd::Zero(m.nu());
   primer::HzdData ws(m, n);
   for (double s : {0.0, 0.5, 1.0}) {
-    const double th = g.vc.theta_plus + s * g.vc.dtheta();
+    const double th = g.vc.theta_plus + s * g.vc.phaseSpan();
     const Eigen::VectorXd x = primer::stateOnManifold(m, g.vc, th, g.dtheta_plus);
     const primer::Status st = primer::ioLinearizingControl(m, g.vc, g.gains, ws, x.head(m.nq), x.tail(m.nq), zero, uf);
     if (st == primer::Status::Ok && !(ws.u.allFinite() && ws.y.allFinite()))

@@ -69,7 +69,7 @@ inline void makeStates(Setup& s, int count, double sigma_scale, double error_sca
   s.states.clear();
   for (int k = 0; k < count; ++k) {
     const double sp = 0.02 + 0.96 * k / std::max(1, count - 1);
-    const double th = c.vc.theta_plus + sp * c.vc.dtheta();
+    const double th = c.vc.theta_plus + sp * c.vc.phaseSpan();
     double thd, slope;
     c.window.orbit.at(th, thd, slope);
     Eigen::VectorXd sigma = Eigen::VectorXd::Zero(n);
@@ -209,7 +209,7 @@ struct ClosedLoop {
   double guard(double, const Eigen::VectorXd& x) {
     const primer::Model& m = s.m();
     const auto& vc = s.c().vc;
-    const double sp = (vc.phase.dot(x.head(m.nq)) - vc.theta_plus) / vc.dtheta();
+    const double sp = (vc.phase.dot(x.head(m.nq)) - vc.theta_plus) / vc.phaseSpan();
     if (m.stance == primer::StanceKind::Spatial) return 1.0 - sp;
     if (!(sp > 0.5)) return 1.0;
     primer::forwardKinematics(m, dg, x.head(m.nq));
@@ -242,7 +242,7 @@ struct ClosedLoop {
     ++samples;
     violating += values.minCoeff() < -1e-6;
     const auto& vc = s.c().vc;  // deviation from the undeformed target r(s) (no transition)
-    primer::bezier(vc.alpha, (vc.phase.dot(x.head(s.m().nq)) - vc.theta_plus) / vc.dtheta(), r, dr, ddr);
+    primer::bezier(vc.bezier_coeffs, (vc.phase.dot(x.head(s.m().nq)) - vc.theta_plus) / vc.phaseSpan(), r, dr, ddr);
     for (int i = 0; i < vc.size(); ++i) output_sq += std::pow(x(vc.outputs[i]) - r(i), 2);
   }
   /// One control tick at (t, x): friction of the ground, controlTick, true constraint values.

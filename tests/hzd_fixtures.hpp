@@ -1,7 +1,7 @@
 #pragma once
 // Virtual constraints used by the HZD tests before shipped gaits are loaded: smooth Bezier
 // curves through plausible walking poses, randomised per seed (not periodic gaits); and
-// Section 3's scaling deformation of a gait's phase, which makes α (eq 5) vanish.
+// Section 3's scaling deformation of a gait's phase, which makes α (eq 5 (eq:transversality)) vanish.
 #include <catch2/catch.hpp>
 
 #include <random>
@@ -51,7 +51,7 @@ inline Setup fiveLink(std::mt19937& rng) {
   Eigen::VectorXd a(4), b(4);
   a << 0.15, -0.2 - 0.15 - 0.05, -0.3, 0.4;
   b << 0.15, 0.2 - 0.15 - 0.05, 0.25, 0.2;
-  s.vc.alpha = bezierBetween(a, b, 5, rng, 0.1);
+  s.vc.bezier_coeffs = bezierBetween(a, b, 5, rng, 0.1);
   s.gains = defaultGains(4, {0, 1, 2, 3});
   return s;
 }
@@ -68,7 +68,7 @@ inline Setup threeLink(std::mt19937& rng) {
   Eigen::VectorXd a(2), b(2);
   a << -0.2 - 0.1, 0.2 - 0.1;
   b << 0.2 - 0.1, -0.2 - 0.1;
-  s.vc.alpha = bezierBetween(a, b, 4, rng, 0.05);
+  s.vc.bezier_coeffs = bezierBetween(a, b, 4, rng, 0.05);
   s.gains = defaultGains(2, {0, 1});
   return s;
 }
@@ -84,7 +84,7 @@ inline Setup vlipSetup(std::mt19937& rng) {
   Eigen::VectorXd a(2), b(2);
   a << 0.35, 0.8;
   b << 0.35, 0.8;
-  s.vc.alpha = bezierBetween(a, b, 4, rng, 0.05);
+  s.vc.bezier_coeffs = bezierBetween(a, b, 4, rng, 0.05);
   // Leg force drives L, the pitch thruster drives θ; the yaw thruster is free (window).
   s.gains = defaultGains(2, {0, 1});
   return s;
@@ -100,12 +100,12 @@ inline VirtualConstraints scaledConstraints(const Model& m, const VirtualConstra
     if (i != m.qn) c_out_q += vc.phase(i) * q0(i);
   VirtualConstraints v = vc;
   v.phase(m.qn) = w;
-  v.theta_plus = w * q0(m.qn) + c_out_q - s0 * vc.dtheta();
-  v.theta_minus = v.theta_plus + vc.dtheta();
+  v.theta_plus = w * q0(m.qn) + c_out_q - s0 * vc.phaseSpan();
+  v.theta_minus = v.theta_plus + vc.phaseSpan();
   return v;
 }
 
-/// Section 3's scaling deformation at phase s0 with the w that makes α (eq 5) vanish there.
+/// Section 3's scaling deformation at phase s0 with the w that makes α (eq 5 (eq:transversality)) vanish there.
 struct ScaledPhase {
   VirtualConstraints vc;  ///< the deformed constraints
   Eigen::VectorXd q0;     ///< configuration at s0 (p_1 = 0)
@@ -119,7 +119,7 @@ inline ScaledPhase scaledPhase(const Model& m, const VirtualConstraints& vc, con
   HzdData ws(m, vc.size());
   ws.q.setZero();
   ManifoldPoint p;
-  REQUIRE(restrictionDynamics(m, vc, g, ws, vc.theta_plus + s0 * vc.dtheta(), 1.0, zero, uf, p) == Status::Ok);
+  REQUIRE(restrictionDynamics(m, vc, g, ws, vc.theta_plus + s0 * vc.phaseSpan(), 1.0, zero, uf, p) == Status::Ok);
   ScaledPhase out;
   out.q0 = ws.q;
   out.alpha0 = p.alpha;
@@ -135,7 +135,7 @@ inline ScaledPhase scaledPhase(const Model& m, const VirtualConstraints& vc, con
   REQUIRE(std::abs(A) > 1e-6);
   out.w = -B / A;
   out.vc = scaledConstraints(m, vc, out.q0, s0, out.w);
-  out.theta0 = out.vc.theta_plus + s0 * out.vc.dtheta();
+  out.theta0 = out.vc.theta_plus + s0 * out.vc.phaseSpan();
   return out;
 }
 

@@ -508,7 +508,7 @@ TEST_CASE("point Jacobian and J̇q̇ match finite differences", "[kinematics]") 
   }
 }
 
-TEST_CASE("stance dynamics keeps the contact fixed and satisfies eq 1 with the GRF",
+TEST_CASE("stance dynamics keeps the contact fixed and satisfies eq 1 (eq:full-model) with the GRF",
           "[stance]") {
   std::mt19937 rng(16);
   for (const auto& [name, m] : allModels()) {
@@ -535,7 +535,7 @@ TEST_CASE("stance dynamics keeps the contact fixed and satisfies eq 1 with the G
       pointJacobian(m, dk, m.contact, J);
       const Vector3d acc = J * qdd + pointAccelerationBias(m, dk, qd, m.contact);
       REQUIRE(acc.norm() <= 1e-9 * std::max(1.0, (J * qdd).norm()));
-      // Full eq 1 with the contact force in the p_1 rows: D q̈ + H = B u + S_p1ᵀ F.
+      // Full eq 1 (eq:full-model) with the contact force in the p_1 rows: D q̈ + H = B u + S_p1ᵀ F.
       const MatrixXd D = massMatrix(m, dk, q);
       const VectorXd H = nonlinearEffects(m, dk, q, qd);
       const MatrixXd B = inputMatrix(m, dk, q);

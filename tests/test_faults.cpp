@@ -61,7 +61,7 @@ struct VlipSetup {
   /// A state on the target manifold at phase s (inside the thruster window for s in [0.05, 0.4]).
   Eigen::VectorXd state(double s) const {
     HzdData ws(m, 2);
-    manifoldState(m, gait.vc, ws, gait.vc.theta_plus + s * gait.vc.dtheta(), gait.dtheta_plus, Eigen::VectorXd::Zero(2));
+    manifoldState(m, gait.vc, ws, gait.vc.theta_plus + s * gait.vc.phaseSpan(), gait.dtheta_plus, Eigen::VectorXd::Zero(2));
     Eigen::VectorXd x(2 * m.nq);
     x << ws.q, ws.dq;
     return x;
@@ -160,11 +160,11 @@ TEST_CASE("Faults: a NaN gain or gait coefficient gives NonFiniteInput, not a si
     }
     {  // a Bezier coefficient of the gait (in and outside the thruster window)
       PrimedController c = *v.c;
-      c.vc.alpha(0, 3) = bad;
+      c.vc.bezier_coeffs(0, 3) = bad;
       CHECK_THROWS_AS(PrimedControllerData(c), ModelError);
       c = *v.c;
       PrimedControllerData d(c);
-      c.vc.alpha(0, 3) = bad;
+      c.vc.bezier_coeffs(0, 3) = bad;
       CHECK(controlTick(c, d, q, dq, 1e-3) == Status::NonFiniteInput);
       const Eigen::VectorXd y = v.state(0.6);
       CHECK(controlTick(c, d, y.head(nq), y.tail(nq), 1e-3) == Status::NonFiniteInput);
@@ -209,7 +209,7 @@ TEST_CASE("Faults: a NaN model parameter is refused by the loader and the constr
   CHECK_THROWS_WITH(ConstraintStack(bad).thrustLimits(), Contains(bad.thrusters[1].name) && Contains("not finite"));
   HzdData ws(bad, 2);
   Eigen::VectorXd u_free = Eigen::VectorXd::Zero(bad.nu());
-  const double th = v.gait.vc.theta_plus + 0.2 * v.gait.vc.dtheta();
+  const double th = v.gait.vc.theta_plus + 0.2 * v.gait.vc.phaseSpan();
   CHECK(windowThrust(bad, v.gait.vc, v.g, v.c->window, ws, th, v.gait.dtheta_plus, Eigen::VectorXd::Zero(2), u_free) ==
         Status::NonFiniteInput);
   CHECK(u_free.allFinite());
@@ -282,7 +282,7 @@ TEST_CASE("Faults: dependent outputs or inputs give SingularDecoupling and keep 
   ThreeLink t;
   const Model& m = t.m;
   const VirtualConstraints& vc = t.gait.vc;
-  const Eigen::VectorXd x = stateOnManifold(m, vc, vc.theta_plus + 0.4 * vc.dtheta(), t.gait.dtheta_plus);
+  const Eigen::VectorXd x = stateOnManifold(m, vc, vc.theta_plus + 0.4 * vc.phaseSpan(), t.gait.dtheta_plus);
   const Eigen::VectorXd q = x.head(m.nq), dq = x.tail(m.nq);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(vc.size()), uf = Eigen::VectorXd::Zero(m.nu());
   HzdData ws(m, vc.size());
@@ -291,7 +291,7 @@ TEST_CASE("Faults: dependent outputs or inputs give SingularDecoupling and keep 
   // Two outputs on the same coordinate with the same reference: rows of ∂h/∂q are equal.
   VirtualConstraints dup = vc;
   dup.outputs = {vc.outputs[0], vc.outputs[0]};
-  dup.alpha.row(1) = dup.alpha.row(0);
+  dup.bezier_coeffs.row(1) = dup.bezier_coeffs.row(0);
   CHECK(ioLinearizingControl(m, dup, t.gait.gains, ws, q, dq, zero, uf) == Status::SingularDecoupling);
   CHECK(sameBits(ws.u, u_good));
   // Two outputs driven by the same input: columns of L_gL_fh are equal.
@@ -305,7 +305,7 @@ TEST_CASE("Faults: dependent outputs or inputs give SingularDecoupling and keep 
 
 TEST_CASE("Faults: L_gL_fh loses rank exactly where α vanishes (scaled phase, Section 3)", "[faults][singular]") {
   // With one degree of underactuation and full-rank control columns, L_gL_fh x = 0 needs
-  // D_pp ν ∈ range(B_c), i.e. α = B* D ν = 0: the decoupling matrix is singular where eq 5 fails.
+  // D_pp ν ∈ range(B_c), i.e. α = B* D ν = 0: the decoupling matrix is singular where eq 5 (eq:transversality) fails.
   ThreeLink t;
   const Model& m = t.m;
   const ControllerGains& g = t.gait.gains;
@@ -320,7 +320,7 @@ TEST_CASE("Faults: L_gL_fh loses rank exactly where α vanishes (scaled phase, S
   CHECK(c.LgLfh_lu.rcond() < g.min_rcond);
   CHECK(c.u.allFinite());
   // Away from that point the same constraints are regular.
-  manifoldState(m, sp.vc, ws, sp.vc.theta_plus + 0.1 * sp.vc.dtheta(), 1.0, zero);
+  manifoldState(m, sp.vc, ws, sp.vc.theta_plus + 0.1 * sp.vc.phaseSpan(), 1.0, zero);
   const Eigen::VectorXd q1 = ws.q, dq1 = ws.dq;
   CHECK(ioLinearizingControl(m, sp.vc, g, c, q1, dq1, zero, uf) == Status::Ok);
   // The scan along the gait finds both failures at s = 0.5.
@@ -362,7 +362,7 @@ TEST_CASE("Faults: a vanishing α is reported by the governor with the phase whe
     // (|α| ≈ 0.3 against ≈ 24 on the gait) and the prediction steps over α = 0.
     int reported = 0;
     for (double side : {-1.0, 1.0}) {
-      const double th = sp.theta0 + side * 0.01 * std::abs(sp.vc.dtheta());
+      const double th = sp.theta0 + side * 0.01 * std::abs(sp.vc.phaseSpan());
       const double thd = -side * 0.5;
       HzdData ctrl(m, 2), ws(m, 2);
       ws.q.setZero();
@@ -403,7 +403,7 @@ TEST_CASE("Faults: a controller fault at the measured state is this tick's Prime
   HzdData ws(m, 2);
   ws.q.setZero();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(2);
-  manifoldState(m, sp.vc, ws, sp.vc.theta_plus + 0.1 * sp.vc.dtheta(), 1.0, zero);
+  manifoldState(m, sp.vc, ws, sp.vc.theta_plus + 0.1 * sp.vc.phaseSpan(), 1.0, zero);
   Eigen::VectorXd q = ws.q, dq = ws.dq;
   REQUIRE(controlTick(c, d, q, dq, 1e-3) == Status::Ok);
   const Eigen::VectorXd u_good = d.ctrl.u;
@@ -491,7 +491,7 @@ TEST_CASE("Faults: a diverging simulation stops with StopReason::Diverged and a 
   ControllerGains g = t.gait.gains;
   g.Kd = -g.Kd;
   PinnedLoop sys(m, vc, g);
-  Eigen::VectorXd x0 = stateOnManifold(m, vc, vc.theta_plus + 0.3 * vc.dtheta(), t.gait.dtheta_plus);
+  Eigen::VectorXd x0 = stateOnManifold(m, vc, vc.theta_plus + 0.3 * vc.phaseSpan(), t.gait.dtheta_plus);
   x0(vc.outputs[0]) += 1e-3;
   SimOptions opt;
   opt.state_bound = 1e3;
@@ -520,7 +520,7 @@ TEST_CASE("Faults: a misconfigured controller throws InputError instead of readi
   ThreeLink t;
   const Model& m = t.m;
   const VirtualConstraints& vc = t.gait.vc;
-  const Eigen::VectorXd x = stateOnManifold(m, vc, vc.theta_plus + 0.4 * vc.dtheta(), t.gait.dtheta_plus);
+  const Eigen::VectorXd x = stateOnManifold(m, vc, vc.theta_plus + 0.4 * vc.phaseSpan(), t.gait.dtheta_plus);
   const Eigen::VectorXd q = x.head(m.nq), dq = x.tail(m.nq);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(2), uf = Eigen::VectorXd::Zero(m.nu());
   HzdData ws(m, 2);
@@ -546,7 +546,7 @@ TEST_CASE("Faults: a misconfigured controller throws InputError instead of readi
   ThrusterWindow w = v.c->window;
   HzdData vw(v.m, 2);
   Eigen::VectorXd u_free = Eigen::VectorXd::Zero(v.m.nu());
-  const double th = v.gait.vc.theta_plus + 0.2 * v.gait.vc.dtheta();
+  const double th = v.gait.vc.theta_plus + 0.2 * v.gait.vc.phaseSpan();
   w.thrusters = {0};  // the leg actuator
   CHECK_THROWS_AS(windowThrust(v.m, v.gait.vc, v.g, w, vw, th, 1.0, zero, u_free), InputError);
   w.thrusters = {5};

@@ -28,8 +28,8 @@ TEST_CASE("Shipped gait files load into consistent structures", "[gait]") {
   const Gait g5 = loadGait(modelPath("five_link_gait.txt"), m5);
   CHECK(g3.vc.outputs == std::vector<int>{m3.coordinate("left_hip"), m3.coordinate("right_hip")});
   CHECK(g5.vc.outputs.size() == 4);
-  CHECK(g5.vc.alpha.cols() == 6);  // degree 5 for the five-link
-  CHECK(g3.vc.alpha.cols() >= 5);  // degree 4 or 5 for the three-link
+  CHECK(g5.vc.bezier_coeffs.cols() == 6);  // degree 5 for the five-link
+  CHECK(g3.vc.bezier_coeffs.cols() >= 5);  // degree 4 or 5 for the three-link
   for (const Gait* g : {&g3, &g5}) {
     CHECK(g->dtheta_plus > 0);
     CHECK(g->vc.theta_minus > g->vc.theta_plus);
@@ -55,7 +55,7 @@ TEST_CASE("Gait save/load round-trips exactly", "[gait]") {
   std::remove(path.c_str());
   CHECK(h.vc.outputs == g.vc.outputs);
   CHECK((h.vc.phase - g.vc.phase).norm() == 0);
-  CHECK((h.vc.alpha - g.vc.alpha).norm() == 0);
+  CHECK((h.vc.bezier_coeffs - g.vc.bezier_coeffs).norm() == 0);
   CHECK(h.vc.theta_plus == g.vc.theta_plus);
   CHECK(h.vc.theta_minus == g.vc.theta_minus);
   CHECK((h.gains.Kp - g.gains.Kp).norm() == 0);
@@ -69,8 +69,8 @@ TEST_CASE("Gait save/load round-trips exactly", "[gait]") {
 TEST_CASE("The well-formed test gait loads", "[gait]") {
   const Model m = threeLinkBiped();
   const Gait g = loadGait(data("gait_good.txt"), m);
-  CHECK(g.vc.alpha.cols() == 5);
-  CHECK(g.vc.alpha(0, 4) == 0.1);
+  CHECK(g.vc.bezier_coeffs.cols() == 5);
+  CHECK(g.vc.bezier_coeffs(0, 4) == 0.1);
   CHECK(g.gains.Kp(1, 1) == 400);
   CHECK(g.gains.Kd(0, 0) == 40);
   CHECK(g.info.at("speed") == 0.8);

@@ -74,12 +74,12 @@ TEST_CASE("The decoupling matrix' condition estimate: Eigen's rcond(), exact for
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int n : {2, 3, 4}) {
-    HzdData ws(m, n);
+    RcondWorkspace ws(n);
     for (int trial = 0; trial < 200; ++trial) {
       Eigen::MatrixXd A(n, n);
       for (int i = 0; i < A.size(); ++i) A(i) = u(rng) * std::pow(10.0, 3 * u(rng));
       const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
-      const double rc = detail::rcondEstimate(A, lu, ws);
+      const double rc = rcondEstimate(A, lu, ws);
       if (n == 2) {
         const double exact = 1.0 / (A.cwiseAbs().colwise().sum().maxCoeff() *
                                     A.inverse().cwiseAbs().colwise().sum().maxCoeff());
@@ -90,8 +90,8 @@ TEST_CASE("The decoupling matrix' condition estimate: Eigen's rcond(), exact for
       }
     }
   }
-  HzdData ws(m, 2);
+  RcondWorkspace ws(2);
   Eigen::MatrixXd S(2, 2);
   S << 1, 2, 2, 4;  // rank 1
-  CHECK(detail::rcondEstimate(S, Eigen::PartialPivLU<Eigen::MatrixXd>(S), ws) == 0.0);
+  CHECK(rcondEstimate(S, Eigen::PartialPivLU<Eigen::MatrixXd>(S), ws) == 0.0);
 }

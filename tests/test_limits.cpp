@@ -53,7 +53,7 @@ struct Vlip {
   }
   Eigen::VectorXd state(double s, const Eigen::VectorXd& sigma = Eigen::VectorXd::Zero(2)) const {
     HzdData ws(m, 2);
-    manifoldState(m, gait.vc, ws, gait.vc.theta_plus + s * gait.vc.dtheta(), gait.dtheta_plus, sigma);
+    manifoldState(m, gait.vc, ws, gait.vc.theta_plus + s * gait.vc.phaseSpan(), gait.dtheta_plus, sigma);
     Eigen::VectorXd x(2 * m.nq);
     x << ws.q, ws.dq;
     return x;
@@ -263,8 +263,8 @@ TEST_CASE("The thruster window says what it did", "[limits][window]") {
   Eigen::VectorXd u_free = Eigen::VectorXd::Zero(v.m.nu());
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(2);
   WindowState state = WindowState::Acting;
-  const double th_in = v.gait.vc.theta_plus + 0.2 * v.gait.vc.dtheta();
-  const double th_out = v.gait.vc.theta_plus + 0.7 * v.gait.vc.dtheta();
+  const double th_in = v.gait.vc.theta_plus + 0.2 * v.gait.vc.phaseSpan();
+  const double th_out = v.gait.vc.theta_plus + 0.7 * v.gait.vc.phaseSpan();
   REQUIRE(windowThrust(v.m, v.gait.vc, v.g, v.c->window, ws, th_out, v.gait.dtheta_plus, zero, u_free, &state) ==
           Status::Ok);
   CHECK(state == WindowState::Off);
@@ -462,7 +462,7 @@ TEST_CASE("ERG: the rate bound ‖σ̇‖ <= σ̇_max holds per tick, and the ta
   // Tapered rate: full until 1 − taper, linear to 0 at s = 1.
   const Vlip v(p);
   const VirtualConstraints& vc = v.gait.vc;
-  const auto at = [&](double s) { return taperedRate(vc, p, vc.theta_plus + s * vc.dtheta()); };
+  const auto at = [&](double s) { return taperedRate(vc, p, vc.theta_plus + s * vc.phaseSpan()); };
   CHECK(at(0.5) == p.max_rate);
   CHECK(at(1 - p.impact_taper) == Approx(p.max_rate));
   CHECK(at(1 - p.impact_taper / 2) == Approx(p.max_rate / 2));
@@ -559,8 +559,8 @@ TEST_CASE("Prediction: with the impact's velocity ratio it continues into the ne
   ConstraintStack cs(v.m);
   // c = ±(φ − φ_0) grows along the step: its smallest value is where φ is closest to the step's
   // start, i.e. right after the impact when the prediction goes through it.
-  const double phi0 = vc.theta_plus - 0.1 * vc.dtheta();
-  if (vc.dtheta() > 0) cs.minCoordinate("heading", phi0, "heading");
+  const double phi0 = vc.theta_plus - 0.1 * vc.phaseSpan();
+  if (vc.phaseSpan() > 0) cs.minCoordinate("heading", phi0, "heading");
   else cs.maxCoordinate("heading", phi0, "heading");
   PrimerParams p = Vlip::params();
   const PrimerGovernor gov(cs, v.g, p);
@@ -586,7 +586,7 @@ TEST_CASE("Contact relief: the torso thruster keeps the five-link's friction dem
   // for good ground), far above μ = 0.3.
   const OrbitTable orbit = OrbitTable::build(m, gait.vc, gait.gains, gait.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
   double thd, slope;
-  const double th = gait.vc.theta_plus + 0.97 * gait.vc.dtheta();
+  const double th = gait.vc.theta_plus + 0.97 * gait.vc.phaseSpan();
   orbit.at(th, thd, slope);
   const Eigen::VectorXd x = stateOnManifold(m, gait.vc, th, thd);
   const Eigen::VectorXd q = x.head(m.nq), dq = x.tail(m.nq);

@@ -1,4 +1,4 @@
-// Tests of the primer layer: deformation (eqs 6, 7, 11-13), constraint stack, governor update law,
+// Tests of the primer layer: deformation (eqs 6–8, 12 (eq:output-dyn, eq:deformed-manifold, eq:ss_sol, eq:ss-rep-set) and Section 3's control law), constraint stack, governor update law,
 // thruster window, and the paper's VLIP scenario under RK4.
 #include <catch2/catch.hpp>
 
@@ -29,7 +29,7 @@ Eigen::VectorXd closedLoop(const test::Setup& s, const Eigen::VectorXd& omega, E
 
 Eigen::VectorXd manifoldStart(const test::Setup& s, const Eigen::VectorXd& sigma, double dtheta) {
   HzdData ws(s.model, s.vc.size());
-  manifoldState(s.model, s.vc, ws, s.vc.theta_plus + 0.3 * s.vc.dtheta(), dtheta, sigma);
+  manifoldState(s.model, s.vc, ws, s.vc.theta_plus + 0.3 * s.vc.phaseSpan(), dtheta, sigma);
   Eigen::VectorXd x(2 * s.model.nq);
   x << ws.q, ws.dq;
   return x;
@@ -37,14 +37,14 @@ Eigen::VectorXd manifoldStart(const test::Setup& s, const Eigen::VectorXd& sigma
 
 }  // namespace
 
-TEST_CASE("Constant primer: outputs converge to the steady state of eqs 11-12", "[primer][deformation]") {
+TEST_CASE("Constant primer: outputs converge to the steady state of eqs 7, 8 (eq:deformed-manifold, eq:ss_sol)", "[primer][deformation]") {
   std::mt19937 rng(3);
   for (auto s : {test::fiveLink(rng), test::threeLink(rng), test::vlipSetup(rng)}) {
     const int n = s.vc.size();
     const Deformation def(s.gains.Kp, s.gains.Kd);
     Eigen::VectorXd omega(n);
     for (int i = 0; i < n; ++i) omega(i) = (i % 2 ? -1.0 : 1.0) * 0.4;  // rad/s (m/s for the leg)
-    // The closed loop itself says where the outputs settle (below): σ from eq 12 must be that.
+    // The closed loop itself says where the outputs settle (below): σ from eq 8 (eq:ss_sol) must be that.
     const Eigen::VectorXd sigma = def.steadyOutput(omega);
     // Start on the undeformed manifold; after 0.4 s (8 time constants of the PD) y = σ, ẏ = 0.
     const double dth = s.model.stance == StanceKind::Spatial ? -3.0 : 0.4;  // stays inside the step
@@ -57,7 +57,7 @@ TEST_CASE("Constant primer: outputs converge to the steady state of eqs 11-12", 
     const Eigen::VectorXd expected = sigma * (1 - (1 + lam * T) * std::exp(-lam * T));
     CHECK((ws.y - expected).norm() < 1e-6 * sigma.norm());
     CHECK((ws.dy - sigma * lam * lam * T * std::exp(-lam * T)).norm() < 1e-5 * sigma.norm());
-    // Eq 13: the primed state z = (y, −(ẏ + ω)) approaches the locus Y_ω.
+    // Eq 12 (eq:ss-rep-set): the primed state z = (y, −(ẏ + ω)) approaches the locus Y_ω.
     CHECK(def.locusResidual(ws.y, ws.dy, omega).norm() < 0.01 * sigma.norm());
   }
 }
@@ -70,14 +70,14 @@ TEST_CASE("The shift deformation keeps relative degree and transversality", "[pr
     HzdData a(m, n), b(m, n), ctrl(m, n);
     const Eigen::VectorXd u_free = Eigen::VectorXd::Zero(m.nu());
     for (int k = 0; k < 20; ++k) {
-      const double th = s.vc.theta_plus + (k + 0.5) / 20 * s.vc.dtheta();
+      const double th = s.vc.theta_plus + (k + 0.5) / 20 * s.vc.phaseSpan();
       const Eigen::VectorXd sigma = Eigen::VectorXd::Constant(n, 0.05);
       ManifoldPoint p0, p1;
       REQUIRE(restrictionDynamics(m, s.vc, s.gains, a, th, 1.0, Eigen::VectorXd::Zero(n), u_free, p0) == Status::Ok);
       REQUIRE(restrictionDynamics(m, s.vc, s.gains, b, th, 1.0, sigma, u_free, p1) == Status::Ok);
       // null(∂h/∂q) = ν is the same on the deformed manifold (Section 3).
       CHECK((a.nu - b.nu).norm() < 1e-14);
-      CHECK(std::abs(p1.alpha) > 0.1 * std::abs(p0.alpha));  // eq 5 does not vanish
+      CHECK(std::abs(p1.alpha) > 0.1 * std::abs(p0.alpha));  // eq 5 (eq:transversality) does not vanish
       // Relative degree 2: the decoupling matrix stays invertible on Γ_σ.
       REQUIRE(ioLinearizingControl(m, s.vc, s.gains, ctrl, b.q, b.dq, Eigen::VectorXd::Zero(n), u_free) == Status::Ok);
       CHECK(ctrl.LgLfh_lu.rcond() > 1e-6);
@@ -234,7 +234,7 @@ TEST_CASE("Thruster window drives the internal state to the target orbit", "[pri
   w.s_begin = 0.0;
   w.s_end = 1.0;
   w.orbit = OrbitTable::build(m, gait.vc, s.gains, gait.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
-  // The table is the zero dynamics' orbit: integrating eq 9 in time reproduces it.
+  // The table is the zero dynamics' orbit: integrating eq 10 (eq:rest-dyn) in time reproduces it.
   HzdData ws(m, 2);
   ManifoldPoint p;
   double th = gait.vc.theta_plus, thd = gait.dtheta_plus;
@@ -255,7 +255,7 @@ TEST_CASE("Thruster window drives the internal state to the target orbit", "[pri
     CHECK(thd == Approx(target).epsilon(1e-3));
   }
   // Starting 20 % slow, the window's thrust pulls θ̇ toward θ̇*(θ) on the manifold.
-  th = gait.vc.theta_plus + 0.1 * gait.vc.dtheta();
+  th = gait.vc.theta_plus + 0.1 * gait.vc.phaseSpan();
   double target, slope;
   w.orbit.at(th, target, slope);
   Eigen::VectorXd u_free = Eigen::VectorXd::Zero(m.nu());
@@ -305,8 +305,8 @@ TEST_CASE("Round-robin sensitivities: one column per tick, all after a step boun
     HzdData ws(m, n);
     ws.q.setZero();
     double thd, slope;
-    exact.window.orbit.at(vc.theta_plus + s * vc.dtheta(), thd, slope);
-    manifoldState(m, vc, ws, vc.theta_plus + s * vc.dtheta(), thd, sigma0);
+    exact.window.orbit.at(vc.theta_plus + s * vc.phaseSpan(), thd, slope);
+    manifoldState(m, vc, ws, vc.theta_plus + s * vc.phaseSpan(), thd, sigma0);
     Eigen::VectorXd x(2 * m.nq);
     x << ws.q, ws.dq;
     return x;

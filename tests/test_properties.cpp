@@ -13,7 +13,7 @@
 //     up to ~12 rad/s here).
 //  4. Gravity does work at the rate the potential falls: q̇ᵀ G = dV/dt (same difference).
 //  5. Stance dynamics (p̈_1 = 0) for a random input u: the contact point sits at p_1 and does not
-//     accelerate (J_c q̈ + J̇_c q̇ = 0), and eq 1 holds with the GRF in the p_1 rows:
+//     accelerate (J_c q̈ + J̇_c q̇ = 0), and eq 1 (eq:full-model) holds with the GRF in the p_1 rows:
 //     D q̈ + H − B u = S_p1ᵀ F.
 #include <catch2/catch.hpp>
 
@@ -131,7 +131,7 @@ TEST_CASE("Property: passivity q̇ᵀ(Ḋ − 2C)q̇ = 0 and gravity power q̇�
   }
 }
 
-TEST_CASE("Property: stance dynamics keeps p̈_1 = 0 and satisfies eq 1 with the GRF", "[property][stance]") {
+TEST_CASE("Property: stance dynamics keeps p̈_1 = 0 and satisfies eq 1 (eq:full-model) with the GRF", "[property][stance]") {
   for (const Named& nm : models()) {
     const char* name = nm.name;
     const Model& m = nm.model;
@@ -174,7 +174,7 @@ TEST_CASE("Property: stance dynamics keeps p̈_1 = 0 and satisfies eq 1 with the
       worst_eq1 = std::max(worst_eq1, r.cwiseAbs().maxCoeff() / eq_scale);
     }
     INFO("not ok " << not_ok << ", contact position " << worst_pos << ", contact acceleration " << worst_acc
-                   << ", eq 1 residual " << worst_eq1);
+                   << ", eq 1 (eq:full-model) residual " << worst_eq1);
     CHECK(not_ok == 0);
     CHECK(worst_pos <= 1e-12);
     CHECK(worst_acc <= 1e-9);

@@ -29,7 +29,7 @@ struct Fixture {
 
   /// Controller state at phase s on the undeformed orbit (θ̇ from the thruster window's table).
   void at(double s) {
-    const double th = gait.vc.theta_plus + s * gait.vc.dtheta();
+    const double th = gait.vc.theta_plus + s * gait.vc.phaseSpan();
     double thd, slope;
     c.window.orbit.at(th, thd, slope);
     ctrl.theta = th;

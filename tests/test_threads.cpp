@@ -219,7 +219,7 @@ TEST_CASE("Threads: controlTick on two threads with one shared PrimedController,
   HzdData ws(s.m, 2);
   for (int k = 0; k < 200; ++k) {
     const double sk = 0.002 + 0.995 * k / 199.0;
-    manifoldState(s.m, s.gait.vc, ws, s.gait.vc.theta_plus + sk * s.gait.vc.dtheta(), s.gait.dtheta_plus,
+    manifoldState(s.m, s.gait.vc, ws, s.gait.vc.theta_plus + sk * s.gait.vc.phaseSpan(), s.gait.dtheta_plus,
                   Eigen::VectorXd::Zero(2));
     Eigen::VectorXd x(2 * s.m.nq);
     x << ws.q, ws.dq;
@@ -292,7 +292,7 @@ TEST_CASE("Threads: concurrent URDF and gait loads (urdfdom, TinyXML, console_br
       tr.x.push_back(Eigen::Map<const Eigen::VectorXd>(D.data(), D.size()));
       if (m.stance == StanceKind::Planar) {
         const Gait g = loadGait(modelPath(m.nq == 7 ? "five_link_gait.txt" : "three_link_gait.txt"), m);
-        tr.u.push_back(Eigen::Map<const Eigen::VectorXd>(g.vc.alpha.data(), g.vc.alpha.size()));
+        tr.u.push_back(Eigen::Map<const Eigen::VectorXd>(g.vc.bezier_coeffs.data(), g.vc.bezier_coeffs.size()));
       } else {
         tr.u.push_back(Eigen::VectorXd());
       }

@@ -1,11 +1,12 @@
 // Walking of the two planar bipeds with their shipped gaits (models/*_gait.txt): impact map
-// invariants, transversality (eq 5) and the Section 3 deformation claims, the restricted and
+// invariants, transversality (eq 5 (eq:transversality)) and the Section 3 deformation claims, the restricted and
 // full-state Poincaré maps, and closed-loop walking from perturbed states.
 #include <catch2/catch.hpp>
 
 #include <random>
 
 #include "primer/hzd/gait.hpp"
+#include "primer/hzd/gait_report.hpp"
 #include "primer/hzd/poincare.hpp"
 #include "primer/hzd/transversality.hpp"
 #include "primer/model/robots.hpp"
@@ -141,7 +142,7 @@ TEST_CASE("Shipped gaits are hybrid invariant with admissible impacts", "[walk][
   }
 }
 
-TEST_CASE("Transversality (eq 5) and decoupling rank hold along the shipped gaits", "[walk][transversality]") {
+TEST_CASE("Transversality (eq 5 (eq:transversality)) and decoupling rank hold along the shipped gaits", "[walk][transversality]") {
   for (auto& b : bipeds()) {
     INFO(b.name);
     const TransversalityReport t = transversalityAlongGait(b.model, b.gait.vc, b.gait.gains, 100);
@@ -155,7 +156,7 @@ TEST_CASE("Transversality (eq 5) and decoupling rank hold along the shipped gait
   }
 }
 
-TEST_CASE("Shift deformation keeps null(dh/dq) and eq 5 (Section 3)", "[walk][transversality][deform]") {
+TEST_CASE("Shift deformation keeps null(dh/dq) and eq 5 (eq:transversality) (Section 3)", "[walk][transversality][deform]") {
   std::mt19937 rng(3);
   for (auto& b : bipeds()) {
     INFO(b.name);
@@ -168,7 +169,7 @@ TEST_CASE("Shift deformation keeps null(dh/dq) and eq 5 (Section 3)", "[walk][tr
     for (int k = 0; k < 10; ++k) {
       const Eigen::VectorXd sigma = randomVector(rng, vc.size(), -0.05, 0.05);
       for (double s : {0.1, 0.5, 0.9}) {
-        const double th = vc.theta_plus + s * vc.dtheta();
+        const double th = vc.theta_plus + s * vc.phaseSpan();
         manifoldState(m, vc, w0, th, 1.0, Eigen::VectorXd::Zero(vc.size()));
         manifoldState(m, vc, w1, th, 1.0, sigma);
         // The tangent ν = [r'; 1] (general phase: zero_dynamics.hpp) does not depend on σ ...
@@ -188,7 +189,7 @@ TEST_CASE("Shift deformation keeps null(dh/dq) and eq 5 (Section 3)", "[walk][tr
   }
 }
 
-TEST_CASE("Scaling deformation w q_n in the phase can make eq 5 vanish (Section 3)", "[walk][transversality][deform]") {
+TEST_CASE("Scaling deformation w q_n in the phase can make eq 5 (eq:transversality) vanish (Section 3)", "[walk][transversality][deform]") {
   for (auto& b : bipeds()) {
     INFO(b.name);
     const Model& m = b.model;
@@ -208,15 +209,15 @@ TEST_CASE("Scaling deformation w q_n in the phase can make eq 5 vanish (Section 
       HzdData wz(m, vc.size());
       wz.q.setZero();
       ManifoldPoint pz;
-      const Status st = restrictionDynamics(m, vw, g, wz, vw.theta_plus + s0 * vw.dtheta(), 1.0, zero, uf, pz);
+      const Status st = restrictionDynamics(m, vw, g, wz, vw.theta_plus + s0 * vw.phaseSpan(), 1.0, zero, uf, pz);
       CHECK((wz.q - q0).norm() < 1e-12);
       CHECK(st == Status::LostTransversality);
       CHECK(std::abs(pz.alpha) < 1e-9);
       // α changes sign across w*: the scaling family passes through a transversality loss.
       ManifoldPoint pa, pb;
       const VirtualConstraints va = scaled(w_star * 0.9), vb = scaled(w_star * 1.1);
-      restrictionDynamics(m, va, g, wz, va.theta_plus + s0 * va.dtheta(), 1.0, zero, uf, pa);
-      restrictionDynamics(m, vb, g, wz, vb.theta_plus + s0 * vb.dtheta(), 1.0, zero, uf, pb);
+      restrictionDynamics(m, va, g, wz, va.theta_plus + s0 * va.phaseSpan(), 1.0, zero, uf, pa);
+      restrictionDynamics(m, vb, g, wz, vb.theta_plus + s0 * vb.phaseSpan(), 1.0, zero, uf, pb);
       CHECK(pa.alpha * pb.alpha < 0);
       // The designed phase (w = 1) is transversal at the same point.
       CHECK(std::abs(sp.alpha0) > 1.0);
@@ -240,7 +241,7 @@ TEST_CASE("Restricted Poincaré map: fixed point, eigenvalue, time-domain check"
     // Eigenvalue against a finite difference of the map.
     const double e = 1e-5 * v;
     CHECK((zd(v + e) - zd(v - e)) / (2 * e) == Approx(zd.eigenvalue()).epsilon(1e-5));
-    // Time-domain integration of eq 9 from θ⁺ to θ⁻ with the simulator, then θ̇⁺ = δ θ̇⁻.
+    // Time-domain integration of eq 10 (eq:rest-dyn) from θ⁺ to θ⁻ with the simulator, then θ̇⁺ = δ θ̇⁻.
     struct Zero {
       const Model& m;
       const Gait& g;

@@ -133,7 +133,7 @@ TEST_CASE("restrictionDynamics equals its definition by two inverse dynamics", "
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int s = 0; s < 40; ++s) {
-    const double th = vc.theta_plus + (0.05 + 0.9 * (u(rng) + 1) / 2) * vc.dtheta();
+    const double th = vc.theta_plus + (0.05 + 0.9 * (u(rng) + 1) / 2) * vc.phaseSpan();
     const double thd = 1.0 + 0.3 * u(rng);
     VectorXd sigma(vc.size()), u_free = VectorXd::Zero(m.nu());
     for (int i = 0; i < vc.size(); ++i) sigma(i) = 0.05 * u(rng);
@@ -160,7 +160,7 @@ TEST_CASE("restrictionDynamics equals its definition by two inverse dynamics", "
     VectorXd ddq = ws.nu * dd + ws.dnu * thd * thd;
     for (int k : m.p1) ddq(k) = 0;
     const VectorXd tau = rnea(m, ref, ws.q, VectorXd(ws.nu * thd), ddq);
-    // Manifold inputs reproduce the pinned rows of eq 1; the GRF are its p_1 rows.
+    // Manifold inputs reproduce the pinned rows of eq 1 (eq:full-model); the GRF are its p_1 rows.
     const VectorXd r = tau - B * ws.u;
     CHECK(VectorXd(r(P)).cwiseAbs().maxCoeff() <= 1e-9 * scaleOf(tau));
     for (int c = 0; c < m.nc(); ++c) CHECK(ws.F(c) == Approx(r(m.p1[c])).margin(1e-9 * scaleOf(tau)));

@@ -44,7 +44,7 @@ void sampleTable(const primer_bench::Setup& s, int nodes, double tol, const Eige
   REQUIRE(ref.begin(s.m(), c.vc, c.gains, sigma));
   for (int k = 0; k < count; ++k) {
     const double sp = 0.013 + 0.97 * k / (count - 1);  // off the nodes
-    const double th = c.vc.theta_plus + sp * c.vc.dtheta();
+    const double th = c.vc.theta_plus + sp * c.vc.phaseSpan();
     // Nodes at sigma_nodes, then a query at sigma (within the tolerance: no recomputation).
     REQUIRE(t.begin(s.m(), c.vc, c.gains, sigma_nodes));
     REQUIRE(t.interpolate(th, t.size()));
@@ -137,7 +137,7 @@ TEST_CASE("Zero-dynamics table: interpolation error falls as h^4, linearisation 
 
 TEST_CASE("Tabulated primer: the table moves the prediction less than refining its time step does",
           "[table][primer]") {
-  // The exact prediction is itself a semi-implicit Euler integration of eq 9 with horizon_points
+  // The exact prediction is itself a semi-implicit Euler integration of eq 10 (eq:rest-dyn) with horizon_points
   // points; its discretisation error (against 37 points over the same horizon) is the yardstick
   // for the table's error (against the exact prediction), on the benchmark states: σ jumping
   // between 0 and a deformation, tracking errors, good and low-friction ground.
@@ -146,7 +146,7 @@ TEST_CASE("Tabulated primer: the table moves the prediction less than refining i
     primer_bench::Setup s = primer_bench::makeSetup(name, 32);
     PrimedController exact = s.c(), tab = s.c(), fine = s.c();
     // At least 4 nodes per Bezier degree (the interpolated inputs depend on r''), as the scenarios.
-    tab.governor.params.table_nodes = std::max(40, 4 * int(tab.vc.alpha.cols() - 1));
+    tab.governor.params.table_nodes = std::max(40, 4 * int(tab.vc.bezier_coeffs.cols() - 1));
     fine.governor.params.horizon_points = 37;  // a quarter of the time step
     PrimedControllerData de(exact), dt(tab), df(fine);
     int tabulated = 0;
@@ -259,7 +259,7 @@ TEST_CASE("Zero-dynamics table: per-node tolerances keep the sigma-linearisation
       REQUIRE(t.begin(s.m(), c.vc, c.gains, sigma));
       REQUIRE(ref.begin(s.m(), c.vc, c.gains, sigma));
       for (int k = 0; k < count; ++k) {
-        const double th = c.vc.theta_plus + (0.011 + 0.97 * k / (count - 1)) * c.vc.dtheta();
+        const double th = c.vc.theta_plus + (0.011 + 0.97 * k / (count - 1)) * c.vc.phaseSpan();
         REQUIRE(t.interpolate(th, t.size()));
         tab.col(k) = t.coefficients();
         REQUIRE(ref.evaluate(s.m(), c.vc, c.gains, th, sigma, ex.col(k)) == Status::Ok);
@@ -318,7 +318,7 @@ TEST_CASE("Tabulated primer: outside the table and at faults the exact path answ
     primer_bench::prepare(s, exact, de, 0);
     primer_bench::prepare(s, tab, dt, 0);
     // s = 1.4: beyond the table's s ≤ 1.25.
-    const Eigen::VectorXd x = primer_bench::manifoldPoint(s.m(), exact.vc, exact.vc.theta_plus + 1.4 * exact.vc.dtheta(),
+    const Eigen::VectorXd x = primer_bench::manifoldPoint(s.m(), exact.vc, exact.vc.theta_plus + 1.4 * exact.vc.phaseSpan(),
                                                           s.dtheta_plus, de.primer.sigma);
     const int nq = s.m().nq;
     const Status a = controlTick(exact, de, x.head(nq), x.tail(nq), 1e-3);
@@ -340,7 +340,7 @@ TEST_CASE("Tabulated primer: outside the table and at faults the exact path answ
     const PrimerGovernor exact(cs, g), tab(cs, g, pt);
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(2), uf = Eigen::VectorXd::Zero(m.nu());
     for (double side : {-1.0, 1.0}) {
-      const double th = sp.theta0 + side * 0.01 * std::abs(sp.vc.dtheta());
+      const double th = sp.theta0 + side * 0.01 * std::abs(sp.vc.phaseSpan());
       HzdData ctrl(m, 2);
       ctrl.q.setZero();
       manifoldState(m, sp.vc, ctrl, th, -side * 0.5, zero);
@@ -365,8 +365,8 @@ TEST_CASE("Tabulated primer: a gait changed in place is not served from the old 
   PrimedControllerData de(exact), dt(tab);
   for (int pass = 0; pass < 2; ++pass) {
     if (pass == 1) {  // the same VirtualConstraints object, one coefficient changed
-      exact.vc.alpha(1, 2) += 0.05;
-      tab.vc.alpha(1, 2) += 0.05;
+      exact.vc.bezier_coeffs(1, 2) += 0.05;
+      tab.vc.bezier_coeffs(1, 2) += 0.05;
     }
     const auto& st = primer_bench::prepare(s, exact, de, 1);
     primer_bench::prepare(s, tab, dt, 1);

@@ -27,6 +27,7 @@
 #include <nlopt.hpp>
 
 #include "primer/hzd/gait.hpp"
+#include "primer/hzd/gait_report.hpp"
 #include "primer/hzd/poincare.hpp"
 #include "primer/hzd/transversality.hpp"
 #include "primer/model/robots.hpp"
@@ -66,11 +67,11 @@ struct Eval {
 void unpack(const Problem& P, const double* x, VirtualConstraints& vc, double& dtheta_plus) {
   vc = P.gait.vc;
   const int n = vc.size();
-  vc.alpha = Eigen::MatrixXd::Zero(n, P.M + 1);
+  vc.bezier_coeffs = Eigen::MatrixXd::Zero(n, P.M + 1);
   P.pose(x, vc);
   int k = P.n_pose;
   for (int col = 2; col <= P.M - 1; ++col)
-    for (int i = 0; i < n; ++i) vc.alpha(i, col) = x[k++];
+    for (int i = 0; i < n; ++i) vc.bezier_coeffs(i, col) = x[k++];
   dtheta_plus = x[k];
 }
 
@@ -156,7 +157,7 @@ void seedInterior(Problem& P, const std::vector<double>& knee_bump) {
   for (int col = 2; col <= P.M - 1; ++col) {
     const double t = double(col - 1) / (P.M - 2);
     for (int i = 0; i < vc.size(); ++i) {
-      double v = (1 - t) * vc.alpha(i, 1) + t * vc.alpha(i, P.M - 1);
+      double v = (1 - t) * vc.bezier_coeffs(i, 1) + t * vc.bezier_coeffs(i, P.M - 1);
       if (col < P.M - 1) v += knee_bump[i];
       P.x0[k++] = v;
     }
@@ -188,9 +189,9 @@ Problem threeLink() {
   P.pose = [](const double* x, VirtualConstraints& vc) {
     const double th = x[0], torso = x[1];
     vc.theta_minus = th;
-    const int M = int(vc.alpha.cols()) - 1;
-    vc.alpha(0, M) = th - torso;
-    vc.alpha(1, M) = th - torso - 2 * th;
+    const int M = int(vc.bezier_coeffs.cols()) - 1;
+    vc.bezier_coeffs(0, M) = th - torso;
+    vc.bezier_coeffs(1, M) = th - torso - 2 * th;
   };
   // 3-link legs are rigid: the swing foot necessarily passes through ground level near
   // mid-stance (ignored, as in Grizzle-Abba-Plestan 2001); require clearance in the second half.
@@ -208,11 +209,11 @@ Problem threeLink() {
   P.x0[1] = 0.15;
   // α_{M−1}: the last columns' slope gives q̇_out at impact; start from α_M.
   VirtualConstraints vc = g.vc;
-  vc.alpha = Eigen::MatrixXd::Zero(2, P.M + 1);
+  vc.bezier_coeffs = Eigen::MatrixXd::Zero(2, P.M + 1);
   P.pose(P.x0.data(), vc);
   const double dth = 0.5;  // approx Δθ
-  P.x0[P.n_pose + 2 * (P.M - 3)] = vc.alpha(0, P.M) - dth / P.M * 1.0;
-  P.x0[P.n_pose + 2 * (P.M - 3) + 1] = vc.alpha(1, P.M) - dth / P.M * (-0.5);
+  P.x0[P.n_pose + 2 * (P.M - 3)] = vc.bezier_coeffs(0, P.M) - dth / P.M * 1.0;
+  P.x0[P.n_pose + 2 * (P.M - 3) + 1] = vc.bezier_coeffs(1, P.M) - dth / P.M * (-0.5);
   P.x0[n - 1] = 1.2;
   seedInterior(P, {0.0, 0.0});
   P.lb.assign(n, -3.0);
@@ -255,11 +256,11 @@ Problem fiveLink() {
     const double ratio = std::min(1.0, std::cos(th) * std::cos(0.5 * ks) / std::cos(0.5 * kw));
     const double psi = -std::acos(ratio);
     const double stance_femur = th - 0.5 * ks, swing_femur = psi - 0.5 * kw;
-    const int M = int(vc.alpha.cols()) - 1;
-    vc.alpha(0, M) = ks;
-    vc.alpha(1, M) = stance_femur - torso;
-    vc.alpha(2, M) = swing_femur - torso;
-    vc.alpha(3, M) = kw;
+    const int M = int(vc.bezier_coeffs.cols()) - 1;
+    vc.bezier_coeffs(0, M) = ks;
+    vc.bezier_coeffs(1, M) = stance_femur - torso;
+    vc.bezier_coeffs(2, M) = swing_femur - torso;
+    vc.bezier_coeffs(3, M) = kw;
   };
   P.clear_lo = 0.15;
   P.clear_hi = 0.85;
@@ -275,12 +276,12 @@ Problem fiveLink() {
   P.x0[2] = 0.25;
   P.x0[3] = 0.05;
   VirtualConstraints vc = g.vc;
-  vc.alpha = Eigen::MatrixXd::Zero(4, P.M + 1);
+  vc.bezier_coeffs = Eigen::MatrixXd::Zero(4, P.M + 1);
   P.pose(P.x0.data(), vc);
   const double dth = 0.44;
   // Slopes at impact (d q_out / dθ): stance knee 0, stance hip 1, swing hip −0.5, swing knee 0.
   const double slope[4] = {0.0, 1.0, -0.5, 0.0};
-  for (int i = 0; i < 4; ++i) P.x0[P.n_pose + 4 * (P.M - 3) + i] = vc.alpha(i, P.M) - dth / P.M * slope[i];
+  for (int i = 0; i < 4; ++i) P.x0[P.n_pose + 4 * (P.M - 3) + i] = vc.bezier_coeffs(i, P.M) - dth / P.M * slope[i];
   P.x0[n - 1] = 1.5;
   seedInterior(P, {0.0, 0.0, 0.0, 0.7});
   P.lb.assign(n, -3.0);

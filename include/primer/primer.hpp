@@ -20,12 +20,15 @@
 #include "primer/hzd/biped_step.hpp"
 #include "primer/hzd/closed_loop.hpp"
 #include "primer/hzd/gait.hpp"
+#include "primer/hzd/gait_report.hpp"
 #include "primer/hzd/impact.hpp"
+#include "primer/hzd/impact_invariance.hpp"
 #include "primer/hzd/poincare.hpp"
 #include "primer/hzd/transversality.hpp"
 #include "primer/hzd/virtual_constraints.hpp"
 #include "primer/hzd/vlip_gait.hpp"
 #include "primer/hzd/zero_dynamics.hpp"
+#include "primer/hzd/zero_dynamics_map.hpp"
 #include "primer/hzd/zero_dynamics_table.hpp"
 
 // The primer.

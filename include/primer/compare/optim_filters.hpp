@@ -14,12 +14,11 @@
 // gradients, warm-started at σ_prev.
 //
 // It reacts only at δ, with the ∞-norm rate box, no impact taper and no handling of an
-// infeasible QP (SLSQP's last iterate, often a box corner, is applied). In the scenarios that
-// makes it violate in 15 % (VLIP, normal force: σ_L driven at the full rate excites the leg-force
-// transient) and 7 % (five-link, friction; σ wanders to the box) of the samples.
+// infeasible QP (SLSQP's last iterate, often a box corner, is applied); how often that violates
+// in the scenarios is in docs/benchmarks.md.
 //
 // QP safety filter on the primer's prediction and rate shaping (Kind::Qp): differs from the
-// primer (governor/primer_governor.hpp) only in how σ is chosen. Per tick, with the filter's own
+// primer (governor/primer_update.hpp) only in how σ is chosen. Per tick, with the filter's own
 // PrimerData (the controller's table phases):
 //   1-2. predictTick: the tabulated prediction with tangent-linear sensitivities when
 //        PrimerParams::table_nodes > 0 (exact with finite differences otherwise), every column;
@@ -53,9 +52,8 @@
 // inactive), and w_slack t² in the objective; then max_accel and the box. A tick whose solution
 // relaxes the margin by more than 1 % (t > 0.01 m) returns Infeasible, as the primer does on a
 // conflict (counted by fallbacks()). With hard constraints instead of the slack an infeasible
-// tick applies SLSQP's last iterate: 4 % (VLIP) and 3 % (five-link) violations at m = 0.01, and
-// non-finite inputs from m = 0.03 (VLIP) and at 0.045 (five-link). It is an optimiser in every
-// tick: nothing of the primer's field step.
+// tick would apply SLSQP's last iterate (docs/benchmarks.md: violations, and non-finite inputs at
+// larger margins). It is an optimiser in every tick: nothing of the primer's field step.
 #include <nlopt.hpp>
 
 #include <limits>
@@ -509,7 +507,7 @@ class OptimFilter {
     const PrimerParams& P = c.governor.params;
     const Model& m = *c.model;
     const double h = primer::predictionStep(P);
-    const double dir = c.vc.dtheta() > 0 ? 1.0 : -1.0;
+    const double dir = c.vc.phaseSpan() > 0 ? 1.0 : -1.0;
     double th = th_[std::size_t(k0)], thd = thd_[std::size_t(k0)];
     int s = 0;
     while (s + 1 < p_.segments && seg_start_[std::size_t(s + 1)] <= k0) ++s;

@@ -1,14 +1,14 @@
 #pragma once
 // The classic scalar reference governor (Gilbert and Kolmanovsky), as a comparator of the primer:
 // the baseline of the benchmarks (bench/, docs/benchmarks.md), not primer's update law
-// (governor/primer_governor.hpp). It runs on the same deformation, prediction and constraint stack:
+// (governor/primer_update.hpp). It runs on the same deformation, prediction and constraint stack:
 //
 //   v⁺ = v + κ (r − v),   κ ∈ [0, κ_max] the largest value for which the prediction on Γ_{v⁺} is
 //                          admissible, found by bisection,
 //
-// with v the manifold offset σ (eq 11), r = 0 the target (the undeformed gait), and "admissible"
+// with v the manifold offset σ (eq 7 (eq:deformed-manifold)), r = 0 the target (the undeformed gait), and "admissible"
 // meaning every constraint of the stack, evaluated on the steady states along the internal-state
-// path predicted by the restriction dynamics (eq 9) over the governor's horizon, is ≥ margin
+// path predicted by the restriction dynamics (eq 10 (eq:rest-dyn)) over the governor's horizon, is ≥ margin
 // (predictConstraints, the primer's own prediction; transients ignored as in Section 4).
 // κ_max = min(1, σ̇_max dt / ‖r − v‖) when rate_limited: the same bound on σ̇ as the primer's
 // "extra condition" (PrimerParams::max_rate), so that the outputs can follow v.

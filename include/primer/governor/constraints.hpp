@@ -1,5 +1,5 @@
 #pragma once
-// The constraint stack C_ineq(x, u, F) ≥ 0 (eq 4), evaluated on v = [q; q̇; u; F].
+// The constraint stack C_ineq(x, u, F) ≥ 0 (eq 4 (eq:c-ode)), evaluated on v = [q; q̇; u; F].
 // Built-in constraints are linear in v but for the circular friction cone of a spatial contact;
 // each has a name so logs and plots can say which one is active; users add their own with a
 // gradient.

@@ -1,5 +1,5 @@
 #pragma once
-// The output error's transient, predicted in closed form. Under the IO-linearising law (eq 6,
+// The output error's transient, predicted in closed form. Under the IO-linearising law (eq 6 (eq:output-dyn),
 // eq:output-dyn) with v = −K_p (y − σ) − K_d ẏ, the output error z̃ = (y − σ, ẏ) obeys
 //   ż̃ = A z̃,   A = [[0, I], [−K_p, −K_d]],
 // exactly while σ is held, so z̃(t) = e^{At} z̃(0). A state constraint c(q, q̇) then follows its

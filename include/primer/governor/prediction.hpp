@@ -1,6 +1,6 @@
 #pragma once
 // The primer's exact prediction: the internal state (θ, θ̇) propagated along the restriction
-// dynamics (eq 9) on Γ_σ over the horizon, through a predicted impact, with the constraint
+// dynamics (eq 10 (eq:rest-dyn)) on Γ_σ over the horizon, through a predicted impact, with the constraint
 // values at every point (steps 1 of primerUpdate, docs/primer.md).
 #include <cmath>
 
@@ -30,7 +30,7 @@ Status steadyStateConstraints(const Model& m, const VirtualConstraints& vc, cons
 }
 
 namespace detail {
-/// The θ in the bracket (a, b) where α (eq 5) crosses zero on Γ_σ, given α(a) = fa and α(b) = fb
+/// The θ in the bracket (a, b) where α (eq 5 (eq:transversality)) crosses zero on Γ_σ, given α(a) = fa and α(b) = fb
 /// of opposite signs: Illinois regula falsi on α(θ), which depends on the configuration only.
 /// Fault path only (a few restriction-dynamics evaluations, no allocation).
 template <class D1, class D2>
@@ -74,7 +74,7 @@ inline StepChange nextStep(const VirtualConstraints& vc, const PrimerParams& P, 
 
 }  // namespace detail
 
-/// Propagates (θ, θ̇) along eq 9 on Γ_σ from the measured internal state and stores every
+/// Propagates (θ, θ̇) along eq 10 (eq:rest-dyn) on Γ_σ from the measured internal state and stores every
 /// horizon point's constraint values as a row of C. Returns the number of points, or −1 on a
 /// fault (status and phase in the report). Stops after max_points points (< 0: the horizon).
 /// v_first, if given, receives v = [q; q̇; u; F] of the first point (the current steady state).
@@ -86,7 +86,7 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
   const PrimerParams& P = gov.params;
   const int points = max_points < 0 ? P.horizon_points : std::min(max_points, P.horizon_points);
   const double h = predictionStep(P);
-  const double dir = vc.dtheta() > 0 ? 1.0 : -1.0;
+  const double dir = vc.phaseSpan() > 0 ? 1.0 : -1.0;
   // The post-impact transition in pd.hzd (predictTick) belongs to this step only.
   struct RestoreTransition {
     HzdData& ws;
@@ -104,7 +104,7 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
       return -1;
     }
     // α changed sign since the previous point: the prediction stepped over a zero of α (loss of
-    // transversality, eq 5), where eq 9 is singular. Report it at the θ where α crosses zero,
+    // transversality, eq 5 (eq:transversality)), where eq 10 (eq:rest-dyn) is singular. Report it at the θ where α crosses zero,
     // instead of predicting through the singularity.
     if (prev_alpha * mp.alpha < 0) {
       pd.report.status = Status::LostTransversality;
@@ -121,7 +121,7 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
     prev_th = th;
     C.row(k) = pd.c.transpose();
     if (k == 0 && v_first) *v_first = pd.v;
-    thd += mp.ddtheta * h;  // semi-implicit Euler along eq 9
+    thd += mp.ddtheta * h;  // semi-implicit Euler along eq 10 (eq:rest-dyn)
     th += thd * h;
     const detail::StepChange step = detail::nextStep(vc, P, dir, th, thd);
     if (step == detail::kEnd) return k + 1;

@@ -1,5 +1,5 @@
 #pragma once
-// The full control tick: thruster window, IO-linearising law (eq 7) with the primer ω (eq 6), the
+// The full control tick: thruster window, IO-linearising law (Section 3's control law) with the primer ω (eq 6 (eq:output-dyn)), the
 // input saturated at the model's limits, and the primer update (governor). One immutable
 // PrimedController, one PrimedControllerData per thread.
 #include <algorithm>
@@ -129,7 +129,7 @@ Status controlTick(const PrimedController& c, PrimedControllerData& d, const Eig
       if (std::find(c.window.thrusters.begin(), c.window.thrusters.end(), k) == c.window.thrusters.end() ||
           !c.window_enabled)
         d.u_free(k) = 0.0;
-    d.omega.noalias() = c.governor.deformation.omega_of_sigma * d.primer.sigma;  // eq 11 inverted
+    d.omega.noalias() = c.governor.deformation.omega_of_sigma * d.primer.sigma;  // eq 7 (eq:deformed-manifold) inverted
     st = ioLinearizingControl(m, c.vc, c.gains, d.ctrl, q, dq, d.omega, d.u_free);
     if (st != Status::Ok) return fault(st, th);
     d.relief = contactRelief(m, c.gains, c.governor.constraints, d.primer.constraint_values, c.relief, d.ctrl, d.relief_data, d.u_free, q, dq);

@@ -1,6 +1,6 @@
 #pragma once
 // The primer's immutable description: its parameters (PrimerParams), and PrimerGovernor, which
-// holds them with the constraint stack and the σ–ω map (eqs 11-13) and checks the gains.
+// holds them with the constraint stack and the σ–ω map (eqs 7, 8, 12 (eq:deformed-manifold, eq:ss_sol, eq:ss-rep-set)) and checks the gains.
 #include <algorithm>
 #include <limits>
 
@@ -38,7 +38,7 @@ struct PrimerParams {
       ///< of 1 + n_out (docs/benchmarks.md); the first tick of a step and the tick after a fault
       ///< always differentiate all
   int table_nodes = 0;  ///< > 0: the prediction interpolates tabulated zero dynamics with this many
-      ///< nodes over the step (zero_dynamics_table.hpp) instead of evaluating eqs 9-10 at every
+      ///< nodes over the step (zero_dynamics_table.hpp) instead of evaluating eqs 10, 11 (eq:rest-dyn, eq:beta1) at every
       ///< point; 0: exact evaluation. Read when PrimerData is built. A tick the table cannot serve (θ
       ///< outside it, a fault near θ, α changing sign) falls back to the exact prediction
   double table_tolerance = 0.05;  ///< widest σ distance (∞-norm, output units) at which a table

@@ -13,7 +13,7 @@ namespace primer {
 /// σ̇_max at phase θ, tapered linearly to 0 over the last impact_taper of the phase s: the
 /// deformed manifold is impact-invariant only if σ does not move through the impact.
 inline double taperedRate(const VirtualConstraints& vc, const PrimerParams& P, double theta) {
-  const double s_now = (theta - vc.theta_plus) / vc.dtheta();
+  const double s_now = (theta - vc.theta_plus) / vc.phaseSpan();
   return P.impact_taper > 0 ? P.max_rate * std::clamp((1.0 - s_now) / P.impact_taper, 0.0, 1.0) : P.max_rate;
 }
 
@@ -46,9 +46,9 @@ inline double inputAccelBound(const Model& m, const ControllerGains& g, PrimerDa
 /// (‖σ̇‖ ≤ √(2 accel τ), τ the time to θ⁻ at the current θ̇): with the taper, σ stops moving by
 /// the impact also when its acceleration is bounded. ∞ when θ̇ does not advance the phase.
 inline double brakingRate(const VirtualConstraints& vc, double theta, double dtheta, double accel) {
-  const double ds = dtheta / vc.dtheta();  // ṡ
+  const double ds = dtheta / vc.phaseSpan();  // ṡ
   if (!(ds > 0) || !std::isfinite(accel)) return std::numeric_limits<double>::infinity();
-  const double tau = std::max(0.0, 1.0 - (theta - vc.theta_plus) / vc.dtheta()) / ds;
+  const double tau = std::max(0.0, 1.0 - (theta - vc.theta_plus) / vc.phaseSpan()) / ds;
   return std::sqrt(2.0 * accel * tau);
 }
 

@@ -13,10 +13,10 @@ constexpr int kTableMiss = -2;
 
 namespace detail {
 /// predictConstraints on the zero-dynamics table (PrimerParams::table_nodes > 0): the same points
-/// and rules, the coefficients of eqs 9-10 and of the inputs and GRF interpolated instead of
+/// and rules, the coefficients of eqs 10, 11 (eq:rest-dyn, eq:beta1) and of the inputs and GRF interpolated instead of
 /// evaluated (zero_dynamics_table.hpp). Along the way it propagates the path's tangents for the
 /// `columns` outputs from `first` on (cyclic), a_j = ∂θ/∂σ_j and b_j = ∂θ̇/∂σ_j, zero at the
-/// measured state, by differentiating its own recursion (eq 9 differentiated; docs/theory.md):
+/// measured state, by differentiating its own recursion (eq 10 (eq:rest-dyn) differentiated; docs/theory.md):
 ///   ∂θ̈ = (−θ̈ ∂α − θ̇² ∂β_1 − ∂β_2 + ∂b_fᵀ u_f − 2 β_1 θ̇ b_j) / α,  ∂w = ∂w/∂σ_j + a_j ∂w/∂θ,
 ///   b_j ← b_j + h ∂θ̈,  a_j ← a_j + h b_j  (b_j scales with θ̇ at a phase reset),
 /// and keeps each point's coefficients, v and stencil for tabulatedSensitivities. Returns the
@@ -30,7 +30,7 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
                      int first = 0, int columns = 0) {
   const PrimerParams& P = gov.params;
   const double h = predictionStep(P);
-  const double dir = vc.dtheta() > 0 ? 1.0 : -1.0;
+  const double dir = vc.phaseSpan() > 0 ? 1.0 : -1.0;
   ZeroDynamicsTable& T = pd.table;
   const int n = vc.size(), nf = T.dynamicsSize() - 3;
   const Eigen::VectorXd& w = T.coefficients();
@@ -43,7 +43,7 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
   for (; k < P.horizon_points; ++k) {
     if (!T.interpolate(th, T.size())) return kTableMiss;
     double alpha = 0;
-    const double ddth = T.ddtheta(w, thd, u_free, alpha);  // eq 9
+    const double ddth = T.ddtheta(w, thd, u_free, alpha);  // eq 10 (eq:rest-dyn)
     if (k == 0) alpha0 = alpha;
     if (!(alpha * alpha0 > 0) || !(std::abs(alpha) > 1e-9) || !std::isfinite(ddth)) return kTableMiss;
     manifoldState(m, vc, pd.hzd, th, thd, sigma);  // q, q̇ = ν θ̇ on Γ_σ
@@ -77,7 +77,7 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
       pd.tan_b(j) = b + h * dddth;
       pd.tan_a(j) = a + h * pd.tan_b(j);
     }
-    thd += ddth * h;  // semi-implicit Euler along eq 9
+    thd += ddth * h;  // semi-implicit Euler along eq 10 (eq:rest-dyn)
     th += thd * h;
     const StepChange step = nextStep(vc, P, dir, th, thd);
     if (step == kEnd) return k + 1;
@@ -92,8 +92,8 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
 /// The sensitivities ∂c_i/∂σ_j of the tabulated prediction's minima, tangent-linear: at each point
 /// where a minimum lies (pd.rows_needed), ∂c = ∂c/∂v · ∂v with the path tangents of
 /// predictTabulated (same `first`, `columns`),
-///   ∂q = ν a_j + ∂q/∂σ_j,  ∂q̇ = ν' θ̇ a_j + ν b_j (Γ_σ, eq 11),  ∂u, ∂F from the affine
-///   coefficients of eq 1's pinned and p_1 rows (zero_dynamics_table.hpp),
+///   ∂q = ν a_j + ∂q/∂σ_j,  ∂q̇ = ν' θ̇ a_j + ν b_j (Γ_σ, eq 7 (eq:deformed-manifold)),  ∂u, ∂F from the affine
+///   coefficients of eq 1 (eq:full-model)'s pinned and p_1 rows (zero_dynamics_table.hpp),
 /// ∂w = ∂w/∂σ_j + a_j ∂w/∂θ. This replaces the n_out perturbed predictions of the exact path.
 template <class D1, class D2>
 void tabulatedSensitivities(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,

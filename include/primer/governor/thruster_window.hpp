@@ -4,7 +4,7 @@
 // (θ, θ̇) back to the target periodic orbit θ̇*(θ), so that a gait the primer has deformed
 // returns to the same step-to-step fixed point.
 //
-// On the manifold, eq 9 with thrust reads α θ̈ = −β_1 θ̇² − β_2 + b_T T, b_T = B* B_T. The window
+// On the manifold, eq 10 (eq:rest-dyn) with thrust reads α θ̈ = −β_1 θ̇² − β_2 + b_T T, b_T = B* B_T. The window
 // law asks θ̈ = θ̈*(θ) + k (θ̇*(θ) − θ̇) and solves for T (least norm over the window's thrusters),
 // saturated at the thrust limits.
 #include <algorithm>
@@ -26,7 +26,7 @@ struct OrbitTable {
                           double dtheta_plus, const Eigen::MatrixBase<D>& u_free, int points = 400) {
     OrbitTable t;
     t.theta0 = vc.theta_plus;
-    t.step = vc.dtheta() / (points - 1);
+    t.step = vc.phaseSpan() / (points - 1);
     t.xi.resize(points);
     HzdData ws(m, vc.size());
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(vc.size());
@@ -141,7 +141,7 @@ Status windowThrust(const Model& m, const VirtualConstraints& vc, const Controll
   state = WindowState::Off;
   for (int k : w.thrusters) u_free(k) = 0.0;
   if (!std::isfinite(theta) || !std::isfinite(dtheta)) return Status::NonFiniteInput;
-  const double s = (theta - vc.theta_plus) / vc.dtheta();
+  const double s = (theta - vc.theta_plus) / vc.phaseSpan();
   if (w.thrusters.empty() || s < w.s_begin || s > w.s_end) return Status::Ok;
   for (int k : w.thrusters)
     if (!std::isfinite(m.thrusters[k - na].max_thrust)) return Status::NonFiniteInput;  // a model parameter

@@ -62,7 +62,7 @@ inline double swingFootGuard(const Model& m, const VirtualConstraints& vc, const
                              Data<double>& d, const Eigen::VectorXd& x, double arm_phase,
                              double ground_height) {
   const int n = m.nq;
-  const double s = (vc.phase.dot(x.head(n)) - vc.theta_plus) / vc.dtheta();
+  const double s = (vc.phase.dot(x.head(n)) - vc.theta_plus) / vc.phaseSpan();
   if (!(s > arm_phase)) return 1.0;
   forwardKinematics(m, d, x.head(n));
   forwardVelocities(m, d, x.tail(n));
@@ -79,7 +79,7 @@ inline Status impactReset(const Model& m, const VirtualConstraints& vc, const Re
   const Eigen::VectorXd q = x.head(n), dq = x.tail(n);
   r.t_impact = t;
   r.period = t - r.t_start;
-  r.s_minus = (vc.phase.dot(q) - vc.theta_plus) / vc.dtheta();
+  r.s_minus = (vc.phase.dot(q) - vc.theta_plus) / vc.phaseSpan();
   r.x_minus = x;
   const ImpactResult imp = impactMap(m, d, rl, q, dq);
   r.status = imp.status;

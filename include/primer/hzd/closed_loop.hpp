@@ -2,7 +2,7 @@
 // Closed-loop planar biped as a hybrid system for HybridSimulator (integrate/hybrid_simulator.hpp).
 //
 //   state   x = [q; q̇] (size 2 nq) in stance, p_1 held fixed (its rows have q̈ = 0);
-//   flow    q̈ = qdd0 + qdd_u u (stance dynamics, eq 1 with p̈_1 = 0), u from the IO-linearising
+//   flow    q̈ = qdd0 + qdd_u u (stance dynamics, eq 1 (eq:full-model) with p̈_1 = 0), u from the IO-linearising
 //           controller (ioLinearizingControl, virtual_constraints.hpp) with the primer input ω,
 //           saturated at the model's limits;
 //   guard   swing-foot height above the ground, armed only past phase s > arm_phase and while the
@@ -38,7 +38,7 @@ class HzdClosedLoop {
 
   double ground_height = 0;  ///< z of the flat ground
   double arm_phase = 0.5;    ///< the guard is armed for s > arm_phase
-  Eigen::VectorXd omega;     ///< primer input ω of eq 6 (zero: the designed gait)
+  Eigen::VectorXd omega;     ///< primer input ω of eq 6 (eq:output-dyn) (zero: the designed gait)
   Eigen::VectorXd u_free;    ///< inputs outside control_inputs (thrusters), held
   /// Called at the end of afterStep (after u, F, y are updated): logging, control-rate logic.
   std::function<void(double, const Eigen::VectorXd&, const HzdClosedLoop&)> on_step;

@@ -4,7 +4,7 @@
 // actuator and thruster names:
 //
 //   model: five_link_biped.urdf           # file name of the URDF the gait was designed for
-//   outputs: left_knee left_hip right_hip right_knee   # H q of eq 3, in this order
+//   outputs: left_knee left_hip right_hip right_knee   # H q of eq 3 (eq:vc), in this order
 //   phase: stance_pitch 1 left_knee -0.5  # θ = cᵀq as (coordinate, coefficient) pairs
 //   theta_plus: -0.21                     # θ at s = 0 (start of step)
 //   theta_minus: 0.21                     # θ at s = 1 (impact); s = (θ − θ⁺)/(θ⁻ − θ⁺)
@@ -224,11 +224,11 @@ inline Gait parseGait(const std::string& text, const Model& model, const std::st
   if (deg != std::floor(deg) || deg < 1 || deg > 20)
     throw ModelError(p.where("degree") + ": must be an integer between 1 and 20");
   const int M = int(deg);
-  g.vc.alpha.resize(n_out, M + 1);
+  g.vc.bezier_coeffs.resize(n_out, M + 1);
   for (int i = 0; i < n_out; ++i) {
     const std::string key = "alpha " + out_names[i];
     const auto a = p.numbers(key, std::size_t(M + 1));
-    for (int k = 0; k <= M; ++k) g.vc.alpha(i, k) = a[k];
+    for (int k = 0; k <= M; ++k) g.vc.bezier_coeffs(i, k) = a[k];
   }
   g.gains.Kp = detail::gainMatrix(p, "kp", n_out);
   g.gains.Kd = detail::gainMatrix(p, "kd", n_out);
@@ -300,10 +300,10 @@ inline void saveGait(const std::string& path, const Gait& g, const Model& m,
   for (int i = 0; i < m.nq; ++i)
     if (g.vc.phase(i) != 0) out << " " << m.coordinate_names[i] << " " << num(g.vc.phase(i));
   out << "\ntheta_plus: " << num(g.vc.theta_plus) << "\ntheta_minus: " << num(g.vc.theta_minus)
-      << "\ndegree: " << g.vc.alpha.cols() - 1 << "\n";
+      << "\ndegree: " << g.vc.bezier_coeffs.cols() - 1 << "\n";
   for (int i = 0; i < g.vc.size(); ++i) {
     out << "alpha " << m.coordinate_names[g.vc.outputs[i]] << ":";
-    for (int k = 0; k < g.vc.alpha.cols(); ++k) out << " " << num(g.vc.alpha(i, k));
+    for (int k = 0; k < g.vc.bezier_coeffs.cols(); ++k) out << " " << num(g.vc.bezier_coeffs(i, k));
     out << "\n";
   }
   auto gain = [&](const char* key, const Eigen::MatrixXd& K) {

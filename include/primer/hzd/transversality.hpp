@@ -1,8 +1,8 @@
 #pragma once
-// Transversality (eq 5) and the rank of the decoupling matrix L_g L_f h along a gait.
+// Transversality (eq 5 (eq:transversality)) and the rank of the decoupling matrix L_g L_f h along a gait.
 //
 // Eq 5, α = B* D ν with ν = [r'; 1] the manifold tangent (null(∂h/∂q), general phase in
-// zero_dynamics.hpp), must not vanish on the manifold for eq 9 to be solvable; L_g L_f h must
+// zero_dynamics.hpp), must not vanish on the manifold for eq 10 (eq:rest-dyn) to be solvable; L_g L_f h must
 // stay invertible (relative degree {2, …, 2}) for the IO-linearising controller. Both depend
 // only on the configuration, so sampling the phase s ∈ [0, 1] on the (possibly shifted, σ)
 // manifold reports both margins.
@@ -36,7 +36,7 @@ inline TransversalityReport transversalityAlongGait(const Model& m, const Virtua
   double prev_alpha = 0;
   for (int k = 0; k <= samples; ++k) {
     const double s = double(k) / samples;
-    const double th = vc.theta_plus + s * vc.dtheta();
+    const double th = vc.theta_plus + s * vc.phaseSpan();
     ManifoldPoint p;
     Status st = restrictionDynamics(m, vc, g, ws, th, 1.0, sg, uf, p);
     if (st != Status::Ok && st != Status::LostTransversality && st != Status::SingularDecoupling) {

@@ -1,7 +1,7 @@
 #pragma once
-// Virtual constraints (eq 3) and the input-output linearising controller (eqs 6-7).
+// Virtual constraints (eq 3 (eq:vc)) and the input-output linearising controller (eq 6 (eq:output-dyn) and Section 3's control law).
 //
-//   y = h(q) = H q − r(s),   s = (θ − θ⁺) / (θ⁻ − θ⁺),   θ = cᵀ q   (eq 3)
+//   y = h(q) = H q − r(s),   s = (θ − θ⁺) / (θ⁻ − θ⁺),   θ = cᵀ q   (eq 3 (eq:vc))
 // H selects the output coordinates, r is a Bezier polynomial (bezier.hpp) in the normalised phase
 // s, θ a monotone phase variable (by default the unactuated coordinate q_n, c = e_qn), θ⁺ and θ⁻
 // its values at the start and the end of a step.
@@ -11,6 +11,7 @@
 #include <Eigen/LU>
 
 #include "primer/hzd/bezier.hpp"
+#include "primer/model/condition_number.hpp"
 #include "primer/model/stance.hpp"
 
 namespace primer {
@@ -20,10 +21,11 @@ struct VirtualConstraints {
   Eigen::VectorXd phase;     ///< c with θ = cᵀ q (size nq); zero on p_1
   double theta_plus = 0;     ///< θ at the start of the step (s = 0)
   double theta_minus = 1;    ///< θ at the end of the step (s = 1)
-  Eigen::MatrixXd alpha;     ///< Bezier coefficients, n_out × (M+1): row i is output i
+  Eigen::MatrixXd bezier_coeffs;  ///< n_out × (M+1): row i is output i (the gait file's "alpha")
 
   int size() const { return int(outputs.size()); }
-  double dtheta() const { return theta_minus - theta_plus; }
+  /// Δθ = θ⁻ − θ⁺, the phase's span over a step (θ̇, a rate, is HzdData::dtheta).
+  double phaseSpan() const { return theta_minus - theta_plus; }
 
   /// Throws ModelError naming the field if the constraints do not fit the model.
   void validate(const Model& m) const {
@@ -45,9 +47,9 @@ struct VirtualConstraints {
     if (phase(m.qn) == 0) throw ModelError(w + "phase must depend on q_n");
     if (!std::isfinite(theta_plus) || !std::isfinite(theta_minus) || theta_plus == theta_minus)
       throw ModelError(w + "theta_plus and theta_minus must be finite and distinct");
-    if (alpha.rows() != int(outputs.size()) || alpha.cols() < 2)
-      throw ModelError(w + "alpha must be n_out x (M+1) with M >= 1");
-    if (!alpha.allFinite()) throw ModelError(w + "alpha is not finite");
+    if (bezier_coeffs.rows() != int(outputs.size()) || bezier_coeffs.cols() < 2)
+      throw ModelError(w + "the Bezier coefficients (alpha) must be n_out x (M+1) with M >= 1");
+    if (!bezier_coeffs.allFinite()) throw ModelError(w + "the Bezier coefficients (alpha) are not finite");
   }
 };
 
@@ -81,10 +83,10 @@ struct HzdData {
   Eigen::MatrixXd Bc;                   ///< control-input columns on the pinned rows
   Eigen::MatrixXd BtB;                  ///< BcᵀBc, then its Cholesky factor (restrictionDynamics)
   Eigen::LLT<Eigen::MatrixXd> BtB_llt;  ///< unused since BtB is factorised in place (kept for users)
-  Eigen::VectorXd bstar;                ///< B* of eqs 5, 9-10 over the pinned rows
+  Eigen::VectorXd bstar;                ///< B* of eqs 5, 10, 11 (eq:transversality, eq:rest-dyn, eq:beta1) over the pinned rows
   Eigen::VectorXd rhs_p, w_o;
   Eigen::VectorXd Dnu, bias;            ///< D ν and D ν' + C(q, ν) ν (nq)
-  Eigen::VectorXd rc_v, rc_t, rc_t2, rc_sign, rc_old;  ///< scratch of detail::rcondEstimate (n_out)
+  RcondWorkspace rcond;  ///< scratch of rcondEstimate (n_out)
   Eigen::VectorXd F;                    ///< GRF on the manifold
 
   HzdData(const Model& m, int n_out)
@@ -93,8 +95,8 @@ struct HzdData {
         LgLfh(n_out, n_out), Lf2h(n_out), v(n_out), u(m.nu()), LgLfh_lu(n_out), tmp_q(m.nq),
         tmp_o(n_out), q(m.nq), dq(m.nq), ddq(m.nq), nu(m.nq), dnu(m.nq),
         Bc(m.nq - m.nc(), n_out), BtB(n_out, n_out), BtB_llt(n_out), bstar(m.nq - m.nc()),
-        rhs_p(m.nq - m.nc()), w_o(n_out), Dnu(m.nq), bias(m.nq), rc_v(n_out), rc_t(n_out), rc_t2(n_out), rc_sign(n_out),
-        rc_old(n_out), F(m.nc()) {
+        rhs_p(m.nq - m.nc()), w_o(n_out), Dnu(m.nq), bias(m.nq),
+        rcond(n_out), F(m.nc()) {
     u.setZero();
     q.setZero();
   }
@@ -120,15 +122,15 @@ inline void copyTransition(const HzdData& from, HzdData& to) {
 }
 }  // namespace detail
 
-/// Outputs y, ẏ and ∂h/∂q for state (q, dq) into ws (eq 3).
+/// Outputs y, ẏ and ∂h/∂q for state (q, dq) into ws (eq 3 (eq:vc)).
 template <class D1, class D2>
 void evaluateOutputs(const VirtualConstraints& vc, HzdData& ws, const Eigen::MatrixBase<D1>& q,
                      const Eigen::MatrixBase<D2>& dq) {
-  const double Dth = vc.dtheta();
+  const double Dth = vc.phaseSpan();
   ws.theta = vc.phase.dot(q);
   ws.dtheta = vc.phase.dot(dq);
   ws.s = (ws.theta - vc.theta_plus) / Dth;
-  bezier(vc.alpha, ws.s, ws.r, ws.dr, ws.ddr);
+  bezier(vc.bezier_coeffs, ws.s, ws.r, ws.dr, ws.ddr);
   detail::addTransition(ws);
   const int n = vc.size();
   ws.Jy.noalias() = -(ws.dr / Dth) * vc.phase.transpose();
@@ -148,7 +150,7 @@ void beginTransition(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
                      const Eigen::MatrixBase<D2>& dq, const Eigen::MatrixBase<D3>& sigma, double length) {
   ws.transition_end = -1;
   evaluateOutputs(vc, ws, q, dq);
-  const double sd = ws.dtheta / vc.dtheta();  // ds/dt
+  const double sd = ws.dtheta / vc.phaseSpan();  // ds/dt
   if (!(length > 0) || !(std::abs(sd) > 1e-9)) return;
   const double L = length;
   for (int i = 0; i < vc.size(); ++i) {
@@ -163,7 +165,7 @@ void beginTransition(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
   ws.transition_end = ws.s + length;
 }
 
-/// The IO-linearising controller of Section 3 (eq 7) with the primer ω entering as in eq 6:
+/// The IO-linearising controller of Section 3 (Section 3's control law) with the primer ω entering as in eq 6 (eq:output-dyn):
 ///   u_c = (L_g L_f h)^{-1} (−L_f² h − K_p y − K_d (ẏ + ω)).
 /// (The paper prints −L_gL_fh(...); the inverse is meant.) Inputs of u not in control_inputs
 /// (thrusters in their window) are taken from u_free and treated as known. Result in ws.u.
@@ -178,7 +180,7 @@ inline void checkControllerShape(const Model& m, const VirtualConstraints& vc, c
   const int n = vc.size();
   const char* what = nullptr;
   if (vc.phase.size() != m.nq) what = "phase vector size differs from nq";
-  else if (vc.alpha.rows() != n || vc.alpha.cols() < 1) what = "alpha must have one row per output";
+  else if (vc.bezier_coeffs.rows() != n || vc.bezier_coeffs.cols() < 1) what = "alpha must have one row per output";
   else if (int(g.control_inputs.size()) != n) what = "need one control input per output";
   else if (g.Kp.rows() != n || g.Kp.cols() != n || g.Kd.rows() != n || g.Kd.cols() != n)
     what = "Kp and Kd must be n_out x n_out";
@@ -196,65 +198,6 @@ inline bool gainsFinite(const ControllerGains& g) { return g.Kp.allFinite() && g
 /// θ± and the phase vector are finite (an infinite θ⁻ would freeze s at 0 without any NaN).
 inline bool phaseFinite(const VirtualConstraints& vc) {
   return std::isfinite(vc.theta_plus) && std::isfinite(vc.theta_minus) && vc.phase.allFinite();
-}
-}  // namespace detail
-
-namespace detail {
-/// Reciprocal 1-norm condition number estimate of A from its LU: the algorithm of Eigen's
-/// PartialPivLU::rcond() (Higham's estimator, Eigen/src/Core/ConditionEstimator.h; same result up
-/// to the summation order of ‖A‖₁), with the vectors preallocated in ws: Eigen's allocates.
-/// For 2 x 2 it is exact, |det A| / (‖A‖₁ ‖A‖_∞) (A⁻¹ = adj(A) / det A and ‖adj A‖₁ = ‖A‖_∞),
-/// at most the estimate (which bounds ‖A⁻¹‖₁ from below) and cheaper than its solves.
-inline double rcondEstimate(const Eigen::MatrixXd& A, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, HzdData& ws) {
-  const Eigen::Index n = A.rows();
-  if (n == 0) return std::numeric_limits<double>::infinity();
-  double matrix_norm = 0;  // ‖A‖₁, as PartialPivLU computes it
-  for (Eigen::Index c = 0; c < n; ++c) {
-    double col = 0;
-    for (Eigen::Index r = 0; r < n; ++r) col += std::abs(A(r, c));
-    matrix_norm = c == 0 ? col : std::max(matrix_norm, col);
-  }
-  if (matrix_norm == 0) return 0;
-  if (n == 1) return 1;
-  if (n == 2) {
-    const double inf_norm = std::max(std::abs(A(0, 0)) + std::abs(A(0, 1)), std::abs(A(1, 0)) + std::abs(A(1, 1)));
-    return std::abs(A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0)) / (matrix_norm * inf_norm);
-  }
-  Eigen::VectorXd &v = ws.rc_v, &t = ws.rc_t, &t2 = ws.rc_t2, &sign = ws.rc_sign, &old_sign = ws.rc_old;
-  const auto solveT = [&](const Eigen::VectorXd& rhs) {  // v = A^-T rhs (A^T = U^T L^T P)
-    t2 = rhs;
-    lu.matrixLU().triangularView<Eigen::Upper>().transpose().solveInPlace(t2);
-    lu.matrixLU().triangularView<Eigen::UnitLower>().transpose().solveInPlace(t2);
-    v.noalias() = lu.permutationP().transpose() * t2;
-  };
-  t.setConstant(1.0 / double(n));
-  v = lu.solve(t);
-  double lower_bound = v.lpNorm<1>(), old_lower_bound = lower_bound;
-  Eigen::Index v_max_abs_index = -1, old_v_max_abs_index = -1;
-  for (int k = 0; k < 4; ++k) {
-    for (Eigen::Index i = 0; i < n; ++i) sign(i) = v(i) < 0 ? -1.0 : 1.0;
-    if (k > 0 && sign == old_sign) break;
-    solveT(sign);
-    v.cwiseAbs().maxCoeff(&v_max_abs_index);
-    if (v_max_abs_index == old_v_max_abs_index) break;
-    t.setZero();
-    t(v_max_abs_index) = 1.0;
-    v = lu.solve(t);
-    lower_bound = v.lpNorm<1>();
-    if (lower_bound <= old_lower_bound) break;
-    old_sign = sign;
-    old_v_max_abs_index = v_max_abs_index;
-    old_lower_bound = lower_bound;
-  }
-  double alternating_sign = 1;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    t(i) = alternating_sign * (1.0 + double(i) / double(n - 1));
-    alternating_sign = -alternating_sign;
-  }
-  v = lu.solve(t);
-  const double alternate_lower_bound = (2 * v.lpNorm<1>()) / (3 * double(n));
-  const double inverse_norm = std::max(lower_bound, alternate_lower_bound);
-  return inverse_norm == 0 ? 0 : (1 / inverse_norm) / matrix_norm;
 }
 }  // namespace detail
 
@@ -281,7 +224,7 @@ Status ioLinearizingControl(const Model& m, const VirtualConstraints& vc, const 
     for (int c : g.control_inputs) control = control || c == k;
     if (!control && u_free(k) != 0.0) ws.tmp_q.noalias() += d.qdd_u.col(k) * u_free(k);
   }
-  const double Dth = vc.dtheta();
+  const double Dth = vc.phaseSpan();
   ws.Lf2h.noalias() = ws.Jy.lazyProduct(ws.tmp_q);
   ws.Lf2h -= ws.ddr * (ws.dtheta * ws.dtheta / (Dth * Dth));  // (d/dt ∂h/∂q) q̇
   const int n = vc.size();
@@ -290,7 +233,7 @@ Status ioLinearizingControl(const Model& m, const VirtualConstraints& vc, const 
   ws.tmp_o = ws.dy + omega;
   ws.v.noalias() -= g.Kd.lazyProduct(ws.tmp_o);
   ws.LgLfh_lu.compute(ws.LgLfh);
-  if (!(detail::rcondEstimate(ws.LgLfh, ws.LgLfh_lu, ws) > g.min_rcond)) return Status::SingularDecoupling;
+  if (!(rcondEstimate(ws.LgLfh, ws.LgLfh_lu, ws.rcond) > g.min_rcond)) return Status::SingularDecoupling;
   ws.tmp_o = ws.v - ws.Lf2h;
   ws.w_o = ws.LgLfh_lu.solve(ws.tmp_o);
   if (!ws.w_o.allFinite()) return Status::SingularDecoupling;

@@ -57,7 +57,7 @@ inline VlipGait designVlipGait(const Model& m, const VlipGaitSpec& g) {
     const double t = -g.duration / 2 + g.duration * k / (N - 1);
     double ph, th_k, L_k, dp;
     at(t, ph, th_k, L_k, dp);
-    const double s = (ph - out.vc.theta_plus) / out.vc.dtheta();
+    const double s = (ph - out.vc.theta_plus) / out.vc.phaseSpan();
     const double w = (k == 0 || k == N - 1) ? 1e3 : 1.0;
     for (int j = 0; j <= M; ++j) {
       double binom = 1;
@@ -67,7 +67,7 @@ inline VlipGait designVlipGait(const Model& m, const VlipGaitSpec& g) {
     Y(k, 0) = w * th_k;
     Y(k, 1) = w * L_k;
   }
-  out.vc.alpha = A.colPivHouseholderQr().solve(Y).transpose();
+  out.vc.bezier_coeffs = A.colPivHouseholderQr().solve(Y).transpose();
   return out;
 }
 

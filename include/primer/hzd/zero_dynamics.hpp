@@ -1,13 +1,13 @@
 #pragma once
-// Restriction (zero) dynamics on the (possibly deformed) manifold, eqs 5, 9 and 10.
+// Restriction (zero) dynamics on the (possibly deformed) manifold, eqs 5, 10 (eq:transversality, eq:rest-dyn) and 10.
 //
 // On Γ_σ = {q_out = r(s(θ)) + σ, q̇_out = r' ṡ}, with θ = cᵀq the phase:
 //   q̇ = ν θ̇,  q̈ = ν θ̈ + ν' θ̇²,  ν_out = r_s/Δθ, ν_n = (1 − c_outᵀ ν_out)/c_n, ν' likewise.
-// Left-multiplying eq 1 (pinned rows) by B*, the annihilator of the control-input columns
+// Left-multiplying eq 1 (eq:full-model) (pinned rows) by B*, the annihilator of the control-input columns
 // (B* = [0, …, 0, 1] when joint motors drive the outputs, as in the paper):
-//   α θ̈ = −β_1 θ̇² − β_2 + B* B_free u_free                                  (eq 9)
-//   α   = B* D ν                       (eq 5; with θ = q_n, ν = [r'; 1])
-//   β_1 = B* (D ν' + Σ_k νᵀ Γ_k ν e_k) (eq 10: Γ_k Christoffel symbols; the sum is C(q, ν) ν)
+//   α θ̈ = −β_1 θ̇² − β_2 + B* B_free u_free                                  (eq 10 (eq:rest-dyn))
+//   α   = B* D ν                       (eq 5 (eq:transversality); with θ = q_n, ν = [r'; 1])
+//   β_1 = B* (D ν' + Σ_k νᵀ Γ_k ν e_k) (eq 11 (eq:beta1): Γ_k Christoffel symbols; the sum is C(q, ν) ν)
 //   β_2 = B* G(q)
 // The control inputs and GRF on the manifold then follow algebraically from the pinned rows and
 // the p_1 rows of eq 1.
@@ -29,9 +29,9 @@ struct ManifoldPoint {
 template <class D1>
 void manifoldState(const Model& m, const VirtualConstraints& vc, HzdData& ws, double theta,
                    double dtheta, const Eigen::MatrixBase<D1>& sigma) {
-  const double Dth = vc.dtheta();
+  const double Dth = vc.phaseSpan();
   ws.s = (theta - vc.theta_plus) / Dth;
-  bezier(vc.alpha, ws.s, ws.r, ws.dr, ws.ddr);
+  bezier(vc.bezier_coeffs, ws.s, ws.r, ws.dr, ws.ddr);
   detail::addTransition(ws);
   const int n = vc.size();
   const double cn = vc.phase(m.qn);
@@ -59,7 +59,7 @@ namespace detail {
 /// The θ̇-independent part of the restriction dynamics at θ on Γ_σ (after manifoldState): one
 /// world-coordinates kinematics pass, B, and one three-fold inverse-dynamics pass for D ν,
 /// D ν' + C(q, ν) ν and G (no mass matrix), then the control columns Bc on the pinned rows, the
-/// Cholesky factor of BcᵀBc (ws.BtB), B* (ws.bstar) and α, β_1, β_2 into p (eqs 5, 10). Shared by
+/// Cholesky factor of BcᵀBc (ws.BtB), B* (ws.bstar) and α, β_1, β_2 into p (eqs 5, 11 (eq:transversality, eq:beta1)). Shared by
 /// restrictionDynamics and the tabulated zero dynamics (zero_dynamics_table.hpp).
 inline Status manifoldProjection(const Model& m, const ControllerGains& g, HzdData& ws, ManifoldPoint& p) {
   // A non-finite gait parameter (α, phase, θ±) or p_1 in ws.q: report it, not a singularity.
@@ -67,18 +67,18 @@ inline Status manifoldProjection(const Model& m, const ControllerGains& g, HzdDa
   if (!std::isfinite(ws.q.sum() + ws.nu.sum() + ws.dnu.sum())) return Status::NonFiniteInput;
   Data<double>& d = ws.model;
   // One kinematics pass serves B and the three inverse dynamics (world_dynamics.hpp):
-  // D ν (q̇ = 0, q̈ = ν), D ν' + C(q, ν) ν (q̇ = ν, q̈ = ν', no gravity, eq 10) and G.
+  // D ν (q̇ = 0, q̈ = ν), D ν' + C(q, ν) ν (q̇ = ν, q̈ = ν', no gravity, eq 11 (eq:beta1)) and G.
   worldKinematics(m, d, ws.q);
   worldInputMatrix(m, d);
   worldRestrictionTerms(m, d, ws.nu, ws.dnu, ws.Dnu, ws.bias, d.G);
   if (!std::isfinite(ws.Dnu.sum() + ws.bias.sum() + d.G.sum() + d.B.sum()))
     return Status::NonFiniteInput;  // a model parameter
-  const auto& P = d.pinned;
-  const int np = int(P.size()), n = int(g.control_inputs.size());
+  const auto& pinned = d.pinned;
+  const int np = int(pinned.size()), n = int(g.control_inputs.size());
   // B*: projection of e_qn onto the left null space of the control columns, normalised:
   // B* ∝ e_qn − Bc (BcᵀBc)⁻¹ Bcᵀ e_qn (BcᵀBc factorised in place, ws.BtB holds its Cholesky factor).
   for (int j = 0; j < n; ++j)
-    for (int r = 0; r < np; ++r) ws.Bc(r, j) = d.B(P[r], g.control_inputs[j]);
+    for (int r = 0; r < np; ++r) ws.Bc(r, j) = d.B(pinned[r], g.control_inputs[j]);
   for (int j = 0; j < n; ++j)
     for (int i = j; i < n; ++i) {
       double v = 0;
@@ -98,25 +98,25 @@ inline Status manifoldProjection(const Model& m, const ControllerGains& g, HzdDa
   const double nb = std::sqrt(nb2);
   if (!(nb > 1e-12)) return Status::SingularDecoupling;
   ws.bstar /= nb;
-  // α = B* D ν (eq 5), β_1 = B*(D ν' + C(q, ν) ν), β_2 = B* G (eq 10), over the pinned rows.
+  // α = B* D ν (eq 5 (eq:transversality)), β_1 = B*(D ν' + C(q, ν) ν), β_2 = B* G (eq 11 (eq:beta1)), over the pinned rows.
   p.alpha = p.beta1 = p.beta2 = 0;
   for (int r = 0; r < np; ++r) {
-    p.alpha += ws.bstar(r) * ws.Dnu(P[r]);
-    p.beta1 += ws.bstar(r) * ws.bias(P[r]);
-    p.beta2 += ws.bstar(r) * d.G(P[r]);
+    p.alpha += ws.bstar(r) * ws.Dnu(pinned[r]);
+    p.beta1 += ws.bstar(r) * ws.bias(pinned[r]);
+    p.beta2 += ws.bstar(r) * d.G(pinned[r]);
   }
   return Status::Ok;
 }
 }  // namespace detail
 
-/// α, β_1, β_2 (eqs 5, 9, 10) and θ̈ at (θ, θ̇) on Γ_σ; also the manifold's control inputs
+/// α, β_1, β_2 (eqs 5, 10, 11 (eq:transversality, eq:rest-dyn, eq:beta1)) and θ̈ at (θ, θ̇) on Γ_σ; also the manifold's control inputs
 /// (ws.u, with the free inputs from u_free) and GRF (ws.F). Returns LostTransversality when α
 /// vanishes (|α| below alpha_tol), SingularDecoupling when the control columns lose rank,
 /// NonFiniteInput for a NaN/Inf in (θ, θ̇), σ, u_free, the gait or the model (never NaN).
 /// The hot path of the exact primer prediction ((1 + n_out) × horizon_points calls a tick):
 /// one world-coordinates kinematics pass and one three-fold inverse-dynamics pass, no mass matrix
 /// (ws.model.D is not computed here; call massMatrix for it); after the call ws.model holds B, G,
-/// tau (the left side of eq 1 on the manifold), R and p at ws.q.
+/// tau (the left side of eq 1 (eq:full-model) on the manifold), R and p at ws.q.
 template <class D1, class D2>
 Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                            HzdData& ws, double theta, double dtheta,
@@ -130,8 +130,8 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
   const Status proj = detail::manifoldProjection(m, g, ws, out);  // α, β_1, β_2
   if (proj != Status::Ok) return proj;
   Data<double>& d = ws.model;
-  const auto& P = d.pinned;
-  const int np = int(P.size()), n = vc.size(), nq = m.nq, nu = m.nu();
+  const auto& pinned = d.pinned;
+  const int np = int(pinned.size()), n = vc.size(), nq = m.nq, nu = m.nu();
   ws.u = u_free;
   for (int k : g.control_inputs) ws.u(k) = 0.0;
   const auto Bu = [&](Eigen::VectorXd& out) {  // out = B u (generalised forces of the inputs)
@@ -143,12 +143,12 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
   };
   Bu(ws.tmp_q);  // the free inputs only
   out.thrust = 0;
-  for (int r = 0; r < np; ++r) out.thrust += ws.bstar(r) * ws.tmp_q(P[r]);
+  for (int r = 0; r < np; ++r) out.thrust += ws.bstar(r) * ws.tmp_q(pinned[r]);
   out.theta = theta;
   out.dtheta = dtheta;
   if (!(std::abs(out.alpha) > alpha_tol)) return Status::LostTransversality;
-  out.ddtheta = (-out.beta1 * dtheta * dtheta - out.beta2 + out.thrust) / out.alpha;  // eq 9
-  // Manifold accelerations q̈ = ν θ̈ + ν' θ̇², and the left side of eq 1 at (q, ν θ̇, q̈) without a
+  out.ddtheta = (-out.beta1 * dtheta * dtheta - out.beta2 + out.thrust) / out.alpha;  // eq 10 (eq:rest-dyn)
+  // Manifold accelerations q̈ = ν θ̈ + ν' θ̇², and the left side of eq 1 (eq:full-model) at (q, ν θ̇, q̈) without a
   // second inverse dynamics: C(q, q̇) q̇ is quadratic in q̇, so
   //   D q̈ + C(q, ν θ̇) ν θ̇ + G = θ̈ (D ν) + θ̇² (D ν' + C(q, ν) ν) + G.
   const double dth2 = dtheta * dtheta;
@@ -157,11 +157,11 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
     d.tau(r) = out.ddtheta * ws.Dnu(r) + dth2 * ws.bias(r) + d.G(r);
   }
   for (int k : m.p1) ws.ddq(k) = 0.0;
-  // Control inputs from the pinned rows of eq 1 (least squares is exact there: the residual lies
+  // Control inputs from the pinned rows of eq 1 (eq:full-model) (least squares is exact there: the residual lies
   // in span(Bc) by construction of θ̈), then GRF from the p_1 rows.
   for (int j = 0; j < n; ++j) {
     double v = 0;
-    for (int r = 0; r < np; ++r) v += ws.Bc(r, j) * (d.tau(P[r]) - ws.tmp_q(P[r]));
+    for (int r = 0; r < np; ++r) v += ws.Bc(r, j) * (d.tau(pinned[r]) - ws.tmp_q(pinned[r]));
     ws.w_o(j) = v;
   }
   detail::choleskySolveInPlace(ws.BtB, ws.w_o);

@@ -1,10 +1,10 @@
 #pragma once
-// Tabulated restriction dynamics: what the primer's prediction needs from eqs 5, 9 and 10 on nodes
+// Tabulated restriction dynamics: what the primer's prediction needs from eqs 5, 10, 11 (eq:transversality, eq:rest-dyn, eq:beta1) on nodes
 // along the phase s, each node linearised in the offset σ.
 //
 // At a point (θ, θ̇) of Γ_σ, with u_f the free inputs (those not in control_inputs), everything is
 // affine in z = (θ̈, θ̇², 1, u_f) with coefficients that depend on q(θ, σ) only:
-//   α θ̈ = −β_1 θ̇² − β_2 + b_fᵀ u_f                                (eq 9, b_f = B* B_f)
+//   α θ̈ = −β_1 θ̇² − β_2 + b_fᵀ u_f                                (eq 10 (eq:rest-dyn), b_f = B* B_f)
 //   u_c = S (θ̈ D ν + θ̇² (D ν' + C ν) + G − B_f u_f)_P              (S = (BcᵀBc)⁻¹ Bcᵀ, pinned rows P)
 //   F   = (θ̈ D ν + θ̇² (D ν' + C ν) + G − B_f u_f − B_c u_c)_{p_1}
 // A node at phase s_k holds these W numbers for the σ̄ it was computed at and their Jacobian ∂/∂σ
@@ -135,13 +135,13 @@ class ZeroDynamicsTable {
   /// stencil(). False when θ lies outside the table or a node around it could not be evaluated
   /// (a fault there: the exact restrictionDynamics reports which).
   bool interpolate(double theta, int count) {
-    const double x = (theta - vc_->theta_plus) / vc_->dtheta();
+    const double x = (theta - vc_->theta_plus) / vc_->phaseSpan();
     if (!(x >= s_[1] && x < s_[std::size_t(nodes_ - 2)])) return false;
     const int i = int(std::upper_bound(s_.begin(), s_.end(), x) - s_.begin()) - 1;
     const double* p = &s_[std::size_t(i - 1)];
     const double d[4] = {x - p[0], x - p[1], x - p[2], x - p[3]};
     const double* den = &den_[std::size_t(4 * i)];
-    const double dx = 1 / vc_->dtheta();
+    const double dx = 1 / vc_->phaseSpan();
     Stencil& st = stencil_;
     st.interval = i;
     st.c[0] = d[1] * d[2] * d[3] * den[0];
@@ -190,7 +190,7 @@ class ZeroDynamicsTable {
   const Eigen::VectorXd& thetaDerivative() const { return dth_; }
   const Eigen::MatrixXd& sigmaDerivative() const { return dsig_; }
 
-  /// θ̈ (eq 9) at θ̇ from coefficients w (coefficients() or evaluate()) and the free inputs of
+  /// θ̈ (eq 10 (eq:rest-dyn)) at θ̇ from coefficients w (coefficients() or evaluate()) and the free inputs of
   /// u_free; alpha gets α.
   template <class D>
   double ddtheta(const Eigen::VectorXd& w, double dtheta, const Eigen::MatrixBase<D>& u_free, double& alpha) const {
@@ -227,9 +227,9 @@ class ZeroDynamicsTable {
     const Status st = detail::manifoldProjection(m, g, ws_, p);
     if (st != Status::Ok) return st;
     const Data<double>& d = ws_.model;
-    const auto& P = d.pinned;
-    const int np = int(P.size()), rows = n_ + nc_;
-    // The affine pieces of the left side of eq 1: column c of z multiplies x_c (pinned rows) and
+    const auto& pinned = d.pinned;
+    const int np = int(pinned.size()), rows = n_ + nc_;
+    // The affine pieces of the left side of eq 1 (eq:full-model): column c of z multiplies x_c (pinned rows) and
     // its p_1 rows; θ̈ → D ν, θ̇² → D ν' + C ν, 1 → G, u_f → −B_f.
     const auto column = [&](int c, int r) {
       return c == 0 ? ws_.Dnu(r) : c == 1 ? ws_.bias(r) : c == 2 ? d.G(r) : -d.B(r, free_[std::size_t(c - 3)]);
@@ -239,11 +239,11 @@ class ZeroDynamicsTable {
     out(2) = p.beta2;
     for (int f = 0; f < nf_; ++f) {
       double b = 0;
-      for (int r = 0; r < np; ++r) b -= ws_.bstar(r) * column(3 + f, P[r]);
+      for (int r = 0; r < np; ++r) b -= ws_.bstar(r) * column(3 + f, pinned[r]);
       out(3 + f) = b;
     }
     for (int c = 0; c < 3 + nf_; ++c) {
-      for (int r = 0; r < np; ++r) x_(r) = column(c, P[r]);
+      for (int r = 0; r < np; ++r) x_(r) = column(c, pinned[r]);
       for (int k = 0; k < n_; ++k) {
         double v = 0;
         for (int r = 0; r < np; ++r) v += ws_.Bc(r, k) * x_(r);
@@ -296,7 +296,7 @@ class ZeroDynamicsTable {
       travel = (sigma_ - at_.col(k)).cwiseAbs().maxCoeff();
     }
     state_[K] = kFailed;
-    const double theta = vc_->theta_plus + s_[K] * vc_->dtheta();
+    const double theta = vc_->theta_plus + s_[K] * vc_->phaseSpan();
     ++evaluations_;
     if (evaluate(*m_, *vc_, *g_, theta, sigma_, val_.col(k)) != Status::Ok || !val_.col(k).allFinite()) return false;
     for (int j = 0; j < n_; ++j) {
@@ -326,8 +326,8 @@ class ZeroDynamicsTable {
 
   static double checksum(const VirtualConstraints& vc, const ControllerGains& g) {
     double s = vc.theta_plus + 3.0 * vc.theta_minus;
-    for (Eigen::Index c = 0; c < vc.alpha.cols(); ++c)
-      for (Eigen::Index r = 0; r < vc.alpha.rows(); ++r) s += vc.alpha(r, c) * double(1 + r + 7 * c);
+    for (Eigen::Index c = 0; c < vc.bezier_coeffs.cols(); ++c)
+      for (Eigen::Index r = 0; r < vc.bezier_coeffs.rows(); ++r) s += vc.bezier_coeffs(r, c) * double(1 + r + 7 * c);
     for (Eigen::Index i = 0; i < vc.phase.size(); ++i) s += vc.phase(i) * double(13 + i);
     for (std::size_t i = 0; i < g.control_inputs.size(); ++i) s += double(g.control_inputs[i]) * double(17 + i);
     for (std::size_t i = 0; i < vc.outputs.size(); ++i) s += double(vc.outputs[i]) * double(29 + i);

@@ -12,7 +12,7 @@
 namespace primer {
 
 /// Christoffel symbols of the first kind, Γ[k](i, j) = ½(∂D_kj/∂q_i + ∂D_ki/∂q_j − ∂D_ij/∂q_k),
-/// so that (C(q, qd) qd)_k = qdᵀ Γ[k] qd (eq 10's Q_k). Uses forward-mode AutoDiff of D.
+/// so that (C(q, qd) qd)_k = qdᵀ Γ[k] qd (eq 11 (eq:beta1)'s Q_k). Uses forward-mode AutoDiff of D.
 inline std::vector<Eigen::MatrixXd> christoffelSymbols(const Model& m, const Eigen::VectorXd& q) {
   using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
   Data<AD> d(m);

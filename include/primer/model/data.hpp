@@ -154,11 +154,11 @@ struct Data {
   std::vector<Vec6<S>> v, a, f;
   std::vector<Mat6<S>> Ic;  ///< composite inertias (CRBA)
   // Dynamics, in q coordinates.
-  MatX<S> D;    ///< mass matrix D(q) (eq 1)
-  VecX<S> H;    ///< Coriolis + centrifugal + gravity H(q, qd) (eq 1)
+  MatX<S> D;    ///< mass matrix D(q) (eq 1 (eq:full-model))
+  VecX<S> H;    ///< Coriolis + centrifugal + gravity H(q, qd) (eq 1 (eq:full-model))
   VecX<S> G;    ///< gravity only
   VecX<S> tau;  ///< output of rnea
-  MatX<S> B;    ///< input matrix for u = [u_act; u_thrust] (eq 8 without the contact block)
+  MatX<S> B;    ///< input matrix for u = [u_act; u_thrust] (eq 9 (eq:ctrl-matrix) without the contact block)
   MatX<S> J;    ///< scratch 3 x nq point Jacobian
   // Stance dynamics q̈ = qdd0 + qdd_u u, F = F0 + Lambda u (p̈_1 = 0).
   std::vector<int> pinned;  ///< indices of q that are not p_1 (ends with q_n)

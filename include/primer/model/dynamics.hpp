@@ -1,5 +1,5 @@
 #pragma once
-// Rigid-body dynamics of the stance model, eq 1: D(q) q̈ + H(q, q̇) = B(q) u.
+// Rigid-body dynamics of the stance model, eq 1 (eq:full-model): D(q) q̈ + H(q, q̇) = B(q) u.
 // D by the composite-rigid-body algorithm, H by recursive Newton-Euler, both O(bodies) and
 // templated on Scalar (double or AutoDiff; the Christoffel symbols are in christoffel.hpp).
 #include <Eigen/Dense>
@@ -35,7 +35,7 @@ const VecX<S>& rnea(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q,
   return d.tau;
 }
 
-/// Mass matrix D(q) (eq 1) into d.D, by the composite-rigid-body algorithm.
+/// Mass matrix D(q) (eq 1 (eq:full-model)) into d.D, by the composite-rigid-body algorithm.
 template <class S, class Derived>
 const MatX<S>& massMatrix(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& q) {
   forwardKinematics(m, d, q);
@@ -60,7 +60,7 @@ const MatX<S>& massMatrix(const Model& m, Data<S>& d, const Eigen::MatrixBase<De
   return d.D;
 }
 
-/// H(q, qd) = C(q, qd) qd + G(q) of eq 1 into d.H.
+/// H(q, qd) = C(q, qd) qd + G(q) of eq 1 (eq:full-model) into d.H.
 template <class S, class D1, class D2>
 const VecX<S>& nonlinearEffects(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q,
                                 const Eigen::MatrixBase<D2>& qd) {
@@ -77,9 +77,9 @@ const VecX<S>& gravityVector(const Model& m, Data<S>& d, const Eigen::MatrixBase
   return d.G;
 }
 
-/// Input matrix B(q) of eq 8 for u = [u_act; u_thrust] into d.B: unit columns for joint
+/// Input matrix B(q) of eq 9 (eq:ctrl-matrix) for u = [u_act; u_thrust] into d.B: unit columns for joint
 /// actuators, (∂p_thrust/∂q)ᵀ · direction for thrusters. The contact block (selector of p_1)
-/// is implicit: F enters the p_1 rows of eq 1 directly.
+/// is implicit: F enters the p_1 rows of eq 1 (eq:full-model) directly.
 template <class S, class Derived>
 const MatX<S>& inputMatrix(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& q) {
   forwardKinematics(m, d, q);

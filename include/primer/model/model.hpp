@@ -1,6 +1,6 @@
 #pragma once
 // The immutable description of a robot in stance (Pinocchio-style Model): a kinematic tree rooted
-// at the stance contact, with the paper's coordinates q_s = [q_rest; p_1; q_n] (eq 8).
+// at the stance contact, with the paper's coordinates q_s = [q_rest; p_1; q_n] (eq 9 (eq:ctrl-matrix)).
 // Build one with loadModel() (urdf_loader.hpp); algorithms are free functions taking a Model and
 // a Data<Scalar> workspace (data.hpp).
 #include <map>

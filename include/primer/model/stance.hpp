@@ -2,7 +2,7 @@
 // Stance dynamics with the contact point held fixed (p̈_1 = 0), as affine functions of the input:
 //   q̈ = qdd0 + qdd_u u,   F = F0 + Lambda u,
 // where u = [u_act; u_thrust] and F is the ground reaction force on the robot at p_1 (world
-// frame, [x, z] planar or [x, y, z] spatial). From eq 1 with B_s of eq 8: the p_1 rows give F,
+// frame, [x, z] planar or [x, y, z] spatial). From eq 1 (eq:full-model) with B_s of eq 9 (eq:ctrl-matrix): the p_1 rows give F,
 // the other rows give q̈ with p̈_1 = 0. D, H and B come from the world-coordinates algorithms
 // (world_dynamics.hpp; one kinematics pass); after either call d.D, d.H, d.B, d.R and d.p are
 // valid. stanceAcceleration is the same at one given u (a simulator's flow).
@@ -27,11 +27,11 @@ Status stanceFactor(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q, 
   // or the state is so large that they overflow. Without this check a NaN D passes the Cholesky
   // factorisation (NaN compares false with 0) and reads as a singular mass matrix.
   if (!allFinite(d.D) || !allFinite(d.H) || !allFinite(d.B)) return Status::NonFiniteInput;
-  const auto& P = d.pinned;
-  const int np = int(P.size()), nc = m.nc();
+  const auto& pinned = d.pinned;
+  const int np = int(pinned.size()), nc = m.nc();
   for (int c = 0; c < np; ++c) {
-    for (int r = c; r < np; ++r) d.Lpp(r, c) = d.D(P[r], P[c]);
-    for (int r = 0; r < nc; ++r) d.Dcp(r, c) = d.D(m.p1[r], P[c]);
+    for (int r = c; r < np; ++r) d.Lpp(r, c) = d.D(pinned[r], pinned[c]);
+    for (int r = 0; r < nc; ++r) d.Dcp(r, c) = d.D(m.p1[r], pinned[c]);
   }
   if (!choleskyInPlace(d.Lpp)) return Status::SingularMassMatrix;
   return Status::Ok;
@@ -44,19 +44,19 @@ Status stanceDynamics(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& q
                       const Eigen::MatrixBase<D2>& qd) {
   const Status st = detail::stanceFactor(m, d, q, qd);
   if (st != Status::Ok) return st;
-  const auto& P = d.pinned;
-  const int np = int(P.size()), nc = m.nc(), nu = m.nu();
+  const auto& pinned = d.pinned;
+  const int np = int(pinned.size()), nc = m.nc(), nu = m.nu();
   for (int r = 0; r < np; ++r) {
-    d.rhs_p(r) = -d.H(P[r]);
-    for (int k = 0; k < nu; ++k) d.rhs_pu(r, k) = d.B(P[r], k);
+    d.rhs_p(r) = -d.H(pinned[r]);
+    for (int k = 0; k < nu; ++k) d.rhs_pu(r, k) = d.B(pinned[r], k);
   }
   detail::choleskySolveInPlace(d.Lpp, d.rhs_p);
   detail::choleskySolveInPlace(d.Lpp, d.rhs_pu);
   d.qdd0.setZero();
   d.qdd_u.setZero();
   for (int r = 0; r < np; ++r) {
-    d.qdd0(P[r]) = d.rhs_p(r);
-    for (int k = 0; k < nu; ++k) d.qdd_u(P[r], k) = d.rhs_pu(r, k);
+    d.qdd0(pinned[r]) = d.rhs_p(r);
+    for (int k = 0; k < nu; ++k) d.qdd_u(pinned[r], k) = d.rhs_pu(r, k);
   }
   for (int r = 0; r < nc; ++r) {
     d.F0(r) = d.H(m.p1[r]);
@@ -78,16 +78,16 @@ Status stanceAcceleration(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1
   if (!detail::allFinite(u)) return Status::NonFiniteInput;
   const Status st = detail::stanceFactor(m, d, q, qd);
   if (st != Status::Ok) return st;
-  const auto& P = d.pinned;
-  const int np = int(P.size()), nc = m.nc(), nu = m.nu();
+  const auto& pinned = d.pinned;
+  const int np = int(pinned.size()), nc = m.nc(), nu = m.nu();
   for (int r = 0; r < np; ++r) {
-    S v = -d.H(P[r]);
-    for (int k = 0; k < nu; ++k) v += d.B(P[r], k) * u(k);
+    S v = -d.H(pinned[r]);
+    for (int k = 0; k < nu; ++k) v += d.B(pinned[r], k) * u(k);
     d.rhs_p(r) = v;
   }
   detail::choleskySolveInPlace(d.Lpp, d.rhs_p);
   d.qdd.setZero();
-  for (int r = 0; r < np; ++r) d.qdd(P[r]) = d.rhs_p(r);
+  for (int r = 0; r < np; ++r) d.qdd(pinned[r]) = d.rhs_p(r);
   for (int r = 0; r < nc; ++r) {
     S v = d.H(m.p1[r]);
     for (int k = 0; k < nu; ++k) v -= d.B(m.p1[r], k) * u(k);

@@ -10,7 +10,7 @@ enum class Status {
   NonFiniteInput,      ///< NaN or Inf in a state, input or parameter
   SingularMassMatrix,  ///< D restricted to the stance coordinates is not positive definite
   SingularDecoupling,  ///< L_g L_f h is singular or ill-conditioned
-  LostTransversality,  ///< α of eq 9 (eq 5) vanished on the manifold
+  LostTransversality,  ///< α of eq 10 (eq:rest-dyn) (eq 5 (eq:transversality)) vanished on the manifold
   Infeasible,          ///< no admissible primer value: the constraint stack cannot be satisfied
   Unreachable,         ///< a violation is predicted of a constraint that σ cannot move (∂c/∂σ ≈ 0)
   InvalidArgument,     ///< a vector of the wrong size, or a time step dt <= 0
@@ -25,7 +25,7 @@ inline const char* toString(Status s) {
     case Status::NonFiniteInput: return "non-finite input (NaN or Inf)";
     case Status::SingularMassMatrix: return "singular stance mass matrix";
     case Status::SingularDecoupling: return "singular decoupling matrix L_g L_f h";
-    case Status::LostTransversality: return "lost transversality (alpha = 0, eq 5)";
+    case Status::LostTransversality: return "lost transversality (alpha = 0, eq 5 (eq:transversality))";
     case Status::Infeasible: return "infeasible constraint set (no admissible primer)";
     case Status::Unreachable: return "predicted violation of a constraint the primer cannot move";
     case Status::InvalidArgument: return "invalid argument (wrong vector size or dt <= 0)";

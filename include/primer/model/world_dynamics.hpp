@@ -423,7 +423,7 @@ void worldRnea(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd, cons
 
 /// The three inverse dynamics of the restriction dynamics in one pass (after worldKinematics):
 ///   Dqd  = D(q) qd                                  (inverse dynamics at q̇ = 0, q̈ = qd, no gravity),
-///   bias = D(q) qdd + C(q, qd) qd without gravity   (eq 10's D ν' + C(q, ν) ν for qd = ν, qdd = ν'),
+///   bias = D(q) qdd + C(q, qd) qd without gravity   (eq 11 (eq:beta1)'s D ν' + C(q, ν) ν for qd = ν, qdd = ν'),
 ///   G    = G(q).
 template <class S, class D1, class D2, class D3, class D4, class D5>
 void worldRestrictionTerms(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd,
@@ -437,7 +437,7 @@ void worldRestrictionTerms(const Model& m, Data<S>& d, const Eigen::MatrixBase<D
   else world::restrictionTerms(m, w, w.spatial, qd, qdd, Dqd, bias, G);
 }
 
-/// Input matrix B(q) of eq 8 into d.B (after worldKinematics), as inputMatrix.
+/// Input matrix B(q) of eq 9 (eq:ctrl-matrix) into d.B (after worldKinematics), as inputMatrix.
 template <class S>
 const MatX<S>& worldInputMatrix(const Model& m, Data<S>& d) {
   const WorldWorkspace<S>& w = d.world;

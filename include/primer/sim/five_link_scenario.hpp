@@ -176,19 +176,19 @@ inline Result run(const Config& cfg = {}, bool keep_samples = true) {
     sum.add(t, cv.minCoeff(), cfg.control_dt, walker.saturated() > 0);
     if (walker.grf()(m.nc() - 1) > 0) ++sum.positive_normal;
     sum.max_abs_sigma = std::max(sum.max_abs_sigma, walker.data().primer.sigma.cwiseAbs().maxCoeff());
-    const double s = (gait.vc.phase.dot(x.head(m.nq)) - gait.vc.theta_plus) / gait.vc.dtheta();
+    const double s = (gait.vc.phase.dot(x.head(m.nq)) - gait.vc.theta_plus) / gait.vc.phaseSpan();
     if (s >= 0.2 && s <= 0.8) {
       forwardKinematics(m, dk, x.head(m.nq));
       sum.min_clearance = std::min(sum.min_clearance, pointPosition(dk, gait.relabeling.swing).z());
     }
     if (!keep_samples) return;
-    bezier(gait.vc.alpha, s, r, dr, ddr);
+    bezier(gait.vc.bezier_coeffs, s, r, dr, ddr);
     res.samples.push_back({t, s, x.head(m.nq), x.tail(m.nq), walker.data().primer.sigma, walker.input(),
                            walker.demand(), walker.grf(), cv, r, cfg.friction(t), walker.data().primer.report.recovering});
   }, {}, {}};
   if (cfg.forced_sigma) {  // an imposed deformation (governor off): σ(s) before each control update
     sys.before_control = [&](double, const Eigen::VectorXd& x) {
-      cfg.forced_sigma((gait.vc.phase.dot(x.head(m.nq)) - gait.vc.theta_plus) / gait.vc.dtheta(),
+      cfg.forced_sigma((gait.vc.phase.dot(x.head(m.nq)) - gait.vc.theta_plus) / gait.vc.phaseSpan(),
                        walker.data().primer.sigma);
     };
     sys.before_reset = [&] { cfg.forced_sigma(0.0, walker.data().primer.sigma); };  // the new step's σ(0)

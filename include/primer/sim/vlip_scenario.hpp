@@ -135,8 +135,8 @@ inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true)
   scenario::RecordedWalker<VlipWalker> sys{walker, [&](double t, const Eigen::VectorXd& x) {
     sum.add(t, walker.constraintValues().minCoeff(), cfg.control_dt, walker.saturated() > 0);
     if (!keep_samples) return;
-    const double s = (x(m.qn) - gait.vc.theta_plus) / gait.vc.dtheta();
-    bezier(gait.vc.alpha, s, r, dr, ddr);
+    const double s = (x(m.qn) - gait.vc.theta_plus) / gait.vc.phaseSpan();
+    bezier(gait.vc.bezier_coeffs, s, r, dr, ddr);
     const Eigen::VectorXd& v = walker.constraintArgument();
     res.samples.push_back({t, x.head(m.nq), x.tail(m.nq), walker.data().primer.sigma, walker.input(),
                            walker.demand(), v.tail(m.nc()), walker.constraintValues(), walker.massWorld(x), cfg.friction(t), r(0),

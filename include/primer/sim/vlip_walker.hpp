@@ -32,7 +32,7 @@ class VlipWalker {
     dx.tail(nq) = dyn_.qdd;
   }
   double guard(double, const Eigen::VectorXd& x) const {
-    return 1.0 - (c_.vc.phase.dot(x.head(c_.model->nq)) - c_.vc.theta_plus) / c_.vc.dtheta();
+    return 1.0 - (c_.vc.phase.dot(x.head(c_.model->nq)) - c_.vc.theta_plus) / c_.vc.phaseSpan();
   }
   void reset(double t, Eigen::VectorXd& x) {
     const int nq = c_.model->nq;
