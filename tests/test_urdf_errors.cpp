@@ -2,6 +2,8 @@
 // element; a user's own URDF of another shape (rooted elsewhere, with fixed joints) loads right.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 
@@ -85,6 +87,25 @@ TEST_CASE("malformed XML names the file, the line and the unclosed element") {
   REQUIRE_MODEL_ERROR(loadModelFromString("<robot name='r'><link name='a' x=></robot>", shin(), "inline.urdf"),
                       "inline.urdf", "malformed XML");
   REQUIRE_MODEL_ERROR(loadModelFromString("<notrobot/>", shin(), "inline.urdf"), "inline.urdf", "<robot>");
+}
+
+TEST_CASE("text that is not UTF-8 names the file, the line and the byte") {
+  // A multi-byte sequence cut short at the end of the text made TinyXML read past the buffer
+  // (fuzz_urdf, fuzz/corpus/urdf/utf8_cut_short.urdf); such text is refused before parsing.
+  REQUIRE_MODEL_ERROR(loadModelFromString("<robot name='r'>\n<link name='a' x='\xF2\xF2", shin(), "cut.urdf"),
+                      "cut.urdf", "line 2: byte 0xF2 is not valid UTF-8");
+  REQUIRE_MODEL_ERROR(loadModelFromString("<robot name='\xC0\xAF'/>", shin(), "overlong.urdf"), "overlong.urdf",
+                      "line 1: byte 0xC0");
+  REQUIRE_MODEL_ERROR(loadModelFromString("<robot name='\xED\xA0\x80'/>", shin(), "surrogate.urdf"), "surrogate.urdf",
+                      "byte 0xED");
+  // Valid multi-byte text (comments, names) loads as before.
+  std::ifstream in(data("leg.urdf"));
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const Model plain = loadModelFromString(xml, legOnShank(), "leg.urdf");
+  xml.insert(xml.find("<link"), "<!-- \xC2\xB5 = 0.7, \xE6\x97\xA5\xE6\x9C\xAC, \xF0\x9F\xA6\xBF -->\n");
+  const Model commented = loadModelFromString(xml, legOnShank(), "leg.urdf");
+  CHECK(commented.nq == plain.nq);
+  CHECK(commented.totalMass() == plain.totalMass());
 }
 
 TEST_CASE("unknown stance link names the file and the link") {

@@ -10,6 +10,7 @@
 //    Spatial stance: p_1 = [x, y, z], q_n = the URDF joint named by phase_joint.
 //  - Coordinates are ordered q = [other joints in tree order from the stance link; p_1; q_n] (eq 9 (eq:ctrl-matrix)).
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -46,6 +47,13 @@ inline Transform translation(const Eigen::Vector3d& p) {
 
 /// Parses the XML (naming the element a syntax error left open) and returns its <robot> element.
 inline const TiXmlElement* parseXml(TiXmlDocument& doc, const std::string& xml, const std::string& source) {
+  const std::size_t bad = invalidUtf8(xml);
+  if (bad != std::string::npos) {
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", unsigned(static_cast<unsigned char>(xml[bad])));
+    throw ModelError(source + ": line " + std::to_string(1 + std::count(xml.begin(), xml.begin() + long(bad), '\n')) +
+                     ": byte " + byte + " is not valid UTF-8; save the file as UTF-8");
+  }
   doc.Parse(xml.c_str());
   if (doc.Error()) {
     const std::string context = xmlErrorContext(xml);

@@ -1,6 +1,6 @@
 #pragma once
-// Reading URDF XML: numbers and vectors with urdfdom's syntax, origins, and the element a TinyXML
-// parse error left open. Shared by the raw-XML checks (urdf_checks.hpp) and the loader.
+// Reading URDF XML: its encoding, numbers and vectors with urdfdom's syntax, origins, and the
+// element a TinyXML parse error left open. Shared by the raw-XML checks (urdf_checks.hpp) and the loader.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -16,6 +16,38 @@
 
 namespace primer {
 namespace detail {
+
+/// The offset of the first byte that is not valid UTF-8 (a stray or overlong byte, a surrogate,
+/// a code point above U+10FFFF, or a sequence cut short), or npos. TinyXML reads a multi-byte
+/// character by the length its first byte announces: a sequence cut short at the end of the text
+/// makes it read past the buffer (found by fuzz_urdf), so the loader refuses such text first.
+inline std::size_t invalidUtf8(const std::string& s) {
+  const std::size_t n = s.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t len = 0;
+    unsigned cp = 0;
+    if (c >= 0xC2 && c <= 0xDF) len = 2, cp = c & 0x1Fu;
+    else if (c >= 0xE0 && c <= 0xEF) len = 3, cp = c & 0x0Fu;
+    else if (c >= 0xF0 && c <= 0xF4) len = 4, cp = c & 0x07u;
+    else return i;
+    if (len > n - i) return i;
+    for (std::size_t k = 1; k < len; ++k) {
+      const unsigned char d = static_cast<unsigned char>(s[i + k]);
+      if ((d & 0xC0u) != 0x80u) return i;
+      cp = (cp << 6) | (d & 0x3Fu);
+    }
+    if ((len == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) || (len == 4 && (cp < 0x10000 || cp > 0x10FFFF)))
+      return i;
+    i += len;
+  }
+  return std::string::npos;
+}
 
 /// The number syntax urdfdom accepts (urdf::strToDouble: classic locale, the whole text), finite.
 /// Checking it here means urdfdom never rejects a number primer accepted, so every rejection can
