@@ -28,7 +28,7 @@
 //   r = σ̇_max (the primer's ‖σ̇‖ bound), σ_des = σ_prev moved toward 0 by r dt, m = qp_margin
 //   (default δ; tuned between δ and ζ). When a violation is predicted (some cmin_i < 0), or the
 //   QP has no solution in the ball (a row inside m by more than the step can regain), it takes
-//   the primer's own step 5 on the navigation field (navigationField: recovery at the
+//   the primer's own step 4 on the navigation field (navigationField: recovery at the
 //   full rate σ̇_max ρ/‖ρ‖, else σ̇_max ρ / max(1, ‖ρ‖)); qp_field_fallback = false instead
 //   maximises the worst linearised margin in the ball (max t s.t. cmin_i + g_i Δσ ≥ t ‖g_i‖),
 //   which lets σ wander (σ_L in the VLIP, the knee in the five-link) and does not reach the

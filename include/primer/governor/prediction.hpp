@@ -1,7 +1,7 @@
 #pragma once
 // The primer's exact prediction: the internal state (θ, θ̇) propagated along the restriction
 // dynamics (eq 10 (eq:rest-dyn)) on Γ_σ over the horizon, through a predicted impact, with the constraint
-// values at every point (steps 1 of primerUpdate, docs/primer.md).
+// values at every point (step 1 of primerUpdate, docs/primer.md).
 #include <cmath>
 
 #include "primer/governor/primer_data.hpp"

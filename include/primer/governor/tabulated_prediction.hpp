@@ -1,6 +1,6 @@
 #pragma once
 // The primer's prediction on the zero-dynamics table (PrimerParams::table_nodes > 0) and its
-// tangent-linear sensitivities (docs/theory.md, "Tabulated prediction").
+// tangent-linear sensitivities (docs/theory.md, "Tabulated restriction dynamics").
 #include <algorithm>
 
 #include "primer/governor/prediction.hpp"
