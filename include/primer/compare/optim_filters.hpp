@@ -131,6 +131,7 @@ class OptimFilter {
     d_ = &d;
     dt_ = dt;
     ++ticks_;
+    pd_.constraint_values = d.primer.constraint_values;  // the ground and bounds of this tick
     return kind_ == Kind::Slsqp ? slsqp() : kind_ == Kind::Qp ? qp() : kind_ == Kind::Nmpc ? nmpc() : nmpcSoft();
   }
 
