@@ -191,7 +191,8 @@ struct ClosedLoop {
   explicit ClosedLoop(const Setup& setup)
       : s(setup), d(setup.c()), dyn(setup.m()), dg(setup.m()), truth(setup.c().governor.constraints.defaults()),
         u(Eigen::VectorXd::Zero(setup.m().nu())), F(Eigen::VectorXd::Zero(setup.m().nc())),
-        v(setup.c().governor.constraints.layout().size()), values(setup.c().governor.constraints.size()), qa(setup.m().nq), dqa(setup.m().nq), qb(setup.m().nq),
+        v(setup.c().governor.constraints.layout().size()), values(setup.c().governor.constraints.size()),
+        qa(setup.m().nq), dqa(setup.m().nq), qb(setup.m().nq),
         dqb(setup.m().nq), r(setup.c().vc.size()), dr(setup.c().vc.size()), ddr(setup.c().vc.size()) {}
 
   /// Initial state on the target orbit at the start of a step.

@@ -305,7 +305,8 @@ TEST_CASE("Faults: dependent outputs or inputs give SingularDecoupling and keep 
 
 TEST_CASE("Faults: L_gL_fh loses rank exactly where α vanishes (scaled phase, Section 3)", "[faults][singular]") {
   // With one degree of underactuation and full-rank control columns, L_gL_fh x = 0 needs
-  // D_pp ν ∈ range(B_c), i.e. α = B* D ν = 0: the decoupling matrix is singular where eq 5 (eq:transversality) fails.
+  // D_pp ν ∈ range(B_c), i.e. α = B* D ν = 0: the decoupling matrix is singular where eq 5 (eq:transversality)
+  // fails.
   ThreeLink t;
   const Model& m = t.m;
   const ControllerGains& g = t.gait.gains;

@@ -1,4 +1,5 @@
-// Tests of the primer layer: deformation (eqs 6–8, 12 (eq:output-dyn, eq:deformed-manifold, eq:ss_sol, eq:ss-rep-set) and Section 3's control law), constraint stack, governor update law,
+// Tests of the primer layer: deformation (eqs 6–8, 12 (eq:output-dyn, eq:deformed-manifold, eq:ss_sol,
+// eq:ss-rep-set) and Section 3's control law), constraint stack, governor update law,
 // thruster window, and the paper's VLIP scenario under RK4.
 #include <catch2/catch.hpp>
 

@@ -1,5 +1,6 @@
 // Walking of the two planar bipeds with their shipped gaits (models/*_gait.txt): impact map
-// invariants, transversality (eq 5 (eq:transversality)) and the Section 3 deformation claims, the restricted and
+// invariants, transversality (eq 5 (eq:transversality)) and the Section 3 deformation claims, the restricted
+// and
 // full-state Poincaré maps, and closed-loop walking from perturbed states.
 #include <catch2/catch.hpp>
 

@@ -4,7 +4,8 @@
 // low-friction patch near the end of a step), a thruster can supply the difference.
 //
 // At the measured state the stance dynamics are affine in the inputs (F = F0 + Λ u) and the
-// IO-linearising law (Section 3's control law, inline in Section 3) compensates a free input T through the control inputs,
+// IO-linearising law (Section 3's control law, unnumbered) compensates a free input T through the
+// control inputs,
 //   ∂u_c/∂T = −(L_gL_fh)⁻¹ (∂h/∂q) ∂q̈/∂T,
 // so every constraint of the stack is affine in T to first order: c_i(T) = c_i + g_i (T − T₀).
 // The relief keeps each constraint T influences at or above its margin (friction: a fraction of
@@ -48,7 +49,8 @@ struct ReliefData {
 /// No allocation.
 template <class D1, class D2>
 ReliefState contactRelief(const Model& m, const ControllerGains& g, const ConstraintStack& cs,
-                          const ConstraintValues& values, const ContactRelief& relief, HzdData& ctrl, ReliefData& rd, Eigen::VectorXd& u_free,
+                          const ConstraintValues& values, const ContactRelief& relief, HzdData& ctrl, ReliefData& rd,
+                          Eigen::VectorXd& u_free,
                           const Eigen::MatrixBase<D1>& q, const Eigen::MatrixBase<D2>& dq) {
   if (relief.thrusters.empty()) return ReliefState::Off;
   const ConstraintLayout& L = cs.layout();

@@ -1,12 +1,15 @@
 #pragma once
-// The primer's deformation of the zero-dynamics manifold (Section 3, eqs 6–8, 12 (eq:output-dyn, eq:deformed-manifold, eq:ss_sol, eq:ss-rep-set) and Section 3's control law).
+// The primer's deformation of the zero-dynamics manifold (Section 3, eqs 6–8, 12 (eq:output-dyn,
+// eq:deformed-manifold, eq:ss_sol, eq:ss-rep-set) and Section 3's control law).
 //
 // The primer ω enters the output dynamics like a disturbance (eq 6 (eq:output-dyn)): the PD part of the
-// IO-linearising law (Section 3's control law) acts on ẏ + ω, so the closed-loop outputs obey
+// IO-linearising law (Section 3's control law, unnumbered) acts on ẏ + ω, so the closed-loop outputs obey
 //     ÿ = −K_p y − K_d (ẏ + ω).
 // For constant ω the unique equilibrium is y_ω = −K_p⁻¹ K_d ω with ẏ_ω = 0: the manifold is shifted,
-//     Γ_ω = {q_out = r(s) + σ, q̇_out = r' ṡ},  σ = −K_p⁻¹ K_d ω                           (eq 7 (eq:deformed-manifold))
-// This is the self-consistent reading of eqs 7, 8 (eq:deformed-manifold, eq:ss_sol) (docs/theory.md): the true output velocity
+//     Γ_ω = {q_out = r(s) + σ, q̇_out = r' ṡ},  σ = −K_p⁻¹ K_d ω                           (eq 7
+//     (eq:deformed-manifold))
+// This is the self-consistent reading of eqs 7, 8 (eq:deformed-manifold, eq:ss_sol) (docs/theory.md): the true
+// output velocity
 // settles at zero (otherwise y could not be constant); the paper's second row "ẏ_ω = −ω" holds
 // for the primed velocity z₂ = −(ẏ + ω). The locus of steady states is the
 // (n−1)-dimensional subspace {(σ, 0)} of (y, ẏ) space; in the paper's primed coordinates
@@ -17,7 +20,8 @@
 
 namespace primer {
 
-/// Maps between the primer ω of eq 6 (eq:output-dyn) and the manifold offset σ of eq 7 (eq:deformed-manifold) for given PD gains.
+/// Maps between the primer ω of eq 6 (eq:output-dyn) and the manifold offset σ of eq 7 (eq:deformed-manifold)
+/// for given PD gains.
 struct Deformation {
   Eigen::MatrixXd Kp, Kd;
   Eigen::MatrixXd sigma_of_omega;  ///< −K_p⁻¹ K_d   (eqs 7, 8 (eq:deformed-manifold, eq:ss_sol))
@@ -30,7 +34,8 @@ struct Deformation {
   /// Steady state (y_ω, ẏ_ω) of eq 8 (eq:ss_sol) under constant ω: (−K_p⁻¹K_d ω, 0).
   Eigen::VectorXd steadyOutput(const Eigen::VectorXd& omega) const { return sigma_of_omega * omega; }
 
-  /// Residual of eq 12 (eq:ss-rep-set) for the primed coordinates z = (y, −(ẏ + ω)); zero on the steady-state locus.
+  /// Residual of eq 12 (eq:ss-rep-set) for the primed coordinates z = (y, −(ẏ + ω)); zero on the steady-state
+  /// locus.
   Eigen::VectorXd locusResidual(const Eigen::VectorXd& y, const Eigen::VectorXd& dy,
                                 const Eigen::VectorXd& omega) const {
     return y - sigma_of_omega * (dy + omega);  // y − K_p⁻¹K_d z₂ with z₂ = −(ẏ + ω)

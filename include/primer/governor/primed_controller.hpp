@@ -1,5 +1,6 @@
 #pragma once
-// The full control tick: thruster window, IO-linearising law (Section 3's control law) with the primer ω (eq 6 (eq:output-dyn)), the
+// The full control tick: thruster window, IO-linearising law (Section 3's control law, unnumbered) with the
+// primer ω (eq 6 (eq:output-dyn)), the
 // input saturated at the model's limits, and the primer update (governor). One immutable
 // PrimedController, one PrimedControllerData per thread.
 #include <algorithm>
@@ -132,7 +133,8 @@ Status controlTick(const PrimedController& c, PrimedControllerData& d, const Eig
     d.omega.noalias() = c.governor.deformation.omega_of_sigma * d.primer.sigma;  // eq 7 (eq:deformed-manifold) inverted
     st = ioLinearizingControl(m, c.vc, c.gains, d.ctrl, q, dq, d.omega, d.u_free);
     if (st != Status::Ok) return fault(st, th);
-    d.relief = contactRelief(m, c.gains, c.governor.constraints, d.primer.constraint_values, c.relief, d.ctrl, d.relief_data, d.u_free, q, dq);
+    d.relief = contactRelief(m, c.gains, c.governor.constraints, d.primer.constraint_values, c.relief, d.ctrl,
+                             d.relief_data, d.u_free, q, dq);
     if (c.primer_enabled) {
       st = c.governor_override ? c.governor_override(c, d, q, dq, dt)
                                : primerUpdate(m, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);

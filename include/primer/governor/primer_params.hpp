@@ -1,6 +1,7 @@
 #pragma once
 // The primer's immutable description: its parameters (PrimerParams), and PrimerGovernor, which
-// holds them with the constraint stack and the σ–ω map (eqs 7, 8, 12 (eq:deformed-manifold, eq:ss_sol, eq:ss-rep-set)) and checks the gains.
+// holds them with the constraint stack and the σ–ω map (eqs 7, 8, 12 (eq:deformed-manifold, eq:ss_sol,
+// eq:ss-rep-set)) and checks the gains.
 #include <algorithm>
 #include <limits>
 

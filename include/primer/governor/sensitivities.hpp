@@ -50,9 +50,10 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
   const int nC = gov.constraints.size();
   const int first = all_columns ? 0 : pd.next_output;
   pd.step_rows = P.horizon_points;
-  const int K = tabulated
-                    ? detail::predictTabulated(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0, first, columns)
-                    : predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0, -1, &pd.v0);
+  const int K =
+      tabulated ? detail::predictTabulated(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0, first,
+                                           columns)
+                : predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0, -1, &pd.v0);
   if (K < 0) return K;
   if (tabulated) pd.v0 = pd.path_v.col(0);
   pd.c0 = pd.C0.row(0).transpose();

@@ -13,7 +13,8 @@ constexpr int kTableMiss = -2;
 
 namespace detail {
 /// predictConstraints on the zero-dynamics table (PrimerParams::table_nodes > 0): the same points
-/// and rules, the coefficients of eqs 10, 11 (eq:rest-dyn, eq:beta1) and of the inputs and GRF interpolated instead of
+/// and rules, the coefficients of eqs 10, 11 (eq:rest-dyn, eq:beta1) and of the inputs and GRF interpolated
+/// instead of
 /// evaluated (zero_dynamics_table.hpp). Along the way it propagates the path's tangents for the
 /// `columns` outputs from `first` on (cyclic), a_j = ∂θ/∂σ_j and b_j = ∂θ̇/∂σ_j, zero at the
 /// measured state, by differentiating its own recursion (eq 10 (eq:rest-dyn) differentiated; docs/theory.md):

@@ -1,5 +1,6 @@
 #pragma once
-// Virtual constraints (eq 3 (eq:vc)) and the input-output linearising controller (eq 6 (eq:output-dyn) and Section 3's control law).
+// Virtual constraints (eq 3 (eq:vc)) and the input-output linearising controller (eq 6 (eq:output-dyn) and
+// Section 3's control law).
 //
 //   y = h(q) = H q − r(s),   s = (θ − θ⁺) / (θ⁻ − θ⁺),   θ = cᵀ q   (eq 3 (eq:vc))
 // H selects the output coordinates, r is a Bezier polynomial (bezier.hpp) in the normalised phase
@@ -83,7 +84,8 @@ struct HzdData {
   Eigen::MatrixXd Bc;                   ///< control-input columns on the pinned rows
   Eigen::MatrixXd BtB;                  ///< BcᵀBc, then its Cholesky factor (restrictionDynamics)
   Eigen::LLT<Eigen::MatrixXd> BtB_llt;  ///< unused since BtB is factorised in place (kept for users)
-  Eigen::VectorXd bstar;                ///< B* of eqs 5, 10, 11 (eq:transversality, eq:rest-dyn, eq:beta1) over the pinned rows
+  Eigen::VectorXd bstar;                ///< B* of eqs 5, 10, 11 (eq:transversality, eq:rest-dyn,
+                                        ///< eq:beta1) over the pinned rows
   Eigen::VectorXd rhs_p, w_o;
   Eigen::VectorXd Dnu, bias;            ///< D ν and D ν' + C(q, ν) ν (nq)
   RcondWorkspace rcond;  ///< scratch of rcondEstimate (n_out)
@@ -165,7 +167,8 @@ void beginTransition(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
   ws.transition_end = ws.s + length;
 }
 
-/// The IO-linearising controller of Section 3 (Section 3's control law) with the primer ω entering as in eq 6 (eq:output-dyn):
+/// The IO-linearising controller (Section 3's control law) with the primer ω entering as in eq 6
+/// (eq:output-dyn):
 ///   u_c = (L_g L_f h)^{-1} (−L_f² h − K_p y − K_d (ẏ + ω)).
 /// (The paper prints −L_gL_fh(...); the inverse is meant.) Inputs of u not in control_inputs
 /// (thrusters in their window) are taken from u_free and treated as known. Result in ws.u.

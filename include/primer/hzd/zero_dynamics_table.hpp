@@ -1,5 +1,6 @@
 #pragma once
-// Tabulated restriction dynamics: what the primer's prediction needs from eqs 5, 10, 11 (eq:transversality, eq:rest-dyn, eq:beta1) on nodes
+// Tabulated restriction dynamics: what the primer's prediction needs from eqs 5, 10, 11 (eq:transversality,
+// eq:rest-dyn, eq:beta1) on nodes
 // along the phase s, each node linearised in the offset σ.
 //
 // At a point (θ, θ̇) of Γ_σ, with u_f the free inputs (those not in control_inputs), everything is
@@ -229,7 +230,8 @@ class ZeroDynamicsTable {
     const Data<double>& d = ws_.model;
     const auto& pinned = d.pinned;
     const int np = int(pinned.size()), rows = n_ + nc_;
-    // The affine pieces of the left side of eq 1 (eq:full-model): column c of z multiplies x_c (pinned rows) and
+    // The affine pieces of the left side of eq 1 (eq:full-model): column c of z multiplies x_c (pinned rows)
+    // and
     // its p_1 rows; θ̈ → D ν, θ̇² → D ν' + C ν, 1 → G, u_f → −B_f.
     const auto column = [&](int c, int r) {
       return c == 0 ? ws_.Dnu(r) : c == 1 ? ws_.bias(r) : c == 2 ? d.G(r) : -d.B(r, free_[std::size_t(c - 3)]);

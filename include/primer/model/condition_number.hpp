@@ -20,7 +20,8 @@ struct RcondWorkspace {
 /// to the summation order of ‖A‖₁), with the vectors preallocated in ws: Eigen's allocates.
 /// For 2 x 2 it is exact, |det A| / (‖A‖₁ ‖A‖_∞) (A⁻¹ = adj(A) / det A and ‖adj A‖₁ = ‖A‖_∞),
 /// at most the estimate (which bounds ‖A⁻¹‖₁ from below) and cheaper than its solves.
-inline double rcondEstimate(const Eigen::MatrixXd& A, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, RcondWorkspace& ws) {
+inline double rcondEstimate(const Eigen::MatrixXd& A, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+                            RcondWorkspace& ws) {
   const Eigen::Index n = A.rows();
   if (n == 0) return std::numeric_limits<double>::infinity();
   double matrix_norm = 0;  // ‖A‖₁, as PartialPivLU computes it

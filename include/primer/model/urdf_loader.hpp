@@ -8,7 +8,8 @@
 //    with an <origin xyz rpy> in the link frame and an <axis xyz> giving the thrust direction.
 //  - Planar stance: p_1 = [x, z], q_n = pitch of the stance link about world y ("stance_pitch").
 //    Spatial stance: p_1 = [x, y, z], q_n = the URDF joint named by phase_joint.
-//  - Coordinates are ordered q = [other joints in tree order from the stance link; p_1; q_n] (eq 9 (eq:ctrl-matrix)).
+//  - Coordinates are ordered q = [other joints in tree order from the stance link; p_1; q_n] (eq 9
+//  (eq:ctrl-matrix)).
 #include <algorithm>
 #include <cstdio>
 #include <fstream>

@@ -5,8 +5,8 @@
 //   flow       stance dynamics q̈ = qdd0 + qdd_u u with the input u held over each control
 //              period (zero-order hold: digital control at the integration step);
 //   guard      swing-foot height, armed past mid-step while the foot moves down
-//              (swingFootGuard, hzd/closed_loop.hpp);
-//   reset      rigid impact and relabelling (impactReset, hzd/closed_loop.hpp), then a
+//              (swingFootGuard, hzd/biped_step.hpp);
+//   reset      rigid impact and relabelling (impactReset, hzd/biped_step.hpp), then a
 //              post-impact transition (beginTransition) so that the output error a deformed gait
 //              leaves at the impact does not produce torque and force spikes;
 //   afterStep  one control tick (controlTick, governor/primed_controller.hpp): thruster window,
@@ -43,7 +43,8 @@ class BipedWalker {
   BipedWalker(const PrimedController& c, const Relabeling& rl, World world = {})
       : c_(c), rl_(rl), d_(c), dyn_(*c.model), dg_(*c.model), di_(*c.model), truth_(c.governor.constraints.defaults()),
         world_(std::move(world)), u_(Eigen::VectorXd::Zero(c.model->nu())),
-        F_(Eigen::VectorXd::Zero(c.model->nc())), v_(c.governor.constraints.layout().size()), values_(c.governor.constraints.size()) {
+        F_(Eigen::VectorXd::Zero(c.model->nc())), v_(c.governor.constraints.layout().size()),
+        values_(c.governor.constraints.size()) {
     c.vc.validate(*c.model);
     if (c.model->stance != StanceKind::Planar) throw ModelError("BipedWalker: planar models only");
   }
