@@ -5,7 +5,8 @@
 // deviation of the outputs from the undeformed target r(s), and the governor's time per tick
 // (each call timed; the primer is run through the same timed wrapper around primerUpdate, the
 // default path's computation). The runs are the examples' own: primer::vlip_scenario::run
-// (include/primer/sim/vlip_scenario.hpp) and primer::five_link_scenario::run (include/primer/sim/five_link_scenario.hpp).
+// (include/primer/sim/vlip_scenario.hpp) and primer::five_link_scenario::run
+// (include/primer/sim/five_link_scenario.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -10,7 +10,8 @@
 //                                   cost depends on how θ and σ move between ticks (counters:
 //                                   node evaluations per tick, fraction of ticks the table served);
 //   BM_TickTabulatedRoundRobin_<model>  the table and one sensitivity column per tick;
-//   BM_RestrictionDynamics_<model>  one evaluation of eqs 10, 11 (eq:rest-dyn, eq:beta1) with the manifold's inputs and GRF
+//   BM_RestrictionDynamics_<model>  one evaluation of eqs 10, 11 (eq:rest-dyn, eq:beta1) with the
+//                                   manifold's inputs and GRF
 //                                   (the primer's inner loop: (1 + n_out) × horizon_points a tick);
 //   BM_IOControl_<model>            the IO-linearising law alone (stance dynamics included);
 //   BM_SimStep_<model>              one closed-loop RK4 step: 4 stance-dynamics flows, the guard
