@@ -26,8 +26,15 @@ if(PRIMER_NLOPT_LIBRARY AND PRIMER_NLOPT_INCLUDE)
   add_executable(design_gait ${PROJECT_SOURCE_DIR}/tools/design_gait.cpp)
   target_include_directories(design_gait PRIVATE ${PRIMER_NLOPT_INCLUDE})
   target_link_libraries(design_gait PRIVATE primer::primer primer_warnings ${PRIMER_NLOPT_LIBRARY})
+  # primer_campaign: the robustness campaign (tools/campaign.cpp, docs/robustness.md); its NMPC
+  # comparators need NLopt.
+  find_package(Threads REQUIRED)
+  add_executable(primer_campaign ${PROJECT_SOURCE_DIR}/tools/campaign.cpp)
+  target_include_directories(primer_campaign PRIVATE ${PRIMER_NLOPT_INCLUDE})
+  target_link_libraries(primer_campaign PRIVATE primer::primer primer_warnings ${PRIMER_NLOPT_LIBRARY} Threads::Threads)
+  install(TARGETS primer_campaign)
 else()
-  message(STATUS "NLopt not found: design_gait is not built")
+  message(STATUS "NLopt not found: design_gait and primer_campaign are not built")
 endif()
 
 # five_link_primer [OUT_DIR]: the primer on the five-link biped (five_link_scenario.hpp), unprimed

@@ -93,3 +93,9 @@ target_compile_definitions(test_loader_robustness PRIVATE PRIMER_FUZZ_CORPUS="${
 # The primer under real limits: input bounds and saturation, the circular friction cone, the control
 # tick's contract, contact checks, and the governor's parts (output transient, taper, rate, repulsion).
 primer_add_test(test_limits test_limits.cpp)
+
+# The plant's departures from the controller (inertial error, sensor, push) and the campaign's
+# families and parameter rule; the quick campaign itself is the ctest campaign_quick
+# (examples/CMakeLists.txt).
+primer_add_test(test_plant test_plant.cpp)
+primer_add_test(test_campaign test_campaign.cpp)

@@ -59,6 +59,16 @@ struct OrbitTable {
     dtheta = dir * std::sqrt(2.0 * std::max(e, 0.0));
     slope = (xi[k + 1] - xi[k]) / step / std::max(std::abs(dtheta), 1e-6) * dir;
   }
+  /// Time along the orbit at each grid point, t = ∫ dθ / θ̇* (trapezoidal); back() is the step time.
+  std::vector<double> times() const {
+    if (xi.size() < 2) throw InputError("OrbitTable: empty table (build it with OrbitTable::build)");
+    std::vector<double> t(xi.size(), 0.0);
+    for (std::size_t k = 1; k < xi.size(); ++k)
+      t[k] = t[k - 1] + 0.5 * std::abs(step) * (1 / std::sqrt(2 * xi[k - 1]) + 1 / std::sqrt(2 * xi[k]));
+    return t;
+  }
+  /// The step time of the undeformed orbit, s.
+  double stepTime() const { return times().back(); }
   /// count phases s ∈ [0, 1] equally spaced in τ = (s + t(s)/T)/2, the mean of the phase and of
   /// the time along the orbit (t = ∫ dθ / θ̇*, trapezoidal on the table's grid; T the step time),
   /// continued with the end spacings `extension` past either end: node phases of a
@@ -68,9 +78,7 @@ struct OrbitTable {
     if (xi.size() < 2) throw InputError("OrbitTable: empty table (build it with OrbitTable::build)");
     count = std::max(count, 4);
     const std::size_t N = xi.size();
-    std::vector<double> t(N, 0.0);
-    for (std::size_t k = 1; k < N; ++k)
-      t[k] = t[k - 1] + 0.5 * std::abs(step) * (1 / std::sqrt(2 * xi[k - 1]) + 1 / std::sqrt(2 * xi[k]));
+    std::vector<double> t = times();
     const double T = t.back();
     for (std::size_t k = 0; k < N; ++k) t[k] = 0.5 * (double(k) / double(N - 1) + t[k] / T);  // τ
     std::vector<double> s;

@@ -18,15 +18,21 @@
 //              (slip) stops the walk, a fall.
 // A World callback says what the ground asks at time t (e.g. its friction coefficient under the
 // stance foot, BipedWalker::friction); it is applied to the governor's constraints and to the
-// true ones alike, as in VlipWalker.
+// true ones alike, as in VlipWalker, unless a separate one says what the governor is told
+// (setToldWorld: μ from an estimate, or the nominal value).
+// The plant (sim/plant.hpp) may differ from the controller: its own model (inertial error) for the
+// flow, the impact and the true GRF, and a Sensor (noise, delay) between its state and the
+// controller's; the post-impact transition starts from the true post-impact state.
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "primer/governor/primed_controller.hpp"
 #include "primer/hzd/closed_loop.hpp"
 #include "primer/sim/contact.hpp"
+#include "primer/sim/plant.hpp"
 
 namespace primer {
 
@@ -40,13 +46,17 @@ class BipedWalker {
     return [mu = std::move(mu)](double t, ConstraintValues& v) { v.friction = mu(t); };
   }
 
-  BipedWalker(const PrimedController& c, const Relabeling& rl, World world = {})
-      : c_(c), rl_(rl), d_(c), dyn_(*c.model), dg_(*c.model), di_(*c.model), truth_(c.governor.constraints.defaults()),
-        world_(std::move(world)), u_(Eigen::VectorXd::Zero(c.model->nu())),
-        F_(Eigen::VectorXd::Zero(c.model->nc())), v_(c.governor.constraints.layout().size()),
-        values_(c.governor.constraints.size()) {
+  /// plant: the model the flow, the impact and the true GRF use (nullptr: the controller's; it
+  /// must have the controller's coordinates and inputs, and outlive the walker).
+  BipedWalker(const PrimedController& c, const Relabeling& rl, World world = {}, const Model* plant = nullptr)
+      : c_(c), plant_(plant ? plant : c.model), rl_(rl), d_(c), dyn_(*plant_), dg_(*plant_), di_(*plant_),
+        truth_(c.governor.constraints.defaults()), world_(std::move(world)),
+        u_(Eigen::VectorXd::Zero(c.model->nu())), F_(Eigen::VectorXd::Zero(c.model->nc())),
+        v_(c.governor.constraints.layout().size()), values_(c.governor.constraints.size()) {
     c.vc.validate(*c.model);
     if (c.model->stance != StanceKind::Planar) throw ModelError("BipedWalker: planar models only");
+    if (plant_->nq != c.model->nq || plant_->nu() != c.model->nu() || plant_->stance != c.model->stance)
+      throw ModelError("BipedWalker: the plant's coordinates and inputs differ from the controller's model");
   }
 
   double ground_height = 0;  ///< z of the flat ground
@@ -55,9 +65,9 @@ class BipedWalker {
   int stateSize() const { return 2 * c_.model->nq; }
 
   void flow(double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
-    const int nq = c_.model->nq;
+    const int nq = plant_->nq;
     dx.resize(2 * nq);
-    const Status st = stanceAcceleration(*c_.model, dyn_, x.head(nq), x.tail(nq), u_);
+    const Status st = stanceAcceleration(*plant_, dyn_, x.head(nq), x.tail(nq), u_);
     if (st != Status::Ok) {
       fail(st, "stance dynamics failed in flow");
       dx.setZero();
@@ -68,14 +78,14 @@ class BipedWalker {
   }
 
   double guard(double, const Eigen::VectorXd& x) {
-    return swingFootGuard(*c_.model, c_.vc, rl_, dg_, x, arm_phase, ground_height);
+    return swingFootGuard(*plant_, c_.vc, rl_, dg_, x, arm_phase, ground_height);
   }
 
   void reset(double t, Eigen::VectorXd& x) {
     StepRecord r;
     r.index = int(steps_.size());
     r.t_start = t_step_start_;
-    const Status st = impactReset(*c_.model, c_.vc, rl_, di_, t, x, r);
+    const Status st = impactReset(*plant_, c_.vc, rl_, di_, t, x, r);
     steps_.push_back(r);
     if (st != Status::Ok) {
       fail(st, "impact map failed");
@@ -83,6 +93,7 @@ class BipedWalker {
     }
     t_step_start_ = t;
     const int nq = c_.model->nq;
+    if (sensor_) sensor_->restart();
     if (transition_ > 0) beginTransition(c_.vc, d_.ctrl, x.head(nq), x.tail(nq), d_.primer.sigma, transition_);
     control(t, x);
   }
@@ -97,11 +108,11 @@ class BipedWalker {
     const Model& m = *c_.model;
     const int nq = m.nq;
     t_control_ = t;
-    if (world_) {
-      world_(t, d_.primer.constraint_values);
-      world_(t, truth_);
-    }
-    const Status st = controlTick(c_, d_, x.head(nq), x.tail(nq), dt_);
+    if (world_) world_(t, truth_);
+    if (told_) told_(t, d_.primer.constraint_values);
+    else if (world_) world_(t, d_.primer.constraint_values);
+    const Eigen::VectorXd& xm = sensor_ ? sensor_->measure(x) : x;
+    const Status st = controlTick(c_, d_, xm.head(nq), xm.tail(nq), dt_);
     if (isFault(st)) {
       fail(st, "control tick failed");
       return;
@@ -109,9 +120,13 @@ class BipedWalker {
     infeasible_ticks_ += st == Status::Infeasible;
     u_ = d_.u;
     saturated_ = saturate(m, u_) + d_.saturated;  // the plant's own clamp (a no-op after controlTick's)
-    const Data<double>& dd = d_.ctrl.model;  // stance dynamics at x, from the controller
-    F_ = dd.F0;
-    F_.noalias() += dd.Lambda * u_;
+    // The true GRF: the plant's stance dynamics at the true state under the applied input.
+    const Status sp = stanceAcceleration(*plant_, dyn_, x.head(nq), x.tail(nq), u_);
+    if (sp != Status::Ok) {
+      fail(sp, "the plant's stance dynamics failed");
+      return;
+    }
+    F_ = dyn_.F;
     v_ << x.head(nq), x.tail(nq), d_.ctrl.u, F_;
     c_.governor.constraints.evaluate(v_, truth_, values_, nullptr);
     stats_.add(m, u_, F_, d_.ctrl.y);
@@ -125,6 +140,13 @@ class BipedWalker {
   void setControlPeriod(double dt) { dt_ = dt; }
   /// Length of the post-impact transition in phase s (0 disables it).
   void setTransition(double length) { transition_ = length; }
+  /// What the governor is told at time t, in place of the World's truth (e.g. an estimate of μ).
+  void setToldWorld(World told) { told_ = std::move(told); }
+  /// The controller measures the state through this sensor (after setControlPeriod).
+  void setSensor(const SensorSpec& s) {
+    if (s.exact()) sensor_.reset();
+    else sensor_.emplace(c_.model->nq, s, dt_);
+  }
   /// Whether lift-off and slip stop the walk (on by default; off: the foot stays pinned whatever
   /// the GRF, as in a simulator that cannot fall).
   void setContactChecks(bool on) { contact_checks_ = on; }
@@ -162,11 +184,13 @@ class BipedWalker {
   }
 
   const PrimedController& c_;
+  const Model* plant_;
   Relabeling rl_;
   PrimedControllerData d_;
   Data<double> dyn_, dg_, di_;
   ConstraintValues truth_;
-  World world_;
+  World world_, told_;
+  std::optional<Sensor> sensor_;
   Eigen::VectorXd u_, F_, v_, values_;
   std::vector<StepRecord> steps_;
   WalkStats stats_;

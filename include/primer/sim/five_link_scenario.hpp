@@ -29,6 +29,7 @@
 #include "primer/hzd/gait.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/sim/biped_walker.hpp"
+#include "primer/sim/plant.hpp"
 #include "primer/integrate/hybrid_simulator.hpp"
 #include "primer/sim/scenario_stats.hpp"
 
@@ -55,6 +56,11 @@ struct Config {
   double kick_time = -1;
   std::string kick_coordinate = "right_knee";  ///< the swing knee (coordinates are relabelled at impact)
   double kick_velocity = 0;                    ///< rad/s
+  /// How the plant differs from the controller (inertial error, sensor, a push; sim/plant.hpp).
+  primer::PlantConfig plant;
+  /// Optional: the μ the governor is told at time t (an estimate, the nominal value); empty: the
+  /// true μ at once (`friction(t)`).
+  std::function<double(double)> mu_told;
   primer::PrimerParams params = defaultParams();
   /// Optional: a fixed deformation σ(s) imposed every step instead of the governor's (used by
   /// the hybrid-invariance test; the governor is then off).
@@ -157,8 +163,12 @@ inline Result run(const Config& cfg = {}, bool keep_samples = true) {
   const Gait gait = loadGait(modelPath("five_link_gait.txt"), m);
   const int n = gait.vc.size();
   PrimedController c = makeController(m, gait, cfg);
-  BipedWalker walker(c, gait.relabeling, BipedWalker::friction([&](double t) { return cfg.friction(t); }));
+  Model plant = m;
+  perturbInertia(plant, cfg.plant.inertia_error, cfg.plant.inertia_seed);
+  BipedWalker walker(c, gait.relabeling, BipedWalker::friction([&](double t) { return cfg.friction(t); }), &plant);
+  if (cfg.mu_told) walker.setToldWorld(BipedWalker::friction(cfg.mu_told));
   walker.setControlPeriod(cfg.control_dt);
+  walker.setSensor(cfg.plant.sensor);
   walker.setTransition(cfg.transition);
 
   Eigen::VectorXd x0 = stateOnManifold(m, gait.vc, gait.vc.theta_plus, cfg.dtheta0_scale * gait.dtheta_plus);
@@ -193,17 +203,13 @@ inline Result run(const Config& cfg = {}, bool keep_samples = true) {
     };
     sys.before_reset = [&] { cfg.forced_sigma(0.0, walker.data().primer.sigma); };  // the new step's σ(0)
   }
-  SimResult sr;
-  if (cfg.kick_time >= 0 && cfg.kick_time < cfg.t_end) {
-    sr = simulate(sys, x0, 0.0, cfg.kick_time, cfg.control_dt);
-    if (sr.status == Status::Ok) {
-      x0 = sr.x;
-      x0(m.nq + m.coordinate(cfg.kick_coordinate)) += cfg.kick_velocity;
-      sr = simulate(sys, x0, sr.t, cfg.t_end, cfg.control_dt);
-    }
-  } else {
-    sr = simulate(sys, x0, 0.0, cfg.t_end, cfg.control_dt);
-  }
+  std::vector<scenario::StateEvent> events;
+  if (cfg.kick_time >= 0)
+    events.push_back({cfg.kick_time, [&](Eigen::VectorXd& x) { x(m.nq + m.coordinate(cfg.kick_coordinate)) += cfg.kick_velocity; }});
+  Data<double> dp(plant);
+  if (cfg.plant.push.time >= 0)
+    events.push_back({cfg.plant.push.time, [&](Eigen::VectorXd& x) { applyPush(plant, dp, cfg.plant.push, x); }});
+  const SimResult sr = scenario::simulateWithEvents(sys, x0, cfg.t_end, cfg.control_dt, std::move(events));
   sum.finish(sr.status, walker.fallTime());
   sum.status = sr.status;
   sum.message = sr.message;

@@ -1,7 +1,7 @@
 #pragma once
 // What the primer scenarios (vlip_scenario.hpp, five_link_scenario.hpp) share: the violation
-// bookkeeping of their summaries and the hybrid system that runs a walker and records every
-// control period.
+// bookkeeping of their summaries, the hybrid system that runs a walker and records every
+// control period, and a run with instantaneous events (a kick, a push) on the state.
 #include <algorithm>
 #include <cstdio>
 #include <functional>
@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "primer/integrate/hybrid_simulator.hpp"
 #include "primer/model/status.hpp"
 
 namespace primer::scenario {
@@ -105,5 +106,29 @@ struct RecordedWalker {
   primer::Status status() const { return w.status(); }
   std::string message() const { return w.message(); }
 };
+
+/// An instantaneous change of the state at time t (a kick, a push).
+struct StateEvent {
+  double t;
+  std::function<void(Eigen::VectorXd&)> apply;
+};
+
+/// simulate() from (x0, 0) to t_end, stopping at each event in [0, t_end) in time order to apply
+/// it. The result is the last segment's (its status the first non-Ok one).
+template <class Sys>
+primer::SimResult simulateWithEvents(Sys& sys, Eigen::VectorXd x0, double t_end, double dt,
+                                     std::vector<StateEvent> events) {
+  std::sort(events.begin(), events.end(), [](const StateEvent& a, const StateEvent& b) { return a.t < b.t; });
+  double t = 0;
+  for (const StateEvent& e : events) {
+    if (!(e.t >= t && e.t < t_end)) continue;
+    primer::SimResult sr = primer::simulate(sys, x0, t, e.t, dt);
+    if (sr.status != primer::Status::Ok) return sr;
+    x0 = sr.x;
+    t = sr.t;
+    e.apply(x0);
+  }
+  return primer::simulate(sys, x0, t, t_end, dt);
+}
 
 }  // namespace primer::scenario

@@ -15,6 +15,7 @@
 #include "primer/hzd/vlip_gait.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/integrate/hybrid_simulator.hpp"
+#include "primer/sim/plant.hpp"
 #include "primer/sim/vlip_walker.hpp"
 #include "primer/sim/scenario_stats.hpp"
 
@@ -51,6 +52,11 @@ struct Config {
   /// Optional change of the pendulum-angle bound over time (degrees), e.g. a stricter requirement
   /// for a while; empty: constant min_pendulum_deg.
   std::function<double(double)> pendulum_bound_deg;
+  /// How the plant differs from the controller (inertial error, sensor, a push; sim/plant.hpp).
+  primer::PlantConfig plant;
+  /// Optional: the μ the governor is told at time t (an estimate, the nominal value); empty: the
+  /// true μ at once (`friction(t)`).
+  std::function<double(double)> mu_told;
   /// Optional: another governor in place of the primer (PrimedController::governor_override),
   /// e.g. the benchmarks' comparators; it runs when `primed` is true. Empty: the primer.
   primer::PrimedController::GovernorOverride governor_override;
@@ -115,11 +121,18 @@ inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true)
   const VlipGait gait = designVlipGait(m, cfg.gait);
   PrimedController c = makeController(m, gait, cfg, primed);
   const int pendulum = c.governor.constraints.index("pendulum angle");
-  VlipWalker walker(c, [&](double t, ConstraintValues& v) {
-    v.friction = cfg.friction(t);
-    if (cfg.pendulum_bound_deg) v.offset(pendulum) = -cfg.pendulum_bound_deg(t) * M_PI / 180;
-  });
+  auto world = [&](std::function<double(double)> mu) {
+    return [&, mu](double t, ConstraintValues& v) {
+      v.friction = mu(t);
+      if (cfg.pendulum_bound_deg) v.offset(pendulum) = -cfg.pendulum_bound_deg(t) * M_PI / 180;
+    };
+  };
+  Model plant = m;
+  perturbInertia(plant, cfg.plant.inertia_error, cfg.plant.inertia_seed);
+  VlipWalker walker(c, world([&](double t) { return cfg.friction(t); }), &plant);
+  if (cfg.mu_told) walker.setToldWorld(world(cfg.mu_told));
   walker.setControlPeriod(cfg.control_dt);
+  walker.setSensor(cfg.plant.sensor);
   walker.setTransition(cfg.transition);
 
   HzdData ws(m, 2);
@@ -142,7 +155,11 @@ inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true)
                            walker.demand(), v.tail(m.nc()), walker.constraintValues(), walker.massWorld(x), cfg.friction(t), r(0),
                            r(1), walker.data().primer.report.recovering, walker.data().primer.report});
   }, {}, {}};
-  const SimResult sr = simulate(sys, x0, 0.0, cfg.t_end, cfg.control_dt);
+  std::vector<scenario::StateEvent> events;
+  Data<double> dp(plant);
+  if (cfg.plant.push.time >= 0)
+    events.push_back({cfg.plant.push.time, [&](Eigen::VectorXd& x) { applyPush(plant, dp, cfg.plant.push, x); }});
+  const SimResult sr = scenario::simulateWithEvents(sys, x0, cfg.t_end, cfg.control_dt, std::move(events));
   sum.finish(sr.status, walker.fallTime());
   sum.status = sr.status;
   sum.message = sr.message;

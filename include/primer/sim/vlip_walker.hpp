@@ -3,13 +3,17 @@
 // (hybrid_simulator.hpp): stance flow with the input held over each control period (1 kHz
 // digital control) and saturated at the model's limits, step end when the phase reaches θ⁻,
 // mirrored touchdown. As in BipedWalker, the true constraints count the controller's input demand
-// and a lift-off or a slip of the stance foot stops the walk (a fall).
+// and a lift-off or a slip of the stance foot stops the walk (a fall). As in BipedWalker, the
+// plant may have its own model and the controller a Sensor (sim/plant.hpp), and the governor may
+// be told other values than the World's truth (setToldWorld).
 #include <functional>
 #include <limits>
+#include <optional>
 
 #include "primer/governor/primed_controller.hpp"
 #include "primer/hzd/impact.hpp"
 #include "primer/sim/contact.hpp"
+#include "primer/sim/plant.hpp"
 
 namespace primer {
 
@@ -18,15 +22,20 @@ class VlipWalker {
   /// world(t, values): what the world asks at time t (μ under the foot, bounds), applied to the
   /// governor's values (what it is told) and to the plant's (the truth) alike.
   using World = std::function<void(double, ConstraintValues&)>;
-  VlipWalker(const PrimedController& c, World world = {})
-      : c_(c), d_(c), dyn_(*c.model), truth_(c.governor.constraints.defaults()), world_(std::move(world)),
-        u_(Eigen::VectorXd::Zero(c.model->nu())), F_(Eigen::VectorXd::Zero(c.model->nc())),
-        v_(c.governor.constraints.layout().size()), values_(c.governor.constraints.size()) {}
+  /// plant: the model the flow and the true GRF use (nullptr: the controller's; it must have the
+  /// controller's coordinates and inputs, and outlive the walker).
+  VlipWalker(const PrimedController& c, World world = {}, const Model* plant = nullptr)
+      : c_(c), plant_(plant ? plant : c.model), d_(c), dyn_(*plant_), truth_(c.governor.constraints.defaults()),
+        world_(std::move(world)), u_(Eigen::VectorXd::Zero(c.model->nu())), F_(Eigen::VectorXd::Zero(c.model->nc())),
+        v_(c.governor.constraints.layout().size()), values_(c.governor.constraints.size()) {
+    if (plant_->nq != c.model->nq || plant_->nu() != c.model->nu() || plant_->stance != c.model->stance)
+      throw ModelError("VlipWalker: the plant's coordinates and inputs differ from the controller's model");
+  }
 
   void flow(double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
-    const int nq = c_.model->nq;
+    const int nq = plant_->nq;
     dx.resize(2 * nq);
-    const Status st = stanceAcceleration(*c_.model, dyn_, x.head(nq), x.tail(nq), u_);
+    const Status st = stanceAcceleration(*plant_, dyn_, x.head(nq), x.tail(nq), u_);
     if (st != Status::Ok) status_ = st;  // a flow that succeeds does not clear an earlier fault
     dx.head(nq) = x.tail(nq);
     dx.tail(nq) = dyn_.qdd;
@@ -38,14 +47,15 @@ class VlipWalker {
     const int nq = c_.model->nq;
     Eigen::VectorXd q, dq;
     const Eigen::VectorXd q0 = x.head(nq), dq0 = x.tail(nq);
-    vlipMirroredTouchdown(*c_.model, dyn_, q0, dq0, q, dq);
+    vlipMirroredTouchdown(*plant_, dyn_, q0, dq0, q, dq);
     // World bookkeeping for plots: the new foot is at the mirror image of the mass's offset.
-    forwardKinematics(*c_.model, dyn_, q0);
-    const Eigen::Vector3d rel = pointPosition(dyn_, {c_.model->frame("body").body, Eigen::Vector3d::Zero()});
+    forwardKinematics(*plant_, dyn_, q0);
+    const Eigen::Vector3d rel = pointPosition(dyn_, {plant_->frame("body").body, Eigen::Vector3d::Zero()});
     foot_world_ += Eigen::Vector3d(2 * rel.x(), parity_ * 2 * rel.y(), 0);
     parity_ = -parity_;
     x << q, dq;
     ++steps_;
+    if (sensor_) sensor_->restart();
     if (transition_ > 0) beginTransition(c_.vc, d_.ctrl, q, dq, d_.primer.sigma, transition_);
     control(t, x);
   }
@@ -57,21 +67,25 @@ class VlipWalker {
   void control(double t, const Eigen::VectorXd& x) {
     const Model& m = *c_.model;
     const int nq = m.nq;
-    if (world_) {
-      world_(t, d_.primer.constraint_values);
-      world_(t, truth_);
-    }
-    const Status st = controlTick(c_, d_, x.head(nq), x.tail(nq), dt_);
+    if (world_) world_(t, truth_);
+    if (told_) told_(t, d_.primer.constraint_values);
+    else if (world_) world_(t, d_.primer.constraint_values);
+    const Eigen::VectorXd& xm = sensor_ ? sensor_->measure(x) : x;
+    const Status st = controlTick(c_, d_, xm.head(nq), xm.tail(nq), dt_);
     if (isFault(st)) {
       status_ = st;
       return;
     }
     u_ = d_.u;
     saturated_ = saturate(m, u_) + d_.saturated;  // the plant's own clamp (a no-op after controlTick's)
-    // True constraint values at the actual state and GRF (not the steady state), inputs as demanded.
-    const Data<double>& dd = d_.ctrl.model;
-    F_ = dd.F0;
-    F_.noalias() += dd.Lambda * u_;
+    // True constraint values at the actual state and the plant's GRF under the applied input (not
+    // the steady state), inputs as demanded.
+    const Status sp = stanceAcceleration(*plant_, dyn_, x.head(nq), x.tail(nq), u_);
+    if (sp != Status::Ok) {
+      status_ = sp;
+      return;
+    }
+    F_ = dyn_.F;
     v_ << x.head(nq), x.tail(nq), d_.ctrl.u, F_;
     c_.governor.constraints.evaluate(v_, truth_, values_, nullptr);
     if (contact_checks_ && status_ == Status::Ok) {
@@ -81,6 +95,13 @@ class VlipWalker {
   }
 
   void setControlPeriod(double dt) { dt_ = dt; }
+  /// What the governor is told at time t, in place of the World's truth (e.g. an estimate of μ).
+  void setToldWorld(World told) { told_ = std::move(told); }
+  /// The controller measures the state through this sensor (after setControlPeriod).
+  void setSensor(const SensorSpec& s) {
+    if (s.exact()) sensor_.reset();
+    else sensor_.emplace(c_.model->nq, s, dt_);
+  }
   /// Length (in s) of the post-touchdown transition that removes the output error the touchdown
   /// of a deformed gait leaves (0 disables it).
   void setTransition(double length) { transition_ = length; }
@@ -104,18 +125,20 @@ class VlipWalker {
   int steps() const { return steps_; }
   /// World position of the mass for state x (undoing the mirrored frames).
   Eigen::Vector3d massWorld(const Eigen::VectorXd& x) {
-    forwardKinematics(*c_.model, dyn_, x.head(c_.model->nq));
-    const Eigen::Vector3d rel = pointPosition(dyn_, {c_.model->frame("body").body, Eigen::Vector3d::Zero()});
+    forwardKinematics(*plant_, dyn_, x.head(plant_->nq));
+    const Eigen::Vector3d rel = pointPosition(dyn_, {plant_->frame("body").body, Eigen::Vector3d::Zero()});
     return foot_world_ + Eigen::Vector3d(rel.x(), parity_ * rel.y(), rel.z());
   }
   const Eigen::Vector3d& footWorld() const { return foot_world_; }
 
  private:
   const PrimedController& c_;
+  const Model* plant_;
   PrimedControllerData d_;
   Data<double> dyn_;
   ConstraintValues truth_;
-  World world_;
+  World world_, told_;
+  std::optional<Sensor> sensor_;
   Eigen::VectorXd u_, F_, v_, values_;
   Status status_ = Status::Ok;
   double fall_time_ = std::numeric_limits<double>::quiet_NaN();

@@ -1,0 +1,34 @@
+#pragma once
+// The primer's parameters from the gait, for any robot and case (docs/primer.md, "The parameter
+// rule"): the horizon a fraction of the step time (what the governor must see coming at the end
+// of a step, where friction fails, is a third of a step away when a deformation started then
+// still has time to act), a fixed number of points over it, and the table's nodes from the
+// Bezier degree. The margins and the rate bound stay PrimerParams' defaults: they are in σ
+// units, the outputs' own, for every robot.
+#include <algorithm>
+
+#include "primer/governor/primer_params.hpp"
+#include "primer/governor/thruster_window.hpp"
+
+namespace primer {
+
+struct ParameterRule {
+  double horizon_fraction = 0.3;  ///< horizon = this × the undeformed step time
+  int horizon_points = 10;
+  int nodes_per_degree = 4;       ///< table nodes = max(min_nodes, this × Bezier degree)
+  int min_nodes = 40;
+};
+
+/// PrimerParams for the gait (vc, θ̇⁺) under the gains g: base's other fields are kept
+/// (impact_velocity_ratio is the robot's impact, not the rule's).
+inline PrimerParams ruleParams(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                               double dtheta_plus, PrimerParams base = {}, const ParameterRule& rule = {}) {
+  const OrbitTable orbit = OrbitTable::build(m, vc, g, dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
+  base.horizon = rule.horizon_fraction * orbit.stepTime();
+  base.horizon_points = rule.horizon_points;
+  const int degree = int(vc.bezier_coeffs.cols()) - 1;
+  base.table_nodes = std::max(rule.min_nodes, rule.nodes_per_degree * degree);
+  return base;
+}
+
+}  // namespace primer

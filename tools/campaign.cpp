@@ -1,0 +1,450 @@
+// primer_campaign: the robustness campaign (include/primer/sim/campaign.hpp, docs/robustness.md).
+// Runs a family of cases with every method on all cores, one JSON line per case and method;
+// merges shards; prints the summary. `primer_campaign --help` says how.
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "primer/compare/optim_filters.hpp"
+#include "primer/compare/scalar_reference_governor.hpp"
+#include "primer/sim/campaign.hpp"
+
+namespace {
+
+using namespace primer::campaign;
+
+const char* kUsage = R"(usage: primer_campaign [options]              run a family, write JSON lines
+       primer_campaign --merge OUT IN...            merge shards (one line per model, case, method)
+       primer_campaign --summary FILE [--targets] [--require R]...
+                                                    print the summary of a merged file
+       primer_campaign --csv FILE OUT.csv           flatten a merged file for plotting
+
+Run options:
+  --model five_link|vlip|all   the robot(s) (default all)
+  --quick                      20 cases per model, no NMPC (under two minutes on two cores)
+  --cases N                    cases per model (default 500, the full family)
+  --seed S                     the family's seed (default 1)
+  --shard K/N                  run only the cases with index % N == K - 1 (K from 1 to N)
+  --jobs J                     worker threads (default: all cores)
+  --methods a,b,...            from unprimed, primed, rg, nmpc, nmpc_soft, qp, oracle
+                               (default: unprimed,primed,rg,nmpc,oracle; --quick drops nmpc)
+  --nmpc-every K               run the NMPCs on every K-th case only (default 10; 1: all)
+  --mu exact|nominal|estimate  what the governor is told of μ (default estimate)
+  --out FILE                   JSON lines (default campaign.jsonl)
+  --targets                    after the run, exit 1 when a target of issue 16 is missed:
+                               primed_median<=0.005 primed_p90<=0.02 primed_falls<=unprimed_falls
+                               primed_better>=0.95 rg_better>=0.8
+  --require KEY<=V|KEY>=V      the same for one summary value (V a number or another key)
+A JSON line per case and method: the case's values, violation_fraction (inputs counted, circular
+cone in 3D), max_violation, fall (none, lift-off, slip, transversality, divergence), steps,
+saturated_fraction, tick_median_ns (governor only), wall_s.)";
+
+// ---- methods ----
+
+std::vector<Method> allMethods() {
+  using primer_bench::OptimFilter;
+  primer_bench::OptimParams soft;
+  soft.segments = 3;
+  return {
+      {"unprimed", false, {}, false, true},
+      {"primed", true, {}, false, true},
+      {"rg", true, [](const primer::PrimedController&) { return primer::scalarReferenceGovernor(); }, false, true},
+      {"nmpc", true, [](const primer::PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Nmpc, c); },
+       false, true},
+      {"nmpc_soft", true,
+       [soft](const primer::PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::NmpcSoft, c, soft); },
+       false, false},
+      {"qp", true, [](const primer::PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Qp, c); },
+       false, false},
+      {"oracle", true, {}, true, true},
+  };
+}
+bool isNmpc(const std::string& n) { return n == "nmpc" || n == "nmpc_soft"; }
+
+// ---- the flat JSON lines this tool writes ----
+
+using Record = std::map<std::string, std::string>;
+
+bool parseLine(const std::string& line, Record& r) {
+  r.clear();
+  std::size_t i = line.find('{');
+  if (i == std::string::npos) return false;
+  ++i;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ',' || line[i] == ' ')) ++i;
+    if (i >= line.size() || line[i] == '}') return !r.empty();
+    if (line[i] != '"') return false;
+    const std::size_t k1 = line.find('"', i + 1);
+    if (k1 == std::string::npos || k1 + 1 >= line.size() || line[k1 + 1] != ':') return false;
+    const std::string key = line.substr(i + 1, k1 - i - 1);
+    i = k1 + 2;
+    std::string val;
+    if (i < line.size() && line[i] == '"') {
+      for (++i; i < line.size() && line[i] != '"'; ++i) {
+        if (line[i] == '\\' && i + 1 < line.size()) ++i;
+        val += line[i];
+      }
+      ++i;
+    } else {
+      while (i < line.size() && line[i] != ',' && line[i] != '}') val += line[i++];
+    }
+    r[key] = val;
+  }
+  return false;
+}
+
+std::vector<Record> readRecords(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read '" + path + "'");
+  std::vector<Record> out;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    Record r;
+    if (!parseLine(line, r) || !r.count("model") || !r.count("case") || !r.count("method"))
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": not a campaign line (was it written by primer_campaign?)");
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+double num(const Record& r, const char* k) {
+  const auto it = r.find(k);
+  return it == r.end() ? 0.0 : std::atof(it->second.c_str());
+}
+std::string str(const Record& r, const char* k) {
+  const auto it = r.find(k);
+  return it == r.end() ? std::string() : it->second;
+}
+
+// ---- summary ----
+
+/// A run's score for comparisons: its violation fraction, and a fall worse than any walk.
+double score(const Record& r) { return num(r, "violation_fraction") + (str(r, "fall") != "none" ? 1.0 : 0.0); }
+bool clean(const Record& r) { return num(r, "violation_fraction") == 0 && str(r, "fall") == "none"; }
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, std::size_t(q * double(v.size() - 1) + 0.5))];
+}
+
+/// A requirement on the summary: KEY<=VALUE or KEY>=VALUE, VALUE a number or another key.
+struct Requirement {
+  std::string key, op, rhs;
+};
+Requirement parseRequirement(const std::string& s) {
+  for (const char* op : {"<=", ">="}) {
+    const std::size_t k = s.find(op);
+    if (k != std::string::npos && k > 0 && k + 2 < s.size()) return {s.substr(0, k), op, s.substr(k + 2)};
+  }
+  throw std::invalid_argument("--require: '" + s + "' is not KEY<=VALUE or KEY>=VALUE");
+}
+/// Issue 16's targets.
+std::vector<Requirement> targetRequirements() {
+  return {{"primed_median", "<=", "0.005"}, {"primed_p90", "<=", "0.02"}, {"primed_falls", "<=", "unprimed_falls"},
+          {"primed_better", ">=", "0.95"}, {"rg_better", ">=", "0.8"}};
+}
+
+/// Prints the summary of the records; returns false when a requirement is missed.
+bool summarise(const std::vector<Record>& recs, const std::vector<Requirement>& reqs) {
+  bool ok = true;
+  std::set<std::string> models;
+  for (const Record& r : recs) models.insert(str(r, "model"));
+  for (const std::string& model : models) {
+    std::map<int, std::map<std::string, const Record*>> cases;
+    for (const Record& r : recs)
+      if (str(r, "model") == model) cases[int(num(r, "case"))][str(r, "method")] = &r;
+    int feasible = 0, primed_falls = 0, unprimed_falls = 0, unprimed_violates = 0, primed_less = 0, with_rg = 0,
+        rg_no_worse = 0;
+    std::vector<double> primed_feasible;
+    std::map<std::string, std::vector<const Record*>> by_method;
+    std::map<std::string, int> by_fall;
+    for (const auto& [index, runs] : cases) {
+      bool witnessed = false;
+      for (const auto& [name, r] : runs) {
+        witnessed = witnessed || clean(*r);
+        by_method[name].push_back(r);
+      }
+      feasible += witnessed;
+      const auto p = runs.find("primed"), u = runs.find("unprimed"), g = runs.find("rg");
+      if (p != runs.end()) {
+        primed_falls += str(*p->second, "fall") != "none";
+        if (witnessed) primed_feasible.push_back(std::min(1.0, score(*p->second)));
+        if (str(*p->second, "fall") != "none") ++by_fall[str(*p->second, "fall")];
+      }
+      if (u != runs.end()) unprimed_falls += str(*u->second, "fall") != "none";
+      if (p != runs.end() && u != runs.end() && score(*u->second) > 0) {
+        ++unprimed_violates;
+        primed_less += score(*p->second) < score(*u->second);
+      }
+      if (p != runs.end() && g != runs.end()) {
+        ++with_rg;
+        rg_no_worse += score(*p->second) <= score(*g->second);
+      }
+    }
+    const double med = quantile(primed_feasible, 0.5), p90 = quantile(primed_feasible, 0.9);
+    const double better = unprimed_violates ? double(primed_less) / unprimed_violates : 1.0;
+    const double rg = with_rg ? double(rg_no_worse) / with_rg : 1.0;
+    std::printf("\nmethod       runs  median_vf    p90_vf   mean_vf  falls  sat_frac  tick_median_us\n");
+    for (const auto& [name, rs] : by_method) {
+      std::vector<double> vf, tick;
+      double sat = 0, mean = 0;
+      int falls = 0;
+      for (const Record* r : rs) {
+        vf.push_back(std::min(1.0, score(*r)));
+        mean += vf.back();
+        sat += num(*r, "saturated_fraction");
+        falls += str(*r, "fall") != "none";
+        if (num(*r, "tick_median_ns") > 0) tick.push_back(num(*r, "tick_median_ns"));
+      }
+      std::printf("%-10s %6zu  %9.4f %9.4f %9.4f %6d  %8.4f  %14.1f\n", name.c_str(), rs.size(), quantile(vf, 0.5),
+                  quantile(vf, 0.9), mean / double(rs.size()), falls, sat / double(rs.size()),
+                  tick.empty() ? 0.0 : quantile(tick, 0.5) / 1e3);
+    }
+    if (!by_fall.empty()) {
+      std::printf("primed falls by kind:");
+      for (const auto& [k, n] : by_fall) std::printf(" %s=%d", k.c_str(), n);
+      std::printf("\n");
+    }
+    std::printf("campaign %s: cases=%zu feasible=%d primed_median=%.4f primed_p90=%.4f primed_falls=%d "
+                "unprimed_falls=%d primed_better=%.3f rg_better=%.3f\n",
+                model.c_str(), cases.size(), feasible, med, p90, primed_falls, unprimed_falls, better, rg);
+    const std::map<std::string, double> values = {
+        {"cases", double(cases.size())}, {"feasible", double(feasible)}, {"primed_median", med},
+        {"primed_p90", p90}, {"primed_falls", double(primed_falls)}, {"unprimed_falls", double(unprimed_falls)},
+        {"primed_better", better}, {"rg_better", rg}};
+    for (const Requirement& q : reqs) {
+      const auto l = values.find(q.key), r = values.find(q.rhs);
+      if (l == values.end()) throw std::invalid_argument("--require: no summary value '" + q.key + "'");
+      const double rhs = r != values.end() ? r->second : std::atof(q.rhs.c_str());
+      const bool met = q.op == "<=" ? l->second <= rhs : l->second >= rhs;
+      if (!met)
+        std::printf("campaign %s: requirement missed: %s %s %s (%g against %g)\n", model.c_str(), q.key.c_str(),
+                    q.op.c_str(), q.rhs.c_str(), l->second, rhs);
+      ok = ok && met;
+    }
+  }
+  return ok;
+}
+
+int merge(const std::string& out, const std::vector<std::string>& ins) {
+  std::map<std::tuple<std::string, int, std::string>, std::string> lines;
+  for (const std::string& f : ins) {
+    std::ifstream in(f);
+    if (!in) throw std::runtime_error("cannot read '" + f + "'");
+    std::string line;
+    while (std::getline(in, line)) {
+      Record r;
+      if (line.empty()) continue;
+      if (!parseLine(line, r)) throw std::runtime_error(f + ": a line is not a campaign line");
+      lines[{str(r, "model"), int(num(r, "case")), str(r, "method")}] = line;
+    }
+  }
+  std::ofstream o(out);
+  if (!o) throw std::runtime_error("cannot write '" + out + "'");
+  for (const auto& [k, l] : lines) o << l << '\n';
+  std::fprintf(stderr, "merged %zu lines from %zu files into %s\n", lines.size(), ins.size(), out.c_str());
+  return 0;
+}
+
+int toCsv(const std::string& in, const std::string& out) {
+  const std::vector<Record> recs = readRecords(in);
+  std::ofstream o(out);
+  if (!o) throw std::runtime_error("cannot write '" + out + "'");
+  if (recs.empty()) return 0;
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : recs.front())
+    if (k != "message") keys.push_back(k);
+  for (std::size_t i = 0; i < keys.size(); ++i) o << (i ? "," : "") << keys[i];
+  o << '\n';
+  for (const Record& r : recs) {
+    for (std::size_t i = 0; i < keys.size(); ++i) o << (i ? "," : "") << str(r, keys[i].c_str());
+    o << '\n';
+  }
+  return 0;
+}
+
+// ---- running ----
+
+struct Item {
+  Case c;
+  Method m;
+};
+
+std::string duration(double s) {
+  char b[32];
+  if (s < 60) std::snprintf(b, sizeof b, "%.0fs", s);
+  else std::snprintf(b, sizeof b, "%dm%02ds", int(s) / 60, int(s) % 60);
+  return b;
+}
+
+int run(int argc, char** argv) {
+  std::vector<Robot> robots = {Robot::FiveLink, Robot::Vlip};
+  int cases = 500, shard_k = 1, shard_n = 1, nmpc_every = 10;
+  std::uint64_t seed = 1;
+  unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+  bool quick = false, methods_given = false;
+  std::vector<Requirement> reqs;
+  std::string out = "campaign.jsonl", methods = "unprimed,primed,rg,nmpc,oracle", mu = "estimate";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value (try --help)");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::puts(kUsage);
+      return 0;
+    } else if (a == "--model") {
+      const std::string v = value();
+      if (v == "five_link") robots = {Robot::FiveLink};
+      else if (v == "vlip") robots = {Robot::Vlip};
+      else if (v != "all") throw std::invalid_argument("--model: '" + v + "' is not five_link, vlip or all");
+    } else if (a == "--quick") {
+      quick = true;
+      cases = 20;
+    } else if (a == "--cases") {
+      cases = std::stoi(value());
+      if (cases < 1) throw std::invalid_argument("--cases must be at least 1");
+    } else if (a == "--seed") {
+      seed = std::stoull(value());
+    } else if (a == "--shard") {
+      const std::string v = value();
+      if (std::sscanf(v.c_str(), "%d/%d", &shard_k, &shard_n) != 2 || shard_n < 1 || shard_k < 1 || shard_k > shard_n)
+        throw std::invalid_argument("--shard: '" + v + "' is not K/N with 1 <= K <= N");
+    } else if (a == "--jobs") {
+      jobs = unsigned(std::max(1, std::stoi(value())));
+    } else if (a == "--methods") {
+      methods = value();
+      methods_given = true;
+    } else if (a == "--nmpc-every") {
+      nmpc_every = std::max(1, std::stoi(value()));
+    } else if (a == "--mu") {
+      mu = value();
+      if (mu != "exact" && mu != "nominal" && mu != "estimate")
+        throw std::invalid_argument("--mu: '" + mu + "' is not exact, nominal or estimate");
+    } else if (a == "--out") {
+      out = value();
+    } else if (a == "--targets") {
+      for (const Requirement& q : targetRequirements()) reqs.push_back(q);
+    } else if (a == "--require") {
+      reqs.push_back(parseRequirement(value()));
+    } else {
+      throw std::invalid_argument("unknown argument '" + a + "' (try --help)");
+    }
+  }
+  if (quick && !methods_given) methods = "unprimed,primed,rg,oracle";
+  std::vector<Method> chosen;
+  {
+    const std::vector<Method> all = allMethods();
+    std::stringstream ss(methods);
+    std::string name;
+    while (std::getline(ss, name, ',')) {
+      auto it = std::find_if(all.begin(), all.end(), [&](const Method& m) { return m.name == name; });
+      if (it == all.end()) throw std::invalid_argument("--methods: no method '" + name + "' (try --help)");
+      chosen.push_back(*it);
+    }
+  }
+  std::vector<Item> items;
+  for (Robot r : robots) {
+    Family f = quick ? Family::quick(r) : Family::full(r);
+    f.cases = cases;
+    f.seed = seed;
+    f.mu_knowledge = mu == "exact" ? MuKnowledge::Exact : mu == "nominal" ? MuKnowledge::Nominal : MuKnowledge::Estimate;
+    for (int i = shard_k - 1; i < f.cases; i += shard_n) {
+      const Case c = drawCase(f, i);
+      for (const Method& m : chosen)
+        if (!isNmpc(m.name) || i % nmpc_every == 0) items.push_back({c, m});
+    }
+  }
+  // The slow items first, so that the last minutes are not one NMPC on one core.
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
+    return isNmpc(a.m.name) > isNmpc(b.m.name);
+  });
+  std::ofstream o(out);
+  if (!o) throw std::runtime_error("cannot write '" + out + "'");
+  std::mutex mx;
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  double shown = -1;
+  auto progress = [&] {
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (el - shown < 0.5 && done != items.size()) return;  // at most two updates a second
+    shown = el;
+    const int width = 30, filled = int(width * double(done) / double(std::max<std::size_t>(1, items.size())));
+    const double eta = done ? el / double(done) * double(items.size() - done) : 0;
+    std::fprintf(stderr, "\r[%s%s] %zu/%zu runs, %s elapsed, ETA %s   ", std::string(std::size_t(filled), '#').c_str(),
+                 std::string(std::size_t(width - filled), '.').c_str(), done, items.size(), duration(el).c_str(),
+                 done ? duration(eta).c_str() : "?");
+  };
+  std::fprintf(stderr, "primer_campaign: %zu runs (shard %d/%d) on %u threads into %s\n", items.size(), shard_k,
+               shard_n, jobs, out.c_str());
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < items.size();) {
+      Outcome res;
+      try {
+        res = runCase(items[i].c, items[i].m);
+      } catch (const std::exception& e) {
+        res.fall = "divergence";
+        res.message = std::string("exception: ") + e.what();
+      }
+      const std::string line = toJson(items[i].c, items[i].m, res);
+      std::lock_guard<std::mutex> lock(mx);
+      o << line << '\n' << std::flush;
+      ++done;
+      progress();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  std::fprintf(stderr, "\n");
+  o.close();
+  return summarise(readRecords(out), reqs) ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    if (argc >= 2 && std::string(argv[1]) == "--merge") {
+      if (argc < 4) throw std::invalid_argument("--merge OUT IN... needs an output and at least one input");
+      return merge(argv[2], std::vector<std::string>(argv + 3, argv + argc));
+    }
+    if (argc >= 3 && std::string(argv[1]) == "--summary") {
+      std::vector<Requirement> reqs;
+      for (int i = 3; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--targets") for (const Requirement& q : targetRequirements()) reqs.push_back(q);
+        else if (a == "--require" && i + 1 < argc) reqs.push_back(parseRequirement(argv[++i]));
+        else throw std::invalid_argument("--summary FILE [--targets] [--require KEY<=V]...: unknown '" + a + "'");
+      }
+      return summarise(readRecords(argv[2]), reqs) ? 0 : 1;
+    }
+    if (argc >= 2 && std::string(argv[1]) == "--csv") {
+      if (argc != 4) throw std::invalid_argument("--csv FILE OUT.csv");
+      return toCsv(argv[2], argv[3]);
+    }
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "primer_campaign: %s\n", e.what());
+    return 2;
+  }
+}
