@@ -33,6 +33,18 @@ if(PRIMER_NLOPT_LIBRARY AND PRIMER_NLOPT_INCLUDE)
   target_include_directories(primer_campaign PRIVATE ${PRIMER_NLOPT_INCLUDE})
   target_link_libraries(primer_campaign PRIVATE primer::primer primer_warnings ${PRIMER_NLOPT_LIBRARY} Threads::Threads)
   install(TARGETS primer_campaign)
+  if(PRIMER_BUILD_TESTS)
+    # The quick family (20 cases per model, docs/robustness.md) against issue 16's targets: all of
+    # them on the VLIP; on the five-link all but primed_p90 <= 0.02, which it misses (the μ
+    # estimate's lag, docs/robustness.md "Where the primer loses").
+    add_test(NAME campaign_quick_vlip COMMAND primer_campaign --quick --model vlip --targets
+             --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_quick_vlip.jsonl)
+    add_test(NAME campaign_quick_five_link COMMAND primer_campaign --quick --model five_link
+             --require primed_median<=0.005 --require primed_falls<=unprimed_falls
+             --require primed_better>=0.95 --require rg_better>=0.8
+             --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_quick_five_link.jsonl)
+    set_tests_properties(campaign_quick_vlip campaign_quick_five_link PROPERTIES TIMEOUT 300)
+  endif()
 else()
   message(STATUS "NLopt not found: design_gait and primer_campaign are not built")
 endif()

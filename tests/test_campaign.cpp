@@ -1,6 +1,6 @@
-// The robustness campaign's library part (include/primer/sim/campaign.hpp) and the parameter rule
-// (include/primer/governor/parameter_rule.hpp). The campaign's outcome is the ctest
-// campaign_quick (tools/campaign.cpp).
+// The robustness campaign's library part (include/primer/sim/campaign_family.hpp, campaign.hpp)
+// and the parameter rule (include/primer/governor/parameter_rule.hpp). The campaign's outcome is
+// the ctests campaign_quick_vlip and campaign_quick_five_link (tools/campaign.cpp).
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -535,6 +535,19 @@ TEST_CASE("Faults: a misconfigured controller throws InputError instead of readi
   g.Kp = Eigen::MatrixXd::Identity(3, 3);
   CHECK_THROWS_AS(ioLinearizingControl(m, vc, g, ws, q, dq, zero, uf), InputError);
   CHECK_THROWS_AS(PrimerGovernor(ConstraintStack(m), g), InputError);
+  // Parameters the update law cannot use, each refused with the field's name.
+  for (int k = 0; k < 6; ++k) {
+    PrimerParams bad_p;
+    const char* field[] = {"horizon", "horizon", "horizon_points", "max_rate", "max_offset", "table_nodes"};
+    if (k == 0) bad_p.horizon = std::numeric_limits<double>::quiet_NaN();
+    if (k == 1) bad_p.horizon = -0.1;
+    if (k == 2) bad_p.horizon_points = 0;
+    if (k == 3) bad_p.max_rate = std::numeric_limits<double>::infinity();
+    if (k == 4) bad_p.max_offset = 0;
+    if (k == 5) bad_p.table_nodes = -4;
+    CHECK_THROWS_WITH(PrimerGovernor(ConstraintStack(m), t.gait.gains, bad_p),
+                      Catch::Contains(std::string("PrimerParams::") + field[k]));
+  }
   VirtualConstraints bad = vc;
   bad.outputs[1] = m.nq + 3;
   CHECK_THROWS_AS(ioLinearizingControl(m, bad, t.gait.gains, ws, q, dq, zero, uf), InputError);

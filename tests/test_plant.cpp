@@ -49,7 +49,7 @@ Eigen::Vector3d linearMomentum(const Model& m, const Eigen::VectorXd& x) {
 
 }  // namespace
 
-TEST_CASE("perturbInertia: every factor in its band, reproducible from the seed") {
+TEST_CASE("perturbInertia: every factor in its band, reproducible from the seed", "[plant][inertia]") {
   const Model nominal = fiveLinkBiped();
   Model a = nominal, b = nominal, c = nominal;
   perturbInertia(a, 0.1, 7);
@@ -73,7 +73,8 @@ TEST_CASE("perturbInertia: every factor in its band, reproducible from the seed"
   CHECK_THROWS_AS(perturbInertia(z, -0.1, 3), InputError);
 }
 
-TEST_CASE("Sensor: the delay returns a ramp's value that long ago, the noise has its standard deviation") {
+TEST_CASE("Sensor: the delay returns a ramp's value that long ago, the noise has its standard deviation",
+          "[plant][sensor]") {
   const double dt = 1e-3;
   SECTION("delay, interpolated between ticks") {
     SensorSpec s;
@@ -126,7 +127,7 @@ TEST_CASE("Sensor: the delay returns a ramp's value that long ago, the noise has
   }
 }
 
-TEST_CASE("applyPush: the robot's angular momentum about the stance foot changes by r x P") {
+TEST_CASE("applyPush: the robot's angular momentum about the stance foot changes by r x P", "[plant][push]") {
   // The ground's impulse acts at the stance foot, so about that point only the push's moment
   // changes the angular momentum; the linear momentum changes by P plus the ground's impulse.
   for (const Model& m : {fiveLinkBiped(), vlip()}) {
@@ -167,7 +168,7 @@ TEST_CASE("applyPush: the robot's angular momentum about the stance foot changes
   }
 }
 
-TEST_CASE("BipedWalker: the plant's own model and the sensor reach the run") {
+TEST_CASE("BipedWalker: the plant's own model and the sensor reach the run", "[plant][walker]") {
   // Three runs of the five-link scenario on good ground: nominal; a heavier plant (the flow, the
   // GRF and the impact use it: the normal force grows with the plant's weight); a delayed sensor
   // (the outcome changes, the walk goes on).
@@ -191,10 +192,29 @@ TEST_CASE("BipedWalker: the plant's own model and the sensor reach the run") {
   }
   // The mean normal force is the weight (the centre of mass returns each step): the plant's.
   CHECK(fn_perturbed / fn_nominal == Approx(weight_ratio).epsilon(0.05));
+  // The flow is the plant's: the controller (nominal model) does not track it exactly.
+  REQUIRE(n > 400);
+  CHECK((perturbed.samples[400].q - nominal.samples[400].q).norm() > 1e-6);
   five_link_scenario::Config late = cfg;
   late.plant.sensor.delay = 2e-3;
   const auto delayed = five_link_scenario::run(late);
   CHECK(delayed.summary.status == Status::Ok);
   REQUIRE(delayed.samples.size() > 100);
   CHECK((delayed.samples[100].u - nominal.samples[100].u).norm() > 1e-6);
+}
+
+TEST_CASE("Walkers: the governor is told its μ, the plant keeps the ground's", "[plant][told]") {
+  const Model m = fiveLinkBiped();
+  const Gait gait = loadGait(modelPath("five_link_gait.txt"), m);
+  five_link_scenario::Config cfg;
+  const PrimedController c = five_link_scenario::makeController(m, gait, cfg);
+  BipedWalker walker(c, gait.relabeling, BipedWalker::friction([](double) { return 0.7; }));
+  walker.setToldWorld(BipedWalker::friction([](double t) { return t < 0.5 ? 0.3 : 0.4; }));
+  const Eigen::VectorXd x = stateOnManifold(m, gait.vc, gait.vc.theta_plus, gait.dtheta_plus);
+  walker.control(0.0, x);
+  CHECK(walker.data().primer.constraint_values.friction == 0.3);
+  CHECK(walker.trueValues().friction == 0.7);
+  walker.control(0.6, x);
+  CHECK(walker.data().primer.constraint_values.friction == 0.4);
+  CHECK(walker.trueValues().friction == 0.7);
 }

@@ -24,7 +24,7 @@ struct Fixture {
   Eigen::VectorXd u_free = Eigen::VectorXd::Zero(m.nu());
 
   explicit Fixture(double bound_deg)
-      : gov(ConstraintStack(m).minCoordinate("pendulum", bound_deg * kDeg), c.gains, cfg.params),
+      : gov(ConstraintStack(m).minCoordinate("pendulum", bound_deg * kDeg), c.gains, c.governor.params),
         pd(m, gait.vc, gov), ctrl(m, 2) {}
 
   /// Controller state at phase s on the undeformed orbit (θ̇ from the thruster window's table).

@@ -22,6 +22,12 @@
 #include "primer/compare/scalar_reference_governor.hpp"
 #include "primer/sim/campaign.hpp"
 
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#else  // --instructions needs Debian's valgrind package; without it the toggles do nothing
+#define CALLGRIND_TOGGLE_COLLECT
+#endif
+
 namespace {
 
 using namespace primer::campaign;
@@ -43,7 +49,13 @@ Run options:
                                (default: unprimed,primed,rg,nmpc,oracle; --quick drops nmpc)
   --nmpc-every K               run the NMPCs on every K-th case only (default 10; 1: all)
   --mu exact|nominal|estimate  what the governor is told of μ (default estimate)
+  --mu-margin M                the governor is told (1 - M) x what it knows of μ (default 0.1,
+                               the parameter rule's)
   --out FILE                   JSON lines (default campaign.jsonl)
+  --t-end T                    simulate T seconds per case instead of the family's
+  --instructions               count only the governor's instructions: run under
+                               valgrind --tool=callgrind --collect-atstart=no (tools/campaign.sh
+                               --instructions); prints the governor calls counted
   --targets                    after the run, exit 1 when a target of issue 16 is missed:
                                primed_median<=0.005 primed_p90<=0.02 primed_falls<=unprimed_falls
                                primed_better>=0.95 rg_better>=0.8
@@ -73,6 +85,25 @@ std::vector<Method> allMethods() {
   };
 }
 bool isNmpc(const std::string& n) { return n == "nmpc" || n == "nmpc_soft"; }
+
+/// --instructions: callgrind collects only inside the governor's calls (run under
+/// valgrind --tool=callgrind --collect-atstart=no); ticks counts them.
+std::atomic<long> counted_ticks{0};
+GovernorFactory collected(GovernorFactory inner) {
+  return [inner](const primer::PrimedController& c) -> primer::PrimedController::GovernorOverride {
+    primer::PrimedController::GovernorOverride g = inner ? inner(c) : nullptr;
+    return [g](const primer::PrimedController& cc, primer::PrimedControllerData& d,
+               const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& dq, double dt) {
+      CALLGRIND_TOGGLE_COLLECT;
+      const primer::Status st =
+          g ? g(cc, d, q, dq, dt)
+            : primer::primerUpdate(*cc.model, cc.vc, cc.gains, cc.governor, d.primer, d.ctrl, d.u_free, dt);
+      CALLGRIND_TOGGLE_COLLECT;
+      ++counted_ticks;
+      return st;
+    };
+  };
+}
 
 // ---- the flat JSON lines this tool writes ----
 
@@ -299,7 +330,8 @@ int run(int argc, char** argv) {
   int cases = 500, shard_k = 1, shard_n = 1, nmpc_every = 10;
   std::uint64_t seed = 1;
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
-  bool quick = false, methods_given = false;
+  bool quick = false, methods_given = false, instructions = false;
+  double t_end = -1, mu_margin = -1;
   std::vector<Requirement> reqs;
   std::string out = "campaign.jsonl", methods = "unprimed,primed,rg,nmpc,oracle", mu = "estimate";
   for (int i = 1; i < argc; ++i) {
@@ -341,6 +373,14 @@ int run(int argc, char** argv) {
         throw std::invalid_argument("--mu: '" + mu + "' is not exact, nominal or estimate");
     } else if (a == "--out") {
       out = value();
+    } else if (a == "--mu-margin") {
+      mu_margin = std::stod(value());
+      if (!(mu_margin >= 0 && mu_margin < 1)) throw std::invalid_argument("--mu-margin must be in [0, 1)");
+    } else if (a == "--t-end") {
+      t_end = std::stod(value());
+      if (!(t_end > 0)) throw std::invalid_argument("--t-end must be positive");
+    } else if (a == "--instructions") {
+      instructions = true;
     } else if (a == "--targets") {
       for (const Requirement& q : targetRequirements()) reqs.push_back(q);
     } else if (a == "--require") {
@@ -359,6 +399,7 @@ int run(int argc, char** argv) {
       auto it = std::find_if(all.begin(), all.end(), [&](const Method& m) { return m.name == name; });
       if (it == all.end()) throw std::invalid_argument("--methods: no method '" + name + "' (try --help)");
       chosen.push_back(*it);
+      if (instructions && chosen.back().primed) chosen.back().factory = collected(chosen.back().factory);
     }
   }
   std::vector<Item> items;
@@ -367,6 +408,8 @@ int run(int argc, char** argv) {
     f.cases = cases;
     f.seed = seed;
     f.mu_knowledge = mu == "exact" ? MuKnowledge::Exact : mu == "nominal" ? MuKnowledge::Nominal : MuKnowledge::Estimate;
+    if (t_end > 0) f.t_end = t_end;
+    if (mu_margin >= 0) f.mu_margin = mu_margin;
     for (int i = shard_k - 1; i < f.cases; i += shard_n) {
       const Case c = drawCase(f, i);
       for (const Method& m : chosen)
@@ -382,6 +425,12 @@ int run(int argc, char** argv) {
   std::mutex mx;
   std::atomic<std::size_t> next{0};
   std::size_t done = 0;
+  // The ETA per kind of run (robot, NMPC or not), whose costs differ 50-fold: the mean wall time
+  // of the finished runs of the kind (or of all finished runs) times those left, over the threads.
+  auto kind = [](const Item& it) { return 2 * int(it.c.robot) + int(isNmpc(it.m.name)); };
+  double kind_wall[4] = {0, 0, 0, 0};
+  long kind_done[4] = {0, 0, 0, 0}, kind_left[4] = {0, 0, 0, 0};
+  for (const Item& it : items) ++kind_left[kind(it)];
   const auto t0 = std::chrono::steady_clock::now();
   double shown = -1;
   auto progress = [&] {
@@ -389,7 +438,12 @@ int run(int argc, char** argv) {
     if (el - shown < 0.5 && done != items.size()) return;  // at most two updates a second
     shown = el;
     const int width = 30, filled = int(width * double(done) / double(std::max<std::size_t>(1, items.size())));
-    const double eta = done ? el / double(done) * double(items.size() - done) : 0;
+    double all_wall = 0, eta = 0;
+    long all_done = 0;
+    for (int k = 0; k < 4; ++k) all_wall += kind_wall[k], all_done += kind_done[k];
+    for (int k = 0; k < 4; ++k)
+      eta += double(kind_left[k]) * (kind_done[k] ? kind_wall[k] / double(kind_done[k]) : all_wall / double(all_done));
+    eta /= double(jobs);
     std::fprintf(stderr, "\r[%s%s] %zu/%zu runs, %s elapsed, ETA %s   ", std::string(std::size_t(filled), '#').c_str(),
                  std::string(std::size_t(width - filled), '.').c_str(), done, items.size(), duration(el).c_str(),
                  done ? duration(eta).c_str() : "?");
@@ -409,6 +463,9 @@ int run(int argc, char** argv) {
       std::lock_guard<std::mutex> lock(mx);
       o << line << '\n' << std::flush;
       ++done;
+      kind_wall[kind(items[i])] += res.wall_s;
+      ++kind_done[kind(items[i])];
+      --kind_left[kind(items[i])];
       progress();
     }
   };
@@ -417,6 +474,7 @@ int run(int argc, char** argv) {
   for (auto& t : pool) t.join();
   std::fprintf(stderr, "\n");
   o.close();
+  if (instructions) std::printf("instructions: governor_calls=%ld\n", counted_ticks.load());
   return summarise(readRecords(out), reqs) ? 0 : 1;
 }
 

@@ -3,23 +3,27 @@
 # $PRIMER_BUILD_DIR), runs the family of both robots with every method on all cores, writes the
 # JSON lines, a CSV, the plots and the summary into OUT_DIR (default out/campaign).
 #   tools/campaign.sh [--quick] [--docs] [OUT_DIR] [-- primer_campaign options]
-#     --quick   20 cases per model, no NMPC (under two minutes)
-#     --docs    also copy the plots into docs/img/ and the summary to docs/campaign_summary.txt
-#               (how docs/robustness.md is regenerated: tools/campaign.sh --docs)
+#     --quick         20 cases per model, no NMPC (under two minutes)
+#     --docs          also copy the plots into docs/img/ and the summary to docs/campaign_summary.txt
+#                     (how docs/robustness.md is regenerated: tools/campaign.sh --docs)
+#     --instructions  instead: the governor's instructions per call of every method, under
+#                     callgrind, on case 0 of each model for 1 s (into OUT_DIR/instructions.txt)
 # primer_campaign --help lists its own options (--cases, --seed, --shard K/N, --methods, --mu, ...).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 
 quick=()
 docs=0
+instructions=0
 out="$PRIMER_ROOT/out/campaign"
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) quick=(--quick) ;;
     --docs) docs=1 ;;
+    --instructions) instructions=1 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,9p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) primer_log "unknown argument '$1' (try --help)"; exit 2 ;;
     *) out="$1" ;;
   esac
@@ -27,9 +31,29 @@ while [ $# -gt 0 ]; do
 done
 
 dir="${PRIMER_BUILD_DIR:-$PRIMER_ROOT/build}"
+[ "$instructions" -eq 1 ] && PRIMER_PACKAGES+=(valgrind)
 primer_install_packages
 PRIMER_BUILD_TARGETS="primer_campaign" primer_configure_build "$dir" Release ""
 mkdir -p "$out"
+if [ "$instructions" -eq 1 ]; then
+  # callgrind's "Collected" count covers only the governor's calls (primer_campaign --instructions).
+  {
+    printf '%-10s %-10s %14s %8s %16s\n' model method instructions calls per_call
+    for model in vlip five_link; do
+      for m in primed rg qp nmpc nmpc_soft; do
+        log="$out/callgrind_${model}_${m}.log"
+        calls="$(valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file="$out/callgrind_${model}_${m}.out" \
+          "$dir/examples/primer_campaign" --instructions --model "$model" --cases 1 --jobs 1 --methods "$m" \
+          --t-end 1 --out "$out/instructions_${model}_${m}.jsonl" 2>"$log" | sed -n 's/^instructions: governor_calls=//p')"
+        collected="$(sed -n 's/.*Collected : \([0-9]*\).*/\1/p' "$log")"
+        printf '%-10s %-10s %14s %8s %16s\n' "$model" "$m" "$collected" "$calls" \
+          "$(awk -v a="$collected" -v b="$calls" 'BEGIN { printf "%.0f", a / b }')"
+      done
+    done
+  } | tee "$out/instructions.txt"
+  [ "$docs" = 1 ] && cp "$out/instructions.txt" "$PRIMER_ROOT/docs/campaign_instructions.txt"
+  exit 0
+fi
 primer_log "host: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 start=$(date +%s)
 "$dir/examples/primer_campaign" "${quick[@]}" --out "$out/campaign.jsonl" "${extra[@]}" | tee "$out/summary.txt"

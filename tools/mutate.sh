@@ -29,6 +29,10 @@ no_slip_check|include/primer/sim/contact.hpp|if (ft > mu * fn + kTolerance) retu
 no_relief|include/primer/governor/contact_relief.hpp|    u_free(k) = T;
     ctrl.u(k) = T;|    (void)T;|test_limits|[relief]
 no_dt_check|include/primer/governor/primed_controller.hpp|if (!(dt > 0)) return fault(Status::InvalidArgument, th);|(void)0;|test_limits|[tick]
+push_unconstrained|include/primer/sim/plant.hpp|  detail::choleskySolveInPlace(d.Lpp, rhs);|  rhs /= d.Lpp(0, 0) * d.Lpp(0, 0);|test_plant|[push]
+sensor_no_delay|include/primer/sim/plant.hpp|x_ = (1 - frac_) * a + frac_ * b;|x_ = x;|test_plant|[sensor]
+plant_ignored|include/primer/sim/biped_walker.hpp|const Status st = stanceAcceleration(*plant_, dyn_, x.head(nq), x.tail(nq), u_);|const Status st = stanceAcceleration(*c_.model, dyn_, x.head(nq), x.tail(nq), u_);|test_plant|[walker]
+told_ignored|include/primer/sim/biped_walker.hpp|if (told_) told_(t, d_.primer.constraint_values);|if (false) told_(t, d_.primer.constraint_values);|test_plant|[told]
 EOF
 
 # Multi-line replacements are written with a literal newline inside the field; join them back.

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Plots of a merged campaign file (primer_campaign's JSON lines) with gnuplot, per model:
   campaign_MODEL_cdf.png     distribution of the violation fraction per method (a fall counts 1)
-  campaign_MODEL_falls.png   falls per method, by kind
+  campaign_MODEL_falls.png   the fraction of runs that fall per method, by kind
   campaign_MODEL_pareto.png  governor time per tick against the mean violation fraction
   campaign_MODEL_where.png   the primed run of every case against each family dimension
 usage: plot_campaign.py CAMPAIGN.jsonl OUT_DIR      (standard library and gnuplot only)"""
@@ -58,43 +58,43 @@ plot {', '.join(plots)}
 """)
         # Falls per method by kind.
         kinds = ["slip", "lift-off", "transversality", "divergence"]
+        runs = {m: sum(r["method"] == m for r in rs) for m in methods}
         with open(f"{dat}_falls.dat", "w") as f:
-            f.write("method " + " ".join(kinds) + "\n")
+            f.write("# method, then the fraction of its runs that fell, by kind: " + " ".join(kinds) + "\n")
             for m in methods:
                 c = defaultdict(int)
                 for r in rs:
                     if r["method"] == m and r["fall"] != "none":
                         c[r["fall"]] += 1
-                f.write(m + " " + " ".join(str(c[k]) for k in kinds) + "\n")
-        runs = {m: sum(r["method"] == m for r in rs) for m in methods}
-        gnuplot(f"""set terminal pngcairo size 900,500 font ',11' noenhanced
+                f.write(f"{m}({runs[m]}) " + " ".join(f"{c[k] / runs[m]:.4f}" for k in kinds) + "\n")
+        gnuplot(f"""set terminal pngcairo size 1100,500 font ',11' noenhanced
 set output '{dat}_falls.png'
-set title 'campaign {model}: falls per method (runs: {", ".join(f"{m} {runs[m]}" for m in methods)})'
+set title 'campaign {model}: fraction of the runs that fall, per method (its runs in brackets)'
 set style data histograms
 set style histogram rowstacked
 set style fill solid 0.8 border -1
 set boxwidth 0.6
-set ylabel 'falls'
-set key top left
+set ylabel 'fraction of runs'
+set yrange [0:1]
+set key top right
 set grid y
 plot '{dat}_falls.dat' using 2:xtic(1) title 'slip' lc rgb '#d62728', '' using 3 title 'lift-off' lc rgb '#ff7f0e', \\
      '' using 4 title 'lost transversality' lc rgb '#9467bd', '' using 5 title 'divergence' lc rgb '#7f7f7f'
 """)
-        # Pareto: median governor time per tick against the mean score, per method.
-        pts = []
+        # Pareto: median governor time per tick against the mean score, per method, over the
+        # cases every method ran (the NMPCs run on a subset).
+        common = set.intersection(*[{r["case"] for r in rs if r["method"] == m} for m in methods])
         with open(f"{dat}_pareto.dat", "w") as f:
             for m in methods:
-                if m == "unprimed":
+                sub = [r for r in rs if r["method"] == m and r["case"] in common]
+                ticks = sorted(r["tick_median_ns"] for r in sub if r["tick_median_ns"] > 0)
+                if m == "unprimed" or not ticks:
                     continue
-                ticks = sorted(r["tick_median_ns"] for r in rs if r["method"] == m and r["tick_median_ns"] > 0)
-                if not ticks:
-                    continue
-                mean = sum(score(r) for r in rs if r["method"] == m) / runs[m]
+                mean = sum(score(r) for r in sub) / len(sub)
                 f.write(f"{m} {ticks[len(ticks) // 2] / 1e3:.6g} {mean:.6g}\n")
-                pts.append(m)
         gnuplot(f"""set terminal pngcairo size 800,560 font ',11' noenhanced
 set output '{dat}_pareto.png'
-set title 'campaign {model}: governor time per tick against outcome'
+set title 'campaign {model}: governor time per tick against outcome ({len(common)} cases every method ran)'
 set logscale x
 set xlabel 'median governor time per tick (µs, wall clock on the campaign host)'
 set ylabel 'mean violation fraction (a fall counts 1)'

@@ -19,12 +19,18 @@ struct ParameterRule {
   int min_nodes = 40;
 };
 
-/// PrimerParams for the gait (vc, θ̇⁺) under the gains g: base's other fields are kept
-/// (impact_velocity_ratio is the robot's impact, not the rule's).
+/// The rule's horizon (s) for the gait (vc, θ̇⁺) under the gains g.
+inline double ruleHorizon(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, double dtheta_plus,
+                          const ParameterRule& rule = {}) {
+  return rule.horizon_fraction * OrbitTable::build(m, vc, g, dtheta_plus, Eigen::VectorXd::Zero(m.nu())).stepTime();
+}
+
+/// PrimerParams for the gait (vc, θ̇⁺) under the gains g: the horizon, its points and the
+/// table's nodes by the rule; base's other fields are kept (impact_velocity_ratio is the robot's
+/// impact, not the rule's).
 inline PrimerParams ruleParams(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                                double dtheta_plus, PrimerParams base = {}, const ParameterRule& rule = {}) {
-  const OrbitTable orbit = OrbitTable::build(m, vc, g, dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
-  base.horizon = rule.horizon_fraction * orbit.stepTime();
+  base.horizon = ruleHorizon(m, vc, g, dtheta_plus, rule);
   base.horizon_points = rule.horizon_points;
   const int degree = int(vc.bezier_coeffs.cols()) - 1;
   base.table_nodes = std::max(rule.min_nodes, rule.nodes_per_degree * degree);

@@ -3,7 +3,9 @@
 // holds them with the constraint stack and the σ–ω map (eqs 7, 8, 12 (eq:deformed-manifold, eq:ss_sol,
 // eq:ss-rep-set)) and checks the gains.
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <string>
 
 #include "primer/governor/constraints.hpp"
 #include "primer/governor/deformation.hpp"
@@ -58,13 +60,24 @@ struct PrimerGovernor {
   Deformation deformation;
 
   PrimerGovernor(ConstraintStack c, const ControllerGains& g, PrimerParams p = {})
-      : constraints(std::move(c)), params(p), deformation(checkedGains(g).Kp, g.Kd) {
+      : constraints(std::move(c)), params(checkedParams(p)), deformation(checkedGains(g).Kp, g.Kd) {
     if (!isHurwitz(errorDynamicsMatrix(g.Kp, g.Kd)))
       throw InputError("PrimerGovernor: the output-error dynamics are not stable for these gains "
                        "(A = [[0, I], [-Kp, -Kd]] has an eigenvalue with real part >= 0)");
   }
 
  private:
+  static const PrimerParams& checkedParams(const PrimerParams& p) {
+    auto refuse = [](const char* what) { throw InputError(std::string("PrimerGovernor: PrimerParams::") + what); };
+    if (!(std::isfinite(p.horizon) && p.horizon > 0))
+      refuse("horizon must be finite and positive (s); governor/parameter_rule.hpp derives one from the gait");
+    if (p.horizon_points < 1) refuse("horizon_points must be at least 1");
+    if (!(std::isfinite(p.max_rate) && p.max_rate > 0)) refuse("max_rate must be finite and positive");
+    if (!(p.max_offset > 0)) refuse("max_offset must be positive");
+    if (!(p.eta > 0 && p.zeta >= 0 && p.delta >= 0)) refuse("eta must be positive, zeta and delta not negative");
+    if (p.table_nodes < 0) refuse("table_nodes must be 0 (exact prediction) or positive");
+    return p;
+  }
   static const ControllerGains& checkedGains(const ControllerGains& g) {
     if (g.Kp.rows() != g.Kp.cols() || g.Kd.rows() != g.Kp.rows() || g.Kd.cols() != g.Kp.rows())
       throw InputError("PrimerGovernor: Kp and Kd must be square and of the same size");

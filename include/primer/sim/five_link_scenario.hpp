@@ -69,12 +69,15 @@ struct Config {
   /// e.g. the benchmarks' comparators; it runs when `primer` is true. Empty: the primer.
   primer::PrimedController::GovernorOverride governor_override;
 
+  /// 10 points and 40 table nodes as the parameter rule's (governor/parameter_rule.hpp); the
+  /// horizon is the hand-set 0.12 s (the rule's is 0.16 s: docs/primer.md, "The parameter rule").
+  /// The impact velocity ratio is set from the gait's zero dynamics in makeController.
   static primer::PrimerParams defaultParams() {
     primer::PrimerParams p;
     p.horizon = 0.12;
     p.horizon_points = 10;
-    p.table_nodes = 40;  // tabulated zero dynamics (docs/primer.md): the exact prediction's outcome, 4-5x faster
-    return p;  // impact_velocity_ratio is set from the gait's zero dynamics in run()
+    p.table_nodes = 40;
+    return p;
   }
   double friction(double t) const { return t >= patch_start && t < patch_end ? mu_patch : mu_good; }
 };

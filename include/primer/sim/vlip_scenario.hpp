@@ -40,12 +40,15 @@ struct Config {
     g.speed = 0.7;  // the deformations the bounds need fit in 40 N of pitch thrust (docs/primer.md)
     return g;
   }
+  /// The parameter rule's values for the target gait (governor/parameter_rule.hpp): 0.3 of the
+  /// 0.4 s step, 10 points, 4 table nodes per Bezier degree (tabulated zero dynamics,
+  /// docs/primer.md).
   static primer::PrimerParams defaultParams() {
     primer::PrimerParams p;
     p.horizon = 0.12;
     p.horizon_points = 10;
     p.impact_velocity_ratio = 1.0;  // the mirrored touchdown keeps φ̇
-    p.table_nodes = 64;  // tabulated zero dynamics (docs/primer.md), 4 nodes per Bezier degree
+    p.table_nodes = 64;
     return p;
   }
   double friction(double t) const { return t >= patch_start && t < patch_end ? mu_patch : mu_good; }
