@@ -46,7 +46,7 @@ Run options:
   --shard K/N                  run only the cases with index % N == K - 1 (K from 1 to N)
   --jobs J                     worker threads (default: all cores)
   --methods a,b,...            from unprimed, primed, rg, nmpc, nmpc_soft, qp, oracle
-                               (default: unprimed,primed,rg,nmpc,oracle; --quick drops nmpc)
+                               (default: all; --quick: unprimed,primed,rg,oracle)
   --nmpc-every K               run the NMPCs on every K-th case only (default 10; 1: all)
   --mu exact|nominal|estimate  what the governor is told of μ (default estimate)
   --mu-margin M                the governor is told (1 - M) x what it knows of μ (default 0.1,
@@ -333,7 +333,7 @@ int run(int argc, char** argv) {
   bool quick = false, methods_given = false, instructions = false;
   double t_end = -1, mu_margin = -1;
   std::vector<Requirement> reqs;
-  std::string out = "campaign.jsonl", methods = "unprimed,primed,rg,nmpc,oracle", mu = "estimate";
+  std::string out = "campaign.jsonl", methods = "unprimed,primed,rg,nmpc,nmpc_soft,qp,oracle", mu = "estimate";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {

@@ -70,8 +70,8 @@ struct Config {
   primer::PrimedController::GovernorOverride governor_override;
 
   /// 10 points and 40 table nodes as the parameter rule's (governor/parameter_rule.hpp); the
-  /// horizon is the hand-set 0.12 s (the rule's is 0.16 s: docs/primer.md, "The parameter rule").
-  /// The impact velocity ratio is set from the gait's zero dynamics in makeController.
+  /// horizon is hand-set, not the rule's (docs/primer.md, "The parameter rule", says why). The
+  /// impact velocity ratio is set from the gait's zero dynamics in makeController.
   static primer::PrimerParams defaultParams() {
     primer::PrimerParams p;
     p.horizon = 0.12;
