@@ -192,9 +192,11 @@ TEST_CASE("BipedWalker: the plant's own model and the sensor reach the run", "[p
   }
   // The mean normal force is the weight (the centre of mass returns each step): the plant's.
   CHECK(fn_perturbed / fn_nominal == Approx(weight_ratio).epsilon(0.05));
-  // The flow is the plant's: the controller (nominal model) does not track it exactly.
-  REQUIRE(n > 400);
-  CHECK((perturbed.samples[400].q - nominal.samples[400].q).norm() > 1e-6);
+  // The flow is the plant's: before the first impact (0.1 s; the steps take about 0.5 s) the
+  // controller, with the nominal model, does not keep the heavier plant on the nominal path.
+  REQUIRE(n > 100);
+  REQUIRE(nominal.steps.front().t_impact > 0.2);
+  CHECK((perturbed.samples[100].q - nominal.samples[100].q).norm() > 1e-6);
   five_link_scenario::Config late = cfg;
   late.plant.sensor.delay = 2e-3;
   const auto delayed = five_link_scenario::run(late);

@@ -30,8 +30,8 @@ no_relief|include/primer/governor/contact_relief.hpp|    u_free(k) = T;
     ctrl.u(k) = T;|    (void)T;|test_limits|[relief]
 no_dt_check|include/primer/governor/primed_controller.hpp|if (!(dt > 0)) return fault(Status::InvalidArgument, th);|(void)0;|test_limits|[tick]
 push_unconstrained|include/primer/sim/plant.hpp|  detail::choleskySolveInPlace(d.Lpp, rhs);|  rhs /= d.Lpp(0, 0) * d.Lpp(0, 0);|test_plant|[push]
-sensor_no_delay|include/primer/sim/plant.hpp|x_ = (1 - frac_) * a + frac_ * b;|x_ = x;|test_plant|[sensor]
-plant_ignored|include/primer/sim/biped_walker.hpp|const Status st = stanceAcceleration(*plant_, dyn_, x.head(nq), x.tail(nq), u_);|const Status st = stanceAcceleration(*c_.model, dyn_, x.head(nq), x.tail(nq), u_);|test_plant|[walker]
+sensor_no_delay|include/primer/sim/plant.hpp|x_ = (1 - frac_) * a + frac_ * b;|x_ = x; (void)a; (void)b;|test_plant|[sensor]
+plant_ignored|include/primer/sim/biped_walker.hpp|: c_(c), plant_(plant ? plant : c.model), rl_(rl)|: c_(c), plant_(plant ? c.model : c.model), rl_(rl)|test_plant|[walker]
 told_ignored|include/primer/sim/biped_walker.hpp|if (told_) told_(t, d_.primer.constraint_values);|if (false) told_(t, d_.primer.constraint_values);|test_plant|[told]
 EOF
 
