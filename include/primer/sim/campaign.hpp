@@ -132,10 +132,7 @@ inline Outcome runCase(const Case& k, const Method& method) {
     cfg.dtheta0_scale = k.dtheta0_scale;
     cfg.primer = method.primed;
     if (k.push.time >= 0) cfg.plant.push.point = detail::comInLink(m, k.push.link);
-    ControllerGains g = gait.gains;
-    g.Kp = cfg.wn * cfg.wn * Eigen::MatrixXd::Identity(gait.vc.size(), gait.vc.size());
-    g.Kd = 2 * cfg.wn * Eigen::MatrixXd::Identity(gait.vc.size(), gait.vc.size());
-    cfg.params = ruleParams(m, gait.vc, g, gait.dtheta_plus, cfg.params);
+    cfg.params = ruleParams(m, gait.vc, fl::makeController(m, gait, cfg).gains, gait.dtheta_plus, cfg.params);
     if (method.primed) {
       const PrimedController proto = fl::makeController(m, gait, cfg);
       cfg.governor_override = timedGovernor(method.factory ? method.factory(proto) : nullptr, ns);
@@ -151,11 +148,7 @@ inline Outcome runCase(const Case& k, const Method& method) {
   cfg.gait.lateral = k.lateral;
   if (k.push.time >= 0) cfg.plant.push.point = detail::comInLink(m, k.push.link);
   const VlipGait gait = designVlipGait(m, cfg.gait);
-  ControllerGains g;
-  g.Kp = cfg.wn * cfg.wn * Eigen::MatrixXd::Identity(2, 2);
-  g.Kd = 2 * cfg.wn * Eigen::MatrixXd::Identity(2, 2);
-  g.control_inputs = {0, 1};
-  cfg.params = ruleParams(m, gait.vc, g, gait.dtheta_plus, cfg.params);
+  cfg.params = ruleParams(m, gait.vc, vs::makeController(m, gait, cfg, true).gains, gait.dtheta_plus, cfg.params);
   if (method.primed) {
     const PrimedController proto = vs::makeController(m, gait, cfg, true);
     cfg.governor_override = timedGovernor(method.factory ? method.factory(proto) : nullptr, ns);
