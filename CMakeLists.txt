@@ -22,15 +22,31 @@ target_compile_definitions(primer INTERFACE
   $<BUILD_INTERFACE:PRIMER_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models">
   $<INSTALL_INTERFACE:PRIMER_MODEL_DIR="$<INSTALL_PREFIX>/${CMAKE_INSTALL_DATADIR}/primer/models">)
 
+# The optional DART component (include/primer/dart/): DART as an independent plant with real
+# contact. On by default when DART 6.12 with its URDF loader is found.
+find_package(DART 6.12 QUIET COMPONENTS utils-urdf)
+include(CMakeDependentOption)
+cmake_dependent_option(PRIMER_WITH_DART "Build the DART plant's target, tests and examples" ON "DART_FOUND" OFF)
+if(PRIMER_WITH_DART)
+  add_library(primer_dart INTERFACE)
+  add_library(primer::dart ALIAS primer_dart)
+  set_target_properties(primer_dart PROPERTIES EXPORT_NAME dart)
+  target_link_libraries(primer_dart INTERFACE primer dart dart-utils-urdf)
+endif()
+
 # Warning flags for primer's own executables (tests, examples, benchmarks).
 add_library(primer_warnings INTERFACE)
 target_compile_options(primer_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${PRIMER_WERROR}>:-Werror>)
 
 install(TARGETS primer EXPORT primerTargets)
+if(PRIMER_WITH_DART)
+  install(TARGETS primer_dart EXPORT primerTargets)
+endif()
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/primer/models)
 install(EXPORT primerTargets NAMESPACE primer:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/primer)
 include(CMakePackageConfigHelpers)
+set(PRIMER_CONFIG_WITH_DART ${PRIMER_WITH_DART})
 configure_package_config_file(cmake/primerConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/primerConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/primer)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/primerConfigVersion.cmake

@@ -59,6 +59,21 @@ target_link_libraries(five_link_primer PRIVATE primer::primer primer_warnings)
 add_executable(five_link_kicks five_link_kicks.cpp)
 target_link_libraries(five_link_kicks PRIVATE primer::primer primer_warnings)
 
+# dart_five_link_primer [--solver pgs|dantzig] [--time-step H] [OUT_DIR]: the five-link scenario
+# with DART as the plant (real contact: slips and falls); CSV + PNG and a summary line.
+if(PRIMER_WITH_DART)
+  add_executable(dart_five_link_primer dart_five_link_primer.cpp)
+  target_link_libraries(dart_five_link_primer PRIVATE primer::dart primer_warnings)
+  install(TARGETS dart_five_link_primer)
+  if(PRIMER_BUILD_TESTS)
+    add_test(NAME example_dart_five_link_primer COMMAND dart_five_link_primer ${CMAKE_CURRENT_BINARY_DIR}/out)
+    set_tests_properties(example_dart_five_link_primer PROPERTIES
+      PASS_REGULAR_EXPRESSION "dart_five_link_primer: unprimed_slip_mm=[0-9.]+ primed_slip_mm=")
+    add_test(NAME example_dart_bad_solver COMMAND dart_five_link_primer --solver lemke)
+    set_tests_properties(example_dart_bad_solver PROPERTIES WILL_FAIL TRUE TIMEOUT 5)
+  endif()
+endif()
+
 if(PRIMER_BUILD_TESTS)
   add_test(NAME example_five_link_kicks COMMAND five_link_kicks ${CMAKE_CURRENT_BINARY_DIR}/out)
   set_tests_properties(example_five_link_kicks PROPERTIES PASS_REGULAR_EXPRESSION "five_link_kicks: cases=63 ")

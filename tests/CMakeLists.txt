@@ -42,6 +42,11 @@ find_package(orocos_kdl REQUIRED)
 primer_add_test(test_kdl test_kdl.cpp LIBS ${orocos_kdl_LIBRARIES})
 target_include_directories(test_kdl SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 
+# The dynamics, the impact and the friction against DART, and the DART plant in closed loop.
+if(PRIMER_WITH_DART)
+  primer_add_test(test_dart test_dart.cpp LIBS primer::dart)
+endif()
+
 # HZD walking of the planar bipeds: hybrid simulator, gait files (data in tests/data/gait_*.txt),
 # impact invariants, transversality and Section 3 deformations, Poincaré maps, 50-step walks.
 primer_add_test(test_hybrid_sim test_hybrid_sim.cpp)

@@ -8,9 +8,12 @@ export PRIMER_ROOT
 
 # Build tools, the library's dependencies (Eigen, urdfdom), the test framework (Catch2 v2), the
 # independent reference dynamics used in tests (KDL), plotting for the demos, the benchmark
-# library and NLopt (the optimization-based comparators of the benchmarks).
+# library, NLopt (the optimization-based comparators of the benchmarks) and DART (the independent
+# plant with real contact, include/primer/dart/; dart/dart.hpp needs ikfast, which libdart-dev
+# does not pull in).
 PRIMER_PACKAGES=(cmake g++ libeigen3-dev liburdfdom-dev catch2 liborocos-kdl-dev gnuplot-nox
-                 libbenchmark-dev libnlopt-cxx-dev)
+                 libbenchmark-dev libnlopt-cxx-dev
+                 libdart-dev libdart-utils-urdf-dev libdart-external-ikfast-dev)
 
 primer_log() { printf '[primer] %s\n' "$*" >&2; }
 

@@ -1,0 +1,146 @@
+// dart_five_link_primer [--help] [--solver pgs|dantzig] [--time-step H] [OUT_DIR]: the five-link
+// primer scenario (five_link_primer, sim/five_link_scenario.hpp) with DART as the plant
+// (dart/five_link_scenario.hpp): real contact, so the stance foot slides when the ground cannot
+// hold it. Unprimed and primed. Writes
+//   OUT/dart_five_link_primer_{unprimed,primed}.csv  t, s, μ, stance leg, GRF, |F_t|/F_n, slip
+//                                                    speed, accumulated slide, lift-off, σ, u
+//   OUT/dart_five_link_primer_steps.csv              one row per step and method
+//   OUT/dart_five_link_primer_slip.png               the accumulated slide and the slip speed
+//   OUT/dart_five_link_primer_friction.png           |F_t|/F_n of DART's contact force against μ(t)
+// and prints one summary line.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "example_cli.hpp"
+#include "primer/dart/five_link_scenario.hpp"
+#include "primer/integrate/csv_log.hpp"
+#include "walk_common.hpp"
+
+namespace fs = std::filesystem;
+using primer::dart_five_link::Result;
+
+namespace {
+
+void writeCsv(const fs::path& file, const Result& r, const std::vector<std::string>& outputs,
+              const std::vector<std::string>& inputs) {
+  std::vector<std::string> h = {"t", "s", "mu", "stance_leg", "F_x", "F_y", "F_n", "friction_ratio",
+                                "slip_speed", "slide_mm", "lifted"};
+  for (const auto& n : outputs) h.push_back("sigma_" + n);
+  for (const auto& n : inputs) h.push_back("u_" + n);
+  primer::CsvLog log(file.string(), h);
+  for (const auto& s : r.samples)
+    log.row(s.t, s.s, s.mu, double(s.stance_leg), s.force, std::isfinite(s.ratio) ? s.ratio : -1.0, s.slip_speed,
+            1000 * s.slip, double(s.lifted), s.sigma, s.u);
+  log.close();
+}
+
+void writeSteps(const fs::path& file, const Result& unprimed, const Result& primed) {
+  primer::CsvLog log(file.string(), {"primed", "step", "t_start", "t_end", "slide_mm", "max_slip_speed",
+                                     "max_friction_ratio", "lifted_dart_steps"});
+  for (const Result* r : {&unprimed, &primed})
+    for (std::size_t i = 0; i < r->steps.size(); ++i) {
+      const auto& s = r->steps[i];
+      log.row(double(r == &primed), double(i), s.t_start, s.t_end, 1000 * s.slide, s.max_slip_speed, s.max_ratio,
+              double(s.lifted_steps));
+    }
+  log.close();
+}
+
+void plot(const fs::path& out, const std::string& solver, double t_end) {
+  const std::string P = (out / "dart_five_link_primer_primed.csv").string(),
+                    U = (out / "dart_five_link_primer_unprimed.csv").string();
+  const fs::path script = out / "dart_five_link_primer.gp";
+  std::ofstream g(script);
+  g << "set datafile separator ','\nset key top left\nset grid\nset xrange [0:" << t_end << "]\nP='" << P << "'\nU='" << U << "'\n"
+    << "set terminal pngcairo size 1200,800 noenhanced\nset output '"
+    << (out / "dart_five_link_primer_slip.png").string() << "'\nset multiplot layout 2,1 title "
+    << "'five-link biped in DART (" << solver << "): stance-foot slip, mu 0.7 -> 0.3 at t = 1 s'\n"
+    << "set ylabel 'accumulated slide [mm]'\nplot U u 1:10 w l lw 2 t 'unprimed', P u 1:10 w l lw 2 t 'primed'\n"
+    << "set ylabel 'slip speed [m/s]'\nset xlabel 't [s]'\n"
+    << "plot U u 1:9 w l t 'unprimed', P u 1:9 w l t 'primed'\nunset multiplot\nunset xlabel\n"
+    << "set output '" << (out / "dart_five_link_primer_friction.png").string() << "'\n"
+    << "set multiplot layout 2,1 title '|F_t|/F_n of the DART contact force (mean over each 1 ms control period)'\n"
+    << "set yrange [0:0.8]\nset ylabel 'unprimed |F_t|/F_n'\n"
+    << "plot U u 1:($8 >= 0 ? $8 : 1/0) w l t 'unprimed', U u 1:3 w l lw 2 lc 'red' t 'mu(t)'\n"
+    << "set ylabel 'primed |F_t|/F_n'\nset xlabel 't [s]'\n"
+    << "plot P u 1:($8 >= 0 ? $8 : 1/0) w l lc 2 t 'primed', P u 1:3 w l lw 2 lc 'red' t 'mu(t)'\n"
+    << "unset multiplot\n";
+  g.close();
+  walk_example::runGnuplot(script, "the dart_five_link_primer plots");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // This example's own options first; the rest is the shared command line (example_cli.hpp).
+  primer::DartOptions opt;
+  std::vector<char*> rest = {argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if ((a == "--solver" || a == "--time-step") && i + 1 >= argc) {
+      std::cerr << "dart_five_link_primer: " << a << " needs a value (try --help)\n";
+      return 2;
+    }
+    if (a == "--solver") {
+      const std::string v = argv[++i];
+      if (v != "pgs" && v != "dantzig") {
+        std::cerr << "dart_five_link_primer: --solver must be pgs or dantzig, not '" << v << "'\n";
+        return 2;
+      }
+      opt.solver = v == "pgs" ? primer::DartSolver::Pgs : primer::DartSolver::Dantzig;
+    } else if (a == "--time-step") {
+      char* end = nullptr;
+      opt.time_step = std::strtod(argv[++i], &end);
+      if (*end || !(opt.time_step > 0) || std::abs(1e-3 / opt.time_step - std::round(1e-3 / opt.time_step)) > 1e-6) {
+        std::cerr << "dart_five_link_primer: --time-step must be a positive divisor of the 1 ms control period\n";
+        return 2;
+      }
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  const fs::path out = example_cli::outputFolder(
+      int(rest.size()), rest.data(), "dart_five_link_primer",
+      "RABBIT onto a low-friction patch in DART, unprimed and primed\n"
+      "  --solver pgs|dantzig  DART's LCP solver (default pgs)\n"
+      "  --time-step H         DART's step in s, a divisor of 1 ms (default 2.5e-4)");
+  try {
+    primer::five_link_scenario::Config cfg;
+    cfg.primer = cfg.relief = false;
+    const Result unprimed = primer::dart_five_link::run(cfg, opt);
+    cfg.primer = cfg.relief = true;
+    const Result primed = primer::dart_five_link::run(cfg, opt);
+    for (const Result* r : {&unprimed, &primed})
+      if (r->fall == primer::DartFall::Fault) {
+        std::cerr << "dart_five_link_primer: " << r->message << "\n";
+        return 1;
+      }
+    const primer::Model m = primer::fiveLinkBiped();
+    const primer::Gait gait = primer::loadGait(primer::modelPath("five_link_gait.txt"), m);
+    std::vector<std::string> outputs, inputs;
+    for (int k : gait.vc.outputs) outputs.push_back(m.coordinate_names[k]);
+    for (const auto& a : m.actuators) inputs.push_back(a.name);
+    for (const auto& t : m.thrusters) inputs.push_back(t.name);
+    writeCsv(out / "dart_five_link_primer_unprimed.csv", unprimed, outputs, inputs);
+    writeCsv(out / "dart_five_link_primer_primed.csv", primed, outputs, inputs);
+    writeSteps(out / "dart_five_link_primer_steps.csv", unprimed, primed);
+    plot(out, primer::toString(opt.solver), cfg.t_end);
+    for (const Result* r : {&unprimed, &primed})
+      std::printf("%s: %d touchdowns, slide %.1f mm, %s%s\n", r == &primed ? "primed" : "unprimed", r->touchdowns,
+                  1000 * r->slide, r->fall == primer::DartFall::None ? "no fall" : "fell at t = ",
+                  r->fall == primer::DartFall::None ? "" : (std::to_string(r->fall_time) + " s: " + r->message).c_str());
+    std::printf("dart_five_link_primer: unprimed_slip_mm=%.1f primed_slip_mm=%.1f unprimed_falls=%d primed_falls=%d "
+                "steps=%d solver=%s\n",
+                1000 * unprimed.slide, 1000 * primed.slide, int(unprimed.fall != primer::DartFall::None),
+                int(primed.fall != primer::DartFall::None), primed.touchdowns, primer::toString(opt.solver));
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "dart_five_link_primer: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,263 @@
+#pragma once
+// A planar biped in DART (an engine primer did not write): the same URDF as the controller's
+// model, a planar base joint (x, z, pitch in the world x-z plane), a sphere at each point foot on
+// a flat ground with Coulomb friction, and DART's LCP contact solver. Nothing pins the stance
+// foot: it slips when the ground cannot supply the friction, and lifts off when the normal force
+// would be negative.
+//
+// The controller works in its stance coordinates q = [joints; p_1; stance pitch] with the stance
+// leg always called by the model's stance link (model/model.hpp). The plant maps them onto the
+// physical legs: while the model's swing link is the physical stance leg, a joint coordinate i
+// is the physical joint named perm[i] (the gait's relabelling, hzd/impact.hpp), and p_1 and the
+// pitch are those of that leg's foot. swapLegs() moves the stance to the other foot (a touchdown).
+#include <dart/collision/CollisionObject.hpp>
+#include <dart/collision/CollisionResult.hpp>
+#include <dart/dynamics/BodyNode.hpp>
+#include <dart/dynamics/DegreeOfFreedom.hpp>
+#include <dart/dynamics/PlanarJoint.hpp>
+#include <dart/dynamics/Skeleton.hpp>
+#include <dart/utils/urdf/DartLoader.hpp>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "primer/dart/ground.hpp"
+#include "primer/hzd/impact.hpp"
+#include "primer/model/errors.hpp"
+#include "primer/model/model.hpp"
+
+namespace primer {
+
+/// The stance foot's contact after a DART step.
+struct DartContact {
+  bool touching = false;                            ///< the foot has a contact with the ground
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< ground force on the foot, world, N
+  Eigen::Vector3d slip_velocity = Eigen::Vector3d::Zero();  ///< the foot's material point at the contact, world, m/s
+  double normal() const { return force.z(); }
+  double tangential() const { return std::hypot(force.x(), force.y()); }
+  /// |F_t|/F_n, or +inf without a positive normal force.
+  double ratio() const { return normal() > 0 ? tangential() / normal() : HUGE_VAL; }
+  double slipSpeed() const { return std::hypot(slip_velocity.x(), slip_velocity.y()); }
+};
+
+class DartBipedPlant {
+ public:
+  /// m: the controller's model of the URDF at `urdf` (planar); rl: the gait's relabelling (its
+  /// swing point is the other foot).
+  DartBipedPlant(const Model& m, const std::string& urdf, const Relabeling& rl, const DartOptions& o = {})
+      : m_(m), rl_(rl), opt_(o) {
+    if (m.stance != StanceKind::Planar) throw ModelError("DartBipedPlant: " + m.source + " is not a planar model");
+    if (!(o.time_step > 0) || !(o.foot_radius > 0))
+      throw InputError("DartOptions: time_step and foot_radius must be positive");
+    ::dart::utils::DartLoader loader;
+    skel_ = loader.parseSkeleton(urdf);
+    if (!skel_) throw ModelError(urdf + ": DART could not load it");
+    ::dart::dynamics::PlanarJoint::Properties base;
+    base.mName = "planar_base";
+    base.setZXPlane();  // positions (z, x, pitch about +y)
+    skel_->getRootBodyNode()->changeParentJointType<::dart::dynamics::PlanarJoint>(base);
+    skel_->setGravity(m.gravity);
+    for (const int i : m.shapeCoordinates()) {
+      dof_.push_back(dofIndex(m.coordinate_names[i]));
+      dof_swapped_.push_back(dofIndex(m.coordinate_names[rl.perm[i]]));
+      coord_.push_back(i);
+    }
+    foot_[0] = foot(m.bodies[m.contact.body].name, m.contact.point);
+    foot_[1] = foot(m.bodies[rl.swing.body].name, rl.swing.point);
+    for (const auto& t : m.thrusters) thruster_body_.push_back(body(m.bodies[t.at.body].name));
+
+    world_ = makeWorld(o, m.gravity);
+    world_->addSkeleton(skel_);
+    ground_shape_ = addGround(*world_, o);
+    setFriction(1.0);
+    u_ = Eigen::VectorXd::Zero(m.nu());
+  }
+
+  const Model& model() const { return m_; }
+  const DartOptions& options() const { return opt_; }
+  const ::dart::simulation::WorldPtr& world() const { return world_; }
+  const ::dart::dynamics::SkeletonPtr& skeleton() const { return skel_; }
+  double time() const { return world_->getTime(); }
+  /// 0 while the model's stance link is the physical stance leg, 1 after an odd number of swaps.
+  int stanceLeg() const { return stance_; }
+
+  /// The ground's friction coefficient (and the feet's, so that the contact's is μ).
+  void setFriction(double mu) {
+    mu_ = mu;
+    ground_shape_->getDynamicsAspect()->setFrictionCoeff(mu);
+    for (auto& f : foot_) f.shape->getDynamicsAspect()->setFrictionCoeff(mu);
+  }
+  double friction() const { return mu_; }
+
+  /// The robot's state from the controller's stance coordinates (q, q̇) of the current stance leg.
+  void setState(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {
+    checkSize(q, "q");
+    checkSize(dq, "dq");
+    const auto& idx = stance_ ? dof_swapped_ : dof_;
+    Eigen::VectorXd pos = Eigen::VectorXd::Zero(Eigen::Index(skel_->getNumDofs()));
+    for (std::size_t k = 0; k < coord_.size(); ++k) pos(idx[k]) = q(coord_[k]);
+    skel_->setPositions(pos);
+    // The root's pose that puts the stance foot at p_1 with the stance link at its pitch.
+    const Foot& f = foot_[stance_];
+    const Eigen::Isometry3d T0 = f.body->getWorldTransform();
+    Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+    target.linear() = Eigen::AngleAxisd(q(m_.qn), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    target.translation() = Eigen::Vector3d(q(m_.p1[0]), 0, q(m_.p1[1])) - target.linear() * f.point;
+    const Eigen::Isometry3d root = target * T0.inverse();
+    pos(0) = root.translation().z();
+    pos(1) = root.translation().x();
+    pos(2) = std::atan2(root.linear()(0, 2), root.linear()(0, 0));
+    skel_->setPositions(pos);
+    // Velocities: the joints' rates as given, the root's so that the foot point and the stance
+    // link move as (ṗ_1, pitch rate) say: three rows of the foot's world Jacobian.
+    Eigen::VectorXd vel = Eigen::VectorXd::Zero(pos.size());
+    for (std::size_t k = 0; k < coord_.size(); ++k) vel(idx[k]) = dq(coord_[k]);
+    const ::dart::math::Jacobian J = skel_->getWorldJacobian(f.body, f.point);
+    Eigen::Matrix3d A;
+    Eigen::Vector3d b(dq(m_.qn), dq(m_.p1[0]), dq(m_.p1[1]));
+    const int rows[3] = {1, 3, 5};  // angular y, linear x, linear z
+    for (int r = 0; r < 3; ++r) {
+      A.row(r) = J.row(rows[r]).head<3>();
+      b(r) -= J.row(rows[r]).tail(J.cols() - 3).dot(vel.tail(vel.size() - 3));
+    }
+    vel.head<3>() = A.partialPivLu().solve(b);
+    skel_->setVelocities(vel);
+  }
+
+  /// The controller's stance coordinates of the robot's present state (the current stance leg).
+  void state(Eigen::VectorXd& q, Eigen::VectorXd& dq) const {
+    q.resize(m_.nq);
+    dq.resize(m_.nq);
+    const auto& idx = stance_ ? dof_swapped_ : dof_;
+    const Eigen::VectorXd pos = skel_->getPositions(), vel = skel_->getVelocities();
+    for (std::size_t k = 0; k < coord_.size(); ++k) {
+      q(coord_[k]) = pos(idx[k]);
+      dq(coord_[k]) = vel(idx[k]);
+    }
+    const Foot& f = foot_[stance_];
+    const Eigen::Isometry3d T = f.body->getWorldTransform();
+    const Eigen::Vector3d p = T * f.point;
+    q(m_.p1[0]) = p.x();
+    q(m_.p1[1]) = p.z();
+    q(m_.qn) = std::atan2(T.linear()(0, 2), T.linear()(0, 0));
+    const Eigen::Vector3d v = f.body->getLinearVelocity(f.point);
+    dq(m_.p1[0]) = v.x();
+    dq(m_.p1[1]) = v.z();
+    dq(m_.qn) = f.body->getAngularVelocity().y();
+  }
+
+  /// The input u = [joint motors; thrusters] (the controller's order, applied as given) until the
+  /// next call.
+  void setInput(const Eigen::VectorXd& u) {
+    if (u.size() != m_.nu()) throw InputError("DartBipedPlant::setInput: u has size " + std::to_string(u.size()) +
+                                              ", the model has nu = " + std::to_string(m_.nu()));
+    u_ = u;
+  }
+
+  /// One DART step of time_step under the held input; then the contacts are read.
+  void step() {
+    const auto& idx = stance_ ? dof_swapped_ : dof_;
+    Eigen::VectorXd tau = Eigen::VectorXd::Zero(Eigen::Index(skel_->getNumDofs()));
+    for (std::size_t a = 0; a < m_.actuators.size(); ++a)
+      for (std::size_t k = 0; k < coord_.size(); ++k)
+        if (coord_[k] == m_.actuators[a].q_index) tau(idx[k]) = u_(Eigen::Index(a));
+    skel_->setForces(tau);
+    for (std::size_t k = 0; k < m_.thrusters.size(); ++k) {
+      const Thruster& t = m_.thrusters[k];
+      const double thrust = u_(Eigen::Index(m_.actuators.size() + k));
+      thruster_body_[k]->addExtForce(thrust * t.direction, t.at.point, true, true);
+    }
+    world_->step();
+    readContacts();
+  }
+
+  /// The stance foot's and the swing foot's contacts after the last step.
+  const DartContact& stanceContact() const { return contact_[stance_]; }
+  const DartContact& swingContact() const { return contact_[1 - stance_]; }
+
+  /// The swing foot becomes the stance foot (after its touchdown).
+  void swapLegs() { stance_ = 1 - stance_; }
+
+  /// World position of the stance (or swing) foot point.
+  Eigen::Vector3d footPosition(bool stance = true) const {
+    const Foot& f = foot_[stance ? stance_ : 1 - stance_];
+    return f.body->getWorldTransform() * f.point;
+  }
+
+  /// The lowest body origin other than the feet' bodies (hips, knees), m above the ground: a
+  /// fall when it reaches the ground.
+  double lowestBodyHeight() const {
+    double z = HUGE_VAL;
+    for (std::size_t i = 0; i < skel_->getNumBodyNodes(); ++i) {
+      const auto* b = skel_->getBodyNode(i);
+      if (b == foot_[0].body || b == foot_[1].body) continue;
+      z = std::min(z, b->getWorldTransform().translation().z() - opt_.ground_height);
+    }
+    for (const auto& f : foot_)  // the knees: the foot bodies' origins
+      z = std::min(z, f.body->getWorldTransform().translation().z() - opt_.ground_height);
+    return z;
+  }
+
+ private:
+  struct Foot {
+    ::dart::dynamics::BodyNode* body = nullptr;
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< the model's foot point, body frame
+    ::dart::dynamics::ShapeNode* shape = nullptr;
+  };
+
+  int dofIndex(const std::string& joint) const {
+    const auto* j = skel_->getJoint(joint);
+    if (!j || j->getNumDofs() != 1)
+      throw ModelError("DartBipedPlant: DART's skeleton has no one-DOF joint named '" + joint + "'");
+    return int(j->getDof(0)->getIndexInSkeleton());
+  }
+  ::dart::dynamics::BodyNode* body(const std::string& link) const {
+    auto* b = skel_->getBodyNode(link);
+    if (!b) throw ModelError("DartBipedPlant: DART's skeleton has no link named '" + link + "'");
+    return b;
+  }
+  Foot foot(const std::string& link, const Eigen::Vector3d& p) {
+    Foot f{body(link), p, nullptr};
+    f.shape = addFootSphere(*f.body, p, opt_.foot_radius);
+    return f;
+  }
+  void checkSize(const Eigen::VectorXd& x, const char* what) const {
+    if (x.size() != m_.nq)
+      throw InputError(std::string("DartBipedPlant: ") + what + " has size " + std::to_string(x.size()) +
+                       ", the model has nq = " + std::to_string(m_.nq));
+  }
+  void readContacts() {
+    for (int i = 0; i < 2; ++i) contact_[i] = DartContact{};
+    const auto& result = world_->getLastCollisionResult();
+    for (std::size_t c = 0; c < result.getNumContacts(); ++c) {
+      const auto& k = result.getContact(c);
+      for (int i = 0; i < 2; ++i) {
+        const bool first = k.collisionObject1->getShapeFrame() == foot_[i].shape;
+        if (!first && k.collisionObject2->getShapeFrame() != foot_[i].shape) continue;
+        DartContact& fc = contact_[i];
+        fc.touching = true;
+        fc.force += first ? k.force : Eigen::Vector3d(-k.force);
+        const Eigen::Vector3d local = foot_[i].body->getWorldTransform().inverse() * k.point;
+        fc.slip_velocity = foot_[i].body->getLinearVelocity(local);
+      }
+    }
+  }
+
+  const Model& m_;
+  Relabeling rl_;
+  DartOptions opt_;
+  ::dart::dynamics::SkeletonPtr skel_;
+  ::dart::simulation::WorldPtr world_;
+  ::dart::dynamics::ShapeNode* ground_shape_ = nullptr;
+  std::vector<int> coord_, dof_, dof_swapped_;
+  std::vector<::dart::dynamics::BodyNode*> thruster_body_;
+  Foot foot_[2];
+  DartContact contact_[2];
+  Eigen::VectorXd u_;
+  double mu_ = 1.0;
+  int stance_ = 0;
+};
+
+}  // namespace primer

@@ -1,0 +1,183 @@
+#pragma once
+// A primed controller walking a planar biped in DART (dart/biped_plant.hpp): the counterpart of
+// sim/biped_walker.hpp with real contact. Each control period the controller measures the plant's
+// state in its stance coordinates and computes the input (saturated at the model's limits), which
+// DART applies for the period's steps. A touchdown is DART's: the swing foot's first contact
+// past mid-step (phase s > arm_phase) moves the stance to that foot and starts the post-impact
+// transition from the state DART's impact left. Nothing pins the stance foot, so the walker
+// measures what the pinned-foot walker can only count: how far and how fast the stance foot
+// slides, whether it lifts off, |F_t|/F_n of DART's contact force against μ, and falls.
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "primer/dart/biped_plant.hpp"
+#include "primer/governor/primed_controller.hpp"
+#include "primer/model/input_limits.hpp"
+
+namespace primer {
+
+/// Why a DART walk ended early.
+enum class DartFall { None, Body, Slide, Fault };
+
+inline const char* toString(DartFall f) {
+  switch (f) {
+    case DartFall::None: return "none";
+    case DartFall::Body: return "a body other than a foot reached the ground";
+    case DartFall::Slide: return "the stance foot slid beyond the fall distance";
+    case DartFall::Fault: return "controller fault";
+  }
+  return "?";
+}
+
+/// One control period in DART.
+struct DartSample {
+  double t = 0, s = 0, mu = 0;
+  Eigen::VectorXd q, dq, sigma, u, u_demand;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< stance GRF, world, N (mean over the period)
+  double ratio = 0;         ///< |F_t|/F_n of that force (+inf without normal force)
+  double slip_speed = 0;    ///< m/s, the stance foot's, at the period's end
+  double slip = 0;          ///< m, stance-foot slide accumulated since the run began
+  bool lifted = false;      ///< the stance foot lifted off (DartBipedWalker::lift_height) during the period
+  int stance_leg = 0;       ///< DartBipedPlant::stanceLeg()
+};
+
+/// A step in DART: from one touchdown to the next.
+struct DartStep {
+  double t_start = 0, t_end = 0;
+  double slide = 0;      ///< m, the stance foot's path length while it was the stance foot
+  double max_slip_speed = 0;
+  double max_ratio = 0;  ///< of the stance force while F_n > 0
+  long lifted_steps = 0;  ///< DART steps with the stance foot lifted off
+};
+
+class DartBipedWalker {
+ public:
+  using World = std::function<void(double, ConstraintValues&)>;
+
+  DartBipedWalker(const PrimedController& c, DartBipedPlant& plant, World world = {})
+      : c_(c), plant_(plant), d_(c), world_(std::move(world)), truth_(c.governor.constraints.defaults()) {
+    c.vc.validate(*c.model);
+  }
+
+  double arm_phase = 0.5;        ///< touchdowns count for s > arm_phase
+  double lift_height = 1e-3;     ///< m: a stance foot without contact this high above the ground has lifted off
+  double fall_slide = 0.05;      ///< m: a stance foot sliding this far within one step is a fall
+  double transition = 0.2;       ///< post-impact transition length in s (0: none)
+  double control_dt = 1e-3;      ///< s, a multiple of the plant's time step
+  /// What the governor is told at time t in place of the World's truth.
+  World told;
+
+  /// Walks from (q0, q̇0) (stance coordinates) until t_end or a fall; `each` sees every period.
+  DartFall run(const Eigen::VectorXd& q0, const Eigen::VectorXd& dq0, double t_end,
+               const std::function<void(const DartSample&)>& each = {}) {
+    const int sub = int(std::lround(control_dt / plant_.options().time_step));
+    if (sub < 1 || std::abs(sub * plant_.options().time_step - control_dt) > 1e-9 * control_dt)
+      throw InputError("DartBipedWalker: control_dt must be a multiple of DartOptions::time_step");
+    plant_.setState(q0, dq0);
+    const double t0 = plant_.time();
+    steps_.assign(1, DartStep{t0});
+    Eigen::VectorXd q, dq;
+    DartSample smp;
+    while (plant_.time() - t0 < t_end - 1e-12) {
+      const double t = plant_.time() - t0;
+      plant_.state(q, dq);
+      if (world_) world_(t, truth_);
+      if (told) told(t, d_.primer.constraint_values);
+      else if (world_) world_(t, d_.primer.constraint_values);
+      plant_.setFriction(truth_.friction);
+      const Status st = controlTick(c_, d_, q, dq, control_dt);
+      if (isFault(st)) return end(DartFall::Fault, t, std::string("control tick: ") + toString(st));
+      plant_.setInput(d_.u);
+      smp.force.setZero();
+      smp.lifted = false;
+      for (int k = 0; k < sub; ++k) {
+        plant_.step();
+        const DartContact& sc = plant_.stanceContact();
+        DartStep& step = steps_.back();
+        const double h = plant_.options().time_step;
+        smp.force += sc.force / sub;
+        if (sc.touching) {
+          step.slide += sc.slipSpeed() * h;
+          slide_ += sc.slipSpeed() * h;
+          step.max_slip_speed = std::max(step.max_slip_speed, sc.slipSpeed());
+          if (sc.normal() > 0) step.max_ratio = std::max(step.max_ratio, sc.ratio());
+        } else if (plant_.footPosition().z() - plant_.options().ground_height > lift_height) {
+          ++step.lifted_steps;
+          smp.lifted = true;
+        }
+        if (plant_.lowestBodyHeight() <= 0) return end(DartFall::Body, plant_.time() - t0, "");
+        if (step.slide > fall_slide) return end(DartFall::Slide, plant_.time() - t0, "");
+        if (plant_.swingContact().touching && phase() > arm_phase) {
+          touchdown(plant_.time() - t0);
+          break;  // the next tick at once: the held input was computed for the old stance leg
+        }
+      }
+      if (each) {
+        plant_.state(smp.q, smp.dq);
+        smp.t = plant_.time() - t0;
+        smp.s = phase();
+        smp.mu = truth_.friction;
+        smp.sigma = d_.primer.sigma;
+        smp.u = d_.u;
+        smp.u_demand = d_.ctrl.u;
+        smp.ratio = DartContact{true, smp.force}.ratio();
+        smp.slip_speed = plant_.stanceContact().slipSpeed();
+        smp.slip = slide_;
+        smp.stance_leg = plant_.stanceLeg();
+        each(smp);
+      }
+    }
+    return end(DartFall::None, plant_.time() - t0, "");
+  }
+
+  const std::vector<DartStep>& steps() const { return steps_; }
+  /// Touchdowns (the number of steps walked).
+  int touchdowns() const { return int(steps_.size()) - 1; }
+  /// m, the stance foot's total slide over the run.
+  double slide() const { return slide_; }
+  DartFall fall() const { return fall_; }
+  double fallTime() const { return fall_time_; }
+  const std::string& message() const { return message_; }
+  const PrimedControllerData& data() const { return d_; }
+
+ private:
+  double phase() const {
+    Eigen::VectorXd q, dq;
+    plant_.state(q, dq);
+    return (c_.vc.phase.dot(q) - c_.vc.theta_plus) / c_.vc.phaseSpan();
+  }
+  void touchdown(double t) {
+    plant_.swapLegs();
+    steps_.back().t_end = t;
+    steps_.push_back(DartStep{t});
+    if (transition > 0) {
+      Eigen::VectorXd q, dq;
+      plant_.state(q, dq);
+      beginTransition(c_.vc, d_.ctrl, q, dq, d_.primer.sigma, transition);
+    }
+  }
+  DartFall end(DartFall f, double t, const std::string& why) {
+    fall_ = f;
+    steps_.back().t_end = t;
+    if (f != DartFall::None) {
+      fall_time_ = t;
+      message_ = std::string(toString(f)) + (why.empty() ? "" : ": " + why);
+    }
+    return f;
+  }
+
+  const PrimedController& c_;
+  DartBipedPlant& plant_;
+  PrimedControllerData d_;
+  World world_;
+  ConstraintValues truth_;
+  std::vector<DartStep> steps_;
+  double slide_ = 0;
+  DartFall fall_ = DartFall::None;
+  double fall_time_ = std::numeric_limits<double>::quiet_NaN();
+  std::string message_ = "ok";
+};
+
+}  // namespace primer

@@ -1,0 +1,286 @@
+// primer's dynamics against DART (an independent engine, with real contact), and the DART plant
+// in closed loop. DART loads the same URDF; the comparisons go through DART's own kinematics
+// (world Jacobians, classical accelerations of body points), never through primer's formulas.
+#include <catch2/catch.hpp>
+
+#include <dart/constraint/ContactConstraint.hpp>
+#include <dart/dynamics/FreeJoint.hpp>
+
+#include "primer/dart/five_link_scenario.hpp"
+#include "primer/hzd/gait.hpp"
+#include "primer/model/dynamics.hpp"
+#include "primer/model/robots.hpp"
+#include "primer/model/stance.hpp"
+#include "random_states.hpp"
+
+using namespace primer;
+
+namespace {
+
+struct Setup {
+  Model m;
+  Gait gait;
+  std::string urdf;
+};
+
+std::vector<Setup> bipeds() {
+  std::vector<Setup> out;
+  {
+    Model m = fiveLinkBiped();
+    Gait g = loadGait(modelPath("five_link_gait.txt"), m);
+    out.push_back({std::move(m), std::move(g), modelPath("five_link_biped.urdf")});
+  }
+  {
+    Model m = threeLinkBiped();
+    Gait g = loadGait(modelPath("three_link_gait.txt"), m);
+    out.push_back({std::move(m), std::move(g), modelPath("three_link_biped.urdf")});
+  }
+  return out;
+}
+
+/// q̇_DART = T q̇ at the plant's configuration q (the velocity map is linear in q̇).
+Eigen::MatrixXd velocityMap(DartBipedPlant& p, const Eigen::VectorXd& q) {
+  const int n = int(p.skeleton()->getNumDofs());
+  Eigen::MatrixXd T(n, q.size());
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    p.setState(q, Eigen::VectorXd::Unit(q.size(), i));
+    T.col(i) = p.skeleton()->getVelocities();
+  }
+  return T;
+}
+
+/// The DART body of the physical stance foot and its foot point.
+::dart::dynamics::BodyNode* stanceBody(const DartBipedPlant& p, const Setup& s) {
+  const std::string& link = p.stanceLeg() ? s.m.bodies[s.gait.relabeling.swing.body].name : s.m.bodies[s.m.contact.body].name;
+  return p.skeleton()->getBodyNode(link);
+}
+
+/// The joint accelerations of DART mapped to the controller's coordinates, p_1's from the stance
+/// foot point's classical acceleration and the pitch's from the stance link's angular one.
+Eigen::VectorXd accelerations(const DartBipedPlant& p, const Setup& s, const Eigen::MatrixXd& T) {
+  const Model& m = s.m;
+  const Eigen::VectorXd a = p.skeleton()->getAccelerations();
+  Eigen::VectorXd qdd(m.nq);
+  for (int i : m.shapeCoordinates())
+    for (Eigen::Index k = 3; k < a.size(); ++k)
+      if (T(k, i) == 1.0) qdd(i) = a(k);  // the DART joint carrying coordinate i
+  auto* b = stanceBody(p, s);
+  const Eigen::Vector3d pa = b->getLinearAcceleration(m.contact.point);
+  qdd(m.p1[0]) = pa.x();
+  qdd(m.p1[1]) = pa.z();
+  qdd(m.qn) = b->getAngularAcceleration().y();
+  return qdd;
+}
+
+/// Sets the joint torques and thrusts of u on DART's skeleton (as DartBipedPlant::step does), and
+/// an optional force F (world x, z) on the stance foot point.
+void applyInputs(DartBipedPlant& p, const Setup& s, const Eigen::MatrixXd& T, const Eigen::VectorXd& u,
+                 const Eigen::VectorXd* F = nullptr) {
+  const Model& m = s.m;
+  auto skel = p.skeleton();
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(Eigen::Index(skel->getNumDofs()));
+  for (std::size_t a = 0; a < m.actuators.size(); ++a)
+    for (Eigen::Index k = 3; k < tau.size(); ++k)
+      if (T(k, m.actuators[a].q_index) == 1.0) tau(k) = u(Eigen::Index(a));
+  skel->setForces(tau);
+  skel->clearExternalForces();
+  for (std::size_t k = 0; k < m.thrusters.size(); ++k) {
+    const Thruster& t = m.thrusters[k];
+    skel->getBodyNode(m.bodies[t.at.body].name)
+        ->addExtForce(u(Eigen::Index(m.actuators.size() + k)) * t.direction, t.at.point, true, true);
+  }
+  if (F) stanceBody(p, s)->addExtForce(Eigen::Vector3d((*F)(0), 0, (*F)(1)), m.contact.point, false, true);
+}
+
+}  // namespace
+
+TEST_CASE("DART plant: the stance coordinates map onto DART and back, for either stance leg", "[dart]") {
+  std::mt19937 rng(11);
+  for (auto& s : bipeds()) {
+    DartBipedPlant p(s.m, s.urdf, s.gait.relabeling);
+    for (int leg = 0; leg < 2; ++leg) {
+      if (leg) p.swapLegs();
+      for (int trial = 0; trial < 20; ++trial) {
+        const Eigen::VectorXd q = test::randomConfiguration(s.m, rng), dq = test::randomVector(s.m.nq, rng, 2.0);
+        p.setState(q, dq);
+        Eigen::VectorXd q2, dq2;
+        p.state(q2, dq2);
+        CHECK((q2 - q).cwiseAbs().maxCoeff() < 1e-12);
+        CHECK((dq2 - dq).cwiseAbs().maxCoeff() < 1e-12);
+        // The foot point is at p_1 in DART's own kinematics.
+        const Eigen::Vector3d f = p.footPosition();
+        CHECK(std::abs(f.x() - q(s.m.p1[0])) < 1e-12);
+        CHECK(std::abs(f.y()) < 1e-12);
+        CHECK(std::abs(f.z() - q(s.m.p1[1])) < 1e-12);
+      }
+    }
+  }
+}
+
+TEST_CASE("DART plant: mass matrix, bias forces and inputs agree with DART's", "[dart]") {
+  std::mt19937 rng(12);
+  for (auto& s : bipeds()) {
+    const Model& m = s.m;
+    DartBipedPlant p(m, s.urdf, s.gait.relabeling);
+    Data<double> d(m);
+    for (int leg = 0; leg < 2; ++leg) {
+      if (leg) p.swapLegs();
+      for (int trial = 0; trial < 10; ++trial) {
+        const Eigen::VectorXd q = test::randomConfiguration(m, rng), dq = test::randomVector(m.nq, rng, 2.0);
+        const Eigen::VectorXd u = test::randomInput(m, rng);
+        const Eigen::MatrixXd T = velocityMap(p, q);
+        p.setState(q, dq);
+        // D = Tᵀ D_DART T (the kinetic energies agree for every q̇), and the energies themselves.
+        const Eigen::MatrixXd D = massMatrix(m, d, q);
+        const Eigen::MatrixXd Dd = T.transpose() * p.skeleton()->getMassMatrix() * T;
+        CHECK((D - Dd).cwiseAbs().maxCoeff() < 1e-11 * test::scaleOf(D));
+        const double ke = kineticEnergy(m, d, q, dq);
+        CHECK(std::abs(ke - p.skeleton()->computeKineticEnergy()) < 1e-11 * std::max(1.0, ke));
+        // Free flight under u and gravity: q̈ = D⁻¹(B u − H) against DART's forward dynamics.
+        const Eigen::VectorXd H = nonlinearEffects(m, d, q, dq);
+        const Eigen::MatrixXd B = inputMatrix(m, d, q);
+        const Eigen::VectorXd qdd = D.ldlt().solve(B * u - H);
+        applyInputs(p, s, T, u);
+        p.skeleton()->computeForwardDynamics();
+        const Eigen::VectorXd qdd_dart = accelerations(p, s, T);
+        CHECK((qdd - qdd_dart).cwiseAbs().maxCoeff() < 1e-9 * test::scaleOf(qdd));
+      }
+    }
+  }
+}
+
+TEST_CASE("DART plant: pinned stance accelerations and the GRF agree with DART's", "[dart]") {
+  // primer's stance GRF, applied in DART as an external force at the foot, must hold the foot
+  // still (zero classical acceleration) and give primer's joint and pitch accelerations.
+  std::mt19937 rng(13);
+  for (auto& s : bipeds()) {
+    const Model& m = s.m;
+    DartBipedPlant p(m, s.urdf, s.gait.relabeling);
+    Data<double> d(m);
+    for (int leg = 0; leg < 2; ++leg) {
+      if (leg) p.swapLegs();
+      for (int trial = 0; trial < 10; ++trial) {
+        const Eigen::VectorXd q = test::randomConfiguration(m, rng), dq = test::randomVector(m.nq, rng, 2.0);
+        const Eigen::VectorXd u = test::randomInput(m, rng);
+        REQUIRE(stanceAcceleration(m, d, q, dq, u) == Status::Ok);
+        const Eigen::MatrixXd T = velocityMap(p, q);
+        p.setState(q, dq);
+        const Eigen::VectorXd F = d.F;
+        applyInputs(p, s, T, u, &F);
+        p.skeleton()->computeForwardDynamics();
+        const Eigen::VectorXd qdd_dart = accelerations(p, s, T);
+        const double scale = test::scaleOf(d.qdd);
+        CHECK(std::abs(qdd_dart(m.p1[0])) < 1e-9 * scale);
+        CHECK(std::abs(qdd_dart(m.p1[1])) < 1e-9 * scale);
+        CHECK((qdd_dart - d.qdd).cwiseAbs().maxCoeff() < 1e-9 * scale);
+      }
+    }
+  }
+}
+
+TEST_CASE("DART plant: the rigid impact map agrees with DART's impact on good ground", "[dart]") {
+  // At the gait's pre-impact state the swing foot meets the ground; one DART step of h = 1e-6 s
+  // with both feet on the ground (the LCP decides which contact pushes) against primer's impact
+  // map (the old stance foot leaves without an impulse). The step's smooth part moves the
+  // velocities by O(h · q̈) ≈ 1e-4 (q̈ ≲ 100), the tolerance.
+  const double erp = ::dart::constraint::ContactConstraint::getErrorReductionParameter();
+  ::dart::constraint::ContactConstraint::setErrorReductionParameter(0);  // no penetration correction
+  for (auto& s : bipeds()) {
+    const Model& m = s.m;
+    DartOptions o;
+    o.time_step = 1e-6;
+    o.foot_radius = 1e-5;
+    DartBipedPlant p(m, s.urdf, s.gait.relabeling, o);
+    p.setFriction(1.0);
+    Data<double> d(m);
+    const double ratio = five_link_scenario::impactVelocityRatio(m, s.gait);
+    Eigen::VectorXd x = stateOnManifold(m, s.gait.vc, s.gait.vc.theta_minus, s.gait.dtheta_plus / ratio);
+    Eigen::VectorXd q = x.head(m.nq), dq = x.tail(m.nq);
+    forwardKinematics(m, d, q);
+    const double swing_z = pointPosition(d, s.gait.relabeling.swing).z();
+    INFO(m.source << ": swing foot height at theta_minus " << swing_z);
+    REQUIRE(std::abs(swing_z) < 1e-6);
+    q(m.p1[1]) -= 2e-6;  // both feet just below the surface, so that DART sees both contacts
+    const ImpactResult imp = impactMap(m, d, s.gait.relabeling, q, dq);
+    REQUIRE(imp.status == Status::Ok);
+    p.setState(q, dq);
+    p.step();
+    REQUIRE(p.swingContact().touching);
+    Eigen::VectorXd q2, dq2;
+    p.state(q2, dq2);
+    const double scale = test::scaleOf(dq);
+    CHECK((dq2.head(m.nq - 3) - imp.dq_plus.head(m.nq - 3)).cwiseAbs().maxCoeff() < 1e-4 * scale);
+    CHECK(std::abs(dq2(m.qn) - imp.dq_plus(m.qn)) < 1e-4 * scale);
+    // The impulse on the new stance foot: DART's contact force times its step.
+    const Eigen::Vector3d J = p.swingContact().force * o.time_step;
+    CHECK(std::abs(J.x() - imp.impulse(0)) < 2e-3 * std::abs(imp.impulse(1)));
+    CHECK(std::abs(J.z() - imp.impulse(1)) < 2e-3 * std::abs(imp.impulse(1)));
+    // The old stance foot leaves with no impulse.
+    CHECK(p.stanceContact().force.norm() * o.time_step < 1e-3 * std::abs(imp.impulse(1)));
+  }
+  ::dart::constraint::ContactConstraint::setErrorReductionParameter(erp);
+}
+
+TEST_CASE("DART ground: Coulomb friction with the ground's coefficient", "[dart]") {
+  // A 2 kg ball on the ground, pulled sideways by k μ m g: it sticks for k < 1 and accelerates at
+  // (k − 1) μ g for k > 1. The ball's own coefficient is larger, so this also checks that the
+  // contact takes the ground's (the smaller) coefficient.
+  for (const DartSolver solver : {DartSolver::Pgs, DartSolver::Dantzig}) {
+    for (const double k : {0.8, 1.3}) {
+      DartOptions o;
+      o.solver = solver;
+      auto world = makeWorld(o, Eigen::Vector3d(0, 0, -9.81));
+      auto* ground = addGround(*world, o);
+      const double mu = 0.3, mass = 2.0;
+      ground->getDynamicsAspect()->setFrictionCoeff(mu);
+      auto ball = ::dart::dynamics::Skeleton::create("ball");
+      auto pair = ball->createJointAndBodyNodePair<::dart::dynamics::FreeJoint>();
+      pair.second->setMass(mass);
+      auto* shape = addFootSphere(*pair.second, Eigen::Vector3d::Zero(), 0.05);
+      shape->getDynamicsAspect()->setFrictionCoeff(1.0);
+      world->addSkeleton(ball);
+      // Rolling is blocked by a large rotational inertia, so that the ball slides or sticks.
+      pair.second->setMomentOfInertia(1e6, 1e6, 1e6);
+      for (int i = 0; i < 4000; ++i) {
+        pair.second->addExtForce(Eigen::Vector3d(k * mu * mass * 9.81, 0, 0), Eigen::Vector3d(0, 0, 0.05));
+        world->step();
+      }
+      const double t = 4000 * o.time_step;
+      const double x = pair.second->getWorldTransform().translation().x();
+      INFO(toString(solver) << " k = " << k << ": x after " << t << " s = " << x);
+      if (k < 1) CHECK(std::abs(x) < 1e-4);
+      else CHECK(x == Approx(0.5 * (k - 1) * mu * 9.81 * t * t).epsilon(0.03));
+    }
+  }
+}
+
+TEST_CASE("DART plant: the gait walks on good ground in DART as on the pinned foot", "[dart]") {
+  // μ 0.7 throughout: the primed and unprimed five-link controllers walk 6 s in DART without a
+  // fall, the stance foot slides less than a millimetre over the run, and the steps last as long
+  // as the pinned-foot walker's (sim/biped_walker.hpp) within 2 %.
+  five_link_scenario::Config cfg;
+  cfg.patch_start = 1e9;
+  for (const bool primed : {false, true}) {
+    cfg.primer = cfg.relief = primed;
+    const dart_five_link::Result r = dart_five_link::run(cfg, DartOptions{}, false);
+    const five_link_scenario::Result pinned = five_link_scenario::run(cfg, false);
+    INFO((primed ? "primed" : "unprimed") << ": " << r.message);
+    CHECK(r.fall == DartFall::None);
+    CHECK(r.slide < 1e-3);
+    REQUIRE(r.touchdowns >= 10);
+    REQUIRE(pinned.steps.size() >= 10);
+    for (int i = 2; i < 10; ++i) {
+      const double dart_period = r.steps[i].t_end - r.steps[i].t_start;
+      CHECK(dart_period == Approx(pinned.steps[i].period).epsilon(0.02));
+    }
+  }
+}
+
+TEST_CASE("DART plant: unprimed on the low-friction patch, the stance foot slides or the robot falls", "[dart]") {
+  five_link_scenario::Config cfg;
+  cfg.primer = cfg.relief = false;
+  const dart_five_link::Result r = dart_five_link::run(cfg, DartOptions{}, false);
+  INFO(r.message << ", slide " << 1000 * r.slide << " mm");
+  CHECK((r.fall != DartFall::None || r.slide >= 0.02));
+  CHECK(r.fall != DartFall::Fault);
+}
