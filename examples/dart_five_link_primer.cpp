@@ -7,7 +7,8 @@
 //   OUT/dart_five_link_primer_steps.csv              one row per step and method
 //   OUT/dart_five_link_primer_slip.png               the accumulated slide and the slip speed
 //   OUT/dart_five_link_primer_friction.png           |F_t|/F_n of DART's contact force against μ(t)
-// and prints one summary line.
+// and prints one summary line. A controller fault (the tick refusing a state DART reached) ends a
+// run like a fall and counts as one.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -115,11 +116,6 @@ int main(int argc, char** argv) {
     const Result unprimed = primer::dart_five_link::run(cfg, opt);
     cfg.primer = cfg.relief = true;
     const Result primed = primer::dart_five_link::run(cfg, opt);
-    for (const Result* r : {&unprimed, &primed})
-      if (r->fall == primer::DartFall::Fault) {
-        std::cerr << "dart_five_link_primer: " << r->message << "\n";
-        return 1;
-      }
     const primer::Model m = primer::fiveLinkBiped();
     const primer::Gait gait = primer::loadGait(primer::modelPath("five_link_gait.txt"), m);
     std::vector<std::string> outputs, inputs;

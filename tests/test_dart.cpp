@@ -72,24 +72,13 @@ Eigen::VectorXd accelerations(const DartBipedPlant& p, const Setup& s, const Eig
   return qdd;
 }
 
-/// Sets the joint torques and thrusts of u on DART's skeleton (as DartBipedPlant::step does), and
-/// an optional force F (world x, z) on the stance foot point.
-void applyInputs(DartBipedPlant& p, const Setup& s, const Eigen::MatrixXd& T, const Eigen::VectorXd& u,
-                 const Eigen::VectorXd* F = nullptr) {
-  const Model& m = s.m;
-  auto skel = p.skeleton();
-  Eigen::VectorXd tau = Eigen::VectorXd::Zero(Eigen::Index(skel->getNumDofs()));
-  for (std::size_t a = 0; a < m.actuators.size(); ++a)
-    for (Eigen::Index k = 3; k < tau.size(); ++k)
-      if (T(k, m.actuators[a].q_index) == 1.0) tau(k) = u(Eigen::Index(a));
-  skel->setForces(tau);
-  skel->clearExternalForces();
-  for (std::size_t k = 0; k < m.thrusters.size(); ++k) {
-    const Thruster& t = m.thrusters[k];
-    skel->getBodyNode(m.bodies[t.at.body].name)
-        ->addExtForce(u(Eigen::Index(m.actuators.size() + k)) * t.direction, t.at.point, true, true);
-  }
-  if (F) stanceBody(p, s)->addExtForce(Eigen::Vector3d((*F)(0), 0, (*F)(1)), m.contact.point, false, true);
+/// The plant's own input (joint forces, thrusts) for u, and an optional force F (world x, z) on
+/// the stance foot point.
+void applyInputs(DartBipedPlant& p, const Setup& s, const Eigen::VectorXd& u, const Eigen::VectorXd* F = nullptr) {
+  p.skeleton()->clearExternalForces();
+  p.setInput(u);
+  p.applyInput();
+  if (F) stanceBody(p, s)->addExtForce(Eigen::Vector3d((*F)(0), 0, (*F)(1)), s.m.contact.point, false, true);
 }
 
 }  // namespace
@@ -136,11 +125,15 @@ TEST_CASE("DART plant: mass matrix, bias forces and inputs agree with DART's", "
         CHECK((D - Dd).cwiseAbs().maxCoeff() < 1e-11 * test::scaleOf(D));
         const double ke = kineticEnergy(m, d, q, dq);
         CHECK(std::abs(ke - p.skeleton()->computeKineticEnergy()) < 1e-11 * std::max(1.0, ke));
+        // The potential energy from DART's centre of mass (DART's computePotentialEnergy() puts
+        // each body's mass at its frame origin, not at its COM: not comparable).
+        const double pe = -p.skeleton()->getMass() * m.gravity.dot(p.skeleton()->getCOM());
+        CHECK(std::abs(potentialEnergy(m, d, q) - pe) < 1e-11 * std::max(1.0, std::abs(pe)));
         // Free flight under u and gravity: q̈ = D⁻¹(B u − H) against DART's forward dynamics.
         const Eigen::VectorXd H = nonlinearEffects(m, d, q, dq);
         const Eigen::MatrixXd B = inputMatrix(m, d, q);
         const Eigen::VectorXd qdd = D.ldlt().solve(B * u - H);
-        applyInputs(p, s, T, u);
+        applyInputs(p, s, u);
         p.skeleton()->computeForwardDynamics();
         const Eigen::VectorXd qdd_dart = accelerations(p, s, T);
         CHECK((qdd - qdd_dart).cwiseAbs().maxCoeff() < 1e-9 * test::scaleOf(qdd));
@@ -166,7 +159,7 @@ TEST_CASE("DART plant: pinned stance accelerations and the GRF agree with DART's
         const Eigen::MatrixXd T = velocityMap(p, q);
         p.setState(q, dq);
         const Eigen::VectorXd F = d.F;
-        applyInputs(p, s, T, u, &F);
+        applyInputs(p, s, u, &F);
         p.skeleton()->computeForwardDynamics();
         const Eigen::VectorXd qdd_dart = accelerations(p, s, T);
         const double scale = test::scaleOf(d.qdd);

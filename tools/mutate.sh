@@ -33,6 +33,8 @@ push_unconstrained|include/primer/sim/plant.hpp|  detail::choleskySolveInPlace(d
 sensor_no_delay|include/primer/sim/plant.hpp|x_ = (1 - frac_) * a + frac_ * b;|x_ = x; (void)a; (void)b;|test_plant|[sensor]
 plant_ignored|include/primer/sim/biped_walker.hpp|: c_(c), plant_(plant ? plant : c.model), rl_(rl)|: c_(c), plant_(plant ? c.model : c.model), rl_(rl)|test_plant|[walker]
 told_ignored|include/primer/sim/biped_walker.hpp|if (told_) told_(t, d_.primer.constraint_values);|if (false) told_(t, d_.primer.constraint_values);|test_plant|[told]
+dart_no_relabel|include/primer/dart/biped_plant.hpp|dof_swapped_.push_back(dofIndex(m.coordinate_names[rl.perm[i]]));|dof_swapped_.push_back(dofIndex(m.coordinate_names[i]));|test_dart|[dart]
+dart_thrust_world_axes|include/primer/dart/biped_plant.hpp|addExtForce(thrust * t.direction, t.at.point, true, true);|addExtForce(thrust * t.direction, t.at.point, false, true);|test_dart|[dart]
 EOF
 
 # Multi-line replacements are written with a literal newline inside the field; join them back.

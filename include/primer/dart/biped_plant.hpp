@@ -156,8 +156,9 @@ class DartBipedPlant {
     u_ = u;
   }
 
-  /// One DART step of time_step under the held input; then the contacts are read.
-  void step() {
+  /// Puts the held input on DART's skeleton: joint forces, and each thruster's force at its point
+  /// (DART clears both after a step).
+  void applyInput() {
     const auto& idx = stance_ ? dof_swapped_ : dof_;
     Eigen::VectorXd tau = Eigen::VectorXd::Zero(Eigen::Index(skel_->getNumDofs()));
     for (std::size_t a = 0; a < m_.actuators.size(); ++a)
@@ -169,6 +170,11 @@ class DartBipedPlant {
       const double thrust = u_(Eigen::Index(m_.actuators.size() + k));
       thruster_body_[k]->addExtForce(thrust * t.direction, t.at.point, true, true);
     }
+  }
+
+  /// One DART step of time_step under the held input; then the contacts are read.
+  void step() {
+    applyInput();
     world_->step();
     readContacts();
   }
