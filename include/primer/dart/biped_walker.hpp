@@ -92,12 +92,14 @@ class DartBipedWalker {
       plant_.setInput(d_.u);
       smp.force.setZero();
       smp.lifted = false;
-      for (int k = 0; k < sub; ++k) {
+      int taken = 0;  // DART steps of this period (fewer when a touchdown ends it)
+      while (taken < sub) {
         plant_.step();
+        ++taken;
         const DartContact& sc = plant_.stanceContact();
         DartStep& step = steps_.back();
         const double h = plant_.options().time_step;
-        smp.force += sc.force / sub;
+        smp.force += sc.force;
         if (sc.touching) {
           step.slide += sc.slipSpeed() * h;
           slide_ += sc.slipSpeed() * h;
@@ -114,6 +116,7 @@ class DartBipedWalker {
           break;  // the next tick at once: the held input was computed for the old stance leg
         }
       }
+      smp.force /= taken;
       if (each) {
         plant_.state(smp.q, smp.dq);
         smp.t = plant_.time() - t0;
