@@ -32,6 +32,10 @@ if(PRIMER_NLOPT_LIBRARY AND PRIMER_NLOPT_INCLUDE)
   add_executable(primer_campaign ${PROJECT_SOURCE_DIR}/tools/campaign.cpp)
   target_include_directories(primer_campaign PRIVATE ${PRIMER_NLOPT_INCLUDE})
   target_link_libraries(primer_campaign PRIVATE primer::primer primer_warnings ${PRIMER_NLOPT_LIBRARY} Threads::Threads)
+  if(PRIMER_WITH_DART)  # --plant dart
+    target_link_libraries(primer_campaign PRIVATE primer::dart)
+    target_compile_definitions(primer_campaign PRIVATE PRIMER_WITH_DART)
+  endif()
   install(TARGETS primer_campaign)
   if(PRIMER_BUILD_TESTS)
     # The quick family (20 cases per model, docs/robustness.md) against issue 16's targets: all of
@@ -43,6 +47,13 @@ if(PRIMER_NLOPT_LIBRARY AND PRIMER_NLOPT_INCLUDE)
              --require primed_median<=0.005 --require primed_falls<=unprimed_falls
              --require primed_better>=0.95 --require rg_better>=0.8
              --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_quick_five_link.jsonl)
+    if(PRIMER_WITH_DART)  # the quick five-link family in DART (docs/dart.md, "The campaign in DART")
+      add_test(NAME campaign_quick_five_link_dart COMMAND primer_campaign --quick --model five_link --plant dart
+               --methods unprimed,primed --require primed_better>=0.8
+               --require primed_slide_median<=unprimed_slide_median
+               --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_quick_five_link_dart.jsonl)
+      set_tests_properties(campaign_quick_five_link_dart PROPERTIES TIMEOUT 300)
+    endif()
     set_tests_properties(campaign_quick_vlip campaign_quick_five_link PROPERTIES TIMEOUT 300)
   endif()
 else()

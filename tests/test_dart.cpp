@@ -6,11 +6,13 @@
 #include <dart/constraint/ContactConstraint.hpp>
 #include <dart/dynamics/FreeJoint.hpp>
 
+#include "primer/dart/campaign.hpp"
 #include "primer/dart/five_link_scenario.hpp"
 #include "primer/hzd/gait.hpp"
 #include "primer/model/dynamics.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/model/stance.hpp"
+#include "primer/sim/plant.hpp"
 #include "random_states.hpp"
 
 using namespace primer;
@@ -140,6 +142,30 @@ TEST_CASE("DART plant: mass matrix, bias forces and inputs agree with DART's", "
       }
     }
   }
+}
+
+TEST_CASE("DART plant: perturbed inertias reach DART's bodies", "[dart]") {
+  // sim/plant.hpp's perturbInertia on the controller's model, given to DART: DART's mass matrix
+  // is then the perturbed model's, not the nominal one's.
+  std::mt19937 rng(14);
+  Setup s = bipeds().front();  // the five-link biped: one URDF link per body
+  Model perturbed = s.m;
+  perturbInertia(perturbed, 0.1, 7);
+  DartBipedPlant p(s.m, s.urdf, s.gait.relabeling);
+  p.setInertias(perturbed);
+  Data<double> d(perturbed), dn(s.m);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::VectorXd q = test::randomConfiguration(s.m, rng);
+    const Eigen::MatrixXd T = velocityMap(p, q);
+    const Eigen::MatrixXd Dd = T.transpose() * p.skeleton()->getMassMatrix() * T;
+    const Eigen::MatrixXd D = massMatrix(perturbed, d, q);
+    CHECK((D - Dd).cwiseAbs().maxCoeff() < 1e-11 * test::scaleOf(D));
+    CHECK((massMatrix(s.m, dn, q) - Dd).cwiseAbs().maxCoeff() > 1e-3 * test::scaleOf(D));
+  }
+  // A model that merges links (the three-link biped's hip mass on the torso) is refused.
+  Setup t = bipeds().back();
+  DartBipedPlant p3(t.m, t.urdf, t.gait.relabeling);
+  CHECK_THROWS_WITH(p3.setInertias(t.m), Catch::Contains("merges URDF links"));
 }
 
 TEST_CASE("DART plant: pinned stance accelerations and the GRF agree with DART's", "[dart]") {
@@ -276,4 +302,62 @@ TEST_CASE("DART plant: unprimed on the low-friction patch, the stance foot slide
   INFO(r.message << ", slide " << 1000 * r.slide << " mm");
   CHECK((r.fall != DartFall::None || r.slide >= 0.02));
   CHECK(r.fall != DartFall::Fault);
+}
+
+namespace {
+/// DART's angular momentum about the point c (world), summed over its bodies.
+Eigen::Vector3d angularMomentum(const ::dart::dynamics::Skeleton& skel, const Eigen::Vector3d& c) {
+  Eigen::Vector3d H = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < skel.getNumBodyNodes(); ++i) {
+    const auto* b = skel.getBodyNode(i);
+    const Eigen::Matrix3d R = b->getWorldTransform().linear();
+    const Eigen::Vector3d w = b->getAngularVelocity();  // world
+    H += b->getMass() * (b->getCOM() - c).cross(b->getCOMLinearVelocity()) +
+         R * b->getInertia().getMoment() * R.transpose() * w;
+  }
+  return H;
+}
+}  // namespace
+
+TEST_CASE("DART plant: a push delivers its impulse to the robot's momentum", "[dart]") {
+  // In flight (no contact), one DART step from the same state with and without a push P at a
+  // point r of the torso: the linear momenta differ by P and the angular momenta about the
+  // centre of mass c by (r − c) × P, to O(h) (momenta are read after the step has moved the
+  // bodies: 5e-5 of P here, h = 0.25 ms).
+  Setup s = bipeds().front();
+  DartBipedPlant p(s.m, s.urdf, s.gait.relabeling);
+  const Eigen::VectorXd x = stateOnManifold(s.m, s.gait.vc, s.gait.vc.theta_plus, s.gait.dtheta_plus);
+  Eigen::VectorXd q = x.head(s.m.nq);
+  q(s.m.p1[1]) = 2.0;  // 2 m above the ground
+  p.setInput(Eigen::VectorXd::Zero(s.m.nu()));
+  auto skel = p.skeleton();
+  const Eigen::Vector3d P(12, 0, -5), point(0, 0, 0.3);
+  p.setState(q, x.tail(s.m.nq));
+  const Eigen::Vector3d r = skel->getBodyNode("torso")->getWorldTransform() * point, c = skel->getCOM();
+  Eigen::Vector3d L[2], H[2];
+  for (int pushed = 0; pushed < 2; ++pushed) {
+    p.setState(q, x.tail(s.m.nq));
+    if (pushed) p.push("torso", point, P);
+    p.step();
+    CHECK_FALSE(p.stanceContact().touching);
+    L[pushed] = skel->getMass() * skel->getCOMLinearVelocity();
+    H[pushed] = angularMomentum(*skel, c);
+  }
+  CHECK((L[1] - L[0] - P).norm() < 1e-3 * P.norm());
+  CHECK((H[1] - H[0] - (r - c).cross(P)).norm() < 1e-2 * (r - c).cross(P).norm());
+}
+
+TEST_CASE("DART campaign: a case of the family runs in DART and reports its slide", "[dart]") {
+  const campaign::Case k = campaign::drawCase(campaign::Family::quick(campaign::Robot::FiveLink), 0);
+  const campaign::Method primed{"primed", true, {}, false, true};
+  const campaign::Outcome o = campaign::runCaseDart(k, primed);
+  CHECK(o.plant == "dart");
+  CHECK(o.slide_mm >= 0);
+  CHECK(o.samples > 0);
+  CHECK(o.tick_median_ns > 0);
+  const std::string line = campaign::toJson(k, primed, o);
+  CHECK(line.find("\"plant\":\"dart\"") != std::string::npos);
+  CHECK(line.find("\"slide_mm\":") != std::string::npos);
+  const campaign::Case v = campaign::drawCase(campaign::Family::quick(campaign::Robot::Vlip), 0);
+  CHECK_THROWS_WITH(campaign::runCaseDart(v, primed), Catch::Contains("five-link biped only"));
 }

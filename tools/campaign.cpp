@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -21,6 +22,9 @@
 #include "primer/compare/optim_filters.hpp"
 #include "primer/compare/scalar_reference_governor.hpp"
 #include "primer/sim/campaign.hpp"
+#ifdef PRIMER_WITH_DART
+#include "primer/dart/campaign.hpp"
+#endif
 
 #if __has_include(<valgrind/callgrind.h>)
 #include <valgrind/callgrind.h>
@@ -40,6 +44,8 @@ const char* kUsage = R"(usage: primer_campaign [options]              run a fami
 
 Run options:
   --model five_link|vlip|all   the robot(s) (default all)
+  --plant pinned|dart          the plant: primer's pinned-foot walkers (default) or DART, with
+                               real contact (five-link only; docs/dart.md)
   --quick                      20 cases per model, no NMPC (under two minutes on two cores)
   --cases N                    cases per model (default 500, the full family)
   --seed S                     the family's seed (default 1)
@@ -59,10 +65,12 @@ Run options:
   --targets                    after the run, exit 1 when a target of issue 16 is missed:
                                primed_median<=0.005 primed_p90<=0.02 primed_falls<=unprimed_falls
                                primed_better>=0.95 rg_better>=0.8
-  --require KEY<=V|KEY>=V      the same for one summary value (V a number or another key)
+  --require KEY<=V|KEY>=V      the same for one summary value (V a number or another key; with
+                               --plant dart also METHOD_slide_median, in mm)
 A JSON line per case and method: the case's values, violation_fraction (inputs counted, circular
 cone in 3D), max_violation, fall (none, lift-off, slip, transversality, divergence), steps,
-saturated_fraction, tick_median_ns (governor only), wall_s.)";
+saturated_fraction, tick_median_ns (governor only), wall_s, plant, slide_mm (DART: the stance
+foot's total slide; falls there are body, slide or fault).)";
 
 // ---- methods ----
 
@@ -229,12 +237,17 @@ bool summarise(const std::vector<Record>& recs, const std::vector<Requirement>& 
         rg_no_worse += score(*p->second) <= score(*g->second);
       }
     }
-    const double med = quantile(primed_feasible, 0.5), p90 = quantile(primed_feasible, 0.9);
+    // Over the feasible cases only: none witnessed (e.g. in DART, where no run is free of
+    // violations) leaves them undefined (nan; a requirement on them then fails).
+    const double none = std::numeric_limits<double>::quiet_NaN();
+    const double med = primed_feasible.empty() ? none : quantile(primed_feasible, 0.5),
+                 p90 = primed_feasible.empty() ? none : quantile(primed_feasible, 0.9);
     const double better = unprimed_violates ? double(primed_less) / unprimed_violates : 1.0;
     const double rg = with_rg ? double(rg_no_worse) / with_rg : 1.0;
-    std::printf("\nmethod       runs  median_vf    p90_vf   mean_vf  falls  sat_frac  tick_median_us\n");
+    std::printf("\nmethod       runs  median_vf    p90_vf   mean_vf  falls  sat_frac  tick_median_us  slide_mm_median\n");
+    std::map<std::string, double> slide_median;  // DART runs only (slide_mm >= 0)
     for (const auto& [name, rs] : by_method) {
-      std::vector<double> vf, tick;
+      std::vector<double> vf, tick, slide;
       double sat = 0, mean = 0;
       int falls = 0;
       for (const Record* r : rs) {
@@ -243,10 +256,13 @@ bool summarise(const std::vector<Record>& recs, const std::vector<Requirement>& 
         sat += num(*r, "saturated_fraction");
         falls += str(*r, "fall") != "none";
         if (num(*r, "tick_median_ns") > 0) tick.push_back(num(*r, "tick_median_ns"));
+        if (r->count("slide_mm") && num(*r, "slide_mm") >= 0) slide.push_back(num(*r, "slide_mm"));
       }
-      std::printf("%-10s %6zu  %9.4f %9.4f %9.4f %6d  %8.4f  %14.1f\n", name.c_str(), rs.size(), quantile(vf, 0.5),
+      if (!slide.empty()) slide_median[name] = quantile(slide, 0.5);
+      std::printf("%-10s %6zu  %9.4f %9.4f %9.4f %6d  %8.4f  %14.1f  %15s\n", name.c_str(), rs.size(), quantile(vf, 0.5),
                   quantile(vf, 0.9), mean / double(rs.size()), falls, sat / double(rs.size()),
-                  tick.empty() ? 0.0 : quantile(tick, 0.5) / 1e3);
+                  tick.empty() ? 0.0 : quantile(tick, 0.5) / 1e3,
+                  slide.empty() ? "-" : std::to_string(quantile(slide, 0.5)).c_str());
     }
     if (!by_fall.empty()) {
       std::printf("primed falls by kind:");
@@ -256,10 +272,11 @@ bool summarise(const std::vector<Record>& recs, const std::vector<Requirement>& 
     std::printf("campaign %s: cases=%zu feasible=%d primed_median=%.4f primed_p90=%.4f primed_falls=%d "
                 "unprimed_falls=%d primed_better=%.3f rg_better=%.3f\n",
                 model.c_str(), cases.size(), feasible, med, p90, primed_falls, unprimed_falls, better, rg);
-    const std::map<std::string, double> values = {
+    std::map<std::string, double> values = {
         {"cases", double(cases.size())}, {"feasible", double(feasible)}, {"primed_median", med},
         {"primed_p90", p90}, {"primed_falls", double(primed_falls)}, {"unprimed_falls", double(unprimed_falls)},
         {"primed_better", better}, {"rg_better", rg}};
+    for (const auto& [name, v] : slide_median) values[name + "_slide_median"] = v;  // e.g. primed_slide_median
     for (const Requirement& q : reqs) {
       const auto l = values.find(q.key), r = values.find(q.rhs);
       if (l == values.end()) throw std::invalid_argument("--require: no summary value '" + q.key + "'");
@@ -334,6 +351,7 @@ int run(int argc, char** argv) {
   double t_end = -1, mu_margin = -1;
   std::vector<Requirement> reqs;
   std::string out = "campaign.jsonl", methods = "unprimed,primed,rg,nmpc,nmpc_soft,qp,oracle", mu = "estimate";
+  bool dart = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -348,6 +366,13 @@ int run(int argc, char** argv) {
       if (v == "five_link") robots = {Robot::FiveLink};
       else if (v == "vlip") robots = {Robot::Vlip};
       else if (v != "all") throw std::invalid_argument("--model: '" + v + "' is not five_link, vlip or all");
+    } else if (a == "--plant") {
+      const std::string v = value();
+      if (v != "pinned" && v != "dart") throw std::invalid_argument("--plant: '" + v + "' is not pinned or dart");
+      dart = v == "dart";
+#ifndef PRIMER_WITH_DART
+      if (dart) throw std::invalid_argument("--plant dart: this primer_campaign was built without DART (PRIMER_WITH_DART)");
+#endif
     } else if (a == "--quick") {
       quick = true;
       cases = 20;
@@ -390,6 +415,13 @@ int run(int argc, char** argv) {
     }
   }
   if (quick && !methods_given) methods = "unprimed,primed,rg,oracle";
+  if (dart) {
+    if (std::find(robots.begin(), robots.end(), Robot::Vlip) != robots.end()) {
+      if (robots.size() == 1) throw std::invalid_argument("--plant dart: the VLIP has no DART plant yet (use --model five_link)");
+      robots = {Robot::FiveLink};
+      std::fprintf(stderr, "primer_campaign: --plant dart runs the five-link biped only (the VLIP has no DART plant yet)\n");
+    }
+  }
   std::vector<Method> chosen;
   {
     const std::vector<Method> all = allMethods();
@@ -454,7 +486,11 @@ int run(int argc, char** argv) {
     for (std::size_t i; (i = next++) < items.size();) {
       Outcome res;
       try {
+#ifdef PRIMER_WITH_DART
+        res = dart ? runCaseDart(items[i].c, items[i].m) : runCase(items[i].c, items[i].m);
+#else
         res = runCase(items[i].c, items[i].m);
+#endif
       } catch (const std::exception& e) {
         res.fall = "divergence";
         res.message = std::string("exception: ") + e.what();

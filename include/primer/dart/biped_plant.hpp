@@ -175,8 +175,37 @@ class DartBipedPlant {
   /// One DART step of time_step under the held input; then the contacts are read.
   void step() {
     applyInput();
+    if (push_body_) {
+      push_body_->addExtForce(push_force_, push_point_, false, true);
+      push_body_ = nullptr;
+    }
     world_->step();
     readContacts();
+  }
+
+  /// The bodies' masses, centres of mass and inertias from `plant` (the controller's model with
+  /// other inertial parameters, e.g. sim/plant.hpp's perturbInertia): each primer body sets the
+  /// DART body of the same link. Refused for a model whose bodies merge several URDF links.
+  void setInertias(const Model& plant) {
+    if (plant.bodies.size() != m_.bodies.size())
+      throw InputError("DartBipedPlant::setInertias: " + plant.source + " has other bodies than the controller's model");
+    for (std::size_t i = 0; i < plant.bodies.size(); ++i) {
+      const Body& b = plant.bodies[i];
+      if (b.joint.is_virtual && b.mass == 0) continue;  // p_1's frames: no URDF link
+      auto* node = body(b.name);
+      if (std::abs(node->getMass() - m_.bodies[i].mass) > 1e-9 * std::max(1.0, m_.bodies[i].mass))
+        throw InputError("DartBipedPlant::setInertias: body '" + b.name +
+                         "' merges URDF links (fixed joints), whose DART bodies cannot share its inertia");
+      node->setInertia(::dart::dynamics::Inertia(b.mass, b.com, b.inertia_com));
+    }
+  }
+
+  /// An impulse P (N s, world) at a point of a link (its frame), delivered as the force P/h over
+  /// the next DART step.
+  void push(const std::string& link, const Eigen::Vector3d& point, const Eigen::Vector3d& impulse) {
+    push_body_ = body(link);
+    push_point_ = point;
+    push_force_ = impulse / opt_.time_step;
   }
 
   /// The stance foot's and the swing foot's contacts after the last step.
@@ -259,6 +288,8 @@ class DartBipedPlant {
   ::dart::dynamics::ShapeNode* ground_shape_ = nullptr;
   std::vector<int> coord_, dof_, dof_swapped_;
   std::vector<::dart::dynamics::BodyNode*> thruster_body_;
+  ::dart::dynamics::BodyNode* push_body_ = nullptr;
+  Eigen::Vector3d push_point_ = Eigen::Vector3d::Zero(), push_force_ = Eigen::Vector3d::Zero();
   Foot foot_[2];
   DartContact contact_[2];
   Eigen::VectorXd u_;

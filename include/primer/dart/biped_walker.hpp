@@ -12,9 +12,12 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "primer/dart/biped_plant.hpp"
 #include "primer/governor/primed_controller.hpp"
 #include "primer/model/input_limits.hpp"
+#include "primer/sim/plant.hpp"
 
 namespace primer {
 
@@ -39,6 +42,8 @@ struct DartSample {
   double ratio = 0;         ///< |F_t|/F_n of that force (+inf without normal force)
   double slip_speed = 0;    ///< m/s, the stance foot's, at the period's end
   double slip = 0;          ///< m, stance-foot slide accumulated since the run began
+  double cmin = 0;          ///< the smallest true constraint value of the period (see run())
+  bool saturated = false;   ///< the tick clamped an input
   bool lifted = false;      ///< the stance foot lifted off (DartBipedWalker::lift_height) during the period
   int stance_leg = 0;       ///< DartBipedPlant::stanceLeg()
 };
@@ -57,7 +62,8 @@ class DartBipedWalker {
   using World = std::function<void(double, ConstraintValues&)>;
 
   DartBipedWalker(const PrimedController& c, DartBipedPlant& plant, World world = {})
-      : c_(c), plant_(plant), d_(c), world_(std::move(world)), truth_(c.governor.constraints.defaults()) {
+      : c_(c), plant_(plant), d_(c), world_(std::move(world)), truth_(c.governor.constraints.defaults()),
+        v_(c.governor.constraints.layout().size()), values_(c.governor.constraints.size()) {
     c.vc.validate(*c.model);
   }
 
@@ -68,6 +74,17 @@ class DartBipedWalker {
   double control_dt = 1e-3;      ///< s, a multiple of the plant's time step
   /// What the governor is told at time t in place of the World's truth.
   World told;
+  /// Called before each control tick with the phase s of the measured state (e.g. to impose a
+  /// deformation σ while the governor is off).
+  std::function<void(double s, PrimedControllerData&)> before_tick;
+  /// A push delivered by DART (DartBipedPlant::push) at push.time; push.time < 0: none.
+  Push push;
+
+  /// The controller measures the plant's state through this sensor (after control_dt is set).
+  void setSensor(const SensorSpec& s) {
+    if (s.exact()) sensor_.reset();
+    else sensor_.emplace(c_.model->nq, s, control_dt);
+  }
 
   /// Walks from (q0, q̇0) (stance coordinates) until t_end or a fall; `each` sees every period.
   DartFall run(const Eigen::VectorXd& q0, const Eigen::VectorXd& dq0, double t_end,
@@ -78,18 +95,32 @@ class DartBipedWalker {
     plant_.setState(q0, dq0);
     const double t0 = plant_.time();
     steps_.assign(1, DartStep{t0});
-    Eigen::VectorXd q, dq;
+    const int nq = c_.model->nq;
+    Eigen::VectorXd x(2 * nq), q, dq;
     DartSample smp;
+    bool pushed = false;
     while (plant_.time() - t0 < t_end - 1e-12) {
       const double t = plant_.time() - t0;
       plant_.state(q, dq);
+      x << q, dq;  // the true state at the period's start
+      if (sensor_) {
+        const Eigen::VectorXd& xm = sensor_->measure(x);
+        q = xm.head(nq);
+        dq = xm.tail(nq);
+      }
       if (world_) world_(t, truth_);
       if (told) told(t, d_.primer.constraint_values);
       else if (world_) world_(t, d_.primer.constraint_values);
       plant_.setFriction(truth_.friction);
+      if (before_tick) before_tick((c_.vc.phase.dot(q) - c_.vc.theta_plus) / c_.vc.phaseSpan(), d_);
       const Status st = controlTick(c_, d_, q, dq, control_dt);
       if (isFault(st)) return end(DartFall::Fault, t, std::string("control tick: ") + toString(st));
       plant_.setInput(d_.u);
+      if (!pushed && push.time >= 0 && t + 1e-12 >= push.time) {
+        plant_.push(push.link, push.point, push.impulse);
+        pushed = true;
+      }
+      smp.saturated = d_.saturated > 0;
       smp.force.setZero();
       smp.lifted = false;
       int taken = 0;  // DART steps of this period (fewer when a touchdown ends it)
@@ -117,6 +148,12 @@ class DartBipedWalker {
         }
       }
       smp.force /= taken;
+      // The true constraint values: the controller's stack on the state at the period's start,
+      // the demanded input and DART's stance force over the period (world x, z), against the
+      // World's true values.
+      v_ << x, d_.ctrl.u, smp.force.x(), smp.force.z();
+      c_.governor.constraints.evaluate(v_, truth_, values_, nullptr);
+      smp.cmin = values_.minCoeff();
       if (each) {
         plant_.state(smp.q, smp.dq);
         smp.t = plant_.time() - t0;
@@ -153,6 +190,7 @@ class DartBipedWalker {
   }
   void touchdown(double t) {
     plant_.swapLegs();
+    if (sensor_) sensor_->restart();
     steps_.back().t_end = t;
     steps_.push_back(DartStep{t});
     if (transition > 0) {
@@ -176,6 +214,8 @@ class DartBipedWalker {
   PrimedControllerData d_;
   World world_;
   ConstraintValues truth_;
+  std::optional<Sensor> sensor_;
+  Eigen::VectorXd v_, values_;
   std::vector<DartStep> steps_;
   double slide_ = 0;
   DartFall fall_ = DartFall::None;

@@ -1,8 +1,10 @@
 #pragma once
 // The five-link primer scenario (sim/five_link_scenario.hpp) with DART as the plant: the same
 // controller (makeController), gait, initial state, μ(t) and told μ, on a ground whose friction
-// coefficient follows the scenario's μ(t) under the stance foot. The plant's departures of
-// sim/plant.hpp (inertial error, sensor, push) are not applied in DART.
+// coefficient follows the scenario's μ(t) under the stance foot (and cfg.forced_sigma, if set,
+// imposes σ(s) before each tick with the governor off). The plant's departures (cfg.plant) act in
+// DART: its bodies take the perturbed inertias, the controller measures through the sensor, and
+// the push is an impulse DART delivers over one step.
 #include <vector>
 
 #include "primer/dart/biped_walker.hpp"
@@ -13,6 +15,7 @@ namespace primer::dart_five_link {
 struct Result {
   std::vector<DartSample> samples;
   std::vector<DartStep> steps;
+  scenario::ViolationStats stats;  ///< true constraints per control period (DART's contact force)
   DartFall fall = DartFall::None;
   double fall_time = 0;
   double slide = 0;  ///< m, the stance foot's total slide
@@ -25,15 +28,25 @@ inline Result run(const five_link_scenario::Config& cfg, const DartOptions& opt 
   const Gait gait = loadGait(modelPath("five_link_gait.txt"), m);
   const PrimedController c = five_link_scenario::makeController(m, gait, cfg);
   DartBipedPlant plant(m, modelPath("five_link_biped.urdf"), gait.relabeling, opt);
+  if (cfg.plant.inertia_error > 0) {
+    Model perturbed = m;
+    perturbInertia(perturbed, cfg.plant.inertia_error, cfg.plant.inertia_seed);
+    plant.setInertias(perturbed);
+  }
   DartBipedWalker walker(c, plant, [&](double t, ConstraintValues& v) { v.friction = cfg.friction(t); });
   if (cfg.mu_told) walker.told = [&](double t, ConstraintValues& v) { v.friction = cfg.mu_told(t); };
+  if (cfg.forced_sigma) walker.before_tick = [&](double s, PrimedControllerData& d) { cfg.forced_sigma(s, d.primer.sigma); };
   walker.control_dt = cfg.control_dt;
   walker.transition = cfg.transition;
+  walker.setSensor(cfg.plant.sensor);
+  walker.push = cfg.plant.push;
   const Eigen::VectorXd x0 = stateOnManifold(m, gait.vc, gait.vc.theta_plus, cfg.dtheta0_scale * gait.dtheta_plus);
   Result r;
   r.fall = walker.run(x0.head(m.nq), x0.tail(m.nq), cfg.t_end, [&](const DartSample& s) {
+    r.stats.add(s.t, s.cmin, cfg.control_dt, s.saturated);
     if (keep_samples) r.samples.push_back(s);
   });
+  r.stats.finish();
   r.fall_time = walker.fallTime();
   r.steps = walker.steps();
   r.slide = walker.slide();

@@ -44,6 +44,8 @@ struct Outcome {
   int steps = 0;
   double tick_median_ns = 0, tick_p99_ns = 0;  ///< the governor's time per tick (0: unprimed)
   double wall_s = 0;
+  std::string plant = "pinned";  ///< pinned (sim/) or dart (dart/campaign.hpp)
+  double slide_mm = -1;          ///< the stance foot's total slide (DART only; -1: pinned)
 };
 
 /// The governor of a method wrapped with a timer that records each call (the primer's update
@@ -116,6 +118,26 @@ void applyCase(const Case& k, const Method& method, Config& cfg) {
 }
 }  // namespace detail
 
+/// The five-link scenario's Config for case k and method m (both plants use it); the governor's
+/// calls are timed into ns.
+inline five_link_scenario::Config fiveLinkConfig(const Case& k, const Method& method,
+                                                 const std::shared_ptr<std::vector<double>>& ns) {
+  namespace fl = five_link_scenario;
+  const Model m = fiveLinkBiped();
+  const Gait gait = loadGait(modelPath("five_link_gait.txt"), m);
+  fl::Config cfg;
+  detail::applyCase(k, method, cfg);
+  cfg.dtheta0_scale = k.dtheta0_scale;
+  cfg.primer = method.primed;
+  if (k.push.time >= 0) cfg.plant.push.point = detail::comInLink(m, k.push.link);
+  cfg.params = ruleParams(m, gait.vc, fl::makeController(m, gait, cfg).gains, gait.dtheta_plus, cfg.params);
+  if (method.primed) {
+    const PrimedController proto = fl::makeController(m, gait, cfg);
+    cfg.governor_override = timedGovernor(method.factory ? method.factory(proto) : nullptr, ns);
+  }
+  return cfg;
+}
+
 /// Runs case k with method m. An oracle's controller uses the plant's exact parameters (the
 /// perturbation is left out of both, which is the same), the true μ at once and the exact state.
 inline Outcome runCase(const Case& k, const Method& method) {
@@ -124,20 +146,7 @@ inline Outcome runCase(const Case& k, const Method& method) {
   const auto t0 = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   if (k.robot == Robot::FiveLink) {
-    namespace fl = five_link_scenario;
-    const Model m = fiveLinkBiped();
-    const Gait gait = loadGait(modelPath("five_link_gait.txt"), m);
-    fl::Config cfg;
-    detail::applyCase(k, method, cfg);
-    cfg.dtheta0_scale = k.dtheta0_scale;
-    cfg.primer = method.primed;
-    if (k.push.time >= 0) cfg.plant.push.point = detail::comInLink(m, k.push.link);
-    cfg.params = ruleParams(m, gait.vc, fl::makeController(m, gait, cfg).gains, gait.dtheta_plus, cfg.params);
-    if (method.primed) {
-      const PrimedController proto = fl::makeController(m, gait, cfg);
-      cfg.governor_override = timedGovernor(method.factory ? method.factory(proto) : nullptr, ns);
-    }
-    const fl::Result r = fl::run(cfg, false);
+    const five_link_scenario::Result r = five_link_scenario::run(fiveLinkConfig(k, method, ns), false);
     return detail::outcomeOf(r.summary, *ns, wall());
   }
   namespace vs = vlip_scenario;
@@ -173,14 +182,14 @@ inline std::string toJson(const Case& k, const Method& m, const Outcome& o) {
                 "\"mu_knowledge\":\"%s\",\"estimate_lag\":%.4f,\"estimate_error\":%.4f,\"mu_margin\":%.3f,"
                 "\"violation_fraction\":%.6f,\"max_violation\":%.6g,\"fall\":\"%s\",\"fall_time\":%.4f,\"steps\":%d,"
                 "\"saturated_fraction\":%.6f,\"samples\":%ld,\"tick_median_ns\":%.0f,\"tick_p99_ns\":%.0f,"
-                "\"wall_s\":%.3f,\"message\":\"%s\"}",
+                "\"wall_s\":%.3f,\"plant\":\"%s\",\"slide_mm\":%.3f,\"message\":\"%s\"}",
                 toString(k.robot), k.index, m.name.c_str(), m.oracle ? "true" : "false",
                 m.independent ? "true" : "false", k.mu_patch, k.patch_start, k.patch_end, k.speed, k.lateral,
                 k.dtheta0_scale, k.inertia_error, k.sensor.noise_q, k.sensor.noise_dq, k.sensor.delay, k.push.time,
                 k.push.impulse.norm(), k.push.impulse.x(), k.push.impulse.y(), k.push.impulse.z(),
                 toString(k.mu_knowledge), k.estimate_lag, k.estimate_error, k.mu_margin, o.violation_fraction, o.max_violation,
                 o.fall.c_str(), o.fall_time, o.steps, o.saturated_fraction, o.samples, o.tick_median_ns,
-                o.tick_p99_ns, o.wall_s, msg.substr(0, 400).c_str());
+                o.tick_p99_ns, o.wall_s, o.plant.c_str(), o.slide_mm, msg.substr(0, 400).c_str());
   return buf;
 }
 
