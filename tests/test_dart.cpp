@@ -13,6 +13,7 @@
 #include "primer/model/robots.hpp"
 #include "primer/model/stance.hpp"
 #include "primer/sim/plant.hpp"
+#include "dart_vlip.hpp"
 #include "random_states.hpp"
 
 using namespace primer;
@@ -360,4 +361,67 @@ TEST_CASE("DART campaign: a case of the family runs in DART and reports its slid
   CHECK(line.find("\"slide_mm\":") != std::string::npos);
   const campaign::Case v = campaign::drawCase(campaign::Family::quick(campaign::Robot::Vlip), 0);
   CHECK_THROWS_WITH(campaign::runCaseDart(v, primed), Catch::Contains("five-link biped only"));
+}
+
+TEST_CASE("DART VLIP: coordinates, mass matrix, bias forces, inputs and the pinned stance against DART's", "[dart]") {
+  // The 3D VLIP on a translational root, in a frame of either parity (a touchdown mirrors the
+  // controller's coordinates; tests/dart_vlip.hpp). DART cannot step this robot (its free
+  // skeleton is singular), so the pinned stance is solved from DART's own terms: its mass
+  // matrix, its bias forces (RNEA) and its Jacobians for the thrusts, mapped by the constant
+  // velocity map T (q̇_DART = T q̇).
+  std::mt19937 rng(15);
+  const Model m = vlip();
+  Data<double> d(m);
+  test::DartVlip p(m, modelPath("vlip_thrusters.urdf"));
+  auto skel = p.skeleton();
+  const int n = int(skel->getNumDofs());
+  for (const int parity : {1, -1}) {
+    p.setFrame(Eigen::Vector3d(test::uniform(rng, -1, 1), test::uniform(rng, -1, 1), 0), parity);
+    for (int trial = 0; trial < 10; ++trial) {
+      const Eigen::VectorXd q = test::randomConfiguration(m, rng), dq = test::randomVector(m.nq, rng, 2.0);
+      const Eigen::VectorXd u = test::randomInput(m, rng);
+      p.setState(q, dq);
+      Eigen::VectorXd q2, dq2;
+      p.state(q2, dq2);
+      CHECK((q2 - q).cwiseAbs().maxCoeff() < 1e-12);
+      CHECK((dq2 - dq).cwiseAbs().maxCoeff() < 1e-12);
+      // The mass in DART where the controller's kinematics, mirrored, put it.
+      forwardKinematics(m, d, q);
+      const Eigen::Vector3d mass_ctrl = pointPosition(d, m.point("body", Eigen::Vector3d::Zero()));
+      const Eigen::Vector3d mass_world = skel->getBodyNode("body")->getWorldTransform().translation();
+      CHECK((mass_world - p.footPosition() -
+             Eigen::Vector3d(1, parity, 1).cwiseProduct(mass_ctrl - q.segment(m.p1[0], 3))).norm() < 1e-12);
+      Eigen::MatrixXd T(n, m.nq);
+      for (int i = 0; i < m.nq; ++i) {
+        p.setState(q, Eigen::VectorXd::Unit(m.nq, i));
+        T.col(i) = skel->getVelocities();
+      }
+      p.setState(q, dq);
+      const Eigen::MatrixXd D = massMatrix(m, d, q);
+      const Eigen::MatrixXd Dd = T.transpose() * skel->getMassMatrix() * T;
+      CHECK((D - Dd).cwiseAbs().maxCoeff() < 1e-11 * test::scaleOf(D));
+      const double ke = kineticEnergy(m, d, q, dq);
+      CHECK(std::abs(ke - skel->computeKineticEnergy()) < 1e-11 * std::max(1.0, ke));
+      const Eigen::VectorXd H = nonlinearEffects(m, d, q, dq);
+      const Eigen::VectorXd Hd = T.transpose() * skel->getCoriolisAndGravityForces();
+      CHECK((H - Hd).cwiseAbs().maxCoeff() < 1e-11 * test::scaleOf(H));
+      const Eigen::VectorXd Bu = inputMatrix(m, d, q) * u, Bud = T.transpose() * p.generalizedInput(u);
+      CHECK((Bu - Bud).cwiseAbs().maxCoeff() < 1e-11 * test::scaleOf(Bu));
+      // The pinned stance from DART's terms: p_1 held, D q̈ + H = B u + [F on the p_1 rows].
+      REQUIRE(stanceAcceleration(m, d, q, dq, u) == Status::Ok);
+      const std::vector<int> rest = {0, 1, m.qn};  // pendulum, leg, heading
+      Eigen::Matrix3d Drr;
+      Eigen::Vector3d rhs;
+      for (int a = 0; a < 3; ++a) {
+        rhs(a) = Bud(rest[a]) - Hd(rest[a]);
+        for (int b = 0; b < 3; ++b) Drr(a, b) = Dd(rest[a], rest[b]);
+      }
+      const Eigen::Vector3d qdd_r = Drr.ldlt().solve(rhs);
+      Eigen::VectorXd qdd_dart = Eigen::VectorXd::Zero(m.nq);
+      for (int a = 0; a < 3; ++a) qdd_dart(rest[a]) = qdd_r(a);
+      const Eigen::VectorXd F_dart = (Dd * qdd_dart + Hd - Bud).segment(m.p1[0], 3);
+      CHECK((qdd_dart - d.qdd).cwiseAbs().maxCoeff() < 1e-9 * test::scaleOf(d.qdd));
+      CHECK((F_dart - d.F).cwiseAbs().maxCoeff() < 1e-9 * test::scaleOf(d.F));
+    }
+  }
 }

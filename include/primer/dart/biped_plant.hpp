@@ -16,7 +16,6 @@
 #include <dart/dynamics/DegreeOfFreedom.hpp>
 #include <dart/dynamics/PlanarJoint.hpp>
 #include <dart/dynamics/Skeleton.hpp>
-#include <dart/utils/urdf/DartLoader.hpp>
 
 #include <cmath>
 #include <memory>
@@ -51,9 +50,7 @@ class DartBipedPlant {
     if (m.stance != StanceKind::Planar) throw ModelError("DartBipedPlant: " + m.source + " is not a planar model");
     if (!(o.time_step > 0) || !(o.foot_radius > 0))
       throw InputError("DartOptions: time_step and foot_radius must be positive");
-    ::dart::utils::DartLoader loader;
-    skel_ = loader.parseSkeleton(urdf);
-    if (!skel_) throw ModelError(urdf + ": DART could not load it");
+    skel_ = loadUrdf(urdf);
     ::dart::dynamics::PlanarJoint::Properties base;
     base.mName = "planar_base";
     base.setZXPlane();  // positions (z, x, pitch about +y)

@@ -1,6 +1,6 @@
 #pragma once
-// The ground and the contact of a DART world (dart/biped_plant.hpp): a flat box, spheres at the
-// point feet, the LCP solver.
+// The DART world of the plants (dart/biped_plant.hpp, dart/vlip_plant.hpp): the URDF loaded as
+// primer reads it, a flat box for the ground, spheres at the point feet, the LCP solver.
 //
 // Friction model: Coulomb with the same coefficient on the ground and on each foot. DART combines
 // the two shapes' coefficients by their minimum (so the ground's μ is the contact's) and applies
@@ -18,8 +18,12 @@
 #include <dart/dynamics/SphereShape.hpp>
 #include <dart/dynamics/WeldJoint.hpp>
 #include <dart/simulation/World.hpp>
+#include <dart/utils/urdf/DartLoader.hpp>
 
 #include <memory>
+#include <string>
+
+#include "primer/model/errors.hpp"
 
 namespace primer {
 
@@ -34,6 +38,17 @@ struct DartOptions {
   DartSolver solver = DartSolver::Pgs;
   double ground_height = 0;   ///< m, z of the ground's surface
 };
+
+/// DART's skeleton of a URDF file. A link without <inertial> is massless, as primer reads it
+/// (DART's loader would give it 1 kg and a unit inertia).
+inline ::dart::dynamics::SkeletonPtr loadUrdf(const std::string& urdf) {
+  ::dart::utils::DartLoader::Options options;
+  options.mDefaultInertia = ::dart::dynamics::Inertia(0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero());
+  ::dart::utils::DartLoader loader(options);
+  auto skel = loader.parseSkeleton(urdf);
+  if (!skel) throw ModelError(urdf + ": DART could not load it");
+  return skel;
+}
 
 /// A world with DART's boxed-LCP constraint solver of `o.solver`, time step and gravity.
 inline ::dart::simulation::WorldPtr makeWorld(const DartOptions& o, const Eigen::Vector3d& gravity) {
