@@ -40,10 +40,11 @@ struct DartOptions {
 };
 
 /// DART's skeleton of a URDF file. A link without <inertial> is massless, as primer reads it
-/// (DART's loader would give it 1 kg and a unit inertia).
+/// (DART's loader would give it 1 kg and a unit inertia); its moment of inertia is 1e-12 kg m²,
+/// as DART refuses (with a warning) an exact zero.
 inline ::dart::dynamics::SkeletonPtr loadUrdf(const std::string& urdf) {
   ::dart::utils::DartLoader::Options options;
-  options.mDefaultInertia = ::dart::dynamics::Inertia(0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero());
+  options.mDefaultInertia = ::dart::dynamics::Inertia(0, Eigen::Vector3d::Zero(), 1e-12 * Eigen::Matrix3d::Identity());
   ::dart::utils::DartLoader loader(options);
   auto skel = loader.parseSkeleton(urdf);
   if (!skel) throw ModelError(urdf + ": DART could not load it");
