@@ -9,10 +9,9 @@
 // slides, whether it lifts off, |F_t|/F_n of DART's contact force against μ, and falls.
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
-
-#include <optional>
 
 #include "primer/dart/biped_plant.hpp"
 #include "primer/governor/primed_controller.hpp"
