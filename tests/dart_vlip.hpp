@@ -119,17 +119,8 @@ class DartVlip {
   Eigen::Vector3d footPosition() const { return foot_->getWorldTransform() * foot_point_; }
 
  private:
-  int dofIndex(const std::string& joint) const {
-    const auto* j = skel_->getJoint(joint);
-    if (!j || j->getNumDofs() != 1)
-      throw ModelError("DartVlip: DART's skeleton has no one-DOF joint named '" + joint + "'");
-    return int(j->getDof(0)->getIndexInSkeleton());
-  }
-  ::dart::dynamics::BodyNode* body(const std::string& link) const {
-    auto* b = skel_->getBodyNode(link);
-    if (!b) throw ModelError("DartVlip: DART's skeleton has no link named '" + link + "'");
-    return b;
-  }
+  int dofIndex(const std::string& joint) const { return primer::dofIndex(*skel_, joint); }
+  ::dart::dynamics::BodyNode* body(const std::string& link) const { return bodyNode(*skel_, link); }
   void checkSize(const Eigen::VectorXd& x, const char* what) const {
     if (x.size() != m_.nq)
       throw InputError(std::string("DartVlip: ") + what + " has size " + std::to_string(x.size()) +

@@ -239,17 +239,8 @@ class DartBipedPlant {
     ::dart::dynamics::ShapeNode* shape = nullptr;
   };
 
-  int dofIndex(const std::string& joint) const {
-    const auto* j = skel_->getJoint(joint);
-    if (!j || j->getNumDofs() != 1)
-      throw ModelError("DartBipedPlant: DART's skeleton has no one-DOF joint named '" + joint + "'");
-    return int(j->getDof(0)->getIndexInSkeleton());
-  }
-  ::dart::dynamics::BodyNode* body(const std::string& link) const {
-    auto* b = skel_->getBodyNode(link);
-    if (!b) throw ModelError("DartBipedPlant: DART's skeleton has no link named '" + link + "'");
-    return b;
-  }
+  int dofIndex(const std::string& joint) const { return primer::dofIndex(*skel_, joint); }
+  ::dart::dynamics::BodyNode* body(const std::string& link) const { return bodyNode(*skel_, link); }
   Foot foot(const std::string& link, const Eigen::Vector3d& p) {
     Foot f{body(link), p, nullptr};
     f.shape = addFootSphere(*f.body, p, opt_.foot_radius);

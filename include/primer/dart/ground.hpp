@@ -12,6 +12,8 @@
 #include <dart/constraint/DantzigBoxedLcpSolver.hpp>
 #include <dart/constraint/PgsBoxedLcpSolver.hpp>
 #include <dart/dynamics/BodyNode.hpp>
+#include <dart/dynamics/DegreeOfFreedom.hpp>
+#include <dart/dynamics/Joint.hpp>
 #include <dart/dynamics/BoxShape.hpp>
 #include <dart/dynamics/ShapeNode.hpp>
 #include <dart/dynamics/Skeleton.hpp>
@@ -49,6 +51,21 @@ inline ::dart::dynamics::SkeletonPtr loadUrdf(const std::string& urdf) {
   auto skel = loader.parseSkeleton(urdf);
   if (!skel) throw ModelError(urdf + ": DART could not load it");
   return skel;
+}
+
+/// The index in DART's skeleton of the one-DOF joint `joint` (the URDF joint's name).
+inline int dofIndex(const ::dart::dynamics::Skeleton& skel, const std::string& joint) {
+  const auto* j = skel.getJoint(joint);
+  if (!j || j->getNumDofs() != 1)
+    throw ModelError("DART's skeleton '" + skel.getName() + "' has no one-DOF joint named '" + joint + "'");
+  return int(j->getDof(0)->getIndexInSkeleton());
+}
+
+/// DART's body of the URDF link `link`.
+inline ::dart::dynamics::BodyNode* bodyNode(::dart::dynamics::Skeleton& skel, const std::string& link) {
+  auto* b = skel.getBodyNode(link);
+  if (!b) throw ModelError("DART's skeleton '" + skel.getName() + "' has no link named '" + link + "'");
+  return b;
 }
 
 /// A world with DART's boxed-LCP constraint solver of `o.solver`, time step and gravity.
