@@ -84,65 +84,68 @@ void applyInputs(DartBipedPlant& p, const Setup& s, const Eigen::VectorXd& u, co
   if (F) stanceBody(p, s)->addExtForce(Eigen::Vector3d((*F)(0), 0, (*F)(1)), s.m.contact.point, false, true);
 }
 
-}  // namespace
-
-TEST_CASE("DART plant: the stance coordinates map onto DART and back, for either stance leg", "[dart]") {
-  std::mt19937 rng(11);
+/// Calls check(s, p, q, q̇, u) on `trials` random states and inputs of each biped, for either
+/// stance leg (p is the biped's plant, with its legs swapped for the second half).
+template <class Check>
+void forRandomStates(unsigned seed, int trials, Check check) {
+  std::mt19937 rng(seed);
   for (auto& s : bipeds()) {
     DartBipedPlant p(s.m, s.urdf, s.gait.relabeling);
     for (int leg = 0; leg < 2; ++leg) {
       if (leg) p.swapLegs();
-      for (int trial = 0; trial < 20; ++trial) {
+      for (int trial = 0; trial < trials; ++trial) {
         const Eigen::VectorXd q = test::randomConfiguration(s.m, rng), dq = test::randomVector(s.m.nq, rng, 2.0);
-        p.setState(q, dq);
-        Eigen::VectorXd q2, dq2;
-        p.state(q2, dq2);
-        CHECK((q2 - q).cwiseAbs().maxCoeff() < 1e-12);
-        CHECK((dq2 - dq).cwiseAbs().maxCoeff() < 1e-12);
-        // The foot point is at p_1 in DART's own kinematics.
-        const Eigen::Vector3d f = p.footPosition();
-        CHECK(std::abs(f.x() - q(s.m.p1[0])) < 1e-12);
-        CHECK(std::abs(f.y()) < 1e-12);
-        CHECK(std::abs(f.z() - q(s.m.p1[1])) < 1e-12);
+        const Eigen::VectorXd u = test::randomInput(s.m, rng);
+        check(s, p, q, dq, u);
       }
     }
   }
 }
 
+}  // namespace
+
+TEST_CASE("DART plant: the stance coordinates map onto DART and back, for either stance leg", "[dart]") {
+  forRandomStates(11, 20, [](const Setup& s, DartBipedPlant& p, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
+                             const Eigen::VectorXd&) {
+    p.setState(q, dq);
+    Eigen::VectorXd q2, dq2;
+    p.state(q2, dq2);
+    CHECK((q2 - q).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK((dq2 - dq).cwiseAbs().maxCoeff() < 1e-12);
+    // The foot point is at p_1 in DART's own kinematics.
+    const Eigen::Vector3d f = p.footPosition();
+    CHECK(std::abs(f.x() - q(s.m.p1[0])) < 1e-12);
+    CHECK(std::abs(f.y()) < 1e-12);
+    CHECK(std::abs(f.z() - q(s.m.p1[1])) < 1e-12);
+  });
+}
+
 TEST_CASE("DART plant: mass matrix, bias forces and inputs agree with DART's", "[dart]") {
-  std::mt19937 rng(12);
-  for (auto& s : bipeds()) {
+  forRandomStates(12, 10, [](const Setup& s, DartBipedPlant& p, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
+                             const Eigen::VectorXd& u) {
     const Model& m = s.m;
-    DartBipedPlant p(m, s.urdf, s.gait.relabeling);
     Data<double> d(m);
-    for (int leg = 0; leg < 2; ++leg) {
-      if (leg) p.swapLegs();
-      for (int trial = 0; trial < 10; ++trial) {
-        const Eigen::VectorXd q = test::randomConfiguration(m, rng), dq = test::randomVector(m.nq, rng, 2.0);
-        const Eigen::VectorXd u = test::randomInput(m, rng);
-        const Eigen::MatrixXd T = velocityMap(p, q);
-        p.setState(q, dq);
-        // D = Tᵀ D_DART T (the kinetic energies agree for every q̇), and the energies themselves.
-        const Eigen::MatrixXd D = massMatrix(m, d, q);
-        const Eigen::MatrixXd Dd = T.transpose() * p.skeleton()->getMassMatrix() * T;
-        CHECK((D - Dd).cwiseAbs().maxCoeff() < 1e-11 * test::scaleOf(D));
-        const double ke = kineticEnergy(m, d, q, dq);
-        CHECK(std::abs(ke - p.skeleton()->computeKineticEnergy()) < 1e-11 * std::max(1.0, ke));
-        // The potential energy from DART's centre of mass (DART's computePotentialEnergy() puts
-        // each body's mass at its frame origin, not at its COM: not comparable).
-        const double pe = -p.skeleton()->getMass() * m.gravity.dot(p.skeleton()->getCOM());
-        CHECK(std::abs(potentialEnergy(m, d, q) - pe) < 1e-11 * std::max(1.0, std::abs(pe)));
-        // Free flight under u and gravity: q̈ = D⁻¹(B u − H) against DART's forward dynamics.
-        const Eigen::VectorXd H = nonlinearEffects(m, d, q, dq);
-        const Eigen::MatrixXd B = inputMatrix(m, d, q);
-        const Eigen::VectorXd qdd = D.ldlt().solve(B * u - H);
-        applyInputs(p, s, u);
-        p.skeleton()->computeForwardDynamics();
-        const Eigen::VectorXd qdd_dart = accelerations(p, s, T);
-        CHECK((qdd - qdd_dart).cwiseAbs().maxCoeff() < 1e-9 * test::scaleOf(qdd));
-      }
-    }
-  }
+    const Eigen::MatrixXd T = velocityMap(p, q);
+    p.setState(q, dq);
+    // D = Tᵀ D_DART T (the kinetic energies agree for every q̇), and the energies themselves.
+    const Eigen::MatrixXd D = massMatrix(m, d, q);
+    const Eigen::MatrixXd Dd = T.transpose() * p.skeleton()->getMassMatrix() * T;
+    CHECK((D - Dd).cwiseAbs().maxCoeff() < 1e-11 * test::scaleOf(D));
+    const double ke = kineticEnergy(m, d, q, dq);
+    CHECK(std::abs(ke - p.skeleton()->computeKineticEnergy()) < 1e-11 * std::max(1.0, ke));
+    // The potential energy from DART's centre of mass (DART's computePotentialEnergy() puts
+    // each body's mass at its frame origin, not at its COM: not comparable).
+    const double pe = -p.skeleton()->getMass() * m.gravity.dot(p.skeleton()->getCOM());
+    CHECK(std::abs(potentialEnergy(m, d, q) - pe) < 1e-11 * std::max(1.0, std::abs(pe)));
+    // Free flight under u and gravity: q̈ = D⁻¹(B u − H) against DART's forward dynamics.
+    const Eigen::VectorXd H = nonlinearEffects(m, d, q, dq);
+    const Eigen::MatrixXd B = inputMatrix(m, d, q);
+    const Eigen::VectorXd qdd = D.ldlt().solve(B * u - H);
+    applyInputs(p, s, u);
+    p.skeleton()->computeForwardDynamics();
+    const Eigen::VectorXd qdd_dart = accelerations(p, s, T);
+    CHECK((qdd - qdd_dart).cwiseAbs().maxCoeff() < 1e-9 * test::scaleOf(qdd));
+  });
 }
 
 TEST_CASE("DART plant: perturbed inertias reach DART's bodies", "[dart]") {
@@ -172,30 +175,22 @@ TEST_CASE("DART plant: perturbed inertias reach DART's bodies", "[dart]") {
 TEST_CASE("DART plant: pinned stance accelerations and the GRF agree with DART's", "[dart]") {
   // primer's stance GRF, applied in DART as an external force at the foot, must hold the foot
   // still (zero classical acceleration) and give primer's joint and pitch accelerations.
-  std::mt19937 rng(13);
-  for (auto& s : bipeds()) {
+  forRandomStates(13, 10, [](const Setup& s, DartBipedPlant& p, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
+                             const Eigen::VectorXd& u) {
     const Model& m = s.m;
-    DartBipedPlant p(m, s.urdf, s.gait.relabeling);
     Data<double> d(m);
-    for (int leg = 0; leg < 2; ++leg) {
-      if (leg) p.swapLegs();
-      for (int trial = 0; trial < 10; ++trial) {
-        const Eigen::VectorXd q = test::randomConfiguration(m, rng), dq = test::randomVector(m.nq, rng, 2.0);
-        const Eigen::VectorXd u = test::randomInput(m, rng);
-        REQUIRE(stanceAcceleration(m, d, q, dq, u) == Status::Ok);
-        const Eigen::MatrixXd T = velocityMap(p, q);
-        p.setState(q, dq);
-        const Eigen::VectorXd F = d.F;
-        applyInputs(p, s, u, &F);
-        p.skeleton()->computeForwardDynamics();
-        const Eigen::VectorXd qdd_dart = accelerations(p, s, T);
-        const double scale = test::scaleOf(d.qdd);
-        CHECK(std::abs(qdd_dart(m.p1[0])) < 1e-9 * scale);
-        CHECK(std::abs(qdd_dart(m.p1[1])) < 1e-9 * scale);
-        CHECK((qdd_dart - d.qdd).cwiseAbs().maxCoeff() < 1e-9 * scale);
-      }
-    }
-  }
+    REQUIRE(stanceAcceleration(m, d, q, dq, u) == Status::Ok);
+    const Eigen::MatrixXd T = velocityMap(p, q);
+    p.setState(q, dq);
+    const Eigen::VectorXd F = d.F;
+    applyInputs(p, s, u, &F);
+    p.skeleton()->computeForwardDynamics();
+    const Eigen::VectorXd qdd_dart = accelerations(p, s, T);
+    const double scale = test::scaleOf(d.qdd);
+    CHECK(std::abs(qdd_dart(m.p1[0])) < 1e-9 * scale);
+    CHECK(std::abs(qdd_dart(m.p1[1])) < 1e-9 * scale);
+    CHECK((qdd_dart - d.qdd).cwiseAbs().maxCoeff() < 1e-9 * scale);
+  });
 }
 
 TEST_CASE("DART plant: the rigid impact map agrees with DART's impact on good ground", "[dart]") {
