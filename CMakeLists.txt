@@ -61,6 +61,24 @@ endif()
 if(PRIMER_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
+
+# The optional Python module (python/): pybind11 bindings with NumPy arrays. On by default when
+# pybind11 and a Python with NumPy are found. Debian's python3-numpy and pybind11-dev serve
+# Debian's /usr/bin/python3, so that interpreter is preferred over others on the PATH (pyenv, venvs)
+# unless Python_EXECUTABLE is given.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3.7 QUIET COMPONENTS Interpreter Development.Module NumPy)
+if(Python_FOUND AND Python_NumPy_FOUND)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+cmake_dependent_option(PRIMER_WITH_PYTHON "Build the Python module (pybind11), its tests and examples" ON
+  "pybind11_FOUND" OFF)
+if(PRIMER_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 if(PRIMER_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -1,5 +1,7 @@
 #pragma once
 // The three models shipped in models/: stance options that name their contact point and phase.
+#include <cstdlib>
+
 #include "primer/model/urdf_loader.hpp"
 
 #ifndef PRIMER_MODEL_DIR
@@ -8,8 +10,13 @@
 
 namespace primer {
 
-/// Path of a file shipped in primer's models/ folder (build tree or install prefix).
-inline std::string modelPath(const std::string& file) { return std::string(PRIMER_MODEL_DIR) + "/" + file; }
+/// Path of a file shipped in primer's models/ folder: the folder named by the environment variable
+/// PRIMER_MODEL_DIR when it is set and not empty (a relocated install, the Python package's copy),
+/// else the build tree's or the install prefix's, fixed at compile time.
+inline std::string modelPath(const std::string& file) {
+  const char* dir = std::getenv("PRIMER_MODEL_DIR");
+  return std::string(dir && *dir ? dir : PRIMER_MODEL_DIR) + "/" + file;
+}
 
 /// RABBIT-like five-link biped standing on its left tibia's point foot.
 /// q = [left_knee, left_hip, right_hip, right_knee, p1_x, p1_z, stance_pitch].

@@ -1,0 +1,39 @@
+# The Python package `primer`: the pybind11 extension primer._primer and the pure-Python
+# primer/__init__.py, assembled in <build>/python/primer (the build tree's package, which the tests
+# and examples import) and installed into Python's site-packages (PRIMER_PYTHON_INSTALL_DIR).
+pybind11_add_module(primer_python MODULE NO_EXTRAS  # NO_EXTRAS: no LTO, whose serial link doubles the build
+  src/module.cpp src/bind_model.cpp src/bind_hzd.cpp src/bind_governor.cpp src/bind_sim.cpp)
+target_link_libraries(primer_python PRIVATE primer primer_warnings)
+set(PRIMER_PYTHON_PACKAGE ${CMAKE_CURRENT_BINARY_DIR}/primer)
+set_target_properties(primer_python PROPERTIES OUTPUT_NAME _primer
+  LIBRARY_OUTPUT_DIRECTORY ${PRIMER_PYTHON_PACKAGE})
+# The package carries its own copy of the shipped models, so it works wherever it is installed.
+add_custom_command(TARGET primer_python POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/primer/__init__.py ${PRIMER_PYTHON_PACKAGE}/__init__.py
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/models ${PRIMER_PYTHON_PACKAGE}/models
+  VERBATIM)
+
+if(NOT PRIMER_PYTHON_INSTALL_DIR)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c
+    "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '', 'base': ''}).lstrip('/'))"
+    OUTPUT_VARIABLE PRIMER_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+endif()
+install(TARGETS primer_python LIBRARY DESTINATION ${PRIMER_PYTHON_INSTALL_DIR}/primer)
+install(FILES primer/__init__.py DESTINATION ${PRIMER_PYTHON_INSTALL_DIR}/primer)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${PRIMER_PYTHON_INSTALL_DIR}/primer/models)
+
+if(PRIMER_BUILD_TESTS)
+  # The C++ side of the bindings' agreement test: the same quantities from the C++ library.
+  add_executable(python_reference tests/python_reference.cpp)
+  target_link_libraries(python_reference PRIVATE primer primer_warnings)
+  set(env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "PRIMER_PYTHON_REFERENCE=$<TARGET_FILE:python_reference>"
+          "PRIMER_EXAMPLES_DIR=${PROJECT_BINARY_DIR}/examples" "MPLBACKEND=Agg")
+  add_test(NAME python_tests
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${env}" LABELS python)
+  foreach(example five_link_patch inspect_urdf)
+    add_test(NAME python_example_${example}
+      COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/${example}.py --out ${PROJECT_BINARY_DIR}/out/python)
+    set_tests_properties(python_example_${example} PROPERTIES ENVIRONMENT "${env}" LABELS python)
+  endforeach()
+endif()

@@ -1,0 +1,178 @@
+// primer.governor: the constraint stack, the primer's parameters, and the primed controller with its
+// control tick. A Controller owns the immutable PrimedController and one PrimedControllerData; the
+// tick reads float64 arrays in place and its outputs (u, sigma) are read-only views of the data.
+#include "bindings.hpp"
+#include "controller.hpp"
+
+#include <memory>
+#include <optional>
+
+#include "primer/governor/parameter_rule.hpp"
+#include "primer/governor/primed_controller.hpp"
+
+namespace primer::python {
+
+namespace {
+
+ThrusterWindow window(const Model& mm, const VirtualConstraints& vc, const ControllerGains& g, double dtheta_plus,
+                      std::vector<int> thrusters, double s_begin, double s_end, double gain) {
+  vc.validate(mm);
+  if (!(s_begin >= 0 && s_end > s_begin && s_end <= 1))
+    throw py::value_error("ThrusterWindow: need 0 <= s_begin < s_end <= 1");
+  if (!(gain > 0) || !std::isfinite(gain)) throw py::value_error("ThrusterWindow: gain must be positive");
+  if (!(dtheta_plus != 0) || !std::isfinite(dtheta_plus))
+    throw py::value_error("ThrusterWindow: dtheta_plus must be finite and non-zero");
+  ThrusterWindow w;
+  w.s_begin = s_begin;
+  w.s_end = s_end;
+  w.gain = gain;
+  w.thrusters = std::move(thrusters);
+  w.orbit = OrbitTable::build(mm, vc, g, dtheta_plus, Eigen::VectorXd::Zero(mm.nu()));
+  checkWindow(mm, w, mm.nu());
+  return w;
+}
+
+}  // namespace
+
+void bindGovernor(py::module_& m) {
+  py::class_<ConstraintStack>(m, "ConstraintStack",
+                              "Constraints c(q, dq, u, F) >= 0 the primer keeps on the deformed gait. Builder "
+                              "methods return the stack, so they chain.")
+      .def(py::init<const Model&>(), py::arg("model"), py::keep_alive<1, 2>())
+      .def("friction_cone", &ConstraintStack::frictionCone, py::arg("mu"), py::return_value_policy::reference_internal,
+           "|F_t| <= mu F_n: both faces (planar) or the circular cone (spatial); mu is a run-time value.")
+      .def("friction_pyramid", &ConstraintStack::frictionPyramid, py::arg("mu"),
+           py::return_value_policy::reference_internal)
+      .def("min_normal_force", &ConstraintStack::minNormalForce, py::arg("f_min"),
+           py::return_value_policy::reference_internal)
+      .def("actuator_limits", &ConstraintStack::actuatorLimits, py::arg("scale") = 1.0,
+           py::return_value_policy::reference_internal, "|u_joint| <= scale x the URDF effort")
+      .def("thrust_limits", &ConstraintStack::thrustLimits, py::return_value_policy::reference_internal)
+      .def("joint_ranges", &ConstraintStack::jointRanges, py::return_value_policy::reference_internal)
+      .def("min_coordinate", &ConstraintStack::minCoordinate, py::arg("coordinate"), py::arg("lower"),
+           py::arg("name") = "", py::return_value_policy::reference_internal)
+      .def("max_coordinate", &ConstraintStack::maxCoordinate, py::arg("coordinate"), py::arg("upper"),
+           py::arg("name") = "", py::return_value_policy::reference_internal)
+      .def("__len__", &ConstraintStack::size)
+      .def_property_readonly("names", [](const ConstraintStack& s) {
+        std::vector<std::string> n;
+        for (int i = 0; i < s.size(); ++i) n.push_back(s[i].name);
+        return n;
+      })
+      .def("index", &ConstraintStack::index, py::arg("name"))
+      .def("evaluate",
+           [](const ConstraintStack& s, const VectorRef& q, const VectorRef& dq, const VectorRef& u, const VectorRef& F,
+              std::optional<double> mu) {
+             const ConstraintLayout& L = s.layout();
+             checkVector(q, L.nq, "ConstraintStack.evaluate", "q", "model.nq");
+             checkVector(dq, L.nq, "ConstraintStack.evaluate", "dq", "model.nq");
+             checkVector(u, L.nu, "ConstraintStack.evaluate", "u", "model.nu");
+             checkVector(F, L.nc, "ConstraintStack.evaluate", "F", "model.nc");
+             Eigen::VectorXd v(L.size()), c(s.size());
+             v << q, dq, u, F;
+             ConstraintValues values = s.defaults();
+             if (mu) {
+               if (!(*mu >= 0) || !std::isfinite(*mu)) throw py::value_error("ConstraintStack.evaluate: mu must be >= 0");
+               values.friction = *mu;
+             }
+             s.evaluate(v, values, c, nullptr);
+             return c;
+           },
+           py::arg("q"), py::arg("dq"), py::arg("u"), py::arg("F"), py::arg("mu") = py::none(),
+           "Every constraint's value at a state, input and GRF (negative: violated).");
+
+  py::class_<PrimerParams>(m, "PrimerParams", "The primer's parameters (docs/primer.md; parameter_rule() derives them).")
+      .def(py::init<>())
+      .def_readwrite("horizon", &PrimerParams::horizon, "s")
+      .def_readwrite("horizon_points", &PrimerParams::horizon_points)
+      .def_readwrite("max_rate", &PrimerParams::max_rate)
+      .def_readwrite("impact_velocity_ratio", &PrimerParams::impact_velocity_ratio)
+      .def_readwrite("eta", &PrimerParams::eta)
+      .def_readwrite("zeta", &PrimerParams::zeta)
+      .def_readwrite("delta", &PrimerParams::delta)
+      .def_readwrite("fd_step", &PrimerParams::fd_step)
+      .def_readwrite("max_offset", &PrimerParams::max_offset)
+      .def_readwrite("max_accel", &PrimerParams::max_accel)
+      .def_readwrite("output_transient", &PrimerParams::output_transient)
+      .def_readwrite("input_aware", &PrimerParams::input_aware)
+      .def_readwrite("impact_taper", &PrimerParams::impact_taper)
+      .def_readwrite("sensitivity_outputs", &PrimerParams::sensitivity_outputs)
+      .def_readwrite("table_nodes", &PrimerParams::table_nodes)
+      .def_readwrite("table_tolerance", &PrimerParams::table_tolerance);
+  m.def("parameter_rule",
+        [](const Model& mm, const VirtualConstraints& vc, const ControllerGains& g, double dtheta_plus,
+           const PrimerParams& base) { return ruleParams(mm, vc, g, dtheta_plus, base); },
+        py::arg("model"), py::arg("vc"), py::arg("gains"), py::arg("dtheta_plus"),
+        py::arg("base") = PrimerParams{},
+        "The parameter rule (docs/primer.md): horizon, points and table nodes from the gait's step time and degree.");
+
+  py::class_<ThrusterWindow>(m, "ThrusterWindow",
+                             "Thrusters that drive (theta, dtheta) to the target orbit over a phase window.")
+      .def(py::init(&window), py::arg("model"), py::arg("vc"), py::arg("gains"), py::arg("dtheta_plus"),
+           py::arg("thrusters"), py::arg("s_begin") = 0.05, py::arg("s_end") = 0.4, py::arg("gain") = 15.0)
+      .def_readonly("s_begin", &ThrusterWindow::s_begin)
+      .def_readonly("s_end", &ThrusterWindow::s_end)
+      .def_readonly("gain", &ThrusterWindow::gain)
+      .def_readonly("thrusters", &ThrusterWindow::thrusters);
+
+  py::class_<PrimerReport>(m, "PrimerReport", "What the governor saw in the last tick.")
+      .def_readonly("status", &PrimerReport::status)
+      .def_readonly("recovering", &PrimerReport::recovering)
+      .def_readonly("violations", &PrimerReport::violations)
+      .def_readonly("unreachable", &PrimerReport::unreachable)
+      .def_readonly("critical", &PrimerReport::critical)
+      .def_readonly("margin", &PrimerReport::margin)
+      .def_readonly("phase_at_fault", &PrimerReport::phase_at_fault)
+      .def_readonly("tabulated", &PrimerReport::tabulated);
+
+  py::class_<Controller>(m, "Controller",
+                         "The primed HZD controller: thruster window, IO-linearising law with the primer's omega, "
+                         "inputs saturated at the URDF limits, primer update. One per thread.")
+      .def(py::init([](std::shared_ptr<Model> mm, const VirtualConstraints& vc, const ControllerGains& g,
+                       const ConstraintStack& cs, const PrimerParams& p, bool primer,
+                       std::optional<ThrusterWindow> w, std::vector<int> relief) {
+             if (!mm) throw py::value_error("Controller: model is None");
+             PrimedController c{mm.get(), vc, g, PrimerGovernor(cs, g, p), w ? *w : ThrusterWindow{}, primer,
+                                w.has_value()};
+             c.relief.thrusters = std::move(relief);
+             return std::make_unique<Controller>(std::move(mm), std::move(c));
+           }),
+           py::arg("model"), py::arg("vc"), py::arg("gains"), py::arg("constraints"), py::arg("params") = PrimerParams{},
+           py::arg("primer") = true, py::arg("window") = py::none(), py::arg("relief_thrusters") = std::vector<int>{},
+           "Raises ValueError or ModelError naming the part that does not fit the model.")
+      .def("tick",
+           [](Controller& self, const VectorRef& q, const VectorRef& dq, double dt) {
+             checkSize(q, self.model->nq, "Controller.tick", "q", "model.nq");  // a shape is a programming error,
+             checkSize(dq, self.model->nq, "Controller.tick", "dq", "model.nq");  // a NaN a sensor's: a status
+             return controlTick(self.c, *self.d, q, dq, dt);
+           },
+           py::arg("q"), py::arg("dq"), py::arg("dt"),
+           "One control tick at the measured stance state: returns a Status; u and sigma are updated (on a fault "
+           "they keep their last valid values). A NaN or Inf in dq or dt is the status NonFiniteInput, as in C++.")
+      .def_property_readonly("u", [](const Controller& s) -> Eigen::Ref<const Eigen::VectorXd> { return s.d->u; },
+                             py::return_value_policy::reference_internal, "the command, saturated (read-only view)")
+      .def_property_readonly("u_demand",
+                             [](const Controller& s) -> Eigen::Ref<const Eigen::VectorXd> { return s.d->ctrl.u; },
+                             py::return_value_policy::reference_internal, "the law's demand before saturation")
+      .def_property_readonly("sigma",
+                             [](const Controller& s) -> Eigen::Ref<const Eigen::VectorXd> { return s.d->primer.sigma; },
+                             py::return_value_policy::reference_internal, "the primer's offset sigma (read-only view)")
+      .def_property_readonly("status", [](const Controller& s) { return s.d->status; })
+      .def_property_readonly("report", [](const Controller& s) { return s.d->primer.report; })
+      .def_property_readonly("saturated", [](const Controller& s) { return s.d->saturated; })
+      .def_property_readonly("model", [](const Controller& s) { return s.model; })
+      .def_property_readonly("constraint_names", [](const Controller& s) {
+        std::vector<std::string> n;
+        for (int i = 0; i < s.c.governor.constraints.size(); ++i) n.push_back(s.c.governor.constraints[i].name);
+        return n;
+      })
+      .def_property("friction", [](const Controller& s) { return s.d->primer.constraint_values.friction; },
+                    [](Controller& s, double mu) { s.d->primer.constraint_values.friction = mu; },
+                    "the mu the governor is told (a run-time value; a NaN or negative one makes the next tick a fault)")
+      .def("set_sigma", [](Controller& s, const VectorRef& sigma) {
+        checkVector(sigma, s.c.vc.size(), "Controller.set_sigma", "sigma", "vc.size");
+        s.d->primer.sigma = sigma;
+      }, py::arg("sigma"), "Imposes the offset sigma (with primer=False it stays as set).");
+}
+
+}  // namespace primer::python

@@ -1,0 +1,401 @@
+// primer.sim: the walkers and scenarios as whole runs returning the logged signals as arrays (one
+// row per control tick), the plant's departures from the controller, and the robustness
+// campaign's cases. Runs release the GIL, so Python threads can run several at once.
+#include "bindings.hpp"
+#include "controller.hpp"
+
+#include "primer/compare/scalar_reference_governor.hpp"
+#include "primer/sim/campaign.hpp"
+
+namespace primer::python {
+
+namespace {
+
+/// A walk's logged signals, one row per control tick.
+struct Run {
+  Eigen::VectorXd t, s, mu, recovering;
+  Eigen::MatrixXd q, dq, sigma, u, u_demand, F, c;
+  std::vector<std::string> coordinate_names, input_names, constraint_names;
+};
+
+/// What a walk ended with, and its violation statistics (scenario_stats.hpp).
+struct RunSummary {
+  int steps = 0, falls = 0;
+  long samples = 0, violating = 0;
+  double violation_fraction = 1, max_violation = 0, saturated_fraction = 0, longest_episode = 0;
+  double fall_time = -1, max_abs_sigma = 0;
+  Status status = Status::Ok;
+  std::string message;
+};
+
+struct Walk {
+  Run run;
+  RunSummary summary;
+  std::vector<StepRecord> steps;
+};
+
+/// Rows of equal length stacked into a matrix.
+Eigen::MatrixXd stack(const std::vector<Eigen::VectorXd>& rows, Eigen::Index cols) {
+  Eigen::MatrixXd M(Eigen::Index(rows.size()), cols);
+  for (std::size_t i = 0; i < rows.size(); ++i) M.row(Eigen::Index(i)) = rows[i].transpose();
+  return M;
+}
+
+/// Collects a run's rows.
+struct Rows {
+  std::vector<double> t, s, mu, recovering;
+  std::vector<Eigen::VectorXd> q, dq, sigma, u, u_demand, F, c;
+  void add(double tt, double ss, double m, bool rec, const Eigen::VectorXd& qq, const Eigen::VectorXd& dqq,
+           const Eigen::VectorXd& sg, const Eigen::VectorXd& uu, const Eigen::VectorXd& ud, const Eigen::VectorXd& FF,
+           const Eigen::VectorXd& cc) {
+    t.push_back(tt);
+    s.push_back(ss);
+    mu.push_back(m);
+    recovering.push_back(rec);
+    q.push_back(qq);
+    dq.push_back(dqq);
+    sigma.push_back(sg);
+    u.push_back(uu);
+    u_demand.push_back(ud);
+    F.push_back(FF);
+    c.push_back(cc);
+  }
+  Run finish(const Model& m, int n_out, int n_constraints) const {
+    auto vec = [](const std::vector<double>& v) { return Eigen::VectorXd::Map(v.data(), Eigen::Index(v.size())).eval(); };
+    Run r;
+    r.t = vec(t);
+    r.s = vec(s);
+    r.mu = vec(mu);
+    r.recovering = vec(recovering);
+    r.q = stack(q, m.nq);
+    r.dq = stack(dq, m.nq);
+    r.sigma = stack(sigma, n_out);
+    r.u = stack(u, m.nu());
+    r.u_demand = stack(u_demand, m.nu());
+    r.F = stack(F, m.nc());
+    r.c = stack(c, n_constraints);
+    r.coordinate_names = m.coordinate_names;
+    for (const auto& a : m.actuators) r.input_names.push_back(a.name);
+    for (const auto& th : m.thrusters) r.input_names.push_back(th.name);
+    return r;
+  }
+};
+
+template <class S>
+RunSummary summaryOf(const S& s, int steps, double max_abs_sigma) {
+  RunSummary r;
+  r.steps = steps;
+  r.falls = s.falls;
+  r.samples = s.samples;
+  r.violating = s.violating;
+  r.violation_fraction = s.violationFraction();
+  r.max_violation = s.max_violation;
+  r.saturated_fraction = s.saturatedFraction();
+  r.longest_episode = s.longest_episode;
+  r.fall_time = s.fall_time;
+  r.max_abs_sigma = max_abs_sigma;
+  r.status = s.status;
+  r.message = s.message;
+  return r;
+}
+
+Walk fiveLink(const five_link_scenario::Config& cfg) {
+  const five_link_scenario::Result res = five_link_scenario::run(cfg);
+  const Model m = fiveLinkBiped();
+  Rows rows;
+  for (const auto& x : res.samples)
+    rows.add(x.t, x.s, x.mu, x.recovering, x.q, x.dq, x.sigma, x.u, x.u_demand, x.F, x.c);
+  Walk w{rows.finish(m, int(res.output_names.size()), int(res.constraint_names.size())),
+         summaryOf(res.summary, res.summary.steps, res.summary.max_abs_sigma), res.steps};
+  w.run.constraint_names = res.constraint_names;
+  return w;
+}
+
+Walk vlipRun(const vlip_scenario::Config& cfg, bool primed) {
+  const vlip_scenario::Result res = vlip_scenario::run(primed, cfg);
+  const Model m = vlip();
+  const VlipGait gait = designVlipGait(m, cfg.gait);
+  Rows rows;
+  double max_sigma = 0;
+  for (const auto& x : res.samples) {
+    const double s = (x.q(m.qn) - gait.vc.theta_plus) / gait.vc.phaseSpan();
+    rows.add(x.t, s, x.mu, x.recovering, x.q, x.dq, x.sigma, x.u, x.u_demand, x.F, x.c);
+    max_sigma = std::max(max_sigma, x.sigma.cwiseAbs().maxCoeff());
+  }
+  Walk w{rows.finish(m, gait.vc.size(), int(res.constraint_names.size())), summaryOf(res.summary, res.summary.steps, max_sigma),
+         {}};
+  w.run.constraint_names = res.constraint_names;
+  return w;
+}
+
+/// μ(t): mu outside the patches, a patch's μ inside [start, end).
+struct Ground {
+  double mu = 0.7;
+  std::vector<std::tuple<double, double, double>> patches;  ///< (start, end, μ)
+  double operator()(double t) const {
+    for (const auto& [a, b, m] : patches)
+      if (t >= a && t < b) return m;
+    return mu;
+  }
+};
+
+Ground ground(double mu, std::vector<std::tuple<double, double, double>> patches) {
+  auto bad = [](double v) { return !(v >= 0) || !std::isfinite(v); };
+  if (bad(mu)) throw py::value_error("walk: mu must be finite and >= 0");
+  for (const auto& [a, b, m] : patches)
+    if (bad(m) || !(b > a)) throw py::value_error("walk: each patch is (start, end, mu) with end > start and mu >= 0");
+  return {mu, std::move(patches)};
+}
+
+/// A planar biped under the user's controller (sim/biped_walker.hpp), from x0 to t_end.
+Walk walkBiped(const Controller& ctl, const Relabeling& rl, const Eigen::VectorXd& x0, double t_end,
+               const Ground& g, double control_dt, double transition) {
+  const Model& m = *ctl.model;
+  BipedWalker walker(ctl.c, rl, BipedWalker::friction(g));
+  walker.setControlPeriod(control_dt);
+  walker.setTransition(transition);
+  const VirtualConstraints& vc = ctl.c.vc;
+  Rows rows;
+  struct Stats : scenario::ViolationStats {
+    Status status = Status::Ok;
+    std::string message;
+  } stats;
+  double max_sigma = 0;
+  scenario::RecordedWalker<BipedWalker> sys{walker, [&](double t, const Eigen::VectorXd& x) {
+    const Eigen::VectorXd& cv = walker.constraintValues();
+    stats.add(t, cv.size() ? cv.minCoeff() : 0.0, control_dt, walker.saturated() > 0);
+    const Eigen::VectorXd& sg = walker.data().primer.sigma;
+    max_sigma = std::max(max_sigma, sg.size() ? sg.cwiseAbs().maxCoeff() : 0.0);
+    rows.add(t, (vc.phase.dot(x.head(m.nq)) - vc.theta_plus) / vc.phaseSpan(), g(t),
+             walker.data().primer.report.recovering, x.head(m.nq), x.tail(m.nq), sg, walker.input(), walker.demand(),
+             walker.grf(), cv);
+  }, {}, {}};
+  const SimResult sr = scenario::simulateWithEvents(sys, x0, t_end, control_dt, {});
+  stats.finish(sr.status, walker.fallTime());
+  stats.status = sr.status;
+  stats.message = sr.message;
+  Walk w{rows.finish(m, vc.size(), walker.constraintStack().size()),
+         summaryOf(stats, int(walker.steps().size()), max_sigma), walker.steps()};
+  for (int i = 0; i < walker.constraintStack().size(); ++i) w.run.constraint_names.push_back(walker.constraintStack()[i].name);
+  return w;
+}
+
+campaign::Method method(const std::string& name) {
+  using campaign::Method;
+  if (name == "unprimed") return {"unprimed", false, {}, false, true};
+  if (name == "primed") return {"primed", true, {}, false, true};
+  if (name == "rg")
+    return {"rg", true, [](const PrimedController&) { return scalarReferenceGovernor(); }, false, true};
+  if (name == "oracle") return {"oracle", true, {}, true, true};
+  throw py::value_error("run_case: method '" + name +
+                        "' is not unprimed, primed, rg or oracle (the NMPCs run in the primer_campaign tool)");
+}
+
+template <class T>
+py::object returnReleased(const std::function<T()>& f) {
+  std::optional<T> r;
+  {
+    py::gil_scoped_release release;
+    r = f();
+  }
+  return py::cast(std::move(*r));
+}
+
+}  // namespace
+
+void bindSim(py::module_& m) {
+  py::class_<Run>(m, "Run", "A walk's logged signals, one row per control tick (arrays).")
+      .def_readonly("t", &Run::t)
+      .def_readonly("s", &Run::s, "normalised phase")
+      .def_readonly("mu", &Run::mu, "true friction coefficient under the stance foot")
+      .def_readonly("recovering", &Run::recovering, "1 where the governor predicted a violation")
+      .def_readonly("q", &Run::q)
+      .def_readonly("dq", &Run::dq)
+      .def_readonly("sigma", &Run::sigma)
+      .def_readonly("u", &Run::u, "inputs applied (saturated)")
+      .def_readonly("u_demand", &Run::u_demand, "inputs the controller demanded")
+      .def_readonly("F", &Run::F, "ground reaction force, world [x, z] or [x, y, z]")
+      .def_readonly("c", &Run::c, "true constraint values (negative: violated)")
+      .def_readonly("coordinate_names", &Run::coordinate_names)
+      .def_readonly("input_names", &Run::input_names)
+      .def_readonly("constraint_names", &Run::constraint_names);
+  py::class_<RunSummary>(m, "RunSummary")
+      .def_readonly("steps", &RunSummary::steps)
+      .def_readonly("falls", &RunSummary::falls)
+      .def_readonly("samples", &RunSummary::samples)
+      .def_readonly("violating", &RunSummary::violating)
+      .def_readonly("violation_fraction", &RunSummary::violation_fraction)
+      .def_readonly("max_violation", &RunSummary::max_violation)
+      .def_readonly("saturated_fraction", &RunSummary::saturated_fraction)
+      .def_readonly("longest_episode", &RunSummary::longest_episode)
+      .def_readonly("fall_time", &RunSummary::fall_time)
+      .def_readonly("max_abs_sigma", &RunSummary::max_abs_sigma)
+      .def_readonly("status", &RunSummary::status)
+      .def_readonly("message", &RunSummary::message);
+  py::class_<StepRecord>(m, "StepRecord", "One impact of a biped walk.")
+      .def_readonly("index", &StepRecord::index)
+      .def_readonly("t_start", &StepRecord::t_start)
+      .def_readonly("t_impact", &StepRecord::t_impact)
+      .def_readonly("period", &StepRecord::period)
+      .def_readonly("s_minus", &StepRecord::s_minus)
+      .def_readonly("x_minus", &StepRecord::x_minus)
+      .def_readonly("x_plus", &StepRecord::x_plus)
+      .def_readonly("impulse", &StepRecord::impulse)
+      .def_readonly("friction_ratio", &StepRecord::friction_ratio)
+      .def_readonly("step_length", &StepRecord::step_length)
+      .def_readonly("liftoff_velocity", &StepRecord::liftoff_velocity)
+      .def_readonly("status", &StepRecord::status);
+  py::class_<Walk>(m, "Walk")
+      .def_readonly("run", &Walk::run)
+      .def_readonly("summary", &Walk::summary)
+      .def_readonly("steps", &Walk::steps);
+
+  py::class_<SensorSpec>(m, "SensorSpec", "Gaussian noise on the measured q and dq, and a measurement delay.")
+      .def(py::init<>())
+      .def_readwrite("noise_q", &SensorSpec::noise_q)
+      .def_readwrite("noise_dq", &SensorSpec::noise_dq)
+      .def_readwrite("delay", &SensorSpec::delay, "s")
+      .def_readwrite("seed", &SensorSpec::seed);
+  py::class_<Push>(m, "Push", "A force impulse on a link at one instant.")
+      .def(py::init<>())
+      .def_readwrite("time", &Push::time, "s; < 0: no push")
+      .def_readwrite("link", &Push::link)
+      .def_readwrite("point", &Push::point, "in the link's frame")
+      .def_readwrite("impulse", &Push::impulse, "N s, world frame");
+  py::class_<PlantConfig>(m, "PlantConfig", "How the plant differs from the controller's model.")
+      .def(py::init<>())
+      .def_readwrite("inertia_error", &PlantConfig::inertia_error)
+      .def_readwrite("inertia_seed", &PlantConfig::inertia_seed)
+      .def_readwrite("sensor", &PlantConfig::sensor)
+      .def_readwrite("push", &PlantConfig::push);
+
+  using FiveCfg = five_link_scenario::Config;
+  py::class_<FiveCfg>(m, "FiveLinkScenario",
+                      "The five-link biped walks onto a low-friction patch (include/primer/sim/five_link_scenario.hpp).")
+      .def(py::init<>())
+      .def_readwrite("t_end", &FiveCfg::t_end)
+      .def_readwrite("patch_start", &FiveCfg::patch_start)
+      .def_readwrite("patch_end", &FiveCfg::patch_end)
+      .def_readwrite("mu_good", &FiveCfg::mu_good)
+      .def_readwrite("mu_patch", &FiveCfg::mu_patch)
+      .def_readwrite("torque_limit", &FiveCfg::torque_limit)
+      .def_readwrite("min_normal_force", &FiveCfg::min_normal_force)
+      .def_readwrite("max_knee", &FiveCfg::max_knee)
+      .def_readwrite("wn", &FiveCfg::wn)
+      .def_readwrite("control_dt", &FiveCfg::control_dt)
+      .def_readwrite("transition", &FiveCfg::transition)
+      .def_readwrite("primer", &FiveCfg::primer)
+      .def_readwrite("window", &FiveCfg::window)
+      .def_readwrite("relief", &FiveCfg::relief)
+      .def_readwrite("dtheta0_scale", &FiveCfg::dtheta0_scale)
+      .def_readwrite("plant", &FiveCfg::plant)
+      .def_readwrite("params", &FiveCfg::params)
+      .def("run", [](const FiveCfg& c) { return returnReleased<Walk>([&] { return fiveLink(c); }); },
+           "Runs the scenario (unprimed when primer is False): a Walk.");
+
+  using VlipCfg = vlip_scenario::Config;
+  py::class_<VlipCfg>(m, "VlipScenario",
+                      "The paper's simulation: the VLIP walks onto a low-friction patch (include/primer/sim/vlip_scenario.hpp).")
+      .def(py::init<>())
+      .def_readwrite("t_end", &VlipCfg::t_end)
+      .def_readwrite("patch_start", &VlipCfg::patch_start)
+      .def_readwrite("patch_end", &VlipCfg::patch_end)
+      .def_readwrite("mu_good", &VlipCfg::mu_good)
+      .def_readwrite("mu_patch", &VlipCfg::mu_patch)
+      .def_readwrite("min_pendulum_deg", &VlipCfg::min_pendulum_deg)
+      .def_readwrite("min_normal_force", &VlipCfg::min_normal_force)
+      .def_readwrite("wn", &VlipCfg::wn)
+      .def_readwrite("control_dt", &VlipCfg::control_dt)
+      .def_readwrite("transition", &VlipCfg::transition)
+      .def_readwrite("window", &VlipCfg::window)
+      .def_readwrite("gait", &VlipCfg::gait)
+      .def_readwrite("plant", &VlipCfg::plant)
+      .def_readwrite("params", &VlipCfg::params)
+      .def("run", [](const VlipCfg& c, bool primed) { return returnReleased<Walk>([&] { return vlipRun(c, primed); }); },
+           py::arg("primed"), "Runs the scenario unprimed or primed: a Walk.");
+
+  m.def("walk",
+        [](const Controller& ctl, const Relabeling& rl, const Eigen::VectorXd& x0, double t_end, double mu,
+           std::vector<std::tuple<double, double, double>> patches, double control_dt, double transition) {
+          const Model& mm = *ctl.model;
+          if (mm.stance != StanceKind::Planar) throw py::value_error("walk: planar bipeds only (the VLIP: VlipScenario)");
+          checkVector(x0, 2 * mm.nq, "walk", "x0", "2 model.nq");
+          if (!(t_end > 0) || !std::isfinite(t_end)) throw py::value_error("walk: t_end must be positive");
+          if (!(control_dt > 0) || !(control_dt < t_end)) throw py::value_error("walk: need 0 < control_dt < t_end");
+          if (!(transition >= 0 && transition < 1)) throw py::value_error("walk: transition must be in [0, 1)");
+          if (int(rl.perm.size()) != mm.nq) throw py::value_error("walk: the relabelling is for another model");
+          const Ground g = ground(mu, std::move(patches));
+          return returnReleased<Walk>([&] { return walkBiped(ctl, rl, x0, t_end, g, control_dt, transition); });
+        },
+        py::arg("controller"), py::arg("relabeling"), py::arg("x0"), py::arg("t_end"), py::arg("mu") = 0.7,
+        py::arg("patches") = std::vector<std::tuple<double, double, double>>{}, py::arg("control_dt") = 1e-3,
+        py::arg("transition") = 0.35,
+        "Walks a planar biped under the controller from x0 = [q; dq] (pinned stance foot, rigid impacts, inputs "
+        "saturated; a lift-off or slip ends the walk). patches: (start, end, mu) intervals of other friction.");
+
+  using campaign::Case;
+  using campaign::Family;
+  py::enum_<campaign::Robot>(m, "Robot").value("FiveLink", campaign::Robot::FiveLink).value("Vlip", campaign::Robot::Vlip);
+  py::enum_<campaign::MuKnowledge>(m, "MuKnowledge")
+      .value("Exact", campaign::MuKnowledge::Exact)
+      .value("Nominal", campaign::MuKnowledge::Nominal)
+      .value("Estimate", campaign::MuKnowledge::Estimate);
+  py::class_<Family>(m, "Family", "The robustness campaign's family of cases (include/primer/sim/campaign_family.hpp).")
+      .def(py::init([](campaign::Robot r, int cases, std::uint64_t seed) {
+             Family f = Family::defaults(r);
+             if (cases < 1) throw py::value_error("Family: cases must be >= 1");
+             f.cases = cases;
+             f.seed = seed;
+             return f;
+           }),
+           py::arg("robot"), py::arg("cases") = 20, py::arg("seed") = 1)
+      .def_readonly("robot", &Family::robot)
+      .def_readwrite("cases", &Family::cases)
+      .def_readwrite("seed", &Family::seed)
+      .def_readwrite("t_end", &Family::t_end)
+      .def_readwrite("mu_knowledge", &Family::mu_knowledge)
+      .def_readwrite("mu_margin", &Family::mu_margin)
+      .def("case", [](const Family& f, int i) {
+        if (i < 0 || i >= f.cases) throw py::index_error("Family.case: index out of range");
+        return campaign::drawCase(f, i);
+      }, py::arg("index"));
+  py::class_<Case>(m, "Case", "One value of a family.")
+      .def_readonly("robot", &Case::robot)
+      .def_readonly("index", &Case::index)
+      .def_readonly("t_end", &Case::t_end)
+      .def_readonly("mu_good", &Case::mu_good)
+      .def_readonly("mu_patch", &Case::mu_patch)
+      .def_readonly("patch_start", &Case::patch_start)
+      .def_readonly("patch_end", &Case::patch_end)
+      .def_readonly("speed", &Case::speed)
+      .def_readonly("lateral", &Case::lateral)
+      .def_readonly("dtheta0_scale", &Case::dtheta0_scale)
+      .def_readonly("inertia_error", &Case::inertia_error)
+      .def_readonly("sensor", &Case::sensor)
+      .def_readonly("push", &Case::push)
+      .def_readonly("mu_knowledge", &Case::mu_knowledge)
+      .def_readonly("estimate_lag", &Case::estimate_lag)
+      .def_readonly("estimate_error", &Case::estimate_error);
+  py::class_<campaign::Outcome>(m, "Outcome", "What one method did on one case.")
+      .def_readonly("violation_fraction", &campaign::Outcome::violation_fraction)
+      .def_readonly("max_violation", &campaign::Outcome::max_violation)
+      .def_readonly("saturated_fraction", &campaign::Outcome::saturated_fraction)
+      .def_readonly("samples", &campaign::Outcome::samples)
+      .def_readonly("fall", &campaign::Outcome::fall)
+      .def_readonly("fall_time", &campaign::Outcome::fall_time)
+      .def_readonly("steps", &campaign::Outcome::steps)
+      .def_readonly("tick_median_ns", &campaign::Outcome::tick_median_ns)
+      .def_readonly("message", &campaign::Outcome::message);
+  m.def("run_case",
+        [](const Case& k, const std::string& name) {
+          const campaign::Method me = method(name);
+          return returnReleased<campaign::Outcome>([&] { return campaign::runCase(k, me); });
+        },
+        py::arg("case"), py::arg("method"),
+        "Runs a case with one method: unprimed, primed, rg (the scalar reference governor) or oracle.");
+  m.def("to_json", [](const Case& k, const std::string& name, const campaign::Outcome& o) {
+    return campaign::toJson(k, method(name), o);
+  }, py::arg("case"), py::arg("method"), py::arg("outcome"), "The primer_campaign tool's JSON line for an outcome.");
+}
+
+}  // namespace primer::python

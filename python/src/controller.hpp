@@ -1,0 +1,22 @@
+#pragma once
+// The Python Controller: a primed controller, its workspace, and the model they point to kept alive
+// (shared by the governor's bindings and the walkers').
+#include <memory>
+
+#include "primer/governor/primed_controller.hpp"
+
+namespace primer::python {
+
+/// A primed controller and its workspace, with the model they point to kept alive.
+struct Controller {
+  std::shared_ptr<Model> model;
+  PrimedController c;
+  std::unique_ptr<PrimedControllerData> d;
+
+  Controller(std::shared_ptr<Model> mm, PrimedController cc) : model(std::move(mm)), c(std::move(cc)) {
+    c.model = model.get();
+    d = std::make_unique<PrimedControllerData>(c);  // validates: InputError/ModelError name the part
+  }
+};
+
+}  // namespace primer::python
