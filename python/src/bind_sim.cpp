@@ -15,7 +15,7 @@ namespace {
 struct Run {
   Eigen::VectorXd t, s, mu, recovering;
   Eigen::MatrixXd q, dq, sigma, u, u_demand, F, c;
-  std::vector<std::string> coordinate_names, input_names, constraint_names;
+  std::vector<std::string> coordinate_names, input_names, output_names, constraint_names;
 };
 
 /// What a walk ended with, and its violation statistics (scenario_stats.hpp).
@@ -60,7 +60,8 @@ struct Rows {
     F.push_back(FF);
     c.push_back(cc);
   }
-  Run finish(const Model& m, int n_out, int n_constraints) const {
+  Run finish(const Model& m, const std::vector<int>& outputs, int n_constraints) const {
+    const int n_out = int(outputs.size());
     auto vec = [](const std::vector<double>& v) { return Eigen::VectorXd::Map(v.data(), Eigen::Index(v.size())).eval(); };
     Run r;
     r.t = vec(t);
@@ -77,6 +78,7 @@ struct Rows {
     r.coordinate_names = m.coordinate_names;
     for (const auto& a : m.actuators) r.input_names.push_back(a.name);
     for (const auto& th : m.thrusters) r.input_names.push_back(th.name);
+    for (int k : outputs) r.output_names.push_back(m.coordinate_names[std::size_t(k)]);
     return r;
   }
 };
@@ -102,10 +104,11 @@ RunSummary summaryOf(const S& s, int steps, double max_abs_sigma) {
 Walk fiveLink(const five_link_scenario::Config& cfg) {
   const five_link_scenario::Result res = five_link_scenario::run(cfg);
   const Model m = fiveLinkBiped();
+  const Gait gait = loadGait(modelPath("five_link_gait.txt"), m);
   Rows rows;
   for (const auto& x : res.samples)
     rows.add(x.t, x.s, x.mu, x.recovering, x.q, x.dq, x.sigma, x.u, x.u_demand, x.F, x.c);
-  Walk w{rows.finish(m, int(res.output_names.size()), int(res.constraint_names.size())),
+  Walk w{rows.finish(m, gait.vc.outputs, int(res.constraint_names.size())),
          summaryOf(res.summary, res.summary.steps, res.summary.max_abs_sigma), res.steps};
   w.run.constraint_names = res.constraint_names;
   return w;
@@ -122,7 +125,7 @@ Walk vlipRun(const vlip_scenario::Config& cfg, bool primed) {
     rows.add(x.t, s, x.mu, x.recovering, x.q, x.dq, x.sigma, x.u, x.u_demand, x.F, x.c);
     max_sigma = std::max(max_sigma, x.sigma.cwiseAbs().maxCoeff());
   }
-  Walk w{rows.finish(m, gait.vc.size(), int(res.constraint_names.size())), summaryOf(res.summary, res.summary.steps, max_sigma),
+  Walk w{rows.finish(m, gait.vc.outputs, int(res.constraint_names.size())), summaryOf(res.summary, res.summary.steps, max_sigma),
          {}};
   w.run.constraint_names = res.constraint_names;
   return w;
@@ -174,7 +177,7 @@ Walk walkBiped(const Controller& ctl, const Relabeling& rl, const Eigen::VectorX
   stats.finish(sr.status, walker.fallTime());
   stats.status = sr.status;
   stats.message = sr.message;
-  Walk w{rows.finish(m, vc.size(), walker.constraintStack().size()),
+  Walk w{rows.finish(m, vc.outputs, walker.constraintStack().size()),
          summaryOf(stats, int(walker.steps().size()), max_sigma), walker.steps()};
   for (int i = 0; i < walker.constraintStack().size(); ++i) w.run.constraint_names.push_back(walker.constraintStack()[i].name);
   return w;
@@ -218,6 +221,7 @@ void bindSim(py::module_& m) {
       .def_readonly("c", &Run::c, "true constraint values (negative: violated)")
       .def_readonly("coordinate_names", &Run::coordinate_names)
       .def_readonly("input_names", &Run::input_names)
+      .def_readonly("output_names", &Run::output_names, "the coordinate of each output (and of each sigma column)")
       .def_readonly("constraint_names", &Run::constraint_names);
   py::class_<RunSummary>(m, "RunSummary")
       .def_readonly("steps", &RunSummary::steps)

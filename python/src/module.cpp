@@ -13,6 +13,7 @@ PYBIND11_MODULE(_primer, m) {
   // primer's errors: a bad file or model is primer.ModelError, a bad argument ValueError, any
   // other primer error RuntimeError, each with primer's message.
   static py::exception<primer::ModelError> model_error(m, "ModelError", PyExc_Exception);
+  model_error.attr("__module__") = "primer";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

@@ -1,7 +1,7 @@
 // The C++ side of python/tests/test_agreement.py: the library's own results for inputs the test
 // sends on stdin, printed with 17 significant digits (lossless), one JSON object per input line.
-//   python_reference dynamics MODEL   line: q dq u      -> M, H, B, G, T, V, qdd, F
-//   python_reference tick             line: q dq        -> u, sigma, status after one tick (dt 1 ms) of
+//   python_reference dynamics MODEL   line: q dq u      -> M, H, B, G, T, V, qdd, F, status
+//   python_reference tick             line: q dq        -> u, sigma, status (its number) after one tick (dt 1 ms) of
 //                                     the five-link scenario's primed controller, ticks in sequence
 #include <cstdio>
 #include <iostream>
@@ -16,11 +16,16 @@
 
 namespace {
 
-void print(const char* name, const Eigen::MatrixXd& a, bool last = false) {
+void values(const char* name, const double* v, Eigen::Index n) {
   std::printf("\"%s\": [", name);
-  for (Eigen::Index i = 0; i < a.size(); ++i) std::printf("%s%.17g", i ? ", " : "", a.data()[i]);  // column-major
-  std::printf("], \"%s_shape\": [%ld, %ld]%s", name, long(a.rows()), long(a.cols()), last ? "" : ", ");
+  for (Eigen::Index i = 0; i < n; ++i) std::printf("%s%.17g", i ? ", " : "", v[i]);
+  std::printf("], ");
 }
+void print(const char* name, const Eigen::MatrixXd& a) {  // column-major, with its shape
+  values(name, a.data(), a.size());
+  std::printf("\"%s_shape\": [%ld, %ld], ", name, long(a.rows()), long(a.cols()));
+}
+void print(const char* name, const Eigen::VectorXd& v) { values(name, v.data(), v.size()); }
 
 bool readLine(std::vector<double>& v) {
   std::string line;
@@ -54,7 +59,7 @@ int dynamics(const primer::Model& m) {
     const primer::Status st = primer::stanceAcceleration(m, d, q, dq, u);
     print("qdd", d.qdd);
     print("F", d.F);
-    std::printf("\"status\": \"%s\"}\n", primer::toString(st));
+    std::printf("\"status\": %d}\n", int(st));
   }
   return 0;
 }
@@ -72,7 +77,7 @@ int tick() {
     std::printf("{");
     print("u", d.u);
     print("sigma", d.primer.sigma);
-    std::printf("\"status\": \"%s\"}\n", primer::toString(st));
+    std::printf("\"status\": %d}\n", int(st));
   }
   return 0;
 }
