@@ -54,14 +54,6 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/primerConfigVersion
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/primerConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/primerConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/primer)
 
-if(PRIMER_BUILD_TESTS)
-  enable_testing()
-  add_subdirectory(tests)
-endif()
-if(PRIMER_BUILD_EXAMPLES)
-  add_subdirectory(examples)
-endif()
-
 # The optional Python module (python/): pybind11 bindings with NumPy arrays. On by default when
 # pybind11 and a Python with NumPy are found. Debian's python3-numpy and pybind11-dev serve
 # Debian's /usr/bin/python3, so that interpreter is preferred over others on the PATH (pyenv, venvs)
@@ -76,6 +68,14 @@ if(Python_FOUND AND Python_NumPy_FOUND)
 endif()
 cmake_dependent_option(PRIMER_WITH_PYTHON "Build the Python module (pybind11), its tests and examples" ON
   "pybind11_FOUND" OFF)
+if(PRIMER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PRIMER_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
 if(PRIMER_WITH_PYTHON)
   add_subdirectory(python)
 endif()

@@ -13,9 +13,11 @@ add_custom_command(TARGET primer_python POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/models ${PRIMER_PYTHON_PACKAGE}/models
   VERBATIM)
 
+# Relative to the install prefix: the interpreter's platlib under its own prefix (Debian's
+# /usr/local/lib/python3.X/dist-packages becomes lib/python3.X/dist-packages).
 if(NOT PRIMER_PYTHON_INSTALL_DIR)
   execute_process(COMMAND ${Python_EXECUTABLE} -c
-    "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '', 'base': ''}).lstrip('/'))"
+    "import os, sysconfig; p = os.path.relpath(sysconfig.get_path('platlib'), sysconfig.get_config_var('platbase')); print(p[6:] if p.startswith('local/') else p)"
     OUTPUT_VARIABLE PRIMER_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
 endif()
 install(TARGETS primer_python LIBRARY DESTINATION ${PRIMER_PYTHON_INSTALL_DIR}/primer)
@@ -27,7 +29,10 @@ if(PRIMER_BUILD_TESTS)
   add_executable(python_reference tests/python_reference.cpp)
   target_link_libraries(python_reference PRIVATE primer primer_warnings)
   set(env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "PRIMER_PYTHON_REFERENCE=$<TARGET_FILE:python_reference>"
-          "PRIMER_EXAMPLES_DIR=${PROJECT_BINARY_DIR}/examples" "MPLBACKEND=Agg")
+          "MPLBACKEND=Agg")
+  if(PRIMER_BUILD_EXAMPLES)  # the tests compare with the examples' summary lines
+    list(APPEND env "PRIMER_EXAMPLES_DIR=${PROJECT_BINARY_DIR}/examples")
+  endif()
   add_test(NAME python_tests
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${env}" LABELS python)

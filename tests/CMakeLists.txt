@@ -33,6 +33,7 @@ add_test(NAME consumer_export
     -DCXX=${CMAKE_CXX_COMPILER}
     "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
     -DBUILD_TYPE=$<CONFIG>
+    $<$<BOOL:${PRIMER_WITH_PYTHON}>:-DPYTHON=${Python_EXECUTABLE}>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(consumer_export PROPERTIES TIMEOUT 600)
 

@@ -64,3 +64,28 @@ run("run consumer" "${build}/consumer" "${real_prefix}")
 if(readme_example)
   run("run the README example" "${build}/readme_example")
 endif()
+
+# The installed Python package (when primer was built with it): imported from the prefix alone,
+# with its own copy of the models.
+if(DEFINED PYTHON)
+  file(GLOB_RECURSE init "${prefix}/*.py")
+  list(FILTER init INCLUDE REGEX "/primer/__init__\\.py$")
+  if(NOT init)
+    message(FATAL_ERROR "consumer test: the Python package primer was not installed under ${prefix}")
+  endif()
+  get_filename_component(package "${init}" DIRECTORY)
+  get_filename_component(site "${package}" DIRECTORY)
+  # (in a file: run() passes its arguments as a list, which would split the code at each ';')
+  file(WRITE "${WORK}/import_primer.py" [=[
+import sys
+import primer
+assert primer.__file__.startswith(sys.argv[1]), primer.__file__
+m = primer.five_link_biped()
+assert m.source.startswith(sys.argv[1]), m.source
+walk = primer.FiveLinkScenario().run()
+assert walk.summary.steps > 5, walk.summary.steps
+print(m, walk.summary.steps, "steps")
+]=])
+  run("import the installed Python package"
+    "${CMAKE_COMMAND}" -E env --unset=PRIMER_MODEL_DIR "PYTHONPATH=${site}" "${PYTHON}" "${WORK}/import_primer.py" "${package}")
+endif()
