@@ -1,7 +1,8 @@
 #pragma once
-// The command line every example shares: `NAME [--help] [OUT_DIR]`. The output folder (default
-// out/) is created and checked for writing before any work, so a run that could not save its
-// results fails at once, with one line and exit status 2.
+// The command line every example shares: `NAME [--help] [--animate] [OUT_DIR]` (--animate only
+// where the example walks). The output folder (default out/) is created and checked for writing
+// before any work, so a run that could not save its results fails at once, with one line and exit
+// status 2.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,12 +13,15 @@
 namespace example_cli {
 
 /// The output folder from argv, or exits: 0 after --help (usage printed), 2 for an unknown
-/// option, extra arguments, or a folder that cannot be created or written.
-inline std::filesystem::path outputFolder(int argc, char** argv, const char* name, const char* what) {
+/// option, extra arguments, or a folder that cannot be created or written. With `animate`
+/// non-null the example also takes --animate (it writes a GIF of its run) and sets *animate.
+inline std::filesystem::path outputFolder(int argc, char** argv, const char* name, const char* what,
+                                          bool* animate = nullptr) {
   namespace fs = std::filesystem;
   const auto usage = [&](std::ostream& os) {
-    os << "usage: " << name << " [--help] [OUT_DIR]\n  " << what
-       << "\n  OUT_DIR  folder for the CSV and PNG files (default: out); created if missing\n";
+    os << "usage: " << name << " [--help]" << (animate ? " [--animate]" : "") << " [OUT_DIR]\n  " << what
+       << "\n  OUT_DIR    folder for the CSV and PNG files (default: out); created if missing\n";
+    if (animate) os << "  --animate  also write an animated GIF of the run (gnuplot) into OUT_DIR\n";
   };
   fs::path out = "out";
   int positional = 0;
@@ -26,6 +30,10 @@ inline std::filesystem::path outputFolder(int argc, char** argv, const char* nam
     if (a == "-h" || a == "--help") {
       usage(std::cout);
       std::exit(0);
+    }
+    if (animate && a == "--animate") {
+      *animate = true;
+      continue;
     }
     if (!a.empty() && a[0] == '-') {
       std::cerr << name << ": unknown option '" << a << "' (try --help)\n";

@@ -8,12 +8,14 @@
 //   OUT/five_link_primer_joints.png       output joints primed vs unprimed, the deformation σ
 //   OUT/five_link_primer_grf.png          |F_x|/F_n against μ(t), and F_n with its bound
 //   OUT/five_link_primer_constraints.png  every constraint value, primed (top) and unprimed
+//   OUT/five_link_primer_{unprimed,primed}.gif        with --animate: the runs, animated
 // and prints one final line with the violation statistics.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
+#include "animation.hpp"
 #include "example_cli.hpp"
 #include "primer/sim/five_link_scenario.hpp"
 #include "primer/integrate/csv_log.hpp"
@@ -134,9 +136,25 @@ void plot(const fs::path& out, const Result& primed, const primer::five_link_sce
 
 }  // namespace
 
+/// The run as an animated GIF (animation.hpp).
+void animate(const fs::path& gif, const Result& r, const primer::five_link_scenario::Config& cfg, const char* name,
+             double sigma_range) {
+  const primer::Model m = primer::fiveLinkBiped();
+  animation::Recorder rec(m, animation::fiveLinkFigure());
+  for (const auto& s : r.samples) rec.add(s.t, s.q, s.F, s.u, s.mu, s.mu != cfg.mu_good, s.sigma);
+  animation::Style st;
+  st.title = std::string("five-link, ") + name;
+  st.weight = m.totalMass() * -m.gravity.z();
+  st.max_thrust = m.thrusters.front().max_thrust;
+  st.sigma_range = sigma_range;
+  st.sigma_names = r.output_names;
+  if (animation::writeGif(gif, rec, st)) std::printf("animation: %s\n", gif.string().c_str());
+}
+
 int main(int argc, char** argv) {
+  bool animated = false;
   const fs::path out = example_cli::outputFolder(argc, argv, "five_link_primer",
-                                                 "RABBIT onto a low-friction patch, unprimed and primed");
+                                                 "RABBIT onto a low-friction patch, unprimed and primed", &animated);
   try {
     primer::five_link_scenario::Config cfg;
     cfg.primer = false;
@@ -165,6 +183,11 @@ int main(int argc, char** argv) {
                   "max |sigma| %.3f rad, mid-swing clearance >= %.3f m\n",
                   r == &primed ? "primed" : "unprimed", r->summary.steps, r->summary.t_final, max_u, max_T, min_Fn,
                   r->summary.max_abs_sigma, r->summary.min_clearance);
+    }
+    if (animated) {
+      const double range = 1.25 * std::max({0.04, unprimed.summary.max_abs_sigma, primed.summary.max_abs_sigma});
+      animate(out / "five_link_primer_unprimed.gif", unprimed, cfg, "unprimed", range);
+      animate(out / "five_link_primer_primed.gif", primed, cfg, "primed", range);
     }
     primer::scenario::printSummary("five_link_primer", unprimed.summary, primed.summary);
     return 0;

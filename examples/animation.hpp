@@ -1,0 +1,285 @@
+#pragma once
+// The walking examples' --animate: a GIF of a run, drawn by gnuplot (its gif terminal, `animate`).
+// Each frame shows the robot with its stance leg, swing leg and body in distinct colours, the
+// ground with the friction patch marked, the ground reaction force at the stance foot inside its
+// friction cone (the arrow turns red when it leaves the cone), the thrust of each thruster, and a
+// bar for each component of the primer's offset σ. Planar robots are drawn in the x-z plane, the
+// VLIP in a 3D view.
+//   animation::Recorder rec(model, figure);  rec.add(...) every tick;  animation::writeGif(...)
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "primer/model/kinematics.hpp"
+#include "primer/model/model.hpp"
+
+namespace animation {
+
+using Point = std::pair<std::string, Eigen::Vector3d>;  ///< a point in a URDF link's frame
+using Polyline = std::vector<Point>;
+
+/// How to draw a robot: polylines through points of its links. In the controller's stance
+/// coordinates the stance leg is always the same links (the gait relabels the coordinates at each
+/// impact), so the colours follow the legs' roles, not their names.
+struct Figure {
+  std::vector<Polyline> stance, swing, body;
+  bool spatial = false;  ///< 3D view (the VLIP), else the x-z plane
+};
+
+/// The shipped robots (the link frames of models/*.urdf).
+inline Figure fiveLinkFigure() {
+  const Eigen::Vector3d o = Eigen::Vector3d::Zero(), foot(0, 0, -0.4);
+  return {{{{"left_tibia", foot}, {"left_tibia", o}, {"left_femur", o}}},
+          {{{"left_femur", o}, {"right_tibia", o}, {"right_tibia", foot}}},
+          {{{"torso", o}, {"torso", {0, 0, 0.63}}}}};
+}
+inline Figure threeLinkFigure() {
+  const Eigen::Vector3d o = Eigen::Vector3d::Zero(), foot(0, 0, -1);
+  return {{{{"left_leg", foot}, {"left_leg", o}}}, {{{"right_leg", o}, {"right_leg", foot}}},
+          {{{"torso", o}, {"torso", {0, 0, 0.5}}}}};
+}
+/// The VLIP: its leg from the foot to the mass, the mass as a short bar along the pitch axis.
+inline Figure vlipFigure() {
+  const Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  Figure f{{{{"foot", o}, {"body", o}}}, {}, {{{"body", {-0.06, 0, 0}}, {"body", {0.06, 0, 0}}}}};
+  f.spatial = true;
+  return f;
+}
+
+/// One frame, in world coordinates.
+struct Frame {
+  double t = 0, mu = 0;
+  bool patch = false;  ///< μ under the stance foot differs from the good ground's
+  std::vector<std::vector<Eigen::Vector3d>> stance, swing, body;
+  Eigen::Vector3d foot = Eigen::Vector3d::Zero(), grf = Eigen::Vector3d::Zero();
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> thrusts;  ///< (point, force N)
+  Eigen::VectorXd sigma;
+};
+
+/// Keeps a frame every 1/fps seconds of the run.
+class Recorder {
+ public:
+  Recorder(const primer::Model& m, Figure figure, double fps = 20) : m_(m), fig_(std::move(figure)), d_(m), dt_(1 / fps) {}
+
+  /// The state q in stance coordinates (p_1: the stance foot's world position), the GRF F (world
+  /// [x, z] or [x, y, z]), the applied inputs u, μ under the foot and σ. offset: added to every
+  /// point (e.g. the VLIP's stance-frame origin in the world); mirror_y: the stance frame's y axis
+  /// points the other way (the VLIP's mirrored steps).
+  void add(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& F, const Eigen::VectorXd& u, double mu,
+           bool patch, const Eigen::VectorXd& sigma, const Eigen::Vector3d& offset = Eigen::Vector3d::Zero(),
+           bool mirror_y = false) {
+    if (!frames_.empty() && t < next_) return;
+    next_ = t + dt_ - 1e-9;
+    primer::forwardKinematics(m_, d_, q);
+    const Eigen::Vector3d flip(1, mirror_y ? -1 : 1, 1);
+    auto world = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return offset + flip.cwiseProduct(p); };
+    auto lines = [&](const std::vector<Polyline>& ps) {
+      std::vector<std::vector<Eigen::Vector3d>> out;
+      for (const Polyline& pl : ps) {
+        out.emplace_back();
+        for (const auto& [link, p] : pl) out.back().push_back(world(primer::pointPosition(d_, m_.point(link, p))));
+      }
+      return out;
+    };
+    Frame f;
+    f.t = t;
+    f.mu = mu;
+    f.patch = patch;
+    f.stance = lines(fig_.stance);
+    f.swing = lines(fig_.swing);
+    f.body = lines(fig_.body);
+    f.foot = world(primer::pointPosition(d_, m_.contact));
+    f.grf = F.size() == 2 ? Eigen::Vector3d(F(0), 0, F(1)) : flip.cwiseProduct(Eigen::Vector3d(F.head<3>()));
+    const int na = int(m_.actuators.size());
+    for (std::size_t k = 0; k < m_.thrusters.size(); ++k) {
+      const primer::Thruster& th = m_.thrusters[k];
+      const Eigen::Vector3d dir = d_.R[std::size_t(th.at.body)] * th.direction;
+      f.thrusts.emplace_back(world(primer::pointPosition(d_, th.at)), flip.cwiseProduct(dir * u(na + int(k))));
+    }
+    f.sigma = sigma;
+    frames_.push_back(std::move(f));
+  }
+  const std::vector<Frame>& frames() const { return frames_; }
+  bool spatial() const { return fig_.spatial; }
+
+ private:
+  const primer::Model& m_;
+  Figure fig_;
+  primer::Data<double> d_;
+  double dt_, next_ = 0;
+  std::vector<Frame> frames_;
+};
+
+struct Style {
+  std::string title;
+  double weight = 1;        ///< N: the GRF arrow is 0.5 m long at the robot's weight
+  double max_thrust = 1;    ///< N: a thrust arrow is 0.3 m long at the largest thrust
+  double sigma_range = 0.2; ///< the σ bars' axis (output units)
+  std::vector<std::string> sigma_names;
+};
+
+namespace detail {
+
+/// Inline data for one plot element ('-'); a NaN point breaks the line (a blank line).
+inline void line(std::ostream& o, const std::vector<Eigen::Vector3d>& pts, bool spatial) {
+  for (const Eigen::Vector3d& p : pts) {
+    if (!p.allFinite()) o << "\n";
+    else if (spatial) o << p.x() << " " << p.y() << " " << p.z() << "\n";
+    else o << p.x() << " " << p.z() << "\n";
+  }
+  o << "e\n";
+}
+
+/// The x intervals of ground the feet stood on while μ was the patch's (one per contiguous run).
+inline std::vector<std::pair<double, double>> patchIntervals(const std::vector<Frame>& fs) {
+  std::vector<std::pair<double, double>> out;
+  bool in = false;
+  for (const Frame& f : fs) {
+    if (f.patch && !in) out.push_back({f.foot.x() - 0.1, f.foot.x() + 0.1});
+    if (f.patch) out.back().second = std::max(out.back().second, f.foot.x() + 0.3);
+    in = f.patch;
+  }
+  if (in) out.back().second = 1e9;  // still on the patch at the end: it goes on ahead
+  return out;
+}
+
+}  // namespace detail
+
+/// Writes the frames as an animated GIF with gnuplot (script beside it, `.gp`). Returns false, with
+/// a warning on stderr, when gnuplot is missing or fails.
+inline bool writeGif(const std::filesystem::path& gif, const Recorder& rec, const Style& st) {
+  const std::vector<Frame>& fs = rec.frames();
+  if (fs.empty()) return false;
+  const bool sp = rec.spatial();
+  std::filesystem::path script = gif;
+  script.replace_extension(".gp");
+  std::ofstream o(script);
+  o << "set terminal gif animate delay 5 optimize size " << (sp ? "720,540" : "800,420") << " noenhanced font ',10'\n"
+    << "set output '" << gif.string() << "'\nunset key\nset style fill solid 0.8 noborder\n";
+  const auto patches = detail::patchIntervals(fs);
+  const double fscale = 0.5 / st.weight, tscale = 0.3 / std::max(st.max_thrust, 1e-9);
+  for (const Frame& f : fs) {
+    const double cx = f.foot.x() + 0.3;
+    o << "set multiplot\nunset arrow\nunset object\nunset label\n";
+    // The robot.
+    o << "set origin 0,0\nset size " << (sp ? "1,1" : "0.72,1") << "\n";
+    o << "set title sprintf('" << st.title << "   t = %.2f s   mu = %.2f', " << f.t << ", " << f.mu << ")\n";
+    const double ratio = std::hypot(f.grf.x(), f.grf.y()) / std::max(f.grf.z(), 1e-9);
+    const char* grf_colour = f.grf.z() > 0 && ratio <= f.mu ? "#1a7f37" : "#d1242f";
+    const Eigen::Vector3d tip = f.foot + fscale * f.grf;
+    if (!sp) {
+      o << "set size ratio -1\nset xrange [" << cx - 1.2 << ":" << cx + 1.2 << "]\nset yrange [-0.1:1.5]\n"
+        << "set xlabel 'x (m)'\nset ylabel 'z (m)'\n";
+      int obj = 1;
+      o << "set object " << obj++ << " rect from " << cx - 5 << ",-0.1 to " << cx + 5
+        << ",0 fc rgb '#8c6d46' behind\n";
+      for (const auto& [a, b] : patches)
+        if (b > cx - 5 && a < cx + 5)
+          o << "set object " << obj++ << " rect from " << std::max(a, cx - 5) << ",-0.1 to " << std::min(b, cx + 5)
+            << ",0 fc rgb '#6fa8dc' behind\n";
+      for (const auto& [a, b] : patches)
+        if (b > cx - 1.2 && a < cx + 1.2)
+          o << "set label " << obj << " 'low-friction patch' at " << std::max(a + 0.03, cx - 1.15) << ",-0.05 front tc rgb 'white'\n";
+      const double L = 0.35, a = std::atan(f.mu);
+      o << "set arrow 1 from " << f.foot.x() << "," << f.foot.z() << " rto " << -L * std::sin(a) << "," << L * std::cos(a)
+        << " nohead dt 2 lc rgb '#555555'\n"
+        << "set arrow 2 from " << f.foot.x() << "," << f.foot.z() << " rto " << L * std::sin(a) << "," << L * std::cos(a)
+        << " nohead dt 2 lc rgb '#555555'\n"
+        << "set arrow 3 from " << f.foot.x() << "," << f.foot.z() << " to " << tip.x() << "," << tip.z() << " lw 3 lc rgb '"
+        << grf_colour << "' front\n";
+      int arrow = 4;
+      for (const auto& [p, F] : f.thrusts)
+        if (F.norm() > 1e-6)
+          o << "set arrow " << arrow++ << " from " << p.x() << "," << p.z() << " rto " << tscale * F.x() << ","
+            << tscale * F.z() << " lw 3 lc rgb '#a020f0' front\n";
+      o << "plot '-' w lines lw 4 lc rgb '#1f5fbf', '-' w lines lw 4 lc rgb '#f28e2b', '-' w lines lw 5 lc rgb '#333333'\n";
+    } else {
+      o << "set view 65,35\nset view equal xyz\nset xrange [" << cx - 0.9 << ":" << cx + 0.9 << "]\nset yrange [-0.9:0.9]\n"
+        << "set zrange [0:1.2]\nset xyplane at 0\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nset zlabel 'z (m)'\n";
+      int arrow = 1;
+      o << "set arrow " << arrow++ << " from " << f.foot.x() << "," << f.foot.y() << "," << f.foot.z() << " to " << tip.x()
+        << "," << tip.y() << "," << tip.z() << " lw 3 lc rgb '" << grf_colour << "' front\n";
+      for (const auto& [p, F] : f.thrusts)
+        if (F.norm() > 1e-6)
+          o << "set arrow " << arrow++ << " from " << p.x() << "," << p.y() << "," << p.z() << " rto " << tscale * F.x()
+            << "," << tscale * F.y() << "," << tscale * F.z() << " lw 3 lc rgb '#a020f0' front\n";
+      o << "splot '-' w lines lw 4 lc rgb '#1f5fbf', '-' w lines lw 4 lc rgb '#f28e2b', '-' w lines lw 5 lc rgb '#333333', "
+        << "'-' w lines dt 2 lc rgb '#555555', '-' w lines lw 2 lc rgb '#8c6d46', '-' w lines lw 3 lc rgb '#6fa8dc'\n";
+    }
+    auto polylines = [&](const std::vector<std::vector<Eigen::Vector3d>>& ls) {
+      std::vector<Eigen::Vector3d> all;
+      for (const auto& l : ls) {
+        all.insert(all.end(), l.begin(), l.end());
+        all.push_back(Eigen::Vector3d::Constant(NAN));
+      }
+      detail::line(o, all, sp);
+    };
+    polylines(f.stance);
+    polylines(f.swing);
+    polylines(f.body);
+    if (sp) {
+      // The friction cone (a circle of radius μ L at height L, and four generators), the ground
+      // under the camera and the patch outlines.
+      const double L = 0.35;
+      std::vector<Eigen::Vector3d> cone;
+      for (int k = 0; k <= 24; ++k) {
+        const double a = 2 * M_PI * k / 24;
+        cone.push_back(f.foot + Eigen::Vector3d(f.mu * L * std::cos(a), f.mu * L * std::sin(a), L));
+      }
+      for (int k = 0; k < 4; ++k) {
+        cone.push_back(Eigen::Vector3d::Constant(NAN));
+        cone.push_back(f.foot);
+        cone.push_back(cone[std::size_t(6 * k)]);
+      }
+      detail::line(o, cone, true);
+      detail::line(o, {{cx - 0.9, -0.9, 0}, {cx + 0.9, -0.9, 0}, {cx + 0.9, 0.9, 0}, {cx - 0.9, 0.9, 0}, {cx - 0.9, -0.9, 0}},
+                   true);
+      std::vector<Eigen::Vector3d> pl;
+      for (const auto& [a, b] : patches) {
+        const double lo = std::max(a, cx - 0.9), hi = std::min(b, cx + 0.9);
+        if (hi <= lo) continue;
+        pl.insert(pl.end(), {{lo, -0.9, 0}, {hi, -0.9, 0}, {hi, 0.9, 0}, {lo, 0.9, 0}, {lo, -0.9, 0}});
+        pl.push_back(Eigen::Vector3d::Constant(NAN));
+      }
+      if (pl.empty()) pl.push_back(Eigen::Vector3d::Constant(NAN));
+      detail::line(o, pl, true);
+    }
+    // The σ bars (horizontal, named on the y axis).
+    const int n = int(f.sigma.size());
+    if (n > 0) {
+      o << "unset arrow\nunset object\nunset label\nset origin " << (sp ? "0.70,0.62" : "0.72,0.25") << "\nset size "
+        << (sp ? "0.29,0.33" : "0.27,0.6") << "\nset size noratio\nset title 'sigma'\nset xlabel ''\nset ylabel ''\n"
+        << "set yrange [-0.5:" << n - 0.5 << "] reverse\nset xrange [" << -st.sigma_range << ":" << st.sigma_range << "]\n"
+        << "set xtics " << st.sigma_range << " format '%.2f' font ',8'\nset ytics (";
+      for (int j = 0; j < n; ++j)
+        o << (j ? ", " : "") << "'" << (j < int(st.sigma_names.size()) ? st.sigma_names[std::size_t(j)] : std::to_string(j))
+          << "' " << j;
+      o << ") font ',8'\nplot '-' using (0):1:(0):2:($1-0.3):($1+0.3) with boxxyerror lc rgb '#4e79a7'\n";
+      for (int j = 0; j < n; ++j) o << j << " " << f.sigma(j) << "\n";
+      o << "e\nset xtics auto format '% h'\nset ytics auto\nset yrange [*:*] noreverse\n";
+    }
+    o << "unset multiplot\n";
+  }
+  o << "set output\n";
+  o.close();
+  if (!o) {
+    std::fprintf(stderr, "warning: cannot write %s\n", script.string().c_str());
+    return false;
+  }
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    std::fprintf(stderr, "warning: gnuplot not found, no animation written\n");
+    return false;
+  }
+  if (std::system(("gnuplot '" + script.string() + "' 2>/dev/null").c_str()) != 0) {
+    std::fprintf(stderr, "warning: gnuplot failed on %s\n", script.string().c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace animation
