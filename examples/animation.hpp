@@ -53,8 +53,8 @@ inline Figure vlipFigure() {
 
 /// One frame, in world coordinates.
 struct Frame {
-  double t = 0, mu = 0;
-  bool patch = false;  ///< μ under the stance foot differs from the good ground's
+  double t = 0, mu = 0;  ///< μ NaN: no friction model (no cone drawn)
+  bool patch = false;    ///< μ under the stance foot differs from the good ground's
   std::vector<std::vector<Eigen::Vector3d>> stance, swing, body;
   Eigen::Vector3d foot = Eigen::Vector3d::Zero(), grf = Eigen::Vector3d::Zero();
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> thrusts;  ///< (point, force N)
@@ -67,16 +67,19 @@ class Recorder {
   Recorder(const primer::Model& m, Figure figure, double fps = 20) : m_(m), fig_(std::move(figure)), d_(m), dt_(1 / fps) {}
 
   /// The state q in stance coordinates (p_1: the stance foot's world position), the GRF F (world
-  /// [x, z] or [x, y, z]), the applied inputs u, μ under the foot and σ. offset: added to every
-  /// point (e.g. the VLIP's stance-frame origin in the world); mirror_y: the stance frame's y axis
-  /// points the other way (the VLIP's mirrored steps).
+  /// [x, z] or [x, y, z]), the applied inputs u, μ under the foot and σ. foot_world: where the
+  /// stance foot is in the world when q does not say it (the VLIP's stance frame); mirror_y: the
+  /// stance frame's y axis points against the world's (the VLIP's mirrored steps).
   void add(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& F, const Eigen::VectorXd& u, double mu,
-           bool patch, const Eigen::VectorXd& sigma, const Eigen::Vector3d& offset = Eigen::Vector3d::Zero(),
+           bool patch, const Eigen::VectorXd& sigma, const Eigen::Vector3d* foot_world = nullptr,
            bool mirror_y = false) {
     if (!frames_.empty() && t < next_) return;
     next_ = t + dt_ - 1e-9;
     primer::forwardKinematics(m_, d_, q);
     const Eigen::Vector3d flip(1, mirror_y ? -1 : 1, 1);
+    const Eigen::Vector3d offset =
+        foot_world ? Eigen::Vector3d(*foot_world - flip.cwiseProduct(primer::pointPosition(d_, m_.contact)))
+                   : Eigen::Vector3d::Zero();
     auto world = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return offset + flip.cwiseProduct(p); };
     auto lines = [&](const std::vector<Polyline>& ps) {
       std::vector<std::vector<Eigen::Vector3d>> out;
@@ -163,14 +166,23 @@ inline bool writeGif(const std::filesystem::path& gif, const Recorder& rec, cons
     << "set output '" << gif.string() << "'\nunset key\nset style fill solid 0.8 noborder\n";
   const auto patches = detail::patchIntervals(fs);
   const double fscale = 0.5 / st.weight, tscale = 0.3 / std::max(st.max_thrust, 1e-9);
+  double top = 1.0;  // the highest point of the run: the view's height
+  for (const Frame& f : fs)
+    for (const auto* ls : {&f.stance, &f.swing, &f.body})
+      for (const auto& l : *ls)
+        for (const Eigen::Vector3d& p : l) top = std::max(top, p.z());
+  top += 0.15;
   for (const Frame& f : fs) {
     const double cx = f.foot.x() + 0.3;
     o << "set multiplot\nunset arrow\nunset object\nunset label\n";
     // The robot.
-    o << "set origin 0,0\nset size " << (sp ? "1,1" : "0.72,1") << "\n";
-    o << "set title sprintf('" << st.title << "   t = %.2f s   mu = %.2f', " << f.t << ", " << f.mu << ")\n";
+    const bool bars = f.sigma.size() > 0;
+    o << "set origin 0,0\nset size " << (sp || !bars ? "1,1" : "0.72,1") << "\n";
+    const bool cone = std::isfinite(f.mu);  // a walk without a friction model has no cone
+    if (cone) o << "set title sprintf('" << st.title << "   t = %.2f s   mu = %.2f', " << f.t << ", " << f.mu << ")\n";
+    else o << "set title sprintf('" << st.title << "   t = %.2f s', " << f.t << ")\n";
     const double ratio = std::hypot(f.grf.x(), f.grf.y()) / std::max(f.grf.z(), 1e-9);
-    const char* grf_colour = f.grf.z() > 0 && ratio <= f.mu ? "#1a7f37" : "#d1242f";
+    const char* grf_colour = f.grf.z() > 0 && (!cone || ratio <= f.mu) ? "#1a7f37" : "#d1242f";
     const Eigen::Vector3d tip = f.foot + fscale * f.grf;
     if (!sp) {
       o << "set size ratio -1\nset xrange [" << cx - 1.2 << ":" << cx + 1.2 << "]\nset yrange [-0.1:1.5]\n"
@@ -185,12 +197,13 @@ inline bool writeGif(const std::filesystem::path& gif, const Recorder& rec, cons
       for (const auto& [a, b] : patches)
         if (b > cx - 1.2 && a < cx + 1.2)
           o << "set label " << obj << " 'low-friction patch' at " << std::max(a + 0.03, cx - 1.15) << ",-0.05 front tc rgb 'white'\n";
-      const double L = 0.35, a = std::atan(f.mu);
-      o << "set arrow 1 from " << f.foot.x() << "," << f.foot.z() << " rto " << -L * std::sin(a) << "," << L * std::cos(a)
+      const double L = 0.35, a = cone ? std::atan(f.mu) : 0.0;
+      if (cone)
+        o << "set arrow 1 from " << f.foot.x() << "," << f.foot.z() << " rto " << -L * std::sin(a) << "," << L * std::cos(a)
         << " nohead dt 2 lc rgb '#555555'\n"
         << "set arrow 2 from " << f.foot.x() << "," << f.foot.z() << " rto " << L * std::sin(a) << "," << L * std::cos(a)
-        << " nohead dt 2 lc rgb '#555555'\n"
-        << "set arrow 3 from " << f.foot.x() << "," << f.foot.z() << " to " << tip.x() << "," << tip.z() << " lw 3 lc rgb '"
+        << " nohead dt 2 lc rgb '#555555'\n";
+      o << "set arrow 3 from " << f.foot.x() << "," << f.foot.z() << " to " << tip.x() << "," << tip.z() << " lw 3 lc rgb '"
         << grf_colour << "' front\n";
       int arrow = 4;
       for (const auto& [p, F] : f.thrusts)
@@ -199,8 +212,8 @@ inline bool writeGif(const std::filesystem::path& gif, const Recorder& rec, cons
             << tscale * F.z() << " lw 3 lc rgb '#a020f0' front\n";
       o << "plot '-' w lines lw 4 lc rgb '#1f5fbf', '-' w lines lw 4 lc rgb '#f28e2b', '-' w lines lw 5 lc rgb '#333333'\n";
     } else {
-      o << "set view 65,35\nset view equal xyz\nset xrange [" << cx - 0.9 << ":" << cx + 0.9 << "]\nset yrange [-0.9:0.9]\n"
-        << "set zrange [0:1.2]\nset xyplane at 0\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nset zlabel 'z (m)'\n";
+      o << "set view 72,25\nset view equal xyz\nset xrange [" << cx - 0.9 << ":" << cx + 0.9 << "]\nset yrange [-0.9:0.9]\n"
+        << "set zrange [0:" << top << "]\nset xyplane at 0\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nset zlabel 'z (m)'\n";
       int arrow = 1;
       o << "set arrow " << arrow++ << " from " << f.foot.x() << "," << f.foot.y() << "," << f.foot.z() << " to " << tip.x()
         << "," << tip.y() << "," << tip.z() << " lw 3 lc rgb '" << grf_colour << "' front\n";
@@ -226,17 +239,17 @@ inline bool writeGif(const std::filesystem::path& gif, const Recorder& rec, cons
       // The friction cone (a circle of radius μ L at height L, and four generators), the ground
       // under the camera and the patch outlines.
       const double L = 0.35;
-      std::vector<Eigen::Vector3d> cone;
-      for (int k = 0; k <= 24; ++k) {
+      std::vector<Eigen::Vector3d> circle{Eigen::Vector3d::Constant(NAN)};
+      for (int k = 0; k <= 24 && cone; ++k) {
         const double a = 2 * M_PI * k / 24;
-        cone.push_back(f.foot + Eigen::Vector3d(f.mu * L * std::cos(a), f.mu * L * std::sin(a), L));
+        circle.push_back(f.foot + Eigen::Vector3d(f.mu * L * std::cos(a), f.mu * L * std::sin(a), L));
       }
-      for (int k = 0; k < 4; ++k) {
-        cone.push_back(Eigen::Vector3d::Constant(NAN));
-        cone.push_back(f.foot);
-        cone.push_back(cone[std::size_t(6 * k)]);
+      for (int k = 0; k < 4 && cone; ++k) {
+        circle.push_back(Eigen::Vector3d::Constant(NAN));
+        circle.push_back(f.foot);
+        circle.push_back(circle[std::size_t(1 + 6 * k)]);
       }
-      detail::line(o, cone, true);
+      detail::line(o, circle, true);
       detail::line(o, {{cx - 0.9, -0.9, 0}, {cx + 0.9, -0.9, 0}, {cx + 0.9, 0.9, 0}, {cx - 0.9, 0.9, 0}, {cx - 0.9, -0.9, 0}},
                    true);
       std::vector<Eigen::Vector3d> pl;

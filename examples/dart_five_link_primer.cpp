@@ -1,4 +1,4 @@
-// dart_five_link_primer [--help] [--solver pgs|dantzig] [--time-step H] [OUT_DIR]: the five-link
+// dart_five_link_primer [--help] [--animate] [--solver pgs|dantzig] [--time-step H] [OUT_DIR]: the five-link
 // primer scenario (five_link_primer, sim/five_link_scenario.hpp) with DART as the plant
 // (dart/five_link_scenario.hpp): real contact, so the stance foot slides when the ground cannot
 // hold it. Unprimed and primed. Writes
@@ -7,6 +7,7 @@
 //   OUT/dart_five_link_primer_steps.csv              one row per step and method
 //   OUT/dart_five_link_primer_slip.png               the accumulated slide and the slip speed
 //   OUT/dart_five_link_primer_friction.png           |F_t|/F_n of DART's contact force against μ(t)
+//   OUT/dart_five_link_primer_{unprimed,primed}.gif  with --animate: the runs in DART, animated
 // and prints one summary line. A controller fault (the tick refusing a state DART reached) ends a
 // run like a fall and counts as one.
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "animation.hpp"
 #include "example_cli.hpp"
 #include "primer/dart/five_link_scenario.hpp"
 #include "primer/integrate/csv_log.hpp"
@@ -75,11 +77,29 @@ void plot(const fs::path& out, const std::string& solver, double t_end) {
   walk_example::runGnuplot(script, "the dart_five_link_primer plots");
 }
 
+/// A run in DART as an animated GIF (animation.hpp): the state mapped to the stance coordinates,
+/// DART's contact force.
+void animate(const fs::path& gif, const Result& r, const primer::five_link_scenario::Config& cfg, const char* name,
+             const std::vector<std::string>& outputs) {
+  const primer::Model m = primer::fiveLinkBiped();
+  animation::Recorder rec(m, animation::fiveLinkFigure());
+  for (const auto& s : r.samples)
+    rec.add(s.t, s.q, Eigen::Vector2d(s.force.x(), s.force.z()), s.u, s.mu, s.mu != cfg.mu_good, s.sigma);
+  animation::Style st;
+  st.title = std::string("five-link in DART, ") + name;
+  st.weight = m.totalMass() * -m.gravity.z();
+  st.max_thrust = m.thrusters.front().max_thrust;
+  st.sigma_range = 0.2;
+  st.sigma_names = outputs;
+  if (animation::writeGif(gif, rec, st)) std::printf("animation: %s\n", gif.string().c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   // This example's own options first; the rest is the shared command line (example_cli.hpp).
   primer::DartOptions opt;
+  bool animated = false;
   std::vector<char*> rest = {argv[0]};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -109,7 +129,7 @@ int main(int argc, char** argv) {
       int(rest.size()), rest.data(), "dart_five_link_primer",
       "RABBIT onto a low-friction patch in DART, unprimed and primed\n"
       "  --solver pgs|dantzig  DART's LCP solver (default pgs)\n"
-      "  --time-step H         DART's step in s, a divisor of 1 ms (default 2.5e-4)");
+      "  --time-step H         DART's step in s, a divisor of 1 ms (default 2.5e-4)", &animated);
   try {
     primer::five_link_scenario::Config cfg;
     cfg.primer = cfg.relief = false;
@@ -126,6 +146,11 @@ int main(int argc, char** argv) {
     writeCsv(out / "dart_five_link_primer_primed.csv", primed, outputs, inputs);
     writeSteps(out / "dart_five_link_primer_steps.csv", unprimed, primed);
     plot(out, primer::toString(opt.solver), cfg.t_end);
+    if (animated) {
+      cfg.primer = false;
+      animate(out / "dart_five_link_primer_unprimed.gif", unprimed, cfg, "unprimed", outputs);
+      animate(out / "dart_five_link_primer_primed.gif", primed, cfg, "primed", outputs);
+    }
     for (const Result* r : {&unprimed, &primed})
       std::printf("%s: %d touchdowns, slide %.1f mm, %s%s\n", r == &primed ? "primed" : "unprimed", r->touchdowns,
                   1000 * r->slide, r->fall == primer::DartFall::None ? "no fall" : "fell at t = ",

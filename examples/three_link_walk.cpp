@@ -1,20 +1,17 @@
-// three_link_walk [--help] [OUT_DIR]: the Grizzle-Abba-Plestan three-link biped walks 20 steps on its
+// three_link_walk [--help] [--animate] [OUT_DIR]: the Grizzle-Abba-Plestan three-link biped walks 20 steps on its
 // shipped HZD gait (models/three_link_gait.txt) under the IO-linearising controller; writes
 // OUT_DIR/three_link_*.csv and, with gnuplot, joint, phase-portrait and stick-figure plots.
 #include "example_cli.hpp"
 #include "walk_common.hpp"
 
 int main(int argc, char** argv) {
+  bool animate = false;
   const std::filesystem::path out =
-      example_cli::outputFolder(argc, argv, "three_link_walk", "the three-link biped walks 20 steps on its shipped HZD gait");
+      example_cli::outputFolder(argc, argv, "three_link_walk", "the three-link biped walks 20 steps on its shipped HZD gait", &animate);
   try {
     const primer::Model m = primer::threeLinkBiped();
-    const Eigen::Vector3d o = Eigen::Vector3d::Zero();
-    const std::vector<walk_example::Chain> chains = {
-        {{"left_leg", {0, 0, -1}}, {"left_leg", o}, {"right_leg", {0, 0, -1}}},
-        {{"torso", o}, {"torso", {0, 0, 0.5}}}};
-    return walk_example::walk("three_link", m, primer::modelPath("three_link_gait.txt"), chains, 20,
-                              out);
+    return walk_example::walk("three_link", m, primer::modelPath("three_link_gait.txt"), animation::threeLinkFigure(), 20,
+                              out, animate);
   } catch (const std::exception& e) {
     std::cerr << "three_link_walk: " << e.what() << "\n";
     return 2;

@@ -1,4 +1,4 @@
-// vlip_primer [--help] [OUT_DIR]: the paper's simulation. The 3D VLIP with thrusters walks (RK4,
+// vlip_primer [--help] [--animate] [OUT_DIR]: the paper's simulation. The 3D VLIP with thrusters walks (RK4,
 // 1 kHz control, inputs saturated at the URDF limits) on a target gait that meets a low-friction
 // patch; run unprimed and primed. Writes OUT/vlip_primer_{unprimed,primed}.csv (full precision;
 // forces in the stance frame, whose y axis is mirrored at every touchdown) and three plots
@@ -6,12 +6,14 @@
 //   vlip_primer_states.png       pendulum angle (with the 5° bound), leg length, heading
 //   vlip_primer_grf.png          friction ratio ‖F_t‖/F_n (the circular cone) against μ(t), and F_n
 //   vlip_primer_constraints.png  every constraint value, primed (top) and unprimed (bottom)
+//   vlip_primer_{unprimed,primed}.gif   with --animate: the runs in a 3D view, animated
 // and prints one summary line (docs/primer.md).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
+#include "animation.hpp"
 #include "example_cli.hpp"
 #include "primer/integrate/csv_log.hpp"
 #include "primer/sim/vlip_scenario.hpp"
@@ -81,11 +83,29 @@ void plot(const fs::path& out, const std::vector<std::string>& names, const prim
   walk_example::runGnuplot(script, "the vlip_primer plots");
 }
 
+/// The run in a 3D view as an animated GIF (animation.hpp); forces and thrusts mirrored into the world.
+void animate(const fs::path& gif, const primer::vlip_scenario::Result& r, const primer::vlip_scenario::Config& cfg,
+             const char* name, double sigma_range) {
+  const primer::Model m = primer::vlip();
+  animation::Recorder rec(m, animation::vlipFigure());
+  for (const auto& s : r.samples)
+    rec.add(s.t, s.q, s.F, s.u, s.mu, s.mu != cfg.mu_good, s.sigma, &s.foot_world, s.parity < 0);
+  animation::Style st;
+  st.title = std::string("VLIP, ") + name;
+  st.weight = m.totalMass() * -m.gravity.z();
+  st.max_thrust = m.thrusters.front().max_thrust;
+  st.sigma_range = sigma_range;
+  st.sigma_names = {"theta", "L"};
+  if (animation::writeGif(gif, rec, st)) std::printf("animation: %s\n", gif.string().c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  bool animated = false;
   const fs::path out = example_cli::outputFolder(argc, argv, "vlip_primer",
-                                                 "the paper's VLIP simulation onto a low-friction patch, unprimed and primed");
+                                                 "the paper's VLIP simulation onto a low-friction patch, unprimed and primed",
+                                                 &animated);
   try {
     const primer::vlip_scenario::Config cfg;
     const auto unprimed = primer::vlip_scenario::run(false, cfg);
@@ -99,6 +119,13 @@ int main(int argc, char** argv) {
     writeCsv(out / "vlip_primer_primed.csv", primed);
     plot(out, primed.constraint_names, primer::vlip());
     std::printf("steps: unprimed %d, primed %d in %.1f s\n", unprimed.summary.steps, primed.summary.steps, cfg.t_end);
+    if (animated) {
+      double range = 0.04;
+      for (const auto* r : {&unprimed, &primed})
+        for (const auto& s : r->samples) range = std::max(range, 1.25 * s.sigma.cwiseAbs().maxCoeff());
+      animate(out / "vlip_primer_unprimed.gif", unprimed, cfg, "unprimed", range);
+      animate(out / "vlip_primer_primed.gif", primed, cfg, "primed", range);
+    }
     primer::scenario::printSummary("vlip_primer", unprimed.summary, primed.summary);
     return 0;
   } catch (const std::exception& e) {

@@ -5,6 +5,7 @@
 //   OUT/<name>_steps.csv   one row per impact: period, step length, impulse, friction ratio
 //   OUT/<name>_stick.csv   segment end points of the robot at 10 instants of one step
 //   OUT/<name>_joints.png, <name>_phase.png, <name>_stick.png
+//   OUT/<name>_walk.gif    with animate: the walk, animated (animation.hpp)
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,14 +14,13 @@
 #include <utility>
 #include <vector>
 
+#include "animation.hpp"
 #include "primer/hzd/gait.hpp"
 #include "primer/hzd/poincare.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/integrate/csv_log.hpp"
 
 namespace walk_example {
-
-using Chain = std::vector<std::pair<std::string, Eigen::Vector3d>>;  // (link, point) polyline
 
 inline void runGnuplot(const std::filesystem::path& script, const std::string& what) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
@@ -48,7 +48,7 @@ inline primer::SimResult walkSteps(primer::HzdClosedLoop& sys, const primer::Mod
 }
 
 inline int walk(const std::string& name, const primer::Model& m, const std::string& gait_file,
-                const std::vector<Chain>& chains, int steps, const std::filesystem::path& out) {
+                const animation::Figure& figure, int steps, const std::filesystem::path& out, bool animate) {
   using namespace primer;
   std::filesystem::create_directories(out);
   const Gait g = loadGait(gait_file, m);
@@ -67,9 +67,11 @@ inline int walk(const std::string& name, const primer::Model& m, const std::stri
   // Stick figure: 10 snapshots of step `stick_step`.
   const int stick_step = std::min(10, steps - 1);
   std::vector<std::pair<double, Eigen::VectorXd>> snapshots;
+  animation::Recorder rec(m, figure);
   sys.on_step = [&](double t, const Eigen::VectorXd& x, const HzdClosedLoop& w) {
     if (tick++ % 5 == 0) log.row(t, w.phase(), x, w.input(), w.grf(), w.outputs());
     if (int(w.steps().size()) == stick_step) snapshots.emplace_back(t, x);
+    if (animate) rec.add(t, x.head(m.nq), w.grf(), w.input(), NAN, false, Eigen::VectorXd());
   };
   const SimResult r = walkSteps(sys, m, g, steps);
   if (r.status != Status::Ok) {
@@ -86,7 +88,14 @@ inline int walk(const std::string& name, const primer::Model& m, const std::stri
   }
   sl.close();
   log.close();
-  // Stick figure: segments of every chain at 10 evenly spaced snapshots of one step.
+  // Stick figure: the legs (one polyline, foot to foot) and the body at 10 evenly spaced
+  // snapshots of one step.
+  std::vector<animation::Polyline> chains;
+  for (std::size_t i = 0; i < figure.stance.size(); ++i) {
+    chains.push_back(figure.stance[i]);
+    if (i < figure.swing.size()) chains.back().insert(chains.back().end(), figure.swing[i].begin(), figure.swing[i].end());
+  }
+  chains.insert(chains.end(), figure.body.begin(), figure.body.end());
   {
     std::ofstream st(out / (name + "_stick.csv"));
     st << "snapshot,chain,x,z\n";
@@ -141,6 +150,13 @@ inline int walk(const std::string& name, const primer::Model& m, const std::stri
     << "' using 3:4 with linespoints lw 2 pt 7 ps 0.6, 0 with lines lc rgb 'black'\n";
   s.close();
   runGnuplot(gp, name + " plots");
+  if (animate) {
+    animation::Style st;
+    st.title = name + " walk, HZD gait";
+    st.weight = m.totalMass() * -m.gravity.z();
+    const auto gif = out / (name + "_walk.gif");
+    if (animation::writeGif(gif, rec, st)) std::cout << "animation: " << gif.string() << "\n";
+  }
   return 0;
 }
 

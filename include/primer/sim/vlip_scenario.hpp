@@ -69,7 +69,8 @@ struct Config {
 struct Sample {
   double t;
   Eigen::VectorXd q, dq, sigma, u, u_demand, F, c;
-  Eigen::Vector3d mass_world;
+  Eigen::Vector3d mass_world, foot_world;  ///< the mass and the stance foot in the world
+  double parity;                           ///< VlipWalker::parity(): the stance frame's y mirrored when −1
   double mu, theta_target, L_target;  ///< undeformed reference r(φ)
   bool recovering;
   primer::PrimerReport report;  ///< the governor's tick
@@ -155,7 +156,8 @@ inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true)
     bezier(gait.vc.bezier_coeffs, s, r, dr, ddr);
     const Eigen::VectorXd& v = walker.constraintArgument();
     res.samples.push_back({t, x.head(m.nq), x.tail(m.nq), walker.data().primer.sigma, walker.input(),
-                           walker.demand(), v.tail(m.nc()), walker.constraintValues(), walker.massWorld(x), cfg.friction(t), r(0),
+                           walker.demand(), v.tail(m.nc()), walker.constraintValues(), walker.massWorld(x), walker.footWorld(),
+                           walker.parity(), cfg.friction(t), r(0),
                            r(1), walker.data().primer.report.recovering, walker.data().primer.report});
   }, {}, {}};
   std::vector<scenario::StateEvent> events;

@@ -130,6 +130,8 @@ class VlipWalker {
     return foot_world_ + Eigen::Vector3d(rel.x(), parity_ * rel.y(), rel.z());
   }
   const Eigen::Vector3d& footWorld() const { return foot_world_; }
+  /// +1 or −1: the stance frame's y axis along the world's or against it (mirrored every step).
+  double parity() const { return parity_; }
 
  private:
   const PrimedController& c_;
