@@ -63,14 +63,14 @@ void plot(const fs::path& out, const std::string& solver, double t_end) {
     << "set terminal pngcairo size 1200,800 noenhanced\nset output '"
     << (out / "dart_five_link_primer_slip.png").string() << "'\nset multiplot layout 2,1 title "
     << "'five-link biped in DART (" << solver << "): stance-foot slip, mu 0.7 -> 0.3 at t = 1 s'\n"
-    << "set ylabel 'accumulated slide [mm]'\nplot U u 1:10 w l lw 2 t 'unprimed', P u 1:10 w l lw 2 t 'primed'\n"
-    << "set ylabel 'slip speed [m/s]'\nset xlabel 't [s]'\n"
+    << "set ylabel 'accumulated slide (mm)'\nplot U u 1:10 w l lw 2 t 'unprimed', P u 1:10 w l lw 2 t 'primed'\n"
+    << "set ylabel 'slip speed (m/s)'\nset xlabel 't (s)'\n"
     << "plot U u 1:9 w l t 'unprimed', P u 1:9 w l t 'primed'\nunset multiplot\nunset xlabel\n"
     << "set output '" << (out / "dart_five_link_primer_friction.png").string() << "'\n"
     << "set multiplot layout 2,1 title '|F_t|/F_n of the DART contact force (mean over each 1 ms control period)'\n"
     << "set yrange [0:0.8]\nset ylabel 'unprimed |F_t|/F_n'\n"
     << "plot U u 1:($8 >= 0 ? $8 : 1/0) w l t 'unprimed', U u 1:3 w l lw 2 lc 'red' t 'mu(t)'\n"
-    << "set ylabel 'primed |F_t|/F_n'\nset xlabel 't [s]'\n"
+    << "set ylabel 'primed |F_t|/F_n'\nset xlabel 't (s)'\n"
     << "plot P u 1:($8 >= 0 ? $8 : 1/0) w l lc 2 t 'primed', P u 1:3 w l lw 2 lc 'red' t 'mu(t)'\n"
     << "unset multiplot\n";
   g.close();

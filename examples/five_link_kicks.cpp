@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
       g << "set terminal pngcairo noenhanced size 1000,600\nset output '" << png.string() << "'\n"
         << "set datafile separator ','\nset grid\nset key outside right\n"
         << "set title 'five-link, primed: swing-knee kick of v rad/s at t_kick; smallest knee margin after it'\n"
-        << "set xlabel 't_kick [s]'\nset ylabel 'knee bound margin [rad] (< 0: violated)'\nplot ";
+        << "set xlabel 't_kick (s)'\nset ylabel 'knee bound margin (rad) (< 0: violated)'\nplot ";
       const char* colour[] = {"#1f77b4", "#ff7f0e", "#2ca02c"};
       for (int i = 0; i < 3; ++i)
         for (int transient = 0; transient < 2; ++transient)

@@ -7,7 +7,8 @@
 //   OUT/five_link_primer_steps_{unprimed,primed}.csv  one row per impact
 //   OUT/five_link_primer_joints.png       output joints primed vs unprimed, the deformation σ
 //   OUT/five_link_primer_grf.png          |F_x|/F_n against μ(t), and F_n with its bound
-//   OUT/five_link_primer_constraints.png  every constraint value, primed (top) and unprimed
+//   OUT/five_link_primer_constraints.png  every constraint by kind, in its units with its bounds,
+//                                         unprimed and primed side by side
 //   OUT/five_link_primer_{unprimed,primed}.gif        with --animate: the runs, animated
 // and prints one final line with the violation statistics.
 #include <cstdio>
@@ -17,6 +18,7 @@
 
 #include "animation.hpp"
 #include "example_cli.hpp"
+#include "panels.hpp"
 #include "primer/sim/five_link_scenario.hpp"
 #include "primer/integrate/csv_log.hpp"
 #include "walk_common.hpp"
@@ -72,16 +74,7 @@ void writeSteps(const fs::path& file, const Result& r) {
   log.close();
 }
 
-/// A divisor that brings each constraint to a comparable scale for the plot.
-double plotScale(const std::string& name, double weight, double torque_limit, double max_thrust) {
-  if (name.rfind("friction", 0) == 0 || name == "normal force") return weight;
-  if (name.find("torque") != std::string::npos) return torque_limit;
-  if (name.find("thrust") != std::string::npos) return max_thrust;
-  return 1.0;  // state constraints (rad)
-}
-
-void plot(const fs::path& out, const Result& primed, const primer::five_link_scenario::Config& cfg, double weight,
-          double max_thrust) {
+void plot(const fs::path& out, const Result& primed, const primer::five_link_scenario::Config& cfg, double max_thrust) {
   const Columns c = columns(primed);
   const std::string P = (out / "five_link_primer_primed.csv").string(),
                     U = (out / "five_link_primer_unprimed.csv").string();
@@ -98,12 +91,12 @@ void plot(const fs::path& out, const Result& primed, const primer::five_link_sce
     int qi = 0;
     for (std::size_t k = 0; k < primed.coordinate_names.size(); ++k)
       if (primed.coordinate_names[k] == name) qi = int(k);
-    g << "set ylabel '" << name << " [rad]'\nplot U u 1:" << c.q0 + qi << " w l t 'unprimed', P u 1:" << c.q0 + qi
+    g << "set ylabel '" << name << " (rad)'\nplot U u 1:" << c.q0 + qi << " w l t 'unprimed', P u 1:" << c.q0 + qi
       << " w l t 'primed', P u 1:($" << c.r0 + i << "+$" << c.sigma0 + i << ") w l dt 2 t 'primed reference r(s)+sigma'";
     if (name.find("knee") != std::string::npos) g << ", " << cfg.max_knee << " w l lw 2 lc 'red' t 'knee bound'";
     g << "\n";
   }
-  g << "set ylabel 'sigma [rad]'\nset xlabel 't [s]'\nplot ";
+  g << "set ylabel 'sigma (rad)'\nset xlabel 't (s)'\nplot ";
   for (int i = 0; i < n; ++i)
     g << (i ? ", " : "") << "P u 1:" << c.sigma0 + i << " w l t 'sigma " << primed.output_names[i] << "'";
   g << "\nunset multiplot\nunset xlabel\n";
@@ -112,26 +105,33 @@ void plot(const fs::path& out, const Result& primed, const primer::five_link_sce
     << "'\nset multiplot layout 2,1\nset ylabel '|F_x|/F_n'\nset yrange [0:0.8]\nplot U u 1:(abs($" << c.F0
     << ")/$" << c.F0 + 1 << ") w l t 'unprimed', P u 1:(abs($" << c.F0 << ")/$" << c.F0 + 1
     << ") w l t 'primed', P u 1:" << c.mu << " w l lw 2 lc 'red' t 'mu(t)'\n"
-    << "set autoscale y\nset ylabel 'F_n [N]'\nset xlabel 't [s]'\nplot U u 1:" << c.F0 + 1
+    << "set autoscale y\nset ylabel 'F_n (N)'\nset xlabel 't (s)'\nplot U u 1:" << c.F0 + 1
     << " w l t 'unprimed', P u 1:" << c.F0 + 1 << " w l t 'primed', " << cfg.min_normal_force
     << " w l lw 2 lc 'red' t 'min normal force'\nunset multiplot\nunset xlabel\n";
-  // Every constraint, primed (top) and unprimed (bottom), each divided by a scale.
-  g << "set terminal pngcairo size 1200,1000 noenhanced\nset output '"
-    << (out / "five_link_primer_constraints.png").string() << "'\nset multiplot layout 2,1\n";
-  for (const char* which : {"P", "U"}) {
-    g << "set title '" << (which[0] == 'P' ? "primed" : "unprimed")
-      << ": constraint / scale (GRF: m g, torque: limit, thrust: max thrust, knee: 1 rad)'\n"
-      << "set ylabel 'c / scale'\nset yrange [-0.3:1.2]\nplot ";
-    for (std::size_t i = 0; i < primed.constraint_names.size(); ++i) {
-      const std::string& name = primed.constraint_names[i];
-      g << (i ? ", " : "") << which << " u 1:($" << c.c0 + int(i) << "/"
-        << plotScale(name, weight, cfg.torque_limit, max_thrust) << ") w l t '" << name << "'";
-    }
-    g << ", 0 w l lw 2 lc 'black' t ''\n";
-  }
-  g << "unset multiplot\n";
   g.close();
   walk_example::runGnuplot(script, "the five_link_primer plots");
+
+  // Every constraint by kind, in its units with its bounds, unprimed and primed side by side.
+  const std::vector<std::string>& h = c.header;
+  auto col = [&](const std::string& name) { return "$" + std::to_string(panels::column(h, name)); };
+  auto constant = [](double v) { return "1:(" + std::to_string(v) + ")"; };
+  std::vector<panels::Panel> rows(5);
+  rows[0] = {"tangential force (N)", {{"1:(abs(" + col("F_x") + "))", "|F_x|"}},
+             {{"1:(" + col("mu") + "*" + col("F_n") + ")", "mu F_n"}}};
+  rows[1] = {"normal force (N)", {{"1:" + col("F_n").substr(1), "F_n"}}, {{constant(cfg.min_normal_force), "min F_n"}}};
+  rows[2] = {"knee flexion (rad)",
+             {{"1:" + col("q_left_knee").substr(1), "left_knee (stance)"}, {"1:" + col("q_right_knee").substr(1), "right_knee (swing)"}},
+             {{constant(cfg.max_knee), "knee bound"}}};
+  rows[3].ylabel = "joint torque demand (N m)";
+  rows[4].ylabel = "thrust demand (N)";
+  for (const auto& name : primed.input_names) {
+    const bool thrust = name.find("thruster") != std::string::npos;
+    rows[thrust ? 4 : 3].curves.push_back({"1:" + col("u_" + name + "_demand").substr(1), name});
+  }
+  rows[3].bounds = {{constant(cfg.torque_limit), "+limit"}, {constant(-cfg.torque_limit), "-limit"}};
+  rows[4].bounds = {{constant(max_thrust), "+limit"}, {constant(-max_thrust), "-limit"}};
+  panels::sideBySide(out / "five_link_primer_constraints.png", "five-link biped onto mu 0.3 at t = 1 s: every constraint",
+                     U, P, rows, cfg.t_end);
 }
 
 }  // namespace
@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
     writeSteps(out / "five_link_primer_steps_unprimed.csv", unprimed);
     writeSteps(out / "five_link_primer_steps_primed.csv", primed);
     const primer::Model m = primer::fiveLinkBiped();
-    plot(out, primed, cfg, m.totalMass() * 9.81, m.thrusters.front().max_thrust);
+    plot(out, primed, cfg, m.thrusters.front().max_thrust);
     for (const auto* r : {&unprimed, &primed}) {
       double max_u = 0, max_T = 0, min_Fn = 1e9;
       for (const auto& s : r->samples) {

@@ -171,11 +171,11 @@ int main(int argc, char** argv) {
            << "set datafile separator ','\n"
            << "set key autotitle columnhead\n"
            << "set multiplot layout 2,1 title 'three-link biped falling passively about its stance foot'\n"
-           << "set xlabel 't [s]'\nset ylabel 'angle [rad]'\nset grid\n"
+           << "set xlabel 't (s)'\nset ylabel 'angle (rad)'\nset grid\n"
            << "plot '" << csv.string() << "' using 1:" << 2 + m.coordinate("left_hip") << " with lines, '' using 1:"
            << 2 + m.coordinate("right_hip") << " with lines, '' using 1:" << 2 + m.coordinate("stance_pitch")
            << " with lines\n"
-           << "set ylabel 'GRF [N]'\n"
+           << "set ylabel 'GRF (N)'\n"
            << "plot '" << csv.string() << "' using 1:" << 2 + 2 * n << " with lines, '' using 1:" << 3 + 2 * n
            << " with lines\n"
            << "unset multiplot\n";

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds primer (Release, in build/ or $PRIMER_BUILD_DIR) and runs the
-# main demo, without arguments, from the repository root: examples write their CSV and PNG files
-# into the working directory's out/ folder. Arguments of demo.sh are passed on to the demo.
+# main demo from the repository root: examples write their CSV, PNG and GIF files into the working
+# directory's out/ folder. Arguments of demo.sh are passed on to the demo; without any, the VLIP
+# demo also writes its animations (--animate).
 # The demo is the first of these executables that the build has: vlip_primer, model_tour.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
@@ -29,12 +30,16 @@ primer_log "running $(basename "$demo")"
 cd "$PRIMER_ROOT"
 before="$(mktemp)"
 trap 'rm -f "$before"' EXIT
-"$demo" "$@"
+args=("$@")
+if [ "${#args[@]}" -eq 0 ] && [ "$(basename "$demo")" = vlip_primer ]; then
+  args=(--animate)
+fi
+"$demo" "${args[@]+"${args[@]}"}"
 echo
-files="$(find "$out" -type f \( -name '*.csv' -o -name '*.png' \) -newer "$before" | sort)"
+files="$(find "$out" -type f \( -name '*.csv' -o -name '*.png' -o -name '*.gif' \) -newer "$before" | sort)"
 if [ -n "$files" ]; then
   echo "$(basename "$demo") wrote:"
   printf '%s\n' "$files" | sed 's/^/  /'
 else
-  echo "$(basename "$demo") wrote no CSV or PNG file into $out"
+  echo "$(basename "$demo") wrote no CSV, PNG or GIF file into $out"
 fi
