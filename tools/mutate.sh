@@ -13,6 +13,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 work="${PRIMER_MUTATE_DIR:-$PRIMER_ROOT/build-mutate}"
 
 # name | file | text to replace (must occur exactly once) | replacement | test target | Catch filter
+# (target primer_python: the Python module, tested by pytest on the named test file)
 read -r -d '' MUTATIONS <<'EOF' || true
 no_output_transient|include/primer/governor/sensitivities.hpp|  detail::predictTransient(vc, gov, pd, ctrl, transient_rows);|  pd.T.setZero();|test_limits|[transient]
 no_transient_sensitivity|include/primer/governor/transient_prediction.hpp|pd.dcds.row(i) -= pd.phiz.head(n).transpose();|(void)n;|test_limits|[transient]
@@ -35,6 +36,9 @@ plant_ignored|include/primer/sim/biped_walker.hpp|: c_(c), plant_(plant ? plant 
 told_ignored|include/primer/sim/biped_walker.hpp|if (told_) told_(t, d_.primer.constraint_values);|if (false) told_(t, d_.primer.constraint_values);|test_plant|[told]
 dart_no_relabel|include/primer/dart/biped_plant.hpp|dof_swapped_.push_back(dofIndex(m.coordinate_names[rl.perm[i]]));|dof_swapped_.push_back(dofIndex(m.coordinate_names[i]));|test_dart|[dart]
 dart_thrust_world_axes|include/primer/dart/biped_plant.hpp|addExtForce(thrust * t.direction, t.at.point, true, true);|addExtForce(thrust * t.direction, t.at.point, false, true);|test_dart|[dart]
+py_no_nan_check|python/src/bindings.hpp|  if (!v.allFinite()) throw|  if (false) throw|primer_python|test_errors.py
+py_u_copied|python/src/bind_governor.cpp|[](const Controller& s) -> Eigen::Ref<const Eigen::VectorXd> { return s.d->u; }|[](const Controller& s) { return Eigen::VectorXd(s.d->u); }|primer_python|test_agreement.py
+py_window_dropped|python/src/bind_governor.cpp|                                w.has_value()};|                                false};|primer_python|test_agreement.py
 EOF
 
 # Multi-line replacements are written with a literal newline inside the field; join them back.
@@ -89,6 +93,16 @@ open(path, "w").write(text.replace(old, new))
 PY
 }
 
+run_tests() {  # run_tests TARGET FILTER: the Catch2 binary, or pytest for the Python module
+  if [ "$1" = primer_python ]; then
+    PYTHONPATH="$work/build/python" PRIMER_PYTHON_REFERENCE="$work/build/python/python_reference" MPLBACKEND=Agg \
+      "$python" -m pytest -q -p no:cacheprovider "$src/python/tests/$2"
+  else
+    "$work/build/tests/$1" ${2:+"$2"}
+  fi
+}
+python="$(command -v /usr/bin/python3 || command -v python3)"
+
 survived=0
 broken=0
 for row in "${LINES[@]}"; do
@@ -101,10 +115,11 @@ for row in "${LINES[@]}"; do
     continue
   fi
   log="$work/$name.log"
-  if ! cmake --build "$work/build" -j"$(nproc)" --target "$target" >"$log" 2>&1; then
+  if ! cmake --build "$work/build" -j"$(nproc)" --target "$target" $([ "$target" = primer_python ] && echo python_reference) \
+      >"$log" 2>&1; then
     echo "$name: does not build (see $log)"
     broken=1
-  elif "$work/build/tests/$target" ${filter:+"$filter"} >>"$log" 2>&1; then
+  elif run_tests "$target" "$filter" >>"$log" 2>&1; then
     echo "$name: survived ($target $filter)"
     survived=1
   else
