@@ -169,6 +169,15 @@ void bindGovernor(py::module_& m) {
       .def_property("friction", [](const Controller& s) { return s.d->primer.constraint_values.friction; },
                     [](Controller& s, double mu) { s.d->primer.constraint_values.friction = mu; },
                     "the mu the governor is told (a run-time value; a NaN or negative one makes the next tick a fault)")
+      .def_property("offsets",
+                    [](const Controller& s) { return Eigen::VectorXd(s.d->primer.constraint_values.offset); },
+                    [](Controller& s, const VectorRef& v) {
+                      checkSize(v, s.d->primer.constraint_values.offset.size(), "Controller.offsets", "offsets",
+                                "one per constraint");
+                      s.d->primer.constraint_values.offset = v;
+                    },
+                    "each constraint's offset, a run-time value of the linear ones (max_coordinate: the upper "
+                    "bound; min_coordinate: minus the lower bound); a NaN makes the next tick a fault")
       .def("set_sigma", [](Controller& s, const VectorRef& sigma) {
         checkVector(sigma, s.c.vc.size(), "Controller.set_sigma", "sigma", "vc.size");
         s.d->primer.sigma = sigma;

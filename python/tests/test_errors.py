@@ -131,6 +131,15 @@ def test_tick_faults_are_statuses_and_keep_the_command(five):
     np.testing.assert_array_equal(c.u, u)
     c.friction = 0.7
     assert not primer.is_fault(c.tick(q, dq, 1e-3))
+    offsets = c.offsets
+    bad = offsets.copy()
+    bad[0] = np.inf
+    c.offsets = bad
+    assert c.tick(q, dq, 1e-3) == primer.Status.NonFiniteInput
+    c.offsets = offsets
+    assert not primer.is_fault(c.tick(q, dq, 1e-3))
+    with pytest.raises(ValueError, match="offsets"):
+        c.offsets = np.zeros(1)
     with pytest.raises(ValueError, match="q has 3 entries"):
         c.tick(np.zeros(3), dq, 1e-3)
     with pytest.raises(ValueError, match="dq has"):

@@ -74,6 +74,30 @@ def test_a_controller_built_in_python_walks_as_the_scenario():
     assert fall.summary.falls == 1 and fall.summary.status == primer.Status.Slip and fall.run.t[-1] < 2.0
 
 
+def test_a_bound_changed_at_run_time_moves_sigma():
+    """The knee bound is a run-time value (an offset): tightening it between ticks deforms the gait
+    more, as building the controller with the tighter bound does."""
+    m = primer.five_link_biped()
+    gait = primer.load_gait(primer.model_path("five_link_gait.txt"), m)
+    x = primer.state_on_manifold(m, gait.vc, gait.vc.theta_plus + 0.2 * gait.vc.phase_span(), gait.dtheta_plus)
+    q, dq = x[: m.nq], x[m.nq:]
+
+    def sigma_after(ctrl, ticks=60):
+        for _ in range(ticks):
+            ctrl.tick(q, dq, 1e-3)
+        return ctrl.sigma.copy()
+
+    loose = five_link_controller(m, gait)
+    tight = five_link_controller(m, gait)
+    k = tight.constraint_names.index("right_knee flexion")
+    offsets = tight.offsets
+    assert offsets[k] == pytest.approx(0.95)
+    offsets[k] = 0.85
+    tight.offsets = offsets
+    s_loose, s_tight = sigma_after(loose), sigma_after(tight)
+    assert np.abs(s_tight - s_loose).max() > 1e-3
+
+
 def ctrl_gains(gait):
     g = primer.ControllerGains()
     g.Kp, g.Kd, g.control_inputs = 35.0**2 * np.eye(4), 70.0 * np.eye(4), gait.gains.control_inputs
