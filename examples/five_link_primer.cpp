@@ -31,7 +31,7 @@ namespace {
 /// Column layout of the sample CSV (1-based gnuplot column numbers are derived from it).
 struct Columns {
   std::vector<std::string> header;
-  int q0 = 0, sigma0 = 0, r0 = 0, u0 = 0, F0 = 0, c0 = 0, mu = 3;
+  int q0 = 0, sigma0 = 0, r0 = 0, F0 = 0, mu = 3;
 };
 
 Columns columns(const Result& r) {
@@ -46,14 +46,12 @@ Columns columns(const Result& r) {
   for (const auto& n : r.output_names) h.push_back("sigma_" + n);
   c.r0 = int(h.size()) + 1;
   for (const auto& n : r.output_names) h.push_back("r_" + n);
-  c.u0 = int(h.size()) + 1;
   for (const auto& n : r.input_names) h.push_back("u_" + n);
   for (const auto& n : r.input_names) h.push_back("u_" + n + "_demand");
   c.F0 = int(h.size()) + 1;
   h.push_back("F_x");
   h.push_back("F_n");
   h.push_back("recovering");
-  c.c0 = int(h.size()) + 1;
   for (const auto& n : r.constraint_names) h.push_back("c[" + n + "]");
   return c;
 }

@@ -144,3 +144,16 @@ def test_runs_on_threads_agree_with_serial_runs():
     for a, b in zip(serial, results):
         assert (a.violation_fraction, a.steps, a.max_violation, a.status) == (b.violation_fraction, b.steps,
                                                                                 b.max_violation, b.status)
+
+
+def test_the_docs_example_runs():
+    """docs/python.md's controller example, extracted verbatim, walks the patch without a violation."""
+    path = os.path.join(os.path.dirname(__file__), "..", "..", "docs", "python.md")
+    code = re.search(r"```python\n(import numpy as np, primer.*?)```", open(path).read(), re.S)
+    assert code, "docs/python.md has no controller example"
+    scope = {}
+    exec(code.group(1), scope)  # noqa: S102 (the project's own documentation)
+    walk = scope["walk"]
+    assert walk.summary.falls == 0 and walk.summary.steps > 10
+    assert walk.summary.violation_fraction < 0.01
+    assert scope["status"] == primer.Status.Ok
