@@ -22,6 +22,7 @@ primer_add_test(test_hzd test_hzd.cpp)
 
 # URDF bad-input and user-model tests (data files in tests/data/).
 primer_add_test(test_urdf_errors test_urdf_errors.cpp)
+primer_add_test(test_urdf_import test_urdf_import.cpp)
 
 # Export test: install this build to a scratch prefix and build tests/consumer against it.
 add_test(NAME consumer_export

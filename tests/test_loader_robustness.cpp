@@ -34,7 +34,8 @@ std::string twoLinks(const std::string& type, const std::string& joint_extra, co
          "<link name='a'><inertial><mass value='1'/><inertia ixx='0.1' ixy='0' ixz='0' iyy='0.1' iyz='0' izz='0.1'/>"
          "</inertial></link><link name='shin'><inertial><mass value='1'/>"
          "<inertia ixx='0.1' ixy='0' ixz='0' iyy='0.1' iyz='0' izz='0.1'/></inertial></link>"
-         "<joint name='j' type='" + type + "'><parent link='a'/><child link='shin'/>" + joint_extra +
+         "<joint name='j' type='" + type + "'><parent link='a'/><child link='shin'/>" +
+         (joint_extra.find("<axis") == std::string::npos ? "<axis xyz='0 1 0'/>" : "") + joint_extra +  // planar
          "</joint></robot>";
 }
 

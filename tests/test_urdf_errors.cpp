@@ -144,11 +144,18 @@ TEST_CASE("point masses and massless links are accepted") {
   CHECK(r.nq == 3);
 }
 
-TEST_CASE("unsupported joint types are rejected") {
-  REQUIRE_MODEL_ERROR(loadModel(data("bad_joint_floating.urdf"), shin()), "bad_joint_floating.urdf",
-                      "joint 'free' has unsupported type 'floating'");
-  REQUIRE_MODEL_ERROR(loadModel(data("bad_joint_planar.urdf"), shin()), "bad_joint_planar.urdf",
-                      "joint 'slide' has unsupported type 'planar'");
+TEST_CASE("floating and planar base joints are removed, with a warning (more in test_urdf_import)") {
+  for (const char* file : {"bad_joint_floating.urdf", "bad_joint_planar.urdf"}) {
+    const Model m = loadModel(data(file), shin());
+    CHECK(m.nq == 3);  // the shin on p_1 and its pitch: the base joint and its link are gone
+    REQUIRE(m.warnings.size() == 2);
+    CHECK_THAT(m.warnings[0], Contains("from the base link 'base' removed"));
+    CHECK_THAT(m.warnings[1], Contains("no input"));
+  }
+  const std::string ball =
+      "<robot name='r'><link name='a'/><link name='shin'/><joint name='j' type='ball'><parent link='a'/>"
+      "<child link='shin'/></joint></robot>";
+  REQUIRE_MODEL_ERROR(loadModelFromString(ball, shin(), "ball.urdf"), "ball.urdf", "joint 'j' has unsupported type 'ball'");
 }
 
 TEST_CASE("thrusters must name an existing link") {

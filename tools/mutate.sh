@@ -36,6 +36,8 @@ plant_ignored|include/primer/sim/biped_walker.hpp|: c_(c), plant_(plant ? plant 
 told_ignored|include/primer/sim/biped_walker.hpp|if (told_) told_(t, d_.primer.constraint_values);|if (false) told_(t, d_.primer.constraint_values);|test_plant|[told]
 dart_no_relabel|include/primer/dart/biped_plant.hpp|dof_swapped_.push_back(dofIndex(m.coordinate_names[rl.perm[i]]));|dof_swapped_.push_back(dofIndex(m.coordinate_names[i]));|test_dart|[dart]
 dart_thrust_world_axes|include/primer/dart/biped_plant.hpp|addExtForce(thrust * t.direction, t.at.point, true, true);|addExtForce(thrust * t.direction, t.at.point, false, true);|test_dart|[dart]
+planar_unchecked|include/primer/model/urdf_loader.hpp|  detail::checkPlanar(m);|  (void)0;|test_urdf_import|[import]
+console_uncaptured|include/primer/model/urdf_import.hpp|  console_bridge::useOutputHandler(&capture);|  (void)capture;|test_urdf_import|[import]
 py_no_nan_check|python/src/bindings.hpp|  if (!v.allFinite()) throw|  if (false) throw|primer_python|test_errors.py
 py_u_copied|python/src/bind_governor.cpp|[](const Controller& s) -> Eigen::Ref<const Eigen::VectorXd> { return s.d->u; }|[](const Controller& s) { return Eigen::VectorXd(s.d->u); }|primer_python|test_agreement.py
 py_window_dropped|python/src/bind_governor.cpp|                                w.has_value()};|                                false};|primer_python|test_agreement.py

@@ -20,6 +20,8 @@ import primer
 def describe(m, out):
     p = lambda *a: print(*a, file=out)  # noqa: E731
     p(f"model {m.source}: nq={m.nq} nu={m.nu} {m.stance.name.lower()} stance, {m.total_mass:.3f} kg")
+    for w in m.warnings:
+        p(f"warning: {w}")
     p("coordinates (q = [joints; p_1; q_n]):")
     for i, n in enumerate(m.coordinate_names):
         role = "p_1" if i in m.p1 else "q_n (phase)" if i == m.qn else "joint"

@@ -76,6 +76,8 @@ void bindModel(py::module_& m) {
                               "An immutable robot in stance: coordinates q = [joints; p_1; q_n], inputs u = "
                               "[joint torques; thrusts]. Build one with load_model() or a shipped robot.")
       .def_readonly("source", &Model::source)
+      .def_readonly("warnings", &Model::warnings,
+                    "what the loader removed, ignored or was told by urdfdom (empty for the shipped robots)")
       .def_readonly("nq", &Model::nq)
       .def_property_readonly("nu", &Model::nu)
       .def_property_readonly("nc", &Model::nc, "contact force components: 2 planar, 3 spatial")

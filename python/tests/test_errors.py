@@ -66,6 +66,23 @@ def test_bad_files_are_model_errors(tmp_path):
     assert issubclass(primer.ModelError, Exception) and not issubclass(primer.ModelError, ValueError)
 
 
+def test_loader_warnings_reach_python():
+    """What the loader removed or ignored comes back with the model (model/urdf_import.hpp)."""
+    inertia = "<inertial><mass value='1'/><inertia ixx='0.1' ixy='0' ixz='0' iyy='0.1' iyz='0' izz='0.1'/></inertial>"
+    xml = (f"<robot name='r'><link name='world'/><link name='thigh'>{inertia}</link><link name='shin'>{inertia}</link>"
+           "<joint name='base' type='floating'><parent link='world'/><child link='thigh'/></joint>"
+           "<joint name='knee' type='revolute'><parent link='thigh'/><child link='shin'/><axis xyz='0 1 0'/>"
+           "<limit lower='-1' upper='1' effort='10' velocity='1'/></joint>"
+           "<transmission name='t'><joint name='knee'/></transmission></robot>")
+    m = primer.load_model_from_string(xml, "shin", source="mine.urdf")
+    assert len(m.warnings) == 2
+    assert "joint 'base' (floating) from the base link 'world' removed" in m.warnings[0]
+    assert "transmission 't' ignored" in m.warnings[1]
+    assert primer.five_link_biped().warnings == []
+    with pytest.raises(primer.ModelError, match="joint 'knee' turns about"):
+        primer.load_model_from_string(xml.replace("0 1 0", "1 0 0"), "shin")
+
+
 def test_bad_gaits_are_model_errors(five, tmp_path):
     m = five[0]
     with pytest.raises(primer.ModelError, match="cannot open gait file"):

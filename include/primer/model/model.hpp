@@ -94,6 +94,7 @@ struct Model {
   int qn = -1;                       ///< index of the unactuated phase coordinate q_n (last)
   Eigen::Vector3d gravity{0, 0, -9.81};
   int nq = 0;
+  std::vector<std::string> warnings;  ///< what the loader removed, ignored or was told (urdf_import.hpp)
 
   int nu() const { return int(actuators.size() + thrusters.size()); }
   int nc() const { return int(p1.size()); }

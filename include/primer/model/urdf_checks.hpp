@@ -94,6 +94,9 @@ inline void checkJointLimit(const std::string& source, const TiXmlElement* j, co
     const double lo = attrDouble(source, lim, "lower", what + " limit", false, 0);
     const double hi = attrDouble(source, lim, "upper", what + " limit", false, 0);
     if (lo > hi) throw ModelError(source + ": " + what + ": lower limit above upper limit");
+    if ((type == "revolute" || type == "prismatic") && !lim->Attribute("lower") != !lim->Attribute("upper"))
+      throw ModelError(source + ": " + what + " limit gives only " + (lim->Attribute("lower") ? "lower" : "upper") +
+                       " (urdfdom would take 0 for the other end): give both lower and upper");
   }
 }
 

@@ -25,6 +25,7 @@
 #include "primer/model/errors.hpp"
 #include "primer/model/model.hpp"
 #include "primer/model/urdf_checks.hpp"
+#include "primer/model/urdf_import.hpp"
 #include "primer/model/urdf_tree.hpp"
 #include "primer/model/urdf_xml.hpp"
 
@@ -47,7 +48,7 @@ inline Transform translation(const Eigen::Vector3d& p) {
 }
 
 /// Parses the XML (naming the element a syntax error left open) and returns its <robot> element.
-inline const TiXmlElement* parseXml(TiXmlDocument& doc, const std::string& xml, const std::string& source) {
+inline TiXmlElement* parseXml(TiXmlDocument& doc, const std::string& xml, const std::string& source) {
   const std::size_t bad = invalidUtf8(xml);
   if (bad != std::string::npos) {
     char byte[8];
@@ -61,22 +62,27 @@ inline const TiXmlElement* parseXml(TiXmlDocument& doc, const std::string& xml, 
     throw ModelError(source + ": malformed XML at line " + std::to_string(doc.ErrorRow()) + ": " +
                      doc.ErrorDesc() + (context.empty() ? "" : " (" + context + ")"));
   }
-  const TiXmlElement* robot = doc.RootElement();
+  TiXmlElement* robot = doc.RootElement();
   if (!robot || std::string(robot->Value()) != "robot")
     throw ModelError(source + ": root element is not <robot>");
   return robot;
 }
 
-/// urdfdom's model of the (prechecked) text, with the stance options checked against it.
+/// urdfdom's model of the (prechecked) text, with the stance options checked against it; what
+/// urdfdom logs goes into the error, or into the warnings when it accepts the model.
 inline urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const StanceOptions& opt,
-                                               const std::string& source) {
+                                               const std::string& source, std::vector<std::string>& warnings) {
   urdf::ModelInterfaceSharedPtr urdf;
+  std::vector<std::string> log;
   try {
-    urdf = urdf::parseURDF(xml);
+    urdf = parseUrdfCaptured(xml, log);
   } catch (const std::exception& e) {  // urdfdom throws from some of its number and tree parsers
     throw ModelError(source + ": urdfdom rejected the model: " + e.what());
   }
-  if (!urdf) throw ModelError(source + ": urdfdom rejected the model (it logs the cause on stderr)");
+  std::string said;
+  for (const std::string& l : log) said += (said.empty() ? "" : "; ") + l;
+  if (!urdf) throw ModelError(source + ": urdfdom rejected the model" + (said.empty() ? "" : ": " + said));
+  for (const std::string& l : log) warnings.push_back("urdfdom: " + l);
   if (!urdf->getLink(opt.contact_link))
     throw ModelError(source + ": unknown stance contact link '" + opt.contact_link + "'");
   if (!opt.contact_point.allFinite())
@@ -170,6 +176,11 @@ inline void assignCoordinates(Model& m, const StanceOptions& opt, std::size_t n_
   }
   std::sort(m.actuators.begin(), m.actuators.end(),
             [](const Actuator& a, const Actuator& b) { return a.q_index < b.q_index; });
+  for (const Actuator& a : m.actuators)
+    if (a.q_index == m.qn)
+      throw ModelError(m.source + ": phase joint '" + a.name + "' is actuated (<limit effort> " +
+                       std::to_string(a.effort_limit) + "): q_n must be unactuated; set its effort to 0 or choose "
+                       "another phase_joint");
 }
 
 /// Motion subspaces in body frames.
@@ -212,9 +223,17 @@ inline void addThrusters(Model& m, const ThrusterDecls& thruster_xml) {
 inline Model loadModelFromString(const std::string& xml, const StanceOptions& opt,
                                  const std::string& source = "<string>") {
   TiXmlDocument doc;
-  const TiXmlElement* robot = detail::parseXml(doc, xml, source);
+  TiXmlElement* robot = detail::parseXml(doc, xml, source);
+  std::vector<std::string> warnings;
+  std::string text = xml;
+  if (detail::stripBaseJoints(source, robot, warnings)) {  // urdfdom reads the model without them
+    TiXmlPrinter printer;
+    doc.Accept(&printer);
+    text = printer.CStr();
+  }
   const detail::ThrusterDecls thruster_xml = detail::precheck(source, robot);
-  const urdf::ModelInterfaceSharedPtr urdf = detail::parseUrdf(xml, opt, source);
+  detail::importWarnings(robot, warnings);
+  const urdf::ModelInterfaceSharedPtr urdf = detail::parseUrdf(text, opt, source, warnings);
 
   Model m;
   m.source = source;
@@ -228,6 +247,9 @@ inline Model loadModelFromString(const std::string& xml, const StanceOptions& op
   m.contact = {m.frame(opt.contact_link).body, Eigen::Vector3d::Zero()};
   m.contact.point = opt.contact_point;
   detail::checkFinite(m);
+  detail::checkPlanar(m);
+  if (m.nu() == 0) warnings.push_back("no input: no joint has a <limit effort> > 0 and there is no <thruster>");
+  m.warnings = std::move(warnings);
   return m;
 }
 
