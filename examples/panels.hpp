@@ -41,7 +41,7 @@ inline void sideBySide(const std::filesystem::path& png, const std::string& titl
   script.replace_extension(".gp");
   std::ofstream g(script);
   const char* colours[] = {"#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#76b7b2", "#b07aa1", "#edc948", "#9c755f"};
-  g << "set datafile separator ','\nset key autotitle columnhead\nset grid\nL='" << left_csv << "'\nR='" << right_csv
+  g << "set datafile separator ','\nset key autotitle columnhead\nset grid\nset format y '%g'\nL='" << left_csv << "'\nR='" << right_csv
     << "'\n";
   auto plotRow = [&](const Panel& p, const char* file, bool both) {
     g << "plot ";
