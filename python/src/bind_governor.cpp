@@ -54,11 +54,7 @@ void bindGovernor(py::module_& m) {
       .def("max_coordinate", &ConstraintStack::maxCoordinate, py::arg("coordinate"), py::arg("upper"),
            py::arg("name") = "", py::return_value_policy::reference_internal)
       .def("__len__", &ConstraintStack::size)
-      .def_property_readonly("names", [](const ConstraintStack& s) {
-        std::vector<std::string> n;
-        for (int i = 0; i < s.size(); ++i) n.push_back(s[i].name);
-        return n;
-      })
+      .def_property_readonly("names", &constraintNames)
       .def("index", &ConstraintStack::index, py::arg("name"))
       .def("evaluate",
            [](const ConstraintStack& s, const VectorRef& q, const VectorRef& dq, const VectorRef& u, const VectorRef& F,
@@ -161,11 +157,8 @@ void bindGovernor(py::module_& m) {
       .def_property_readonly("report", [](const Controller& s) { return s.d->primer.report; })
       .def_property_readonly("saturated", [](const Controller& s) { return s.d->saturated; })
       .def_property_readonly("model", [](const Controller& s) { return s.model; })
-      .def_property_readonly("constraint_names", [](const Controller& s) {
-        std::vector<std::string> n;
-        for (int i = 0; i < s.c.governor.constraints.size(); ++i) n.push_back(s.c.governor.constraints[i].name);
-        return n;
-      })
+      .def_property_readonly("constraint_names",
+                             [](const Controller& s) { return constraintNames(s.c.governor.constraints); })
       .def_property("friction", [](const Controller& s) { return s.d->primer.constraint_values.friction; },
                     [](Controller& s, double mu) { s.d->primer.constraint_values.friction = mu; },
                     "the mu the governor is told (a run-time value; a NaN or negative one makes the next tick a fault)")

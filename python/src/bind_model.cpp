@@ -82,12 +82,7 @@ void bindModel(py::module_& m) {
       .def_property_readonly("nu", &Model::nu)
       .def_property_readonly("nc", &Model::nc, "contact force components: 2 planar, 3 spatial")
       .def_readonly("coordinate_names", &Model::coordinate_names)
-      .def_property_readonly("input_names", [](const Model& mm) {
-        std::vector<std::string> n;
-        for (const auto& a : mm.actuators) n.push_back(a.name);
-        for (const auto& t : mm.thrusters) n.push_back(t.name);
-        return n;
-      })
+      .def_property_readonly("input_names", &inputNames)
       .def_property_readonly("link_names", [](const Model& mm) {
         std::vector<std::string> n;
         for (const auto& f : mm.frames) n.push_back(f.name);

@@ -60,8 +60,8 @@ struct Rows {
     F.push_back(FF);
     c.push_back(cc);
   }
-  Run finish(const Model& m, const std::vector<int>& outputs, int n_constraints) const {
-    const int n_out = int(outputs.size());
+  Run finish(const Model& m, std::vector<std::string> outputs, std::vector<std::string> constraints) const {
+    const int n_out = int(outputs.size()), n_constraints = int(constraints.size());
     auto vec = [](const std::vector<double>& v) { return Eigen::VectorXd::Map(v.data(), Eigen::Index(v.size())).eval(); };
     Run r;
     r.t = vec(t);
@@ -76,12 +76,19 @@ struct Rows {
     r.F = stack(F, m.nc());
     r.c = stack(c, n_constraints);
     r.coordinate_names = m.coordinate_names;
-    for (const auto& a : m.actuators) r.input_names.push_back(a.name);
-    for (const auto& th : m.thrusters) r.input_names.push_back(th.name);
-    for (int k : outputs) r.output_names.push_back(m.coordinate_names[std::size_t(k)]);
+    r.input_names = inputNames(m);
+    r.output_names = std::move(outputs);
+    r.constraint_names = std::move(constraints);
     return r;
   }
 };
+
+/// The coordinate each output (and each σ component) drives.
+std::vector<std::string> outputNames(const Model& m, const VirtualConstraints& vc) {
+  std::vector<std::string> n;
+  for (int k : vc.outputs) n.push_back(m.coordinate_names[std::size_t(k)]);
+  return n;
+}
 
 template <class S>
 RunSummary summaryOf(const S& s, int steps, double max_abs_sigma) {
@@ -103,15 +110,11 @@ RunSummary summaryOf(const S& s, int steps, double max_abs_sigma) {
 
 Walk fiveLink(const five_link_scenario::Config& cfg) {
   const five_link_scenario::Result res = five_link_scenario::run(cfg);
-  const Model m = fiveLinkBiped();
-  const Gait gait = loadGait(modelPath("five_link_gait.txt"), m);
   Rows rows;
   for (const auto& x : res.samples)
     rows.add(x.t, x.s, x.mu, x.recovering, x.q, x.dq, x.sigma, x.u, x.u_demand, x.F, x.c);
-  Walk w{rows.finish(m, gait.vc.outputs, int(res.constraint_names.size())),
-         summaryOf(res.summary, res.summary.steps, res.summary.max_abs_sigma), res.steps};
-  w.run.constraint_names = res.constraint_names;
-  return w;
+  return {rows.finish(fiveLinkBiped(), res.output_names, res.constraint_names),
+          summaryOf(res.summary, res.summary.steps, res.summary.max_abs_sigma), res.steps};
 }
 
 Walk vlipRun(const vlip_scenario::Config& cfg, bool primed) {
@@ -125,10 +128,7 @@ Walk vlipRun(const vlip_scenario::Config& cfg, bool primed) {
     rows.add(x.t, s, x.mu, x.recovering, x.q, x.dq, x.sigma, x.u, x.u_demand, x.F, x.c);
     max_sigma = std::max(max_sigma, x.sigma.cwiseAbs().maxCoeff());
   }
-  Walk w{rows.finish(m, gait.vc.outputs, int(res.constraint_names.size())), summaryOf(res.summary, res.summary.steps, max_sigma),
-         {}};
-  w.run.constraint_names = res.constraint_names;
-  return w;
+  return {rows.finish(m, outputNames(m, gait.vc), res.constraint_names), summaryOf(res.summary, res.summary.steps, max_sigma), {}};
 }
 
 /// μ(t): mu outside the patches, a patch's μ inside [start, end).
@@ -177,10 +177,8 @@ Walk walkBiped(const Controller& ctl, const Relabeling& rl, const Eigen::VectorX
   stats.finish(sr.status, walker.fallTime());
   stats.status = sr.status;
   stats.message = sr.message;
-  Walk w{rows.finish(m, vc.outputs, walker.constraintStack().size()),
-         summaryOf(stats, int(walker.steps().size()), max_sigma), walker.steps()};
-  for (int i = 0; i < walker.constraintStack().size(); ++i) w.run.constraint_names.push_back(walker.constraintStack()[i].name);
-  return w;
+  return {rows.finish(m, outputNames(m, vc), constraintNames(walker.constraintStack())),
+          summaryOf(stats, int(walker.steps().size()), max_sigma), walker.steps()};
 }
 
 campaign::Method method(const std::string& name) {

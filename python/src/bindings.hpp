@@ -35,6 +35,14 @@ inline void checkState(const Model& m, const VectorRef& q, const VectorRef& dq, 
   checkVector(dq, m.nq, function, "dq", "model.nq");
 }
 
+/// The inputs' names: the joint motors', then the thrusters' (the order of u).
+inline std::vector<std::string> inputNames(const Model& m) {
+  std::vector<std::string> n;
+  for (const auto& a : m.actuators) n.push_back(a.name);
+  for (const auto& t : m.thrusters) n.push_back(t.name);
+  return n;
+}
+
 void bindModel(py::module_& m);
 void bindHzd(py::module_& m);
 void bindGovernor(py::module_& m);
