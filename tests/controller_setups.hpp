@@ -6,7 +6,8 @@
 //               (include/primer/sim/vlip_scenario.hpp): LIP target gait, paper constraint stack.
 //   three_link  the shipped HZD gaits (models/*_gait.txt, loadGait) with a constraint stack like
 //   five_link   include/primer/sim/five_link_scenario.hpp's: friction cone, F_n >= 20 N, joint torque limits,
-//               thrust limits; the torso thruster in the window; the prediction continues through
+//               thrust limits, the touchdown impulse in the cone; the torso thruster in the window;
+//               the prediction continues through
 //               the impact with the zero dynamics' phase-velocity ratio. Gains: the gait file's
 //               for the three-link, wn = 35 rad/s for the five-link (as the five-link scenario).
 //
@@ -141,6 +142,7 @@ inline Setup bipedSetup(bool five, int states = 64) {
       PrimedController{&m, gait.vc, g, PrimerGovernor(bipedConstraints(m, s.mu_good), g, pp), ThrusterWindow{}, true, true});
   PrimedController& c = *s.controller;
   c.window.thrusters = {int(m.actuators.size())};  // the torso thruster
+  c.governor.impact = {true, gait.relabeling.swing};
   c.window.orbit = OrbitTable::build(m, gait.vc, g, gait.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
   makeStates(s, states, 0.02, 0.003);
   return s;

@@ -10,29 +10,34 @@ namespace primer {
 /// Step 3 of a tick: the navigation field pd.rho at pd.sigma, attraction to σ_r = 0 plus
 /// repulsion from each predicted boundary within the influence margin ζ (after predictTick).
 /// Sets pd.report.margin, .critical, .violations and .unreachable (a predicted violation of a
-/// constraint σ cannot influence); returns whether a violation is predicted (cmin_i < 0).
+/// constraint σ cannot influence); returns whether a violation is predicted (cmin_i < 0, or the
+/// touchdown's c_I < 0 when the horizon reaches the impact).
 inline bool navigationField(const PrimerGovernor& gov, PrimerData& pd) {
   const PrimerParams& P = gov.params;
   PrimerReport& rep = pd.report;
   pd.rho = -pd.sigma / std::max(pd.sigma.norm(), P.eta);
   bool violated = false;
-  for (int i = 0; i < gov.constraints.size(); ++i) {
-    const double gn = pd.dcds.row(i).norm();
-    if (pd.cmin(i) < 0) {
+  // Constraint i with predicted minimum c and sensitivity ∂c/∂σ.
+  const auto repel = [&](int i, double c, const auto& dcds) {
+    const double gn = dcds.norm();
+    if (c < 0) {
       violated = true;
       ++rep.violations;
     }
     if (!(gn > 1e-9)) {  // σ cannot influence this constraint
-      if (pd.cmin(i) < 0 && rep.unreachable < 0) rep.unreachable = i;
-      continue;
+      if (c < 0 && rep.unreachable < 0) rep.unreachable = i;
+      return;
     }
-    const double ct = pd.cmin(i) / gn;  // distance to the boundary in σ units
+    const double ct = c / gn;  // distance to the boundary in σ units
     if (ct < rep.margin) {
       rep.margin = ct;
       rep.critical = i;
     }
-    if (ct < P.zeta) pd.rho += ((P.zeta - ct) / (P.zeta - P.delta)) * (pd.dcds.row(i).transpose() / gn);
-  }
+    if (ct < P.zeta) pd.rho += ((P.zeta - ct) / (P.zeta - P.delta)) * (dcds.transpose() / gn);
+  };
+  const int nC = gov.constraints.size();
+  for (int i = 0; i < nC; ++i) repel(i, pd.cmin(i), pd.dcds.row(i));
+  if (rep.impact_ahead) repel(nC, rep.impact_friction, pd.impact_dcds);
   return violated;
 }
 

@@ -73,6 +73,13 @@ inline StepChange nextStep(const VirtualConstraints& vc, const PrimerParams& P, 
   return kNextStep;
 }
 
+/// A prediction crossed θ⁻ after point k at phase rate θ̇⁻ (for the touchdown's friction).
+inline void noteImpact(PrimerData& pd, int k, double dtheta_minus) {
+  pd.impact_ahead = true;
+  pd.impact_row = k;
+  pd.impact_dtheta = dtheta_minus;
+}
+
 }  // namespace detail
 
 /// Propagates (θ, θ̇) along eq 10 (eq:rest-dyn) on Γ_σ from the measured internal state and stores every
@@ -125,7 +132,9 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
     if (k == 0 && v_first) *v_first = pd.v;
     thd += mp.ddtheta * h;  // semi-implicit Euler along eq 10 (eq:rest-dyn)
     th += thd * h;
+    const double thd_minus = thd;
     const detail::StepChange step = detail::nextStep(vc, P, dir, th, thd);
+    if (step != detail::kSameStep) detail::noteImpact(pd, k, thd_minus);
     if (step == detail::kEnd) return k + 1;
     if (step == detail::kNextStep) {
       if (pd.step_rows > k + 1) pd.step_rows = k + 1;

@@ -15,12 +15,15 @@ struct PrimerReport {
   bool recovering = false;  ///< a steady-state violation was predicted
   int violations = 0;       ///< constraints whose predicted minimum is below zero
   int unreachable = -1;     ///< a violated constraint σ cannot move (Status::Unreachable), or −1
-  int critical = -1;        ///< constraint with the smallest normalised margin
+  int critical = -1;        ///< constraint with the smallest normalised margin (the stack's size:
+                            ///< the touchdown's friction, governor/impact_friction.hpp)
   double margin = std::numeric_limits<double>::infinity();  ///< its margin in σ units
   double accel_bound = std::numeric_limits<double>::infinity();  ///< the ‖σ̈‖ bound of this tick
   double phase_at_fault = 0;  ///< θ where a fault was found: the prediction point, or for lost
                               ///< transversality the θ at which α crosses zero
   bool tabulated = false;     ///< the prediction used the zero-dynamics table (table_nodes > 0)
+  bool impact_ahead = false;  ///< the horizon reaches the impact, and c_I joined the field
+  double impact_friction = std::numeric_limits<double>::quiet_NaN();  ///< c_I(σ) when it did
 };
 
 /// One point of the tabulated prediction: the internal state and where it sits in the table.
@@ -48,10 +51,16 @@ struct PrimerData {
   Eigen::MatrixXd path_w, path_v, path_tangent;
   Eigen::VectorXd tan_a, tan_b, dv;  ///< ∂θ/∂σ, ∂θ̇/∂σ at the current point; ∂v/∂σ_j
   Eigen::RowVectorXd grad_row;       ///< a custom constraint's gradient
+  ImpactImpulseData impact;          ///< the touchdown's friction (PrimerGovernor::impact)
+  Eigen::RowVectorXd impact_dcds;    ///< ∂c_I/∂σ
+  Eigen::VectorXd impact_error, impact_sigma;  ///< output error predicted at the impact; scratch
   PrimerReport report;
   bool dcds_valid = false;  ///< dcds holds every column from this step (sensitivity_outputs > 0)
   int next_output = 0;      ///< the round-robin's next column
   int step_rows = 0;        ///< prediction points before the next impact (the transient ends there)
+  bool impact_ahead = false;  ///< a prediction of this tick reached the impact: after point
+  int impact_row = 0;         ///< impact_row, at phase rate impact_dtheta (θ̇⁻)
+  double impact_dtheta = 0;
   double last_theta = 0;    ///< θ of the last tick (a step boundary invalidates dcds)
   std::vector<char> rows_needed;  ///< horizon points whose perturbed constraints the sensitivities use
   ZeroDynamicsTable table;        ///< tabulated zero dynamics (used when table_nodes > 0)
@@ -75,7 +84,8 @@ struct PrimerData {
         grad_v(gov.constraints.size(), gov.constraints.layout().size()), c0(gov.constraints.size()),
         sig_tmp(vc.size()), rho(vc.size()), z(2 * vc.size()), gz(2 * vc.size()), phiz(2 * vc.size()),
         tmp_n(vc.size()), unit(vc.size()), gain_col(vc.size()), tan_a(vc.size()), tan_b(vc.size()),
-        dv(gov.constraints.layout().size()), grad_row(gov.constraints.layout().size()),
+        dv(gov.constraints.layout().size()), grad_row(gov.constraints.layout().size()), impact(m),
+        impact_dcds(vc.size()), impact_error(2 * vc.size()), impact_sigma(vc.size()),
         rows_needed(std::size_t(std::max(1, gov.params.horizon_points)), 0),
         table(m, vc.size(),
               table_phases.empty() ? ZeroDynamicsTable::uniformPhases(gov.params.table_nodes) : std::move(table_phases),

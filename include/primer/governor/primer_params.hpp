@@ -9,6 +9,7 @@
 
 #include "primer/governor/constraints.hpp"
 #include "primer/governor/deformation.hpp"
+#include "primer/governor/impact_friction.hpp"
 #include "primer/governor/output_transient.hpp"
 #include "primer/hzd/virtual_constraints.hpp"
 
@@ -58,6 +59,7 @@ struct PrimerGovernor {
   ConstraintStack constraints;
   PrimerParams params;
   Deformation deformation;
+  ImpactFriction impact;  ///< the touchdown impulse in the cone at the stack's μ (off by default)
 
   PrimerGovernor(ConstraintStack c, const ControllerGains& g, PrimerParams p = {})
       : constraints(std::move(c)), params(checkedParams(p)), deformation(checkedGains(g).Kp, g.Kd) {

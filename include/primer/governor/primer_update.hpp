@@ -13,7 +13,8 @@
 //   output error's closed-form decay e^{At} z̃ (output_transient.hpp), which replaces the ERG's
 //   dynamic safety margin (docs/theory.md, "The output transient").
 // - Navigation field ρ: attraction to the target σ_r = 0 (the undeformed gait) plus repulsion from
-//   each predicted constraint boundary within the influence margin ζ, along its σ-gradient.
+//   each predicted constraint boundary within the influence margin ζ, along its σ-gradient; once
+//   the horizon reaches the impact, also from the touchdown's friction (impact_friction.hpp).
 // - The "extra condition" for convergence to Γ_σ with time-varying σ is the rate bound σ̇_max: the
 //   outputs follow σ through the stable filter K_p/(s² + K_d s + K_p), so the tracking error stays
 //   below ‖K_d K_p⁻¹‖ σ̇_max (scalar gains: k_d/k_p · σ̇_max) once transients decay (tested).
@@ -60,13 +61,25 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
   const int columns = all_columns ? n : P.sensitivity_outputs;
   if (predictTick(m, vc, g, gov, pd, ctrl, u_free, all_columns, columns) < 0) return rep.status;
   if (!all_columns) pd.next_output = (pd.next_output + columns) % n;
+  // 2b. The touchdown's friction, once the horizon reaches the impact (impact_friction.hpp).
+  if (gov.impact.enabled && pd.impact_ahead) {
+    const Status st = detail::impactSensitivity(m, vc, gov, pd, ctrl);
+    if (st != Status::Ok) {
+      rep.status = st;
+      rep.phase_at_fault = vc.theta_minus;
+      return st;
+    }
+    rep.impact_ahead = true;
+  }
   // 3. Navigation field: attraction to σ_r = 0 plus repulsion from near boundaries.
   const double dist = pd.sigma.norm();
   const bool violated = navigationField(gov, pd);
   bool conflict = false;
-  if (violated)
+  if (violated) {
     for (int i = 0; i < nC; ++i)
       if (pd.cmin(i) < 0 && pd.dcds.row(i).dot(pd.rho) <= 0) conflict = true;
+    if (rep.impact_ahead && rep.impact_friction < 0 && pd.impact_dcds.dot(pd.rho) <= 0) conflict = true;
+  }
   // 4. Update σ (explicit Euler at the control rate), the rate tapering to zero at the impact and
   //    its change bounded by the inputs' margin.
   const double rn = pd.rho.norm();

@@ -50,6 +50,7 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
   const int nC = gov.constraints.size();
   const int first = all_columns ? 0 : pd.next_output;
   pd.step_rows = P.horizon_points;
+  pd.impact_ahead = false;
   const int K =
       tabulated ? detail::predictTabulated(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0, first,
                                            columns)
@@ -79,6 +80,42 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
   detail::transientSensitivities(vc, gov, pd, transient_rows);
   return 0;
 }
+
+namespace detail {
+/// The touchdown's friction c_I and ∂c_I/∂σ (impact_friction.hpp) into pd.report.impact_friction
+/// and pd.impact_dcds, after a prediction of this tick reached the impact: the output error at
+/// the impact is e = Φ(t) z̃ with z̃ = (y − σ, ẏ) measured now (as for the state constraints), so
+/// σ + h e_j moves it by −h Φ(t) e_j.
+inline Status impactSensitivity(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov,
+                                PrimerData& pd, const HzdData& ctrl) {
+  const int n = vc.size();
+  const double h = gov.params.fd_step, mu = pd.constraint_values.friction;
+  const Eigen::MatrixXd& phi = pd.transient.phi[std::size_t(std::min(pd.impact_row + 1, int(pd.transient.phi.size()) - 1))];
+  pd.impact_error.setZero();
+  const double dtheta = pd.impact_ahead ? pd.impact_dtheta : 1.0;  // beyond the horizon: Γ_σ, where θ̇⁻ does not matter
+  if (pd.impact_ahead && gov.params.output_transient) {
+    for (int j = 0; j < n; ++j) {
+      pd.z(j) = ctrl.y(j) - pd.sigma(j);
+      pd.z(n + j) = ctrl.dy(j);
+    }
+    pd.impact_error.noalias() = phi * pd.z;
+  }
+  double& c = pd.report.impact_friction;
+  Status st = impactFrictionMargin(m, vc, gov.impact, pd.hzd, pd.impact, pd.sigma, pd.impact_error, dtheta, mu,
+                                   pd.impact_sigma, c);
+  for (int j = 0; j < n && st == Status::Ok; ++j) {
+    pd.sig_tmp = pd.sigma;
+    pd.sig_tmp(j) += h;
+    pd.phiz = pd.impact_error;
+    if (pd.impact_ahead && gov.params.output_transient) pd.phiz -= h * phi.col(j);
+    double cj = 0;
+    st = impactFrictionMargin(m, vc, gov.impact, pd.hzd, pd.impact, pd.sig_tmp, pd.phiz, dtheta, mu, pd.impact_sigma,
+                              cj);
+    pd.impact_dcds(j) = (cj - c) / h;
+  }
+  return st;
+}
+}  // namespace detail
 
 /// Steps 1-2 of a tick: predictMinima on the zero-dynamics table when it is enabled
 /// (PrimerParams::table_nodes > 0) and can serve the tick, else (also during a post-impact

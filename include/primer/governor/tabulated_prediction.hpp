@@ -80,7 +80,9 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
     }
     thd += ddth * h;  // semi-implicit Euler along eq 10 (eq:rest-dyn)
     th += thd * h;
+    const double thd_minus = thd;
     const StepChange step = nextStep(vc, P, dir, th, thd);
+    if (step != kSameStep) noteImpact(pd, k, thd_minus);
     if (step == kEnd) return k + 1;
     if (step == kNextStep) {
       pd.tan_b *= P.impact_velocity_ratio;

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "primer/model/cholesky.hpp"
 #include "primer/model/dynamics.hpp"
 
 namespace primer {
@@ -102,6 +103,37 @@ inline ImpactResult impactMap(const Model& m, Data<double>& d, const Relabeling&
   res.dq_plus = x.head(nq);
   res.impulse = x.tail(nc);
   return res;
+}
+
+/// Workspace of impactImpulse (one per thread): sized for the model, reused without allocation.
+struct ImpactImpulseData {
+  Eigen::MatrixXd L;       ///< D, then its Cholesky factor (nq × nq)
+  Eigen::MatrixXd DiJt;    ///< D⁻¹ J_2ᵀ over the contact rows (nq × nc)
+  Eigen::MatrixXd Lambda;  ///< J_2 D⁻¹ J_2ᵀ, then its Cholesky factor (nc × nc)
+  Eigen::VectorXd impulse; ///< F_imp, world [x, z] (planar) or [x, y, z] (spatial), N s
+  explicit ImpactImpulseData(const Model& m)
+      : L(m.nq, m.nq), DiJt(m.nq, m.nc()), Lambda(m.nc(), m.nc()), impulse(m.nc()) {}
+};
+
+/// The impulse of the rigid impact above alone, without allocation: eliminating q̇⁺ gives
+///   F_imp = −(J_2 D⁻¹ J_2ᵀ)⁻¹ J_2 q̇⁻,
+/// linear in q̇⁻. Into w.impulse; SingularMassMatrix when D or J_2 D⁻¹ J_2ᵀ is not positive definite.
+inline Status impactImpulse(const Model& m, Data<double>& d, const BodyPoint& swing, const Eigen::VectorXd& q,
+                            const Eigen::VectorXd& dq_minus, ImpactImpulseData& w) {
+  if (!q.allFinite() || !dq_minus.allFinite()) return Status::NonFiniteInput;
+  w.L = massMatrix(m, d, q);
+  pointJacobian(m, d, swing, d.J);
+  if (!detail::choleskyInPlace(w.L)) return Status::SingularMassMatrix;
+  const int nc = m.nc();
+  for (int c = 0; c < nc; ++c)  // contact rows: planar x and z, spatial x, y and z
+    w.DiJt.col(c) = d.J.row(nc == 2 ? 2 * c : c).transpose();
+  for (int c = 0; c < nc; ++c) w.impulse(c) = -w.DiJt.col(c).dot(dq_minus);  // −J_2 q̇⁻
+  detail::choleskySolveInPlace(w.L, w.DiJt);
+  for (int r = 0; r < nc; ++r)
+    for (int c = 0; c <= r; ++c) w.Lambda(r, c) = d.J.row(nc == 2 ? 2 * r : r).dot(w.DiJt.col(c));
+  if (!detail::choleskyInPlace(w.Lambda)) return Status::SingularMassMatrix;
+  detail::choleskySolveInPlace(w.Lambda, w.impulse);
+  return Status::Ok;
 }
 
 /// Swaps the legs: the swing foot becomes the stance foot at p_1, q_n becomes the pitch of the
