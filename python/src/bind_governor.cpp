@@ -120,7 +120,9 @@ void bindGovernor(py::module_& m) {
       .def_readonly("critical", &PrimerReport::critical)
       .def_readonly("margin", &PrimerReport::margin)
       .def_readonly("phase_at_fault", &PrimerReport::phase_at_fault)
-      .def_readonly("tabulated", &PrimerReport::tabulated);
+      .def_readonly("tabulated", &PrimerReport::tabulated)
+      .def_readonly("impact_ahead", &PrimerReport::impact_ahead)
+      .def_readonly("impact_friction", &PrimerReport::impact_friction);
 
   py::class_<CoordinateBound>(m, "CoordinateBound", "A bound on one coordinate, by name.")
       .def(py::init([](std::string c, double v, std::string n) { return CoordinateBound{std::move(c), v, std::move(n)}; }),
@@ -146,7 +148,9 @@ void bindGovernor(py::module_& m) {
       .def_readwrite("window_begin", &ControllerOptions::window_begin)
       .def_readwrite("window_end", &ControllerOptions::window_end)
       .def_readwrite("window_gain", &ControllerOptions::window_gain)
-      .def_readwrite("relief_thrusters", &ControllerOptions::relief_thrusters, "thruster names; empty: no relief");
+      .def_readwrite("relief_thrusters", &ControllerOptions::relief_thrusters, "thruster names; empty: no relief")
+      .def_readwrite("impact_friction", &ControllerOptions::impact_friction,
+                     "also keep the touchdown impulse in the friction cone (planar bipeds)");
 
   py::class_<Controller>(m, "Controller",
                          "The primed HZD controller: thruster window, IO-linearising law with the primer's omega, "
