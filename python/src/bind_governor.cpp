@@ -157,16 +157,19 @@ void bindGovernor(py::module_& m) {
                          "inputs saturated at the URDF limits, primer update. One per thread.")
       .def(py::init([](std::shared_ptr<Model> mm, const VirtualConstraints& vc, const ControllerGains& g,
                        const ConstraintStack& cs, const PrimerParams& p, bool primer,
-                       std::optional<ThrusterWindow> w, std::vector<int> relief) {
+                       std::optional<ThrusterWindow> w, std::vector<int> relief, std::optional<Relabeling> impact) {
              if (!mm) throw py::value_error("Controller: model is None");
              PrimedController c{mm.get(), vc, g, PrimerGovernor(cs, g, p), w ? *w : ThrusterWindow{}, primer,
                                 w.has_value()};
              c.relief.thrusters = std::move(relief);
+             if (impact) c.governor.impact = {true, impact->swing};
              return std::make_unique<Controller>(std::move(mm), std::move(c));
            }),
            py::arg("model"), py::arg("vc"), py::arg("gains"), py::arg("constraints"), py::arg("params") = PrimerParams{},
            py::arg("primer") = true, py::arg("window") = py::none(), py::arg("relief_thrusters") = std::vector<int>{},
-           "Raises ValueError or ModelError naming the part that does not fit the model.")
+           py::arg("impact_friction") = py::none(),
+           "impact_friction: the gait's Relabeling, to keep the touchdown impulse at its swing foot in the friction "
+           "cone (None: off). Raises ValueError or ModelError naming the part that does not fit the model.")
       .def(py::init([](std::shared_ptr<Model> mm, const Gait& g, const ControllerOptions& o) {
              if (!mm) throw py::value_error("Controller: model is None");
              PrimedController c = buildController(*mm, g, o);
