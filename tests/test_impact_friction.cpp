@@ -47,11 +47,11 @@ TEST_CASE("On the designed orbit, c_I is the gait's own impact friction ratio at
     const ImpactFriction imp{true, g.relabeling.swing};
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n), e = Eigen::VectorXd::Zero(2 * n);
     Eigen::VectorXd scratch(n);
-    CHECK(detail::touchdownPhase(m, g.vc, imp, ws, zero) == Approx(g.vc.theta_minus).margin(1e-6));
+    CHECK(detail::touchdownPhase(m, g.vc, imp, ws, zero, std::nan("")) == Approx(g.vc.theta_minus).margin(1e-6));
     const double ratio = g.info.at("impact_friction_ratio");
     for (const double mu : {0.0, 0.3, 0.7}) {
-      double c = 0;
-      REQUIRE(impactFrictionMargin(m, g.vc, imp, ws, w, zero, e, 1.3, mu, scratch, c) == Status::Ok);
+      double c = 0, td = std::nan("");
+      REQUIRE(impactFrictionMargin(m, g.vc, imp, ws, w, zero, e, 1.3, mu, scratch, td, c) == Status::Ok);
       INFO(m.source << " mu " << mu);
       CHECK(c == Approx((mu - ratio) / std::hypot(1.0, ratio)).margin(1e-9));
     }
@@ -69,8 +69,11 @@ TEST_CASE("Off the orbit, the touchdown is where the swing foot meets the ground
   const ImpactFriction imp{true, g.relabeling.swing};
   Eigen::VectorXd sigma(n), scratch(n);
   sigma << 0.03, -0.05, 0.08, -0.04;  // a shorter step: the foot lands before θ⁻
-  const double th = detail::touchdownPhase(m, g.vc, imp, ws, sigma);
+  const double th = detail::touchdownPhase(m, g.vc, imp, ws, sigma, std::nan(""));
   CHECK((th - g.vc.theta_minus) / g.vc.phaseSpan() < -0.01);
+  // Started elsewhere in the step's last third, the search finds the same touchdown.
+  CHECK(detail::touchdownPhase(m, g.vc, imp, ws, sigma, g.vc.theta_minus - 0.2 * g.vc.phaseSpan()) ==
+        Approx(th).margin(1e-9));
   const Eigen::VectorXd x = stateOnManifold(m, g.vc, th, 1.1, sigma);
   forwardKinematics(m, d, x.head(m.nq));
   CHECK(std::abs(pointPosition(d, g.relabeling.swing).z()) < 1e-9);
@@ -83,8 +86,9 @@ TEST_CASE("Off the orbit, the touchdown is where the swing foot meets the ground
     dq(m.qn) -= g.vc.phase(g.vc.outputs[i]) * e(n + i) / g.vc.phase(m.qn);
   }
   const ImpactResult ref = impactMap(m, d, g.relabeling, x.head(m.nq), dq);
-  double c = 0;
-  REQUIRE(impactFrictionMargin(m, g.vc, imp, ws, w, sigma, e, 1.1, 0.3, scratch, c) == Status::Ok);
+  double c = 0, td = std::nan("");
+  REQUIRE(impactFrictionMargin(m, g.vc, imp, ws, w, sigma, e, 1.1, 0.3, scratch, td, c) == Status::Ok);
+  CHECK(td == Approx(th).margin(1e-12));
   CHECK(c == Approx((0.3 * ref.impulse(1) - std::abs(ref.impulse(0))) / ref.impulse.norm()).margin(1e-9));
 }
 

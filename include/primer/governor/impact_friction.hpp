@@ -26,44 +26,47 @@ struct ImpactFriction {
 
 namespace detail {
 /// The phase at which the swing foot reaches the stance foot's height on Γ_σ near θ⁻ (Newton on
-/// the height, ∂z/∂θ = J_z ν): the plant's touchdown, which σ moves away from the gait's θ⁻.
-/// θ⁻ itself when Newton leaves the last third of the step or does not converge. Leaves the
-/// manifold state at the returned phase in ws (q, ν; q̇ = ν).
+/// the height, ∂z/∂θ = J_z ν, from `start`, or from θ⁻ when start is not in the step's last third):
+/// the plant's touchdown, which σ moves away from the gait's θ⁻. θ⁻ itself when Newton leaves
+/// the last third of the step or does not converge.
 template <class D1>
 double touchdownPhase(const Model& m, const VirtualConstraints& vc, const ImpactFriction& imp, HzdData& ws,
-                      const Eigen::MatrixBase<D1>& sigma) {
+                      const Eigen::MatrixBase<D1>& sigma, double start) {
   const double span = vc.phaseSpan();
+  const auto near = [&](double th) {
+    const double ds = (th - vc.theta_minus) / span;
+    return std::isfinite(th) && ds >= -0.3 && ds <= 0.1;
+  };
   for (int k : m.p1) ws.q(k) = 0.0;
-  double th = vc.theta_minus;
+  double th = near(start) ? start : vc.theta_minus;
   for (int it = 0; it < 8; ++it) {
     manifoldState(m, vc, ws, th, 1.0, sigma);
     forwardKinematics(m, ws.model, ws.q);
     const double z = pointPosition(ws.model, imp.swing).z();
-    pointJacobian(m, ws.model, imp.swing, ws.model.J);
-    const double dz = ws.model.J.row(2).dot(ws.nu);
     if (std::abs(z) < 1e-9) return th;
-    const double next = th - z / dz;
-    if (!std::isfinite(next) || (next - vc.theta_minus) / span < -0.3 || (next - vc.theta_minus) / span > 0.1) break;
+    pointJacobian(m, ws.model, imp.swing, ws.model.J);
+    const double next = th - z / ws.model.J.row(2).dot(ws.nu);
+    if (!near(next)) break;
     th = next;
   }
-  manifoldState(m, vc, ws, vc.theta_minus, 1.0, sigma);
   return vc.theta_minus;
 }
 }  // namespace detail
 
 /// c_I at μ into c, for the pre-impact state the controller reaches: on Γ_σ at the touchdown
 /// (detail::touchdownPhase) with phase rate θ̇⁻, plus the output error e = (e_y, e_ẏ) predicted for
-/// the impact (output_transient.hpp): q_out = r + σ + e_y, q̇_out = r' ṡ + e_ẏ. `ws` is
+/// the impact (output_transient.hpp): q_out = r + σ + e_y, q̇_out = r' ṡ + e_ẏ. theta_td: in, where
+/// the search for the touchdown starts (NaN: at θ⁻); out, the touchdown. `ws` is
 /// restriction-dynamics scratch (its q and dq are overwritten); sigma_e is scratch of σ's size.
 template <class D1, class D2>
 Status impactFrictionMargin(const Model& m, const VirtualConstraints& vc, const ImpactFriction& imp,
                             HzdData& ws, ImpactImpulseData& w, const Eigen::MatrixBase<D1>& sigma,
                             const Eigen::MatrixBase<D2>& e, double dtheta, double mu, Eigen::VectorXd& sigma_e,
-                            double& c) {
+                            double& theta_td, double& c) {
   const int n = vc.size();
   sigma_e = sigma + e.head(n);
-  const double th = detail::touchdownPhase(m, vc, imp, ws, sigma_e);
-  manifoldState(m, vc, ws, th, dtheta, sigma_e);
+  theta_td = detail::touchdownPhase(m, vc, imp, ws, sigma_e, theta_td);
+  manifoldState(m, vc, ws, theta_td, dtheta, sigma_e);
   const double cn = vc.phase(m.qn);
   for (int i = 0; i < n; ++i) {  // the velocity error at constant θ̇
     const int k = vc.outputs[i];

@@ -54,6 +54,7 @@ struct PrimerData {
   ImpactImpulseData impact;          ///< the touchdown's friction (PrimerGovernor::impact)
   Eigen::RowVectorXd impact_dcds;    ///< ∂c_I/∂σ
   Eigen::VectorXd impact_error, impact_sigma;  ///< output error predicted at the impact; scratch
+  double impact_theta = std::numeric_limits<double>::quiet_NaN();  ///< the last predicted touchdown
   PrimerReport report;
   bool dcds_valid = false;  ///< dcds holds every column from this step (sensitivity_outputs > 0)
   int next_output = 0;      ///< the round-robin's next column

@@ -102,15 +102,15 @@ inline Status impactSensitivity(const Model& m, const VirtualConstraints& vc, co
   }
   double& c = pd.report.impact_friction;
   Status st = impactFrictionMargin(m, vc, gov.impact, pd.hzd, pd.impact, pd.sigma, pd.impact_error, dtheta, mu,
-                                   pd.impact_sigma, c);
+                                   pd.impact_sigma, pd.impact_theta, c);  // from the last tick's touchdown
   for (int j = 0; j < n && st == Status::Ok; ++j) {
     pd.sig_tmp = pd.sigma;
     pd.sig_tmp(j) += h;
     pd.phiz = pd.impact_error;
     if (pd.impact_ahead && gov.params.output_transient) pd.phiz -= h * phi.col(j);
-    double cj = 0;
+    double cj = 0, theta_j = pd.impact_theta;
     st = impactFrictionMargin(m, vc, gov.impact, pd.hzd, pd.impact, pd.sig_tmp, pd.phiz, dtheta, mu, pd.impact_sigma,
-                              cj);
+                              theta_j, cj);
     pd.impact_dcds(j) = (cj - c) / h;
   }
   return st;
