@@ -8,9 +8,9 @@
 // rate tapers to zero before the impact; θ_td is where the swing foot reaches the ground, near θ⁻),
 // the impulse F_imp (hzd/impact.hpp) is linear in q̇⁻, and
 //     c_I = (μ F_n − ‖F_t‖) / ‖F_imp‖ ≥ 0
-// is μ − |F_t|/F_n to first order, negative when F_n ≤ 0. On Γ_σ it depends on σ alone; the
-// controller reaches the impact with the output error's decay added (output_transient.hpp), as
-// the state constraints are predicted, so the prediction adds it too.
+// is (μ − r)/√(1 + r²) with r = |F_t|/F_n when F_n > 0, and negative when F_n ≤ 0. On Γ_σ it
+// depends on σ alone. The controller reaches the impact with the output error's decay added
+// (output_transient.hpp), as the state constraints are predicted, so the prediction adds it too.
 #include <cmath>
 
 #include "primer/hzd/impact.hpp"
