@@ -48,5 +48,6 @@ void bindHzd(py::module_& m);
 void bindGovernor(py::module_& m);
 void bindSim(py::module_& m);
 void bindDesign(py::module_& m);  // with the design component only (PRIMER_PYTHON_WITH_DESIGN)
+void bindDart(py::module_& m);    // with the DART component only (PRIMER_PYTHON_WITH_DART)
 
 }  // namespace primer::python

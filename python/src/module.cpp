@@ -51,4 +51,10 @@ PYBIND11_MODULE(_primer, m) {
 #else
   m.attr("has_design") = false;
 #endif
+#ifdef PRIMER_PYTHON_WITH_DART
+  primer::python::bindDart(m);
+  m.attr("has_dart") = true;
+#else
+  m.attr("has_dart") = false;
+#endif
 }

@@ -1,0 +1,145 @@
+// primer.dart_walk: a planar biped under the user's controller in DART, with real contact
+// (include/primer/dart/biped_walker.hpp; docs/dart.md). With the DART component only.
+#include <cmath>
+#include <optional>
+#include <tuple>
+
+#include "bindings.hpp"
+#include "controller.hpp"
+#include "primer/dart/biped_walker.hpp"
+
+namespace primer::python {
+namespace {
+
+/// A DART walk: one row per control period, the steps between touchdowns and how it ended.
+struct DartWalk {
+  Eigen::VectorXd t, s, mu, ratio, slip_speed, slip, saturated, lifted;
+  Eigen::MatrixXd q, dq, sigma, u, force;
+  std::vector<DartStep> steps;
+  std::string fall = "none", message;
+  double fall_time = -1, slide = 0;
+  int touchdowns = 0;
+};
+
+DartWalk dartWalk(const Controller& ctl, const std::string& urdf, const Relabeling& rl, const Eigen::VectorXd& x0,
+                  double t_end, double mu, const std::vector<std::tuple<double, double, double>>& patches,
+                  const DartOptions& opt, double control_dt, double transition) {
+  const Model& m = *ctl.model;
+  DartBipedPlant plant(m, urdf, rl, opt);
+  const auto friction = [&](double t) {
+    for (const auto& [a, b, pm] : patches)
+      if (t >= a && t < b) return pm;
+    return mu;
+  };
+  DartBipedWalker walker(ctl.c, plant, [&](double t, ConstraintValues& v) { v.friction = friction(t); });
+  walker.control_dt = control_dt;
+  walker.transition = transition;
+  std::vector<DartSample> samples;
+  const DartFall fall =
+      walker.run(x0.head(m.nq), x0.tail(m.nq), t_end, [&](const DartSample& s) { samples.push_back(s); });
+  DartWalk w;
+  const Eigen::Index n = Eigen::Index(samples.size());
+  for (Eigen::VectorXd* v : {&w.t, &w.s, &w.mu, &w.ratio, &w.slip_speed, &w.slip, &w.saturated, &w.lifted})
+    v->resize(n);
+  const int no = ctl.c.vc.size();
+  w.q.resize(n, m.nq);
+  w.dq.resize(n, m.nq);
+  w.sigma.resize(n, no);
+  w.u.resize(n, m.nu());
+  w.force.resize(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const DartSample& s = samples[std::size_t(i)];
+    w.t(i) = s.t;
+    w.s(i) = s.s;
+    w.mu(i) = s.mu;
+    w.ratio(i) = s.ratio;
+    w.slip_speed(i) = s.slip_speed;
+    w.slip(i) = s.slip;
+    w.saturated(i) = s.saturated;
+    w.lifted(i) = s.lifted;
+    w.q.row(i) = s.q.transpose();
+    w.dq.row(i) = s.dq.transpose();
+    w.sigma.row(i) = s.sigma.transpose();
+    w.u.row(i) = s.u.transpose();
+    w.force.row(i) = s.force.transpose();
+  }
+  w.steps = walker.steps();
+  w.fall = fall == DartFall::None ? "none" : toString(fall);
+  w.fall_time = fall == DartFall::None ? -1 : walker.fallTime();
+  w.slide = walker.slide();
+  w.touchdowns = walker.touchdowns();
+  w.message = walker.message();
+  return w;
+}
+
+}  // namespace
+
+void bindDart(py::module_& m) {
+  py::enum_<DartSolver>(m, "DartSolver", "DART's LCP solver for the contacts (docs/dart.md says why PGS is the default).")
+      .value("Pgs", DartSolver::Pgs)
+      .value("Dantzig", DartSolver::Dantzig);
+  py::class_<DartOptions>(m, "DartOptions", "DART's step, solver and point-foot sphere (include/primer/dart/ground.hpp).")
+      .def(py::init<>())
+      .def_readwrite("time_step", &DartOptions::time_step, "s; the control period must be a multiple of it")
+      .def_readwrite("foot_radius", &DartOptions::foot_radius, "m")
+      .def_readwrite("solver", &DartOptions::solver);
+  py::class_<DartStep>(m, "DartStep", "One step in DART, from a touchdown to the next.")
+      .def_readonly("t_start", &DartStep::t_start)
+      .def_readonly("t_end", &DartStep::t_end)
+      .def_readonly("slide", &DartStep::slide, "m, the stance foot's path while it was the stance foot")
+      .def_readonly("max_slip_speed", &DartStep::max_slip_speed, "m/s")
+      .def_readonly("max_ratio", &DartStep::max_ratio, "largest |F_t|/F_n of DART's contact force")
+      .def_readonly("lifted_steps", &DartStep::lifted_steps, "DART steps with the stance foot lifted off");
+  py::class_<DartWalk>(m, "DartWalk", "A walk in DART: arrays with one row per control period, and its outcome.")
+      .def_readonly("t", &DartWalk::t)
+      .def_readonly("s", &DartWalk::s)
+      .def_readonly("mu", &DartWalk::mu)
+      .def_readonly("q", &DartWalk::q)
+      .def_readonly("dq", &DartWalk::dq)
+      .def_readonly("sigma", &DartWalk::sigma)
+      .def_readonly("u", &DartWalk::u)
+      .def_readonly("force", &DartWalk::force, "stance GRF, world [x, y, z], N (mean over the period)")
+      .def_readonly("ratio", &DartWalk::ratio, "|F_t|/F_n of that force")
+      .def_readonly("slip_speed", &DartWalk::slip_speed, "m/s, the stance foot's")
+      .def_readonly("slip", &DartWalk::slip, "m, the stance foot's slide since the start")
+      .def_readonly("saturated", &DartWalk::saturated)
+      .def_readonly("lifted", &DartWalk::lifted)
+      .def_readonly("steps", &DartWalk::steps)
+      .def_readonly("fall", &DartWalk::fall, "'none', or why the walk ended early")
+      .def_readonly("fall_time", &DartWalk::fall_time)
+      .def_readonly("slide", &DartWalk::slide, "m, the stance foot's total slide")
+      .def_readonly("touchdowns", &DartWalk::touchdowns)
+      .def_readonly("message", &DartWalk::message);
+  m.def(
+      "dart_walk",
+      [](const Controller& ctl, const Relabeling& rl, const Eigen::VectorXd& x0, double t_end, double mu,
+         std::vector<std::tuple<double, double, double>> patches, std::optional<std::string> urdf,
+         const DartOptions& opt, double control_dt, double transition) {
+        const Model& mm = *ctl.model;
+        if (mm.stance != StanceKind::Planar) throw py::value_error("dart_walk: planar bipeds only");
+        checkVector(x0, 2 * mm.nq, "dart_walk", "x0", "2 model.nq");
+        if (!(t_end > 0) || !std::isfinite(t_end)) throw py::value_error("dart_walk: t_end must be positive");
+        if (!(transition >= 0 && transition < 1)) throw py::value_error("dart_walk: transition must be in [0, 1)");
+        if (int(rl.perm.size()) != mm.nq) throw py::value_error("dart_walk: the relabelling is for another model");
+        auto bad = [](double v) { return !(v >= 0) || !std::isfinite(v); };
+        if (bad(mu)) throw py::value_error("dart_walk: mu must be finite and >= 0");
+        for (const auto& [a, b, pm] : patches)
+          if (bad(pm) || !(b > a))
+            throw py::value_error("dart_walk: each patch is (start, end, mu) with end > start and mu >= 0");
+        const std::string file = urdf ? *urdf : mm.source;
+        std::optional<DartWalk> w;
+        {
+          py::gil_scoped_release release;
+          w = dartWalk(ctl, file, rl, x0, t_end, mu, patches, opt, control_dt, transition);
+        }
+        return std::move(*w);
+      },
+      py::arg("controller"), py::arg("relabeling"), py::arg("x0"), py::arg("t_end"), py::arg("mu") = 0.7,
+      py::arg("patches") = std::vector<std::tuple<double, double, double>>{}, py::arg("urdf") = py::none(),
+      py::arg("options") = DartOptions{}, py::arg("control_dt") = 1e-3, py::arg("transition") = 0.35,
+      "Walks a planar biped under the controller in DART from x0 = [q; dq] (stance coordinates): the model's URDF "
+      "(or urdf) with a planar base, point feet on a ground whose friction is mu, or a patch's (start, end, mu) "
+      "while it lasts; touchdowns are DART's contacts. Measures the stance foot's slide, |F_t|/F_n and falls.");
+}
+
+}  // namespace primer::python

@@ -1,0 +1,81 @@
+"""primer.dart_walk: a controller built in Python walks the five-link biped in DART as the C++
+example dart_five_link_primer does, with the touchdown's friction cutting the slide on the patch;
+hostile arguments raise."""
+import numpy as np
+import pytest
+
+import primer
+from test_walk import example
+
+pytestmark = pytest.mark.skipif(not primer.has_dart, reason="built without the DART component")
+
+
+def scenario_controller(m, gait, primed=True, impact_friction=True):
+    """The five-link scenario's controller (sim/five_link_scenario.hpp, controllerOptions)."""
+    o = primer.ControllerOptions()
+    o.mu, o.min_normal_force, o.wn = 0.7, 136.0, 35.0
+    o.max_coordinates = [primer.CoordinateBound("left_knee", 0.95, "left_knee flexion"),
+                         primer.CoordinateBound("right_knee", 0.95, "right_knee flexion")]
+    o.params = primer.FiveLinkScenario().params
+    o.primer = primed
+    o.impact_friction = impact_friction
+    if primed:
+        o.relief_thrusters = ["torso_thruster"]
+    return primer.Controller(m, gait, o)
+
+
+@pytest.fixture(scope="module")
+def five_link():
+    m = primer.five_link_biped()
+    gait = primer.load_gait(primer.model_path("five_link_gait.txt"), m)
+    x0 = primer.state_on_manifold(m, gait.vc, gait.vc.theta_plus, gait.dtheta_plus)
+    return m, gait, x0
+
+
+def test_dart_walk_gives_the_example_summary(tmp_path, five_link):
+    m, gait, x0 = five_link
+    ref = example("dart_five_link_primer", tmp_path)
+    patch = [(1.0, 1e9, 0.3)]
+    primed = primer.dart_walk(scenario_controller(m, gait), gait.relabeling, x0, 6.0, patches=patch)
+    unprimed = primer.dart_walk(scenario_controller(m, gait, primed=False), gait.relabeling, x0, 6.0, patches=patch)
+    assert 1000 * primed.slide == pytest.approx(ref["primed_slip_mm"], abs=0.05)
+    assert 1000 * unprimed.slide == pytest.approx(ref["unprimed_slip_mm"], abs=0.05)
+    assert (primed.fall != "none") == (ref["primed_falls"] > 0)
+    assert (unprimed.fall != "none") == (ref["unprimed_falls"] > 0)
+    n = primed.t.size
+    assert primed.q.shape == (n, m.nq) and primed.force.shape == (n, 3) and primed.sigma.shape == (n, gait.vc.size)
+    assert primed.slip[-1] == pytest.approx(primed.slide)
+    assert len(primed.steps) == primed.touchdowns + 1
+    # On the patch the stance force is held inside the cone between touchdowns: DART's ratio is at
+    # most μ (friction at μ while a landing foot slides), and the foot is at rest most of the time.
+    on_patch = primed.t > 1.0
+    assert primed.ratio[on_patch].max() <= 0.3 + 1e-6
+    assert np.mean(primed.slip_speed[on_patch] < 1e-3) > 0.8
+
+
+def test_the_touchdowns_friction_cuts_the_slide_in_dart(five_link):
+    m, gait, x0 = five_link
+    patch = [(1.0, 1e9, 0.3)]
+    on = primer.dart_walk(scenario_controller(m, gait), gait.relabeling, x0, 6.0, patches=patch)
+    off = primer.dart_walk(scenario_controller(m, gait, impact_friction=False), gait.relabeling, x0, 6.0, patches=patch)
+    assert on.fall == "none"
+    assert on.slide < 0.3 * off.slide
+
+
+def test_dart_walk_refuses_bad_arguments(five_link):
+    m, gait, x0 = five_link
+    c = scenario_controller(m, gait)
+    with pytest.raises(ValueError, match="x0"):
+        primer.dart_walk(c, gait.relabeling, x0[:-1], 1.0)
+    with pytest.raises(ValueError, match="patch"):
+        primer.dart_walk(c, gait.relabeling, x0, 1.0, patches=[(2.0, 1.0, 0.3)])
+    with pytest.raises(ValueError, match="mu"):
+        primer.dart_walk(c, gait.relabeling, x0, 1.0, mu=float("nan"))
+    with pytest.raises(ValueError, match="t_end"):
+        primer.dart_walk(c, gait.relabeling, x0, -1.0)
+    with pytest.raises(primer.ModelError):
+        primer.dart_walk(c, gait.relabeling, x0, 1.0, urdf="/nonexistent.urdf")
+    o = primer.DartOptions()
+    o.time_step = 3e-4  # the 1 ms control period is not a multiple of it
+    with pytest.raises(ValueError, match="multiple"):
+        primer.dart_walk(c, gait.relabeling, x0, 0.1, options=o)
