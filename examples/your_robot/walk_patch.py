@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Your own biped onto a low-friction patch, unprimed and primed (docs/your_robot.md, step 4).
 
-    python3 walk_patch.py GAIT_FILE [--urdf URDF] [--contact LINK] [--point X Y Z] [--mu-patch MU] [--out DIR]
+    python3 walk_patch.py GAIT_FILE [--urdf URDF] [--contact LINK] [--point X Y Z] [--mu-patch MU] [--dart] [--out DIR]
 
 Loads the walker and the gait primer_design_gait wrote, builds the primed controller with
 primer.Controller(model, gait, ControllerOptions) (every parameter from the builder's rules; the
@@ -10,7 +10,10 @@ torso thruster relieves the contact), walks 6 s with μ 0.7 and from t = 1 s a p
 
     your_robot: unprimed_violation_fraction=V1 primed_violation_fraction=V2 unprimed_falls=F1 primed_falls=F2 steps=N
 
-with DIR/your_robot_patch.png (friction demand against μ, normal force, σ).
+with DIR/your_robot_patch.png (friction demand against μ, normal force, σ). With --dart (and primer
+built with DART) it also walks both controllers in DART, with real contact, and prints
+
+    your_robot_dart: unprimed_slip_mm=S1 primed_slip_mm=S2 unprimed_fall=WHY1 primed_fall=WHY2
 """
 import argparse
 import os
@@ -34,6 +37,7 @@ def main():
     ap.add_argument("--contact", default="left_shank")
     ap.add_argument("--point", nargs=3, type=float, default=[0, 0, -0.3936])
     ap.add_argument("--mu-patch", type=float, default=0.4)
+    ap.add_argument("--dart", action="store_true", help="also walk both controllers in DART")
     ap.add_argument("--out", default="out")
     a = ap.parse_args()
     m = primer.load_model(a.urdf, a.contact, np.array(a.point))
@@ -48,6 +52,15 @@ def main():
         ctrl = primer.Controller(m, gait, o)
         x0 = primer.state_on_manifold(m, gait.vc, gait.vc.theta_plus, gait.dtheta_plus)
         walks[primed] = primer.walk(ctrl, gait.relabeling, x0, T_END, mu=MU_GOOD, patches=[(PATCH_START, 1e9, a.mu_patch)])
+    if a.dart:
+        dart = {}
+        for primed in (False, True):
+            o.primer = primed
+            dart[primed] = primer.dart_walk(primer.Controller(m, gait, o), gait.relabeling, x0, T_END, mu=MU_GOOD,
+                                            patches=[(PATCH_START, 1e9, a.mu_patch)], urdf=a.urdf)
+        print(f"your_robot_dart: unprimed_slip_mm={1000 * dart[False].slide:.1f} "
+              f"primed_slip_mm={1000 * dart[True].slide:.1f} unprimed_fall={dart[False].fall!r} "
+              f"primed_fall={dart[True].fall!r}")
     un, pr = walks[False].summary, walks[True].summary
     print(f"your_robot: unprimed_violation_fraction={un.violation_fraction:.4f} "
           f"primed_violation_fraction={pr.violation_fraction:.4f} unprimed_falls={un.falls} "

@@ -92,8 +92,8 @@ inline Status impactSensitivity(const Model& m, const VirtualConstraints& vc, co
   const double h = gov.params.fd_step, mu = pd.constraint_values.friction;
   const Eigen::MatrixXd& phi = pd.transient.phi[std::size_t(std::min(pd.impact_row + 1, int(pd.transient.phi.size()) - 1))];
   pd.impact_error.setZero();
-  const double dtheta = pd.impact_ahead ? pd.impact_dtheta : 1.0;  // beyond the horizon: Γ_σ, where θ̇⁻ does not matter
-  if (pd.impact_ahead && gov.params.output_transient) {
+  const double dtheta = pd.impact_dtheta;
+  if (gov.params.output_transient) {
     for (int j = 0; j < n; ++j) {
       pd.z(j) = ctrl.y(j) - pd.sigma(j);
       pd.z(n + j) = ctrl.dy(j);
@@ -107,7 +107,7 @@ inline Status impactSensitivity(const Model& m, const VirtualConstraints& vc, co
     pd.sig_tmp = pd.sigma;
     pd.sig_tmp(j) += h;
     pd.phiz = pd.impact_error;
-    if (pd.impact_ahead && gov.params.output_transient) pd.phiz -= h * phi.col(j);
+    if (gov.params.output_transient) pd.phiz -= h * phi.col(j);
     double cj = 0, theta_j = pd.impact_theta;
     st = impactFrictionMargin(m, vc, gov.impact, pd.hzd, pd.impact, pd.sig_tmp, pd.phiz, dtheta, mu, pd.impact_sigma,
                               theta_j, cj);
