@@ -59,9 +59,9 @@ struct PrimerData {
   bool dcds_valid = false;  ///< dcds holds every column from this step (sensitivity_outputs > 0)
   int next_output = 0;      ///< the round-robin's next column
   int step_rows = 0;        ///< prediction points before the next impact (the transient ends there)
-  bool impact_ahead = false;  ///< a prediction of this tick reached the impact: after point
-  int impact_row = 0;         ///< impact_row, at phase rate impact_dtheta (θ̇⁻)
-  double impact_dtheta = 0;
+  bool impact_ahead = false;  ///< a prediction of this tick crossed θ⁻,
+  int impact_row = 0;         ///< after this point of it,
+  double impact_dtheta = 0;   ///< at this phase rate θ̇⁻
   double last_theta = 0;    ///< θ of the last tick (a step boundary invalidates dcds)
   std::vector<char> rows_needed;  ///< horizon points whose perturbed constraints the sensitivities use
   ZeroDynamicsTable table;        ///< tabulated zero dynamics (used when table_nodes > 0)
