@@ -45,7 +45,7 @@ design_friction_unbounded|include/primer/design/gait_candidate.hpp|      {"frict
 yaml_unknown_keys|include/primer/design/problem_file.hpp|      if (!allowed.count(k)) {|      if (false) {|test_gait_design|[yaml]
 builder_no_impact_ratio|include/primer/governor/controller_builder.hpp|    pp.impact_velocity_ratio = impactVelocityRatio(m, g.vc, g.gains, g.dtheta_plus);|    (void)0;|test_controller_builder|[builder]
 impact_friction_ignored|include/primer/governor/controller_builder.hpp|  if (o.impact_friction && o.mu > 0 && m.stance == StanceKind::Planar) c.governor.impact = {true, g.relabeling.swing};|  (void)0;|test_impact_friction|[five_link]
-touchdown_at_theta_minus|include/primer/governor/impact_friction.hpp|  double th = near(start) ? start : vc.theta_minus;|  double th = vc.theta_minus; return th;|test_impact_friction|[impact]
+touchdown_at_theta_minus|include/primer/governor/impact_friction.hpp|  double th = near(start) ? start : vc.theta_minus;|  double th = vc.theta_minus; (void)start; return th;|test_impact_friction|[impact]
 impulse_velocity_error_dropped|include/primer/governor/impact_friction.hpp|    ws.dq(k) += e(n + i);|    (void)0;|test_impact_friction|[impact]
 py_no_nan_check|python/src/bindings.hpp|  if (!v.allFinite()) throw|  if (false) throw|primer_python|test_errors.py
 py_u_copied|python/src/bind_governor.cpp|[](const Controller& s) -> Eigen::Ref<const Eigen::VectorXd> { return s.d->u; }|[](const Controller& s) { return Eigen::VectorXd(s.d->u); }|primer_python|test_agreement.py
