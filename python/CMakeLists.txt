@@ -53,6 +53,9 @@ if(PRIMER_BUILD_TESTS)
   if(PRIMER_WITH_DESIGN)
     list(APPEND examples design_gait)
   endif()
+  if(PRIMER_WITH_DART)
+    list(APPEND examples dart_patch)
+  endif()
   if(PRIMER_WITH_DESIGN)
     # docs/your_robot.md, run as written: the Winter walker's gait designed by the command, then
     # walked onto the low-friction patch from Python, unprimed and primed.
