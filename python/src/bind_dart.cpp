@@ -1,12 +1,10 @@
 // primer.dart_walk: a planar biped under the user's controller in DART, with real contact
 // (include/primer/dart/biped_walker.hpp; docs/dart.md). With the DART component only.
-#include <cmath>
 #include <optional>
-#include <tuple>
 
-#include "bindings.hpp"
 #include "controller.hpp"
 #include "primer/dart/biped_walker.hpp"
+#include "walk_args.hpp"
 
 namespace primer::python {
 namespace {
@@ -22,15 +20,10 @@ struct DartWalk {
 };
 
 DartWalk dartWalk(const Controller& ctl, const std::string& urdf, const Relabeling& rl, const Eigen::VectorXd& x0,
-                  double t_end, double mu, const std::vector<std::tuple<double, double, double>>& patches,
-                  const DartOptions& opt, double control_dt, double transition) {
+                  double t_end, const Ground& friction, const DartOptions& opt, double control_dt,
+                  double transition) {
   const Model& m = *ctl.model;
   DartBipedPlant plant(m, urdf, rl, opt);
-  const auto friction = [&](double t) {
-    for (const auto& [a, b, pm] : patches)
-      if (t >= a && t < b) return pm;
-    return mu;
-  };
   DartBipedWalker walker(ctl.c, plant, [&](double t, ConstraintValues& v) { v.friction = friction(t); });
   walker.control_dt = control_dt;
   walker.transition = transition;
@@ -113,29 +106,21 @@ void bindDart(py::module_& m) {
   m.def(
       "dart_walk",
       [](const Controller& ctl, const Relabeling& rl, const Eigen::VectorXd& x0, double t_end, double mu,
-         std::vector<std::tuple<double, double, double>> patches, std::optional<std::string> urdf,
-         const DartOptions& opt, double control_dt, double transition) {
+         Patches patches, std::optional<std::string> urdf, const DartOptions& opt, double control_dt,
+         double transition) {
         const Model& mm = *ctl.model;
-        if (mm.stance != StanceKind::Planar) throw py::value_error("dart_walk: planar bipeds only");
-        checkVector(x0, 2 * mm.nq, "dart_walk", "x0", "2 model.nq");
-        if (!(t_end > 0) || !std::isfinite(t_end)) throw py::value_error("dart_walk: t_end must be positive");
-        if (!(transition >= 0 && transition < 1)) throw py::value_error("dart_walk: transition must be in [0, 1)");
-        if (int(rl.perm.size()) != mm.nq) throw py::value_error("dart_walk: the relabelling is for another model");
-        auto bad = [](double v) { return !(v >= 0) || !std::isfinite(v); };
-        if (bad(mu)) throw py::value_error("dart_walk: mu must be finite and >= 0");
-        for (const auto& [a, b, pm] : patches)
-          if (bad(pm) || !(b > a))
-            throw py::value_error("dart_walk: each patch is (start, end, mu) with end > start and mu >= 0");
+        checkWalk("dart_walk", mm, rl, x0, t_end, control_dt, transition);
+        const Ground g = ground("dart_walk", mu, std::move(patches));
         const std::string file = urdf ? *urdf : mm.source;
         std::optional<DartWalk> w;
         {
           py::gil_scoped_release release;
-          w = dartWalk(ctl, file, rl, x0, t_end, mu, patches, opt, control_dt, transition);
+          w = dartWalk(ctl, file, rl, x0, t_end, g, opt, control_dt, transition);
         }
         return std::move(*w);
       },
       py::arg("controller"), py::arg("relabeling"), py::arg("x0"), py::arg("t_end"), py::arg("mu") = 0.7,
-      py::arg("patches") = std::vector<std::tuple<double, double, double>>{}, py::arg("urdf") = py::none(),
+      py::arg("patches") = Patches{}, py::arg("urdf") = py::none(),
       py::arg("options") = DartOptions{}, py::arg("control_dt") = 1e-3, py::arg("transition") = 0.35,
       "Walks a planar biped under the controller in DART from x0 = [q; dq] (stance coordinates): the model's URDF "
       "(or urdf) with a planar base, point feet on a ground whose friction is mu, or a patch's (start, end, mu) "

@@ -3,6 +3,7 @@
 // campaign's cases. Runs release the GIL, so Python threads can run several at once.
 #include "bindings.hpp"
 #include "controller.hpp"
+#include "walk_args.hpp"
 
 #include "primer/compare/scalar_reference_governor.hpp"
 #include "primer/sim/campaign.hpp"
@@ -129,25 +130,6 @@ Walk vlipRun(const vlip_scenario::Config& cfg, bool primed) {
     max_sigma = std::max(max_sigma, x.sigma.cwiseAbs().maxCoeff());
   }
   return {rows.finish(m, outputNames(m, gait.vc), res.constraint_names), summaryOf(res.summary, res.summary.steps, max_sigma), {}};
-}
-
-/// μ(t): mu outside the patches, a patch's μ inside [start, end).
-struct Ground {
-  double mu = 0.7;
-  std::vector<std::tuple<double, double, double>> patches;  ///< (start, end, μ)
-  double operator()(double t) const {
-    for (const auto& [a, b, m] : patches)
-      if (t >= a && t < b) return m;
-    return mu;
-  }
-};
-
-Ground ground(double mu, std::vector<std::tuple<double, double, double>> patches) {
-  auto bad = [](double v) { return !(v >= 0) || !std::isfinite(v); };
-  if (bad(mu)) throw py::value_error("walk: mu must be finite and >= 0");
-  for (const auto& [a, b, m] : patches)
-    if (bad(m) || !(b > a)) throw py::value_error("walk: each patch is (start, end, mu) with end > start and mu >= 0");
-  return {mu, std::move(patches)};
 }
 
 /// A planar biped under the user's controller (sim/biped_walker.hpp), from x0 to t_end.
@@ -318,19 +300,13 @@ void bindSim(py::module_& m) {
 
   m.def("walk",
         [](const Controller& ctl, const Relabeling& rl, const Eigen::VectorXd& x0, double t_end, double mu,
-           std::vector<std::tuple<double, double, double>> patches, double control_dt, double transition) {
-          const Model& mm = *ctl.model;
-          if (mm.stance != StanceKind::Planar) throw py::value_error("walk: planar bipeds only (the VLIP: VlipScenario)");
-          checkVector(x0, 2 * mm.nq, "walk", "x0", "2 model.nq");
-          if (!(t_end > 0) || !std::isfinite(t_end)) throw py::value_error("walk: t_end must be positive");
-          if (!(control_dt > 0) || !(control_dt < t_end)) throw py::value_error("walk: need 0 < control_dt < t_end");
-          if (!(transition >= 0 && transition < 1)) throw py::value_error("walk: transition must be in [0, 1)");
-          if (int(rl.perm.size()) != mm.nq) throw py::value_error("walk: the relabelling is for another model");
-          const Ground g = ground(mu, std::move(patches));
+           Patches patches, double control_dt, double transition) {
+          checkWalk("walk", *ctl.model, rl, x0, t_end, control_dt, transition);
+          const Ground g = ground("walk", mu, std::move(patches));
           return returnReleased<Walk>([&] { return walkBiped(ctl, rl, x0, t_end, g, control_dt, transition); });
         },
         py::arg("controller"), py::arg("relabeling"), py::arg("x0"), py::arg("t_end"), py::arg("mu") = 0.7,
-        py::arg("patches") = std::vector<std::tuple<double, double, double>>{}, py::arg("control_dt") = 1e-3,
+        py::arg("patches") = Patches{}, py::arg("control_dt") = 1e-3,
         py::arg("transition") = 0.35,
         "Walks a planar biped under the controller from x0 = [q; dq] (pinned stance foot, rigid impacts, inputs "
         "saturated; a lift-off or slip ends the walk). patches: (start, end, mu) intervals of other friction.");
