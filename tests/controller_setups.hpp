@@ -143,6 +143,7 @@ inline Setup bipedSetup(bool five, int states = 64) {
   PrimedController& c = *s.controller;
   c.window.thrusters = {int(m.actuators.size())};  // the torso thruster
   c.governor.impact = {true, gait.relabeling.swing};
+  c.governor.touchdown = touchdownBound(m, gait.vc, gait.relabeling.swing);
   c.window.orbit = OrbitTable::build(m, gait.vc, g, gait.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
   makeStates(s, states, 0.02, 0.003);
   return s;

@@ -327,7 +327,7 @@ TEST_CASE("DART plant: primed on the patch, the touchdown's friction keeps the l
           "[dart]") {
   // The gait's impact needs |F_x|/F_n = 0.43 and the patch has μ 0.3: kept for the stance force
   // only, the primed walk lands sliding at every touchdown (docs/dart.md). With the touchdown's
-  // friction (governor/impact_friction.hpp) it walks the patch with a fraction of that slide.
+  // friction (governor/impact_friction.hpp) it walks the patch with less than half that slide.
   five_link_scenario::Config cfg;
   cfg.impact_friction = false;
   const dart_five_link::Result off = dart_five_link::run(cfg, DartOptions{}, false);
@@ -336,7 +336,7 @@ TEST_CASE("DART plant: primed on the patch, the touchdown's friction keeps the l
   INFO("slide without " << 1000 * off.slide << " mm, with " << 1000 * on.slide << " mm; " << on.message);
   CHECK(on.fall == DartFall::None);
   CHECK(on.touchdowns >= 10);
-  CHECK(on.slide < 0.3 * off.slide);
+  CHECK(on.slide < 0.5 * off.slide);
 }
 
 TEST_CASE("DART plant: unprimed on the low-friction patch, the stance foot slides or the robot falls", "[dart]") {

@@ -166,7 +166,9 @@ TEST_CASE("Five-link: kicked toward the knee bound, the prediction with the outp
   // The swing knee's velocity jumps by v toward flexion in mid-swing (good ground). The steady
   // state alone does not see where the transient takes the knee; with the transient the governor
   // deforms the gait earlier. Summed over the cases, the violations are shallower by a third or
-  // more (examples/five_link_kicks.cpp runs the whole family; docs/primer.md).
+  // more (examples/five_link_kicks.cpp runs the whole family; docs/primer.md). The touchdown bound
+  // is off: it also limits how σ answers a kick, in both arms (with it the transient's
+  // violations are a fifth shallower, not a third).
   double depth[2] = {0, 0};
   int violating[2] = {0, 0};
   for (int transient = 0; transient < 2; ++transient)
@@ -178,6 +180,7 @@ TEST_CASE("Five-link: kicked toward the knee bound, the prediction with the outp
         cfg.kick_time = t_kick;
         cfg.kick_velocity = v;
         cfg.params.output_transient = transient == 1;
+        cfg.touchdown_bound = false;
         const Result r = five_link_scenario::run(cfg);
         INFO("t_kick " << t_kick << ", v " << v << ", transient " << transient);
         CHECK(r.summary.falls == 0);

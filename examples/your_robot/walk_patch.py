@@ -13,7 +13,7 @@ torso thruster relieves the contact), walks 6 s with μ 0.7 and from t = 1 s a p
 with DIR/your_robot_patch.png (friction demand against μ, normal force, σ). With --dart (and primer
 built with DART) it also walks both controllers in DART, with real contact, and prints
 
-    your_robot_dart: unprimed_slip_mm=S1 primed_slip_mm=S2 unprimed_fall=WHY1 primed_fall=WHY2
+    your_robot_dart: unprimed_slip_mm=S1 primed_slip_mm=S2 unprimed_fall=WHY1 primed_fall=WHY2 primed_slides_less=yes|no
 """
 import argparse
 import os
@@ -58,9 +58,10 @@ def main():
             o.primer = primed
             dart[primed] = primer.dart_walk(primer.Controller(m, gait, o), gait.relabeling, x0, T_END, mu=MU_GOOD,
                                             patches=[(PATCH_START, 1e9, a.mu_patch)], urdf=a.urdf)
+        less = "yes" if dart[True].slide < dart[False].slide else "no"
         print(f"your_robot_dart: unprimed_slip_mm={1000 * dart[False].slide:.1f} "
               f"primed_slip_mm={1000 * dart[True].slide:.1f} unprimed_fall={dart[False].fall!r} "
-              f"primed_fall={dart[True].fall!r}")
+              f"primed_fall={dart[True].fall!r} primed_slides_less={less}")
     un, pr = walks[False].summary, walks[True].summary
     print(f"your_robot: unprimed_violation_fraction={un.violation_fraction:.4f} "
           f"primed_violation_fraction={pr.violation_fraction:.4f} unprimed_falls={un.falls} "

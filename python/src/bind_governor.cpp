@@ -122,7 +122,8 @@ void bindGovernor(py::module_& m) {
       .def_readonly("phase_at_fault", &PrimerReport::phase_at_fault)
       .def_readonly("tabulated", &PrimerReport::tabulated)
       .def_readonly("impact_ahead", &PrimerReport::impact_ahead)
-      .def_readonly("impact_friction", &PrimerReport::impact_friction);
+      .def_readonly("impact_friction", &PrimerReport::impact_friction)
+      .def_readonly("touchdown_bound", &PrimerReport::touchdown_bound, "sigma was projected back so as not to delay the touchdown");
 
   py::class_<CoordinateBound>(m, "CoordinateBound", "A bound on one coordinate, by name.")
       .def(py::init([](std::string c, double v, std::string n) { return CoordinateBound{std::move(c), v, std::move(n)}; }),
@@ -150,26 +151,31 @@ void bindGovernor(py::module_& m) {
       .def_readwrite("window_gain", &ControllerOptions::window_gain)
       .def_readwrite("relief_thrusters", &ControllerOptions::relief_thrusters, "thruster names; empty: no relief")
       .def_readwrite("impact_friction", &ControllerOptions::impact_friction,
-                     "also keep the touchdown impulse in the friction cone (planar bipeds)");
+                     "also keep the touchdown impulse in the friction cone (planar bipeds)")
+      .def_readwrite("touchdown_bound", &ControllerOptions::touchdown_bound,
+                     "sigma does not delay the touchdown past theta- (planar bipeds)");
 
   py::class_<Controller>(m, "Controller",
                          "The primed HZD controller: thruster window, IO-linearising law with the primer's omega, "
                          "inputs saturated at the URDF limits, primer update. One per thread.")
       .def(py::init([](std::shared_ptr<Model> mm, const VirtualConstraints& vc, const ControllerGains& g,
                        const ConstraintStack& cs, const PrimerParams& p, bool primer,
-                       std::optional<ThrusterWindow> w, std::vector<int> relief, std::optional<Relabeling> impact) {
+                       std::optional<ThrusterWindow> w, std::vector<int> relief, std::optional<Relabeling> impact,
+                       std::optional<Relabeling> touchdown) {
              if (!mm) throw py::value_error("Controller: model is None");
              PrimedController c{mm.get(), vc, g, PrimerGovernor(cs, g, p), w ? *w : ThrusterWindow{}, primer,
                                 w.has_value()};
              c.relief.thrusters = std::move(relief);
              if (impact) c.governor.impact = {true, impact->swing};
+             if (touchdown) c.governor.touchdown = touchdownBound(*mm, vc, touchdown->swing);
              return std::make_unique<Controller>(std::move(mm), std::move(c));
            }),
            py::arg("model"), py::arg("vc"), py::arg("gains"), py::arg("constraints"), py::arg("params") = PrimerParams{},
            py::arg("primer") = true, py::arg("window") = py::none(), py::arg("relief_thrusters") = std::vector<int>{},
-           py::arg("impact_friction") = py::none(),
+           py::arg("impact_friction") = py::none(), py::arg("touchdown_bound") = py::none(),
            "impact_friction: the gait's Relabeling, to keep the touchdown impulse at its swing foot in the friction "
-           "cone (None: off). Raises ValueError or ModelError naming the part that does not fit the model.")
+           "cone (None: off). touchdown_bound: the gait's Relabeling, so that sigma does not delay that foot's "
+           "touchdown past theta- (None: off). Raises ValueError or ModelError naming the part that does not fit the model.")
       .def(py::init([](std::shared_ptr<Model> mm, const Gait& g, const ControllerOptions& o) {
              if (!mm) throw py::value_error("Controller: model is None");
              PrimedController c = buildController(*mm, g, o);

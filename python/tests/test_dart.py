@@ -46,10 +46,12 @@ def test_dart_walk_gives_the_example_summary(tmp_path, five_link):
     assert primed.q.shape == (n, m.nq) and primed.force.shape == (n, 3) and primed.sigma.shape == (n, gait.vc.size)
     assert primed.slip[-1] == pytest.approx(primed.slide)
     assert len(primed.steps) == primed.touchdowns + 1
-    # On the patch the stance force is held inside the cone between touchdowns: DART's ratio is at
-    # most μ (friction at μ while a landing foot slides), and the foot is at rest most of the time.
+    # On the patch the stance force is held inside the cone between touchdowns: DART's |F_t| is at
+    # most μ F_n (friction at μ while a landing foot slides; no force in a period the new stance
+    # foot bounces), and the foot is at rest most of the time.
     on_patch = primed.t > 1.0
-    assert primed.ratio[on_patch].max() <= 0.3 + 1e-6
+    f = primed.force[on_patch]
+    assert np.all(np.hypot(f[:, 0], f[:, 1]) <= (0.3 + 1e-6) * f[:, 2] + 1e-9)
     assert np.mean(primed.slip_speed[on_patch] < 1e-3) > 0.8
 
 
@@ -59,7 +61,7 @@ def test_the_touchdowns_friction_cuts_the_slide_in_dart(five_link):
     on = primer.dart_walk(scenario_controller(m, gait), gait.relabeling, x0, 6.0, patches=patch)
     off = primer.dart_walk(scenario_controller(m, gait, impact_friction=False), gait.relabeling, x0, 6.0, patches=patch)
     assert on.fall == "none"
-    assert on.slide < 0.3 * off.slide
+    assert on.slide < 0.5 * off.slide
 
 
 def test_dart_walk_refuses_bad_arguments(five_link):

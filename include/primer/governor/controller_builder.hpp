@@ -27,6 +27,7 @@ struct ControllerOptions {
   // The governor's constraints (governor/constraints.hpp); μ and the offsets stay run-time values.
   double mu = 0.6;                    ///< friction cone |F_t| ≤ μ F_n; ≤ 0: no cone
   bool impact_friction = true;        ///< also the touchdown impulse in the cone (planar bipeds, with the cone)
+  bool touchdown_bound = true;        ///< σ does not delay the touchdown past θ⁻ (planar bipeds)
   double min_normal_force = std::numeric_limits<double>::quiet_NaN();  ///< F_n ≥ this (N); NaN: 0.3 m g; ≤ 0: none
   double torque_fraction = 1.0;       ///< |u_k| ≤ this × the URDF effort of each joint motor
   bool thrust_limits = true;          ///< the thrusters' URDF bounds
@@ -110,6 +111,8 @@ inline PrimedController buildController(const Model& m, const Gait& g, const Con
   c.window.gain = o.window_gain;
   c.window.thrusters = window;
   if (o.impact_friction && o.mu > 0 && m.stance == StanceKind::Planar) c.governor.impact = {true, g.relabeling.swing};
+  if (o.touchdown_bound && m.stance == StanceKind::Planar)
+    c.governor.touchdown = touchdownBound(m, g.vc, g.relabeling.swing);
   if (o.primer) c.relief.thrusters = detail::thrusterInputs(m, o.relief_thrusters, "relief_thrusters");
   c.window.orbit = OrbitTable::build(m, g.vc, gains, g.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
   return c;

@@ -63,6 +63,15 @@ inline void validate(const PrimedController& c) {
   for (int k : c.relief.thrusters)
     if (k < na || k >= m.nu())
       throw InputError(m.source + ": contact relief: input " + std::to_string(k) + " is not a thruster");
+  const auto checkSwing = [&](bool on, const BodyPoint& p, const char* what) {
+    if (on && (p.body < 0 || p.body >= int(m.bodies.size()) || !p.point.allFinite()))
+      throw InputError(m.source + ": PrimerGovernor::" + what + ": the swing foot is not a point of this model's bodies "
+                       "(take it from the gait's Relabeling)");
+  };
+  checkSwing(c.governor.impact.enabled, c.governor.impact.swing, "impact");
+  checkSwing(c.governor.touchdown.enabled, c.governor.touchdown.swing, "touchdown");
+  if (c.governor.touchdown.enabled && !std::isfinite(c.governor.touchdown.height))
+    throw InputError(m.source + ": PrimerGovernor::touchdown: the bound's height is not finite (build it with touchdownBound)");
 }
 
 struct PrimedControllerData {

@@ -24,6 +24,7 @@ struct PrimerReport {
   bool tabulated = false;     ///< the prediction used the zero-dynamics table (table_nodes > 0)
   bool impact_ahead = false;  ///< the horizon reaches the impact, and c_I joined the field
   double impact_friction = std::numeric_limits<double>::quiet_NaN();  ///< c_I(σ) when it did
+  bool touchdown_bound = false;  ///< σ was projected back so as not to delay the touchdown
 };
 
 /// One point of the tabulated prediction: the internal state and where it sits in the table.
@@ -53,6 +54,7 @@ struct PrimerData {
   Eigen::RowVectorXd grad_row;       ///< a custom constraint's gradient
   ImpactImpulseData impact;          ///< the touchdown's friction (PrimerGovernor::impact)
   Eigen::RowVectorXd impact_dcds;    ///< ∂c_I/∂σ
+  Eigen::RowVectorXd touchdown_dz;   ///< ∂z_sw(θ⁻)/∂σ (the touchdown bound)
   Eigen::VectorXd impact_error, impact_sigma;  ///< output error predicted at the impact; scratch
   double impact_theta = std::numeric_limits<double>::quiet_NaN();  ///< the last predicted touchdown
   PrimerReport report;
@@ -86,7 +88,7 @@ struct PrimerData {
         sig_tmp(vc.size()), rho(vc.size()), z(2 * vc.size()), gz(2 * vc.size()), phiz(2 * vc.size()),
         tmp_n(vc.size()), unit(vc.size()), gain_col(vc.size()), tan_a(vc.size()), tan_b(vc.size()),
         dv(gov.constraints.layout().size()), grad_row(gov.constraints.layout().size()), impact(m),
-        impact_dcds(vc.size()), impact_error(2 * vc.size()), impact_sigma(vc.size()),
+        impact_dcds(vc.size()), touchdown_dz(vc.size()), impact_error(2 * vc.size()), impact_sigma(vc.size()),
         rows_needed(std::size_t(std::max(1, gov.params.horizon_points)), 0),
         table(m, vc.size(),
               table_phases.empty() ? ZeroDynamicsTable::uniformPhases(gov.params.table_nodes) : std::move(table_phases),

@@ -11,6 +11,7 @@
 #include "primer/governor/deformation.hpp"
 #include "primer/governor/impact_friction.hpp"
 #include "primer/governor/output_transient.hpp"
+#include "primer/governor/touchdown_bound.hpp"
 #include "primer/hzd/virtual_constraints.hpp"
 
 namespace primer {
@@ -60,6 +61,7 @@ struct PrimerGovernor {
   PrimerParams params;
   Deformation deformation;
   ImpactFriction impact;  ///< the touchdown impulse in the cone at the stack's μ (off by default)
+  TouchdownBound touchdown;  ///< σ does not delay the touchdown past θ⁻ (off by default)
 
   PrimerGovernor(ConstraintStack c, const ControllerGains& g, PrimerParams p = {})
       : constraints(std::move(c)), params(checkedParams(p)), deformation(checkedGains(g).Kp, g.Kd) {

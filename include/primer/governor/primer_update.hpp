@@ -15,6 +15,8 @@
 // - Navigation field ρ: attraction to the target σ_r = 0 (the undeformed gait) plus repulsion from
 //   each predicted constraint boundary within the influence margin ζ, along its σ-gradient; once
 //   the horizon reaches the impact, also from the touchdown's friction (impact_friction.hpp).
+// - The touchdown by θ⁻: σ is projected onto the offsets that leave the swing foot no higher at θ⁻
+//   than the gait does (touchdown_bound.hpp).
 // - The "extra condition" for convergence to Γ_σ with time-varying σ is the rate bound σ̇_max: the
 //   outputs follow σ through the stable filter K_p/(s² + K_d s + K_p), so the tracking error stays
 //   below ‖K_d K_p⁻¹‖ σ̇_max (scalar gains: k_d/k_p · σ̇_max) once transients decay (tested).
@@ -103,6 +105,9 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
     pd.sigma_rate = pd.tmp_n;
   }
   pd.sigma = pd.sigma.cwiseMax(-P.max_offset).cwiseMin(P.max_offset);
+  // 5. The touchdown by θ⁻: σ back onto the offsets that do not delay it (touchdown_bound.hpp).
+  if (gov.touchdown.enabled)
+    rep.touchdown_bound = projectTouchdown(m, vc, gov.touchdown, pd.hzd, pd.sigma, pd.touchdown_dz);
   rep.status = rep.unreachable >= 0 ? Status::Unreachable : conflict || stalled ? Status::Infeasible : Status::Ok;
   pd.dcds_valid = true;
   return rep.status;

@@ -51,6 +51,7 @@ struct Config {
   bool window = true;          ///< thruster window on
   bool relief = true;          ///< primed: the torso thruster relieves the contact (contact_relief.hpp)
   bool impact_friction = true; ///< primed: the touchdown impulse in the cone (governor/impact_friction.hpp)
+  bool touchdown_bound = true; ///< primed: σ does not delay the touchdown (governor/touchdown_bound.hpp)
   double window_begin = 0.05, window_end = 0.4, window_gain = 15.0;
   double dtheta0_scale = 1.0;  ///< initial θ̇ as a multiple of the fixed point's θ̇⁺
   /// Optional: a kick, the velocity of one coordinate jumping by kick_velocity at kick_time (an
@@ -127,6 +128,7 @@ inline primer::ControllerOptions controllerOptions(const primer::Model& m, const
   o.window_end = cfg.window_end;
   o.window_gain = cfg.window_gain;
   o.impact_friction = cfg.impact_friction;
+  o.touchdown_bound = cfg.touchdown_bound;
   if (cfg.relief) o.relief_thrusters = {m.thrusters.front().name};
   return o;
 }
