@@ -48,7 +48,7 @@ impact_friction_ignored|include/primer/governor/controller_builder.hpp|  if (o.i
 touchdown_at_theta_minus|include/primer/governor/impact_friction.hpp|  double th = near(start) ? start : vc.theta_minus;|  double th = vc.theta_minus; (void)start; return th;|test_impact_friction|[impact]
 impulse_velocity_error_dropped|include/primer/governor/impact_friction.hpp|    ws.dq(k) += e(n + i);|    (void)0;|test_impact_friction|[impact]
 touchdown_bound_ignored|include/primer/governor/primer_update.hpp|  if (gov.touchdown.enabled)|  if (false)|test_touchdown_bound|[five_link]
-touchdown_phase_coordinate_dropped|include/primer/governor/touchdown_bound.hpp|    dz(i) = ws.model.J(2, k) - ws.model.J(2, m.qn) * vc.phase(k) / cn;|    dz(i) = ws.model.J(2, k);|test_touchdown_bound|[touchdown]
+touchdown_phase_coordinate_dropped|include/primer/governor/touchdown_bound.hpp|    dz(i) = ws.model.J(2, k) - ws.model.J(2, m.qn) * vc.phase(k) / cn;|    dz(i) = ws.model.J(2, k); (void)cn;|test_touchdown_bound|[touchdown]
 py_no_nan_check|python/src/bindings.hpp|  if (!v.allFinite()) throw|  if (false) throw|primer_python|test_errors.py
 py_u_copied|python/src/bind_governor.cpp|[](const Controller& s) -> Eigen::Ref<const Eigen::VectorXd> { return s.d->u; }|[](const Controller& s) { return Eigen::VectorXd(s.d->u); }|primer_python|test_agreement.py
 py_window_dropped|python/src/bind_governor.cpp|                                w.has_value()};|                                false};|primer_python|test_agreement.py

@@ -2,8 +2,10 @@
 // (include/primer/dart/biped_walker.hpp; docs/dart.md). With the DART component only.
 #include <optional>
 
+#include "campaign_method.hpp"
 #include "controller.hpp"
 #include "primer/dart/biped_walker.hpp"
+#include "primer/dart/campaign.hpp"
 #include "walk_args.hpp"
 
 namespace primer::python {
@@ -125,6 +127,20 @@ void bindDart(py::module_& m) {
       "Walks a planar biped under the controller in DART from x0 = [q; dq] (stance coordinates): the model's URDF "
       "(or urdf) with a planar base, point feet on a ground whose friction is mu, or a patch's (start, end, mu) "
       "while it lasts; touchdowns are DART's contacts. Measures the stance foot's slide, |F_t|/F_n and falls.");
+  m.def(
+      "run_case_dart",
+      [](const campaign::Case& k, const std::string& name, const DartOptions& opt) {
+        const campaign::Method me = method(name, "run_case_dart");
+        std::optional<campaign::Outcome> o;
+        {
+          py::gil_scoped_release release;
+          o = campaign::runCaseDart(k, me, opt);
+        }
+        return std::move(*o);
+      },
+      py::arg("case"), py::arg("method"), py::arg("options") = DartOptions{},
+      "Runs a campaign case in DART with one method (unprimed, primed, rg or oracle), as primer_campaign --plant dart "
+      "does: falls and the stance foot's slide are DART's. The five-link biped only (ValueError for the VLIP).");
 }
 
 }  // namespace primer::python

@@ -3,10 +3,9 @@
 // campaign's cases. Runs release the GIL, so Python threads can run several at once.
 #include "bindings.hpp"
 #include "controller.hpp"
+#include "campaign_method.hpp"
 #include "walk_args.hpp"
 
-#include "primer/compare/scalar_reference_governor.hpp"
-#include "primer/sim/campaign.hpp"
 
 namespace primer::python {
 
@@ -163,16 +162,6 @@ Walk walkBiped(const Controller& ctl, const Relabeling& rl, const Eigen::VectorX
           summaryOf(stats, int(walker.steps().size()), max_sigma), walker.steps()};
 }
 
-campaign::Method method(const std::string& name) {
-  using campaign::Method;
-  if (name == "unprimed") return {"unprimed", false, {}, false, true};
-  if (name == "primed") return {"primed", true, {}, false, true};
-  if (name == "rg")
-    return {"rg", true, [](const PrimedController&) { return scalarReferenceGovernor(); }, false, true};
-  if (name == "oracle") return {"oracle", true, {}, true, true};
-  throw py::value_error("run_case: method '" + name +
-                        "' is not unprimed, primed, rg or oracle (the NMPCs run in the primer_campaign tool)");
-}
 
 template <class T>
 py::object returnReleased(const std::function<T()>& f) {
@@ -363,7 +352,9 @@ void bindSim(py::module_& m) {
       .def_readonly("fall_time", &campaign::Outcome::fall_time)
       .def_readonly("steps", &campaign::Outcome::steps)
       .def_readonly("tick_median_ns", &campaign::Outcome::tick_median_ns)
-      .def_readonly("message", &campaign::Outcome::message);
+      .def_readonly("message", &campaign::Outcome::message)
+      .def_readonly("plant", &campaign::Outcome::plant, "'pinned' or 'dart'")
+      .def_readonly("slide_mm", &campaign::Outcome::slide_mm, "the stance foot's total slide in DART (-1 on the pinned plant)");
   m.def("run_case",
         [](const Case& k, const std::string& name) {
           const campaign::Method me = method(name);

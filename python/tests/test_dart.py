@@ -81,3 +81,30 @@ def test_dart_walk_refuses_bad_arguments(five_link):
     o.time_step = 3e-4  # the 1 ms control period is not a multiple of it
     with pytest.raises(ValueError, match="multiple"):
         primer.dart_walk(c, gait.relabeling, x0, 0.1, options=o)
+
+
+def test_campaign_case_in_dart_matches_the_tool(tmp_path):
+    """run_case_dart gives the primer_campaign tool's DART line for the same case and method."""
+    import json
+    import os
+    import subprocess
+    d = os.environ.get("PRIMER_EXAMPLES_DIR")
+    if not d:
+        pytest.skip("PRIMER_EXAMPLES_DIR is not set (ctest sets it)")
+    out = tmp_path / "c.jsonl"
+    subprocess.run([os.path.join(d, "primer_campaign"), "--model", "five_link", "--plant", "dart", "--cases", "1",
+                    "--methods", "primed", "--jobs", "1", "--t-end", "2", "--out", str(out)],
+                   capture_output=True, check=True)
+    rec = json.loads(out.read_text().splitlines()[0])
+    family = primer.Family(primer.Robot.FiveLink, cases=500)  # the tool's family, its first case
+    family.t_end = 2.0
+    k = family.case(rec["case"])
+    o = primer.run_case_dart(k, "primed")
+    assert o.plant == "dart" == rec["plant"]
+    assert o.slide_mm == pytest.approx(rec["slide_mm"], abs=1e-3)
+    assert o.violation_fraction == pytest.approx(rec["violation_fraction"], abs=6e-7)
+    assert o.fall == rec["fall"] and o.steps == rec["steps"]
+    with pytest.raises(ValueError, match="run_case_dart: method"):
+        primer.run_case_dart(k, "nmpc")
+    with pytest.raises(ValueError, match="five-link"):
+        primer.run_case_dart(primer.Family(primer.Robot.Vlip, cases=1).case(0), "primed")
