@@ -2,10 +2,9 @@
 // row per control tick), the plant's departures from the controller, and the robustness
 // campaign's cases. Runs release the GIL, so Python threads can run several at once.
 #include "bindings.hpp"
-#include "controller.hpp"
 #include "campaign_method.hpp"
+#include "controller.hpp"
 #include "walk_args.hpp"
-
 
 namespace primer::python {
 
@@ -161,7 +160,6 @@ Walk walkBiped(const Controller& ctl, const Relabeling& rl, const Eigen::VectorX
   return {rows.finish(m, outputNames(m, vc), constraintNames(walker.constraintStack())),
           summaryOf(stats, int(walker.steps().size()), max_sigma), walker.steps()};
 }
-
 
 template <class T>
 py::object returnReleased(const std::function<T()>& f) {

@@ -4,9 +4,9 @@
 //
 // The gait meets the ground at θ⁻. An offset σ moves that touchdown: it can leave the swing foot in
 // the air at θ⁻, so the controller runs on past the step on the Bézier polynomials' extrapolation,
-// where nothing was designed, and the governor's prediction, which resets the step at θ⁻ (the impact map, unnumbered in the
-// paper), no longer describes the robot. The admissible offsets are those whose swing foot
-// is no higher at θ⁻ than the gait's own:
+// where nothing was designed, and the governor's prediction, which resets the step at θ⁻ (the
+// impact map, unnumbered in the paper), no longer describes the robot. The admissible offsets are
+// those whose swing foot is no higher at θ⁻ than the gait's own:
 //     z_sw(q(θ⁻, σ)) ≤ z_sw(q(θ⁻, 0)),
 // a condition on σ alone (on Γ_σ, eq 7 (eq:deformed-manifold), the configuration at θ⁻ depends on σ
 // only). The gait sits on its boundary, so a repulsion with the field's margin ζ would push σ off
