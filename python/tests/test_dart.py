@@ -1,6 +1,10 @@
 """primer.dart_walk: a controller built in Python walks the five-link biped in DART as the C++
 example dart_five_link_primer does, with the touchdown's friction cutting the slide on the patch;
 hostile arguments raise."""
+import json
+import os
+import subprocess
+
 import numpy as np
 import pytest
 
@@ -85,9 +89,6 @@ def test_dart_walk_refuses_bad_arguments(five_link):
 
 def test_campaign_case_in_dart_matches_the_tool(tmp_path):
     """run_case_dart gives the primer_campaign tool's DART line for the same case and method."""
-    import json
-    import os
-    import subprocess
     d = os.environ.get("PRIMER_EXAMPLES_DIR")
     if not d:
         pytest.skip("PRIMER_EXAMPLES_DIR is not set (ctest sets it)")
