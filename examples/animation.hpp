@@ -1,14 +1,16 @@
 #pragma once
-// The walking examples' --animate: a GIF of a run, drawn by gnuplot (its gif terminal, `animate`).
+// The walking examples' --animate: a run drawn by gnuplot, as a GIF (its gif terminal, `animate`)
+// or as an MP4 (pngcairo frames encoded by ffmpeg, H.264, 20 frames per second).
 // Each frame shows the robot with its stance leg, swing leg and body in distinct colours, the
 // ground with the friction patch marked, the ground reaction force at the stance foot inside its
 // friction cone (the arrow turns red when it leaves the cone), the thrust of each thruster, and a
 // bar for each component of the primer's offset σ. Planar robots are drawn in the x-z plane, the
 // VLIP in a 3D view.
-//   animation::Recorder rec(model, figure);  rec.add(...) every tick;  animation::writeGif(...)
+//   animation::Recorder rec(model, figure);  rec.add(...) every tick;  animation::write(...)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -153,17 +155,35 @@ inline std::vector<std::pair<double, double>> patchIntervals(const std::vector<F
 
 }  // namespace detail
 
-/// Writes the frames as an animated GIF with gnuplot (script beside it, `.gp`). Returns false, with
-/// a warning on stderr, when gnuplot is missing or fails.
-inline bool writeGif(const std::filesystem::path& gif, const Recorder& rec, const Style& st) {
+/// Writes the frames as an animation with gnuplot (script beside it, `.gp`): a GIF, or for a
+/// `.mp4` path PNG frames (in `<name>_frames/`, removed after) that ffmpeg encodes. Returns false,
+/// with a warning on stderr, when gnuplot or ffmpeg is missing or fails.
+inline bool write(const std::filesystem::path& path, const Recorder& rec, const Style& st) {
   const std::vector<Frame>& fs = rec.frames();
   if (fs.empty()) return false;
-  const bool sp = rec.spatial();
-  std::filesystem::path script = gif;
+  const bool sp = rec.spatial(), mp4 = path.extension() == ".mp4";
+  const std::string size = sp ? "720,540" : "800,420";
+  std::filesystem::path script = path, frame_dir = path;
   script.replace_extension(".gp");
+  frame_dir.replace_extension();
+  frame_dir += "_frames";
+  auto have = [](const char* tool) {
+    if (std::system(("command -v " + std::string(tool) + " >/dev/null 2>&1").c_str()) == 0) return true;
+    std::fprintf(stderr, "warning: %s not found, no animation written\n", tool);
+    return false;
+  };
+  if (!have("gnuplot") || (mp4 && !have("ffmpeg"))) return false;
   std::ofstream o(script);
-  o << "set terminal gif animate delay 5 optimize size " << (sp ? "720,540" : "800,420") << " noenhanced font ',10'\n"
-    << "set output '" << gif.string() << "'\nunset key\nset style fill solid 0.8 noborder\n";
+  if (mp4) {
+    std::error_code ec;
+    std::filesystem::remove_all(frame_dir, ec);
+    std::filesystem::create_directories(frame_dir, ec);
+    o << "set terminal pngcairo size " << size << " noenhanced font ',10'\n";
+  } else {
+    o << "set terminal gif animate delay 5 optimize size " << size << " noenhanced font ',10'\n"
+      << "set output '" << path.string() << "'\n";
+  }
+  o << "unset key\nset style fill solid 0.8 noborder\n";
   const auto patches = detail::patchIntervals(fs);
   const double fscale = 0.5 / st.weight, tscale = 0.3 / std::max(st.max_thrust, 1e-9);
   double top = 1.0;  // the highest point of the run: the view's height
@@ -172,8 +192,14 @@ inline bool writeGif(const std::filesystem::path& gif, const Recorder& rec, cons
       for (const auto& l : *ls)
         for (const Eigen::Vector3d& p : l) top = std::max(top, p.z());
   top += 0.15;
-  for (const Frame& f : fs) {
+  for (std::size_t k = 0; k < fs.size(); ++k) {
+    const Frame& f = fs[k];
     const double cx = f.foot.x() + 0.3;
+    if (mp4) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05zu.png", k);
+      o << "set output '" << (frame_dir / name).string() << "'\n";
+    }
     o << "set multiplot\nunset arrow\nunset object\nunset label\n";
     // The robot.
     const bool bars = f.sigma.size() > 0;
@@ -284,15 +310,19 @@ inline bool writeGif(const std::filesystem::path& gif, const Recorder& rec, cons
     std::fprintf(stderr, "warning: cannot write %s\n", script.string().c_str());
     return false;
   }
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    std::fprintf(stderr, "warning: gnuplot not found, no animation written\n");
-    return false;
-  }
   if (std::system(("gnuplot '" + script.string() + "' 2>/dev/null").c_str()) != 0) {
     std::fprintf(stderr, "warning: gnuplot failed on %s\n", script.string().c_str());
     return false;
   }
-  return true;
+  if (!mp4) return true;
+  // H.264 in yuv420p, the format every player reads (it needs even frame sizes, as both are).
+  const std::string encode = "ffmpeg -loglevel error -y -framerate 20 -i '" + (frame_dir / "frame_%05d.png").string() +
+                             "' -c:v libx264 -pix_fmt yuv420p '" + path.string() + "'";
+  const bool ok = std::system(encode.c_str()) == 0;
+  if (!ok) std::fprintf(stderr, "warning: ffmpeg failed on the frames in %s\n", frame_dir.string().c_str());
+  std::error_code ec;
+  if (ok) std::filesystem::remove_all(frame_dir, ec);
+  return ok;
 }
 
 }  // namespace animation

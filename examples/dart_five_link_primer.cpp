@@ -1,4 +1,4 @@
-// dart_five_link_primer [--help] [--animate] [--solver pgs|dantzig] [--time-step H] [OUT_DIR]: the five-link
+// dart_five_link_primer [--help] [--animate[=gif|mp4]] [--solver pgs|dantzig] [--time-step H] [OUT_DIR]: the five-link
 // primer scenario (five_link_primer, sim/five_link_scenario.hpp) with DART as the plant
 // (dart/five_link_scenario.hpp): real contact, so the stance foot slides when the ground cannot
 // hold it. Unprimed and primed. Writes
@@ -7,7 +7,7 @@
 //   OUT/dart_five_link_primer_steps.csv              one row per step and method
 //   OUT/dart_five_link_primer.png                    unprimed | primed: |F_t|/F_n of DART's contact
 //                                                    force against μ(t), slide, slip speed, σ
-//   OUT/dart_five_link_primer_{unprimed,primed}.gif  with --animate: the runs in DART, animated
+//   OUT/dart_five_link_primer_{unprimed,primed}.gif  with --animate (.mp4 with --animate=mp4): the runs in DART, animated
 // and prints one summary line. A controller fault (the tick refusing a state DART reached) ends a
 // run like a fall and counts as one.
 #include <cstdio>
@@ -73,7 +73,7 @@ void plot(const fs::path& out, const std::string& solver, double t_end, const st
                      t_end);
 }
 
-/// A run in DART as an animated GIF (animation.hpp): the state mapped to the stance coordinates,
+/// A run in DART animated (animation.hpp): the state mapped to the stance coordinates,
 /// DART's contact force.
 void animate(const fs::path& gif, const Result& r, const primer::five_link_scenario::Config& cfg, const char* name,
              const std::vector<std::string>& outputs) {
@@ -87,7 +87,7 @@ void animate(const fs::path& gif, const Result& r, const primer::five_link_scena
   st.max_thrust = m.thrusters.front().max_thrust;
   st.sigma_range = 0.2;
   st.sigma_names = outputs;
-  if (animation::writeGif(gif, rec, st)) std::printf("animation: %s\n", gif.string().c_str());
+  if (animation::write(gif, rec, st)) std::printf("animation: %s\n", gif.string().c_str());
 }
 
 }  // namespace
@@ -95,7 +95,7 @@ void animate(const fs::path& gif, const Result& r, const primer::five_link_scena
 int main(int argc, char** argv) {
   // This example's own options first; the rest is the shared command line (example_cli.hpp).
   primer::DartOptions opt;
-  bool animated = false;
+  std::string animated;  // the animation's extension (example_cli.hpp)
   std::vector<char*> rest = {argv[0]};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -142,10 +142,10 @@ int main(int argc, char** argv) {
     writeCsv(out / "dart_five_link_primer_primed.csv", primed, outputs, inputs);
     writeSteps(out / "dart_five_link_primer_steps.csv", unprimed, primed);
     plot(out, primer::toString(opt.solver), cfg.t_end, outputs);
-    if (animated) {
+    if (!animated.empty()) {
       cfg.primer = false;
-      animate(out / "dart_five_link_primer_unprimed.gif", unprimed, cfg, "unprimed", outputs);
-      animate(out / "dart_five_link_primer_primed.gif", primed, cfg, "primed", outputs);
+      animate(out / ("dart_five_link_primer_unprimed" + animated), unprimed, cfg, "unprimed", outputs);
+      animate(out / ("dart_five_link_primer_primed" + animated), primed, cfg, "primed", outputs);
     }
     for (const Result* r : {&unprimed, &primed})
       std::printf("%s: %d touchdowns, slide %.1f mm, %s%s\n", r == &primed ? "primed" : "unprimed", r->touchdowns,

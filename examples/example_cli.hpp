@@ -1,6 +1,6 @@
 #pragma once
-// The command line every example shares: `NAME [--help] [--animate] [OUT_DIR]` (--animate only
-// where the example walks). The output folder (default out/) is created and checked for writing
+// The command line every example shares: `NAME [--help] [--animate[=gif|mp4]] [OUT_DIR]` (--animate
+// only where the example walks). The output folder (default out/) is created and checked for writing
 // before any work, so a run that could not save its results fails at once, with one line and exit
 // status 2.
 #include <cstdio>
@@ -14,14 +14,17 @@ namespace example_cli {
 
 /// The output folder from argv, or exits: 0 after --help (usage printed), 2 for an unknown
 /// option, extra arguments, or a folder that cannot be created or written. With `animate`
-/// non-null the example also takes --animate (it writes a GIF of its run) and sets *animate.
+/// non-null the example also takes --animate (a GIF of its run) or --animate=mp4 (an MP4) and
+/// sets *animate to the animation's file extension (".gif", ".mp4"; empty: none).
 inline std::filesystem::path outputFolder(int argc, char** argv, const char* name, const char* what,
-                                          bool* animate = nullptr) {
+                                          std::string* animate = nullptr) {
   namespace fs = std::filesystem;
   const auto usage = [&](std::ostream& os) {
-    os << "usage: " << name << " [--help]" << (animate ? " [--animate]" : "") << " [OUT_DIR]\n  " << what
+    os << "usage: " << name << " [--help]" << (animate ? " [--animate[=gif|mp4]]" : "") << " [OUT_DIR]\n  " << what
        << "\n  OUT_DIR    folder for the CSV and PNG files (default: out); created if missing\n";
-    if (animate) os << "  --animate  also write an animated GIF of the run (gnuplot) into OUT_DIR\n";
+    if (animate)
+      os << "  --animate  also write an animation of the run into OUT_DIR: a GIF (gnuplot), or with\n"
+         << "             --animate=mp4 an MP4 (gnuplot's PNG frames encoded by ffmpeg)\n";
   };
   fs::path out = "out";
   int positional = 0;
@@ -31,8 +34,13 @@ inline std::filesystem::path outputFolder(int argc, char** argv, const char* nam
       usage(std::cout);
       std::exit(0);
     }
-    if (animate && a == "--animate") {
-      *animate = true;
+    if (animate && (a == "--animate" || a.rfind("--animate=", 0) == 0)) {
+      const std::string format = a == "--animate" ? "gif" : a.substr(10);
+      if (format != "gif" && format != "mp4") {
+        std::cerr << name << ": --animate=" << format << ": the formats are gif and mp4\n";
+        std::exit(2);
+      }
+      *animate = "." + format;
       continue;
     }
     if (!a.empty() && a[0] == '-') {

@@ -1,4 +1,4 @@
-// five_link_kicks [--help] [--animate] [OUT_DIR]: the primed five-link biped (five_link_scenario.hpp, good
+// five_link_kicks [--help] [--animate[=gif|mp4]] [OUT_DIR]: the primed five-link biped (five_link_scenario.hpp, good
 // ground, μ = 0.7) kicked in mid-swing: at each kick time t_k in [1.30, 1.50] s the swing knee's
 // velocity jumps by v ∈ {1, 2, 3} rad/s toward flexion, toward the knee bound (0.95 rad). The
 // same cases run with the governor's state-constraint prediction carrying the output transient
@@ -6,7 +6,7 @@
 //   OUT/five_link_kicks.csv   t_kick, v, transient, the knee's smallest margin after the kick,
 //                             the violation fraction, falls
 //   OUT/five_link_kicks.png   the knee's smallest margin against t_kick, both predictions
-//   OUT/five_link_kicks_{steady,transient}.gif   with --animate: the 3 rad/s kick at 1.40 s, animated
+//   OUT/five_link_kicks_{steady,transient}.gif   with --animate (.mp4 with --animate=mp4): the 3 rad/s kick at 1.40 s, animated
 // and prints one final line: for each prediction, the cases that violate the knee bound, the
 // summed depth of those violations, the deepest one and the falls.
 #include <algorithm>
@@ -30,8 +30,9 @@ struct Tally {
   double depth = 0, worst = 0;
 };
 
-/// One kicked run as an animated GIF (animation.hpp).
-void animate(const fs::path& out, const primer::five_link_scenario::Result& r, bool transient) {
+/// One kicked run animated (animation.hpp).
+void animate(const fs::path& out, const std::string& extension, const primer::five_link_scenario::Result& r,
+             bool transient) {
   const primer::Model m = primer::fiveLinkBiped();
   animation::Recorder rec(m, animation::fiveLinkFigure());
   for (const auto& s : r.samples) rec.add(s.t, s.q, s.F, s.u, s.mu, false, s.sigma);
@@ -41,14 +42,14 @@ void animate(const fs::path& out, const primer::five_link_scenario::Result& r, b
   st.max_thrust = m.thrusters.front().max_thrust;
   st.sigma_range = 0.3;
   st.sigma_names = r.output_names;
-  const fs::path gif = out / (std::string("five_link_kicks_") + (transient ? "transient" : "steady") + ".gif");
-  if (animation::writeGif(gif, rec, st)) std::printf("animation: %s\n", gif.string().c_str());
+  const fs::path gif = out / (std::string("five_link_kicks_") + (transient ? "transient" : "steady") + extension);
+  if (animation::write(gif, rec, st)) std::printf("animation: %s\n", gif.string().c_str());
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool animated = false;
+  std::string animated;  // the animation's extension (example_cli.hpp)
   const fs::path out = example_cli::outputFolder(
       argc, argv, "five_link_kicks", "the primed five-link biped kicked toward its knee bound, with and without the output transient",
       &animated);
@@ -66,7 +67,7 @@ int main(int argc, char** argv) {
           cfg.kick_velocity = v;
           cfg.params.output_transient = transient == 1;
           const primer::five_link_scenario::Result r = primer::five_link_scenario::run(cfg);
-          if (animated && k == 10 && v == 3.0) animate(out, r, transient == 1);
+          if (!animated.empty() && k == 10 && v == 3.0) animate(out, animated, r, transient == 1);
           const double c = primer::five_link_scenario::smallestConstraint(r, "knee", cfg.kick_time);
           Tally& t = tally[transient];
           ++t.cases;

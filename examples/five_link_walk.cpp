@@ -1,11 +1,11 @@
-// five_link_walk [--help] [--animate] [OUT_DIR]: the RABBIT-like five-link biped walks 20 steps on its shipped HZD
+// five_link_walk [--help] [--animate[=gif|mp4]] [OUT_DIR]: the RABBIT-like five-link biped walks 20 steps on its shipped HZD
 // gait (models/five_link_gait.txt) under the IO-linearising controller; writes
 // OUT_DIR/five_link_*.csv and, with gnuplot, joint, phase-portrait and stick-figure plots.
 #include "example_cli.hpp"
 #include "walk_common.hpp"
 
 int main(int argc, char** argv) {
-  bool animate = false;
+  std::string animate;  // the animation's extension (example_cli.hpp)
   const std::filesystem::path out =
       example_cli::outputFolder(argc, argv, "five_link_walk", "the five-link biped walks 20 steps on its shipped HZD gait", &animate);
   try {

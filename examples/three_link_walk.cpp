@@ -1,11 +1,11 @@
-// three_link_walk [--help] [--animate] [OUT_DIR]: the Grizzle-Abba-Plestan three-link biped walks 20 steps on its
+// three_link_walk [--help] [--animate[=gif|mp4]] [OUT_DIR]: the Grizzle-Abba-Plestan three-link biped walks 20 steps on its
 // shipped HZD gait (models/three_link_gait.txt) under the IO-linearising controller; writes
 // OUT_DIR/three_link_*.csv and, with gnuplot, joint, phase-portrait and stick-figure plots.
 #include "example_cli.hpp"
 #include "walk_common.hpp"
 
 int main(int argc, char** argv) {
-  bool animate = false;
+  std::string animate;  // the animation's extension (example_cli.hpp)
   const std::filesystem::path out =
       example_cli::outputFolder(argc, argv, "three_link_walk", "the three-link biped walks 20 steps on its shipped HZD gait", &animate);
   try {

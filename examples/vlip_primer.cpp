@@ -1,4 +1,4 @@
-// vlip_primer [--help] [--animate] [OUT_DIR]: the paper's simulation. The 3D VLIP with thrusters walks (RK4,
+// vlip_primer [--help] [--animate[=gif|mp4]] [OUT_DIR]: the paper's simulation. The 3D VLIP with thrusters walks (RK4,
 // 1 kHz control, inputs saturated at the URDF limits) on a target gait that meets a low-friction
 // patch; run unprimed and primed. Writes OUT/vlip_primer_{unprimed,primed}.csv (full precision;
 // forces in the stance frame, whose y axis is mirrored at every touchdown) and three plots
@@ -7,7 +7,7 @@
 //   vlip_primer_grf.png          friction ratio ‖F_t‖/F_n (the circular cone) against μ(t), pitch thrust
 //   vlip_primer_constraints.png  every constraint by kind, in its units with its bounds
 //                                (each figure: unprimed and primed side by side, same scales)
-//   vlip_primer_{unprimed,primed}.gif   with --animate: the runs in a 3D view, animated
+//   vlip_primer_{unprimed,primed}.gif   with --animate (.mp4 with --animate=mp4): the runs in a 3D view, animated
 // and prints one summary line (docs/primer.md).
 #include <cstdio>
 #include <filesystem>
@@ -85,7 +85,7 @@ void plot(const fs::path& out, const primer::vlip_scenario::Result& primed, cons
                      cfg.t_end);
 }
 
-/// The run in a 3D view as an animated GIF (animation.hpp); forces and thrusts mirrored into the world.
+/// The run in a 3D view, animated (animation.hpp); forces and thrusts mirrored into the world.
 void animate(const fs::path& gif, const primer::vlip_scenario::Result& r, const primer::vlip_scenario::Config& cfg,
              const char* name, double sigma_range) {
   const primer::Model m = primer::vlip();
@@ -98,13 +98,13 @@ void animate(const fs::path& gif, const primer::vlip_scenario::Result& r, const 
   st.max_thrust = m.thrusters.front().max_thrust;
   st.sigma_range = sigma_range;
   st.sigma_names = {"theta", "L"};
-  if (animation::writeGif(gif, rec, st)) std::printf("animation: %s\n", gif.string().c_str());
+  if (animation::write(gif, rec, st)) std::printf("animation: %s\n", gif.string().c_str());
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool animated = false;
+  std::string animated;  // the animation's extension (example_cli.hpp)
   const fs::path out = example_cli::outputFolder(argc, argv, "vlip_primer",
                                                  "the paper's VLIP simulation onto a low-friction patch, unprimed and primed",
                                                  &animated);
@@ -121,12 +121,12 @@ int main(int argc, char** argv) {
     writeCsv(out / "vlip_primer_primed.csv", primed);
     plot(out, primed, cfg, primer::vlip());
     std::printf("steps: unprimed %d, primed %d in %.1f s\n", unprimed.summary.steps, primed.summary.steps, cfg.t_end);
-    if (animated) {
+    if (!animated.empty()) {
       double range = 0.04;
       for (const auto* r : {&unprimed, &primed})
         for (const auto& s : r->samples) range = std::max(range, 1.25 * s.sigma.cwiseAbs().maxCoeff());
-      animate(out / "vlip_primer_unprimed.gif", unprimed, cfg, "unprimed", range);
-      animate(out / "vlip_primer_primed.gif", primed, cfg, "primed", range);
+      animate(out / ("vlip_primer_unprimed" + animated), unprimed, cfg, "unprimed", range);
+      animate(out / ("vlip_primer_primed" + animated), primed, cfg, "primed", range);
     }
     primer::scenario::printSummary("vlip_primer", unprimed.summary, primed.summary);
     return 0;

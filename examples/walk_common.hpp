@@ -5,7 +5,7 @@
 //   OUT/<name>_steps.csv   one row per impact: period, step length, impulse, friction ratio
 //   OUT/<name>_stick.csv   segment end points of the robot at 10 instants of one step
 //   OUT/<name>_joints.png, <name>_phase.png, <name>_stick.png
-//   OUT/<name>_walk.gif    with animate: the walk, animated (animation.hpp)
+//   OUT/<name>_walk.gif    with animate ".gif" (".mp4": .mp4): the walk, animated (animation.hpp)
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -48,7 +48,8 @@ inline primer::SimResult walkSteps(primer::HzdClosedLoop& sys, const primer::Mod
 }
 
 inline int walk(const std::string& name, const primer::Model& m, const std::string& gait_file,
-                const animation::Figure& figure, int steps, const std::filesystem::path& out, bool animate) {
+                const animation::Figure& figure, int steps, const std::filesystem::path& out,
+                const std::string& animate) {
   using namespace primer;
   std::filesystem::create_directories(out);
   const Gait g = loadGait(gait_file, m);
@@ -71,7 +72,7 @@ inline int walk(const std::string& name, const primer::Model& m, const std::stri
   sys.on_step = [&](double t, const Eigen::VectorXd& x, const HzdClosedLoop& w) {
     if (tick++ % 5 == 0) log.row(t, w.phase(), x, w.input(), w.grf(), w.outputs());
     if (int(w.steps().size()) == stick_step) snapshots.emplace_back(t, x);
-    if (animate) rec.add(t, x.head(m.nq), w.grf(), w.input(), NAN, false, Eigen::VectorXd());
+    if (!animate.empty()) rec.add(t, x.head(m.nq), w.grf(), w.input(), NAN, false, Eigen::VectorXd());
   };
   const SimResult r = walkSteps(sys, m, g, steps);
   if (r.status != Status::Ok) {
@@ -150,12 +151,12 @@ inline int walk(const std::string& name, const primer::Model& m, const std::stri
     << "' using 3:4 with linespoints lw 2 pt 7 ps 0.6, 0 with lines lc rgb 'black'\n";
   s.close();
   runGnuplot(gp, name + " plots");
-  if (animate) {
+  if (!animate.empty()) {
     animation::Style st;
     st.title = name + " walk, HZD gait";
     st.weight = m.totalMass() * -m.gravity.z();
-    const auto gif = out / (name + "_walk.gif");
-    if (animation::writeGif(gif, rec, st)) std::cout << "animation: " << gif.string() << "\n";
+    const auto gif = out / (name + "_walk" + animate);
+    if (animation::write(gif, rec, st)) std::cout << "animation: " << gif.string() << "\n";
   }
   return 0;
 }

@@ -88,3 +88,52 @@ TEST_CASE("A robot without thrusters gets a controller without a window", "[buil
   const Eigen::VectorXd x = stateOnManifold(m, g.vc, 0.0, 1.0);
   CHECK(controlTick(c, d, x.head(m.nq), x.tail(m.nq), 1e-3) == Status::Ok);
 }
+
+TEST_CASE("A custom constraint acts as the built-in one it equals", "[builder]") {
+  // q_knee <= b written twice: as the built-in linear bound and as a user's function with its
+  // gradient. b is below the gait's largest knee angle, so the primer must move σ.
+  const Model m = fiveLinkBiped();
+  const Gait g = loadGait(modelPath("five_link_gait.txt"), m);
+  const int knee = m.coordinate("left_knee");
+  double highest = -1e9;
+  for (int k = 0; k <= 100; ++k) {
+    const double th = g.vc.theta_plus + k / 100.0 * g.vc.phaseSpan();
+    highest = std::max(highest, stateOnManifold(m, g.vc, th, g.dtheta_plus)(knee));
+  }
+  const double b = highest - 0.02;
+  ControllerOptions builtin;
+  builtin.max_coordinates = {{"left_knee", b, "knee"}};
+  ControllerOptions custom;
+  custom.custom_constraints = {{"knee", [knee, b](const Eigen::VectorXd& v, GradientRef grad) {
+                                  grad.setZero();
+                                  grad(knee) = -1;
+                                  return b - v(knee);
+                                }}};
+  const PrimedController cb = buildController(m, g, builtin), cc = buildController(m, g, custom);
+  REQUIRE(cc.governor.constraints.size() == cb.governor.constraints.size());
+  CHECK(cc.governor.constraints[cc.governor.constraints.size() - 1].kind == Constraint::Kind::Custom);
+  PrimedControllerData db(cb), dc(cc);
+  const Eigen::VectorXd x = stateOnManifold(m, g.vc, g.vc.theta_plus + 0.1 * g.vc.phaseSpan(), g.dtheta_plus);
+  for (int k = 0; k < 20; ++k) {
+    REQUIRE(controlTick(cb, db, x.head(m.nq), x.tail(m.nq), 1e-3) == Status::Ok);
+    REQUIRE(controlTick(cc, dc, x.head(m.nq), x.tail(m.nq), 1e-3) == Status::Ok);
+  }
+  CHECK(db.primer.sigma.norm() > 1e-3);
+  CHECK((dc.primer.sigma - db.primer.sigma).norm() <= 1e-9 * db.primer.sigma.norm());
+  CHECK((dc.u - db.u).norm() <= 1e-9 * db.u.norm());
+
+  // A function that fails (NaN) is a fault: u and σ keep their last values.
+  ControllerOptions failing;
+  failing.custom_constraints = {{"broken", [](const Eigen::VectorXd&, GradientRef grad) {
+                                   grad.setZero();
+                                   return std::numeric_limits<double>::quiet_NaN();
+                                 }}};
+  const PrimedController cf = buildController(m, g, failing);
+  PrimedControllerData df(cf);
+  const Eigen::VectorXd u0 = df.u, s0 = df.primer.sigma;
+  CHECK(controlTick(cf, df, x.head(m.nq), x.tail(m.nq), 1e-3) == Status::NonFiniteInput);
+  CHECK(df.u == u0);
+  CHECK(df.primer.sigma == s0);
+  failing.custom_constraints = {{"empty", {}}};
+  CHECK_THROWS_WITH(buildController(m, g, failing), Catch::Contains("custom_constraints"));
+}

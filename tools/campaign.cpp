@@ -19,9 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include "primer/compare/optim_filters.hpp"
-#include "primer/compare/scalar_reference_governor.hpp"
-#include "primer/sim/campaign.hpp"
+#include "primer/sim/campaign_methods.hpp"
 #ifdef PRIMER_WITH_DART
 #include "primer/dart/campaign.hpp"
 #endif
@@ -71,28 +69,6 @@ A JSON line per case and method: the case's values, violation_fraction (inputs c
 cone in 3D), max_violation, fall (none, lift-off, slip, transversality, divergence), steps,
 saturated_fraction, tick_median_ns (governor only), wall_s, plant, slide_mm (DART: the stance
 foot's total slide; falls there are body, slide or fault).)";
-
-// ---- methods ----
-
-std::vector<Method> allMethods() {
-  using primer_bench::OptimFilter;
-  primer_bench::OptimParams soft;
-  soft.segments = 3;
-  return {
-      {"unprimed", false, {}, false, true},
-      {"primed", true, {}, false, true},
-      {"rg", true, [](const primer::PrimedController&) { return primer::scalarReferenceGovernor(); }, false, true},
-      {"nmpc", true, [](const primer::PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Nmpc, c); },
-       false, true},
-      {"nmpc_soft", true,
-       [soft](const primer::PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::NmpcSoft, c, soft); },
-       false, false},
-      {"qp", true, [](const primer::PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Qp, c); },
-       false, false},
-      {"oracle", true, {}, true, true},
-  };
-}
-bool isNmpc(const std::string& n) { return n == "nmpc" || n == "nmpc_soft"; }
 
 /// --instructions: callgrind collects only inside the governor's calls (run under
 /// valgrind --tool=callgrind --collect-atstart=no); ticks counts them.
@@ -424,13 +400,10 @@ int run(int argc, char** argv) {
   }
   std::vector<Method> chosen;
   {
-    const std::vector<Method> all = allMethods();
     std::stringstream ss(methods);
     std::string name;
     while (std::getline(ss, name, ',')) {
-      auto it = std::find_if(all.begin(), all.end(), [&](const Method& m) { return m.name == name; });
-      if (it == all.end()) throw std::invalid_argument("--methods: no method '" + name + "' (try --help)");
-      chosen.push_back(*it);
+      chosen.push_back(methodNamed(name, "--methods", allMethods()));
       if (instructions && chosen.back().primed) chosen.back().factory = collected(chosen.back().factory);
     }
   }

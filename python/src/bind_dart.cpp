@@ -107,7 +107,7 @@ void bindDart(py::module_& m) {
       .def_readonly("message", &DartWalk::message);
   m.def(
       "dart_walk",
-      [](const Controller& ctl, const Relabeling& rl, const Eigen::VectorXd& x0, double t_end, double mu,
+      [](const Controller& ctl, const Relabeling& rl, const Eigen::VectorXd& x0, double t_end, const py::object& mu,
          Patches patches, std::optional<std::string> urdf, const DartOptions& opt, double control_dt,
          double transition) {
         const Model& mm = *ctl.model;
@@ -119,14 +119,15 @@ void bindDart(py::module_& m) {
           py::gil_scoped_release release;
           w = dartWalk(ctl, file, rl, x0, t_end, g, opt, control_dt, transition);
         }
+        rethrowCallbackError();
         return std::move(*w);
       },
-      py::arg("controller"), py::arg("relabeling"), py::arg("x0"), py::arg("t_end"), py::arg("mu") = 0.7,
+      py::arg("controller"), py::arg("relabeling"), py::arg("x0"), py::arg("t_end"), py::arg("mu") = py::float_(0.7),
       py::arg("patches") = Patches{}, py::arg("urdf") = py::none(),
       py::arg("options") = DartOptions{}, py::arg("control_dt") = 1e-3, py::arg("transition") = 0.35,
       "Walks a planar biped under the controller in DART from x0 = [q; dq] (stance coordinates): the model's URDF "
       "(or urdf) with a planar base, point feet on a ground whose friction is mu, or a patch's (start, end, mu) "
-      "while it lasts; touchdowns are DART's contacts. Measures the stance foot's slide, |F_t|/F_n and falls.");
+      "while it lasts, or a function mu(t); touchdowns are DART's contacts. Measures the stance foot's slide, |F_t|/F_n and falls.");
   m.def(
       "run_case_dart",
       [](const campaign::Case& k, const std::string& name, const DartOptions& opt) {
@@ -139,7 +140,7 @@ void bindDart(py::module_& m) {
         return std::move(*o);
       },
       py::arg("case"), py::arg("method"), py::arg("options") = DartOptions{},
-      "Runs a campaign case in DART with one method (unprimed, primed, rg or oracle), as primer_campaign --plant dart "
+      "Runs a campaign case in DART with one method (as run_case), as primer_campaign --plant dart "
       "does: falls and the stance foot's slide are DART's. The five-link biped only (ValueError for the VLIP).");
 }
 

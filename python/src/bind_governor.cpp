@@ -2,6 +2,7 @@
 // control tick. A Controller owns the immutable PrimedController and one PrimedControllerData; the
 // tick reads float64 arrays in place and its outputs (u, sigma) are read-only views of the data.
 #include "bindings.hpp"
+#include "callbacks.hpp"
 #include "controller.hpp"
 
 #include <memory>
@@ -54,6 +55,14 @@ void bindGovernor(py::module_& m) {
            py::arg("name") = "", py::return_value_policy::reference_internal)
       .def("max_coordinate", &ConstraintStack::maxCoordinate, py::arg("coordinate"), py::arg("upper"),
            py::arg("name") = "", py::return_value_policy::reference_internal)
+      .def("add",
+           [](ConstraintStack& s, const std::string& name, py::object function) -> ConstraintStack& {
+             if (name.empty()) throw py::value_error("ConstraintStack.add: the constraint needs a name");
+             return s.add(name, pythonConstraint(name, std::move(function)));
+           },
+           py::arg("name"), py::arg("function"), py::return_value_policy::reference_internal,
+           "A constraint of your own: function(v) returns (c, dc/dv) for v = [q; dq; u; F] (c >= 0 kept). An "
+           "exception it raises inside a tick or walk makes that tick a fault and is raised once the call returns.")
       .def("__len__", &ConstraintStack::size)
       .def_property_readonly("names", &constraintNames)
       .def("index", &ConstraintStack::index, py::arg("name"))
@@ -153,7 +162,22 @@ void bindGovernor(py::module_& m) {
       .def_readwrite("impact_friction", &ControllerOptions::impact_friction,
                      "also keep the touchdown impulse in the friction cone (planar bipeds)")
       .def_readwrite("touchdown_bound", &ControllerOptions::touchdown_bound,
-                     "sigma does not delay the touchdown past theta- (planar bipeds)");
+                     "sigma does not delay the touchdown past theta- (planar bipeds)")
+      .def("add_constraint",
+           [](ControllerOptions& o, const std::string& name, py::object function) {
+             if (name.empty()) throw py::value_error("ControllerOptions.add_constraint: the constraint needs a name");
+             o.custom_constraints.push_back({name, pythonConstraint(name, std::move(function))});
+           },
+           py::arg("name"), py::arg("function"),
+           "Adds a constraint of your own (after the named ones): function(v) returns (c, dc/dv) for v = [q; dq; u; "
+           "F], c >= 0 kept; as ConstraintStack.add.")
+      .def_property_readonly("custom_constraints",
+                             [](const ControllerOptions& o) {
+                               std::vector<std::string> n;
+                               for (const auto& k : o.custom_constraints) n.push_back(k.name);
+                               return n;
+                             },
+                             "the names of the constraints added with add_constraint");
 
   py::class_<Controller>(m, "Controller",
                          "The primed HZD controller: thruster window, IO-linearising law with the primer's omega, "
@@ -168,7 +192,9 @@ void bindGovernor(py::module_& m) {
              c.relief.thrusters = std::move(relief);
              if (impact) c.governor.impact = {true, impact->swing};
              if (touchdown) c.governor.touchdown = touchdownBound(*mm, vc, touchdown->swing);
-             return std::make_unique<Controller>(std::move(mm), std::move(c));
+             auto made = std::make_unique<Controller>(std::move(mm), std::move(c));
+             rethrowCallbackError();  // a custom constraint evaluated while validating
+             return made;
            }),
            py::arg("model"), py::arg("vc"), py::arg("gains"), py::arg("constraints"), py::arg("params") = PrimerParams{},
            py::arg("primer") = true, py::arg("window") = py::none(), py::arg("relief_thrusters") = std::vector<int>{},
@@ -179,7 +205,9 @@ void bindGovernor(py::module_& m) {
       .def(py::init([](std::shared_ptr<Model> mm, const Gait& g, const ControllerOptions& o) {
              if (!mm) throw py::value_error("Controller: model is None");
              PrimedController c = buildController(*mm, g, o);
-             return std::make_unique<Controller>(std::move(mm), std::move(c));
+             auto made = std::make_unique<Controller>(std::move(mm), std::move(c));
+             rethrowCallbackError();  // a custom constraint evaluated while validating
+             return made;
            }),
            py::arg("model"), py::arg("gait"), py::arg("options") = ControllerOptions{},
            "The controller the options name (buildController): constraints, gains, the parameter rule, the "
@@ -188,7 +216,9 @@ void bindGovernor(py::module_& m) {
            [](Controller& self, const VectorRef& q, const VectorRef& dq, double dt) {
              checkSize(q, self.model->nq, "Controller.tick", "q", "model.nq");  // a shape is a programming error,
              checkSize(dq, self.model->nq, "Controller.tick", "dq", "model.nq");  // a NaN a sensor's: a status
-             return controlTick(self.c, *self.d, q, dq, dt);
+             const Status st = controlTick(self.c, *self.d, q, dq, dt);
+             rethrowCallbackError();
+             return st;
            },
            py::arg("q"), py::arg("dq"), py::arg("dt"),
            "One control tick at the measured stance state: returns a Status; u and sigma are updated (on a fault "

@@ -168,6 +168,7 @@ py::object returnReleased(const std::function<T()>& f) {
     py::gil_scoped_release release;
     r = f();
   }
+  rethrowCallbackError();
   return py::cast(std::move(*r));
 }
 
@@ -286,17 +287,18 @@ void bindSim(py::module_& m) {
            py::arg("primed"), "Runs the scenario unprimed or primed: a Walk.");
 
   m.def("walk",
-        [](const Controller& ctl, const Relabeling& rl, const Eigen::VectorXd& x0, double t_end, double mu,
+        [](const Controller& ctl, const Relabeling& rl, const Eigen::VectorXd& x0, double t_end, const py::object& mu,
            Patches patches, double control_dt, double transition) {
           checkWalk("walk", *ctl.model, rl, x0, t_end, control_dt, transition);
           const Ground g = ground("walk", mu, std::move(patches));
           return returnReleased<Walk>([&] { return walkBiped(ctl, rl, x0, t_end, g, control_dt, transition); });
         },
-        py::arg("controller"), py::arg("relabeling"), py::arg("x0"), py::arg("t_end"), py::arg("mu") = 0.7,
+        py::arg("controller"), py::arg("relabeling"), py::arg("x0"), py::arg("t_end"), py::arg("mu") = py::float_(0.7),
         py::arg("patches") = Patches{}, py::arg("control_dt") = 1e-3,
         py::arg("transition") = 0.35,
         "Walks a planar biped under the controller from x0 = [q; dq] (pinned stance foot, rigid impacts, inputs "
-        "saturated; a lift-off or slip ends the walk). patches: (start, end, mu) intervals of other friction.");
+        "saturated; a lift-off or slip ends the walk). patches: (start, end, mu) intervals of other friction; or mu "
+        "a function mu(t). An exception raised by mu(t) or a custom constraint ends in the caller, after the walk.");
 
   using campaign::Case;
   using campaign::Family;
@@ -359,7 +361,8 @@ void bindSim(py::module_& m) {
           return returnReleased<campaign::Outcome>([&] { return campaign::runCase(k, me); });
         },
         py::arg("case"), py::arg("method"),
-        "Runs a case with one method: unprimed, primed, rg (the scalar reference governor) or oracle.");
+        "Runs a case with one method, as primer_campaign does: unprimed, primed, rg (the scalar reference "
+        "governor), nmpc, nmpc_soft, qp (with NLopt: primer.has_nlopt) or oracle.");
   m.def("to_json", [](const Case& k, const std::string& name, const campaign::Outcome& o) {
     return campaign::toJson(k, method(name), o);
   }, py::arg("case"), py::arg("method"), py::arg("outcome"), "The primer_campaign tool's JSON line for an outcome.");

@@ -1,23 +1,23 @@
 #pragma once
-// The campaign's methods by name, for run_case and run_case_dart (the NMPCs stay in the
-// primer_campaign tool: their build is not part of the module).
+// The campaign's methods by name, for run_case and run_case_dart: every one when the module links
+// NLopt (the NMPCs and the QP filter), the governors' otherwise.
 #include <string>
 
 #include "bindings.hpp"
-#include "primer/compare/scalar_reference_governor.hpp"
+#ifdef PRIMER_PYTHON_WITH_NLOPT
+#include "primer/sim/campaign_methods.hpp"
+#endif
 #include "primer/sim/campaign.hpp"
 
 namespace primer::python {
 
+/// The method called name; ValueError naming `function` and the methods there are.
 inline campaign::Method method(const std::string& name, const char* function = "run_case") {
-  using campaign::Method;
-  if (name == "unprimed") return {"unprimed", false, {}, false, true};
-  if (name == "primed") return {"primed", true, {}, false, true};
-  if (name == "rg")
-    return {"rg", true, [](const PrimedController&) { return scalarReferenceGovernor(); }, false, true};
-  if (name == "oracle") return {"oracle", true, {}, true, true};
-  throw py::value_error(std::string(function) + ": method '" + name +
-                        "' is not unprimed, primed, rg or oracle (the NMPCs run in the primer_campaign tool)");
+#ifdef PRIMER_PYTHON_WITH_NLOPT
+  return campaign::methodNamed(name, function, campaign::allMethods());
+#else
+  return campaign::methodNamed(name, function, campaign::governorMethods());
+#endif
 }
 
 }  // namespace primer::python

@@ -51,6 +51,11 @@ PYBIND11_MODULE(_primer, m) {
 #else
   m.attr("has_design") = false;
 #endif
+#ifdef PRIMER_PYTHON_WITH_NLOPT  // run_case's NMPCs and QP filter
+  m.attr("has_nlopt") = true;
+#else
+  m.attr("has_nlopt") = false;
+#endif
 #ifdef PRIMER_PYTHON_WITH_DART
   primer::python::bindDart(m);
   m.attr("has_dart") = true;

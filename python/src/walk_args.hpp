@@ -1,37 +1,68 @@
 #pragma once
 // The arguments every walk from Python takes (walk, dart_walk): their checks, and the ground's
-// friction μ(t) from a μ and (start, end, μ) patches.
+// friction μ(t) from a μ and (start, end, μ) patches or from a Python function of t.
 #include <cmath>
+#include <limits>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "bindings.hpp"
+#include "callbacks.hpp"
 #include "primer/hzd/impact.hpp"
 
 namespace primer::python {
 
 using Patches = std::vector<std::tuple<double, double, double>>;
 
-/// μ(t): mu outside the patches, a patch's μ inside [start, end).
+/// μ(t): a Python function of t, or mu outside the patches and a patch's μ inside [start, end).
 struct Ground {
   double mu = 0.7;
-  Patches patches;  ///< (start, end, μ)
+  Patches patches;          ///< (start, end, μ)
+  SharedCallable schedule;  ///< μ(t) from Python; null: mu and patches
   double operator()(double t) const {
+    if (schedule) return called(t);
     for (const auto& [a, b, m] : patches)
       if (t >= a && t < b) return m;
     return mu;
   }
+
+ private:
+  double called(double t) const {  // NaN (the tick's NonFiniteInput) once the function has raised
+    py::gil_scoped_acquire gil;
+    if (pendingCallbackError()) return std::numeric_limits<double>::quiet_NaN();
+    try {
+      const double m = (*schedule)(t).cast<double>();
+      if (!(m >= 0) || !std::isfinite(m))
+        throw py::value_error("mu(t) returned " + std::to_string(m) + " at t = " + std::to_string(t) +
+                              "; it must be finite and >= 0");
+      return m;
+    } catch (...) {
+      keepCallbackError();
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+  }
 };
 
-/// The ground of a walk; ValueError (naming `function`) for a bad μ or patch.
-inline Ground ground(const char* function, double mu, Patches patches) {
+/// The ground of a walk: mu is a number, with patches, or a function mu(t) (then no patches);
+/// ValueError (naming `function`) for a bad μ or patch.
+inline Ground ground(const char* function, const py::object& mu, Patches patches) {
   const std::string f = function;
   auto bad = [](double v) { return !(v >= 0) || !std::isfinite(v); };
-  if (bad(mu)) throw py::value_error(f + ": mu must be finite and >= 0");
+  if (PyCallable_Check(mu.ptr())) {
+    if (!patches.empty()) throw py::value_error(f + ": mu is a function of t, so patches must be empty");
+    return {0, {}, shareCallable(mu)};
+  }
+  double m0;
+  try {
+    m0 = mu.cast<double>();
+  } catch (const py::cast_error&) {
+    throw py::value_error(f + ": mu must be a number or a function mu(t)");
+  }
+  if (bad(m0)) throw py::value_error(f + ": mu must be finite and >= 0");
   for (const auto& [a, b, m] : patches)
     if (bad(m) || !(b > a)) throw py::value_error(f + ": each patch is (start, end, mu) with end > start and mu >= 0");
-  return {mu, std::move(patches)};
+  return {m0, std::move(patches), nullptr};
 }
 
 /// ValueError (naming `function`) unless the walk's model is planar and x0, t_end, control_dt,

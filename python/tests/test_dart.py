@@ -105,7 +105,7 @@ def test_campaign_case_in_dart_matches_the_tool(tmp_path):
     assert o.slide_mm == pytest.approx(rec["slide_mm"], abs=1e-3)
     assert o.violation_fraction == pytest.approx(rec["violation_fraction"], abs=6e-7)
     assert o.fall == rec["fall"] and o.steps == rec["steps"]
-    with pytest.raises(ValueError, match="run_case_dart: method"):
-        primer.run_case_dart(k, "nmpc")
+    with pytest.raises(ValueError, match="run_case_dart: no method 'mpc'"):
+        primer.run_case_dart(k, "mpc")
     with pytest.raises(ValueError, match="five-link"):
         primer.run_case_dart(primer.Family(primer.Robot.Vlip, cases=1).case(0), "primed")

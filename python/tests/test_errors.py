@@ -181,7 +181,7 @@ def test_walk_and_campaign_arguments(five):
     f = primer.Family(primer.Robot.FiveLink, cases=3)
     with pytest.raises(IndexError):
         f.case(3)
-    with pytest.raises(ValueError, match="nmpc"):
-        primer.run_case(f.case(0), "nmpc")
+    with pytest.raises(ValueError, match="run_case: no method 'mpc' .*primed"):
+        primer.run_case(f.case(0), "mpc")
     with pytest.raises(ValueError):
         primer.Family(primer.Robot.Vlip, cases=0)

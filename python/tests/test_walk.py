@@ -151,6 +151,27 @@ def test_campaign_case_matches_the_tool(tmp_path):
         assert mine["mu_patch"] == rec["mu_patch"] and mine["case"] == rec["case"]
 
 
+@pytest.mark.skipif(not primer.has_nlopt, reason="built without NLopt")
+def test_the_optimisation_based_methods_match_the_tool(tmp_path):
+    """run_case with the NMPC and the QP filter gives the tool's lines (a short case: the NMPC
+    costs about 50 primer runs)."""
+    d = os.environ.get("PRIMER_EXAMPLES_DIR")
+    if not d:
+        pytest.skip("PRIMER_EXAMPLES_DIR is not set (ctest sets it)")
+    out = tmp_path / "c.jsonl"
+    subprocess.run([os.path.join(d, "primer_campaign"), "--model", "five_link", "--cases", "1", "--t-end", "1.5",
+                    "--methods", "nmpc,qp", "--jobs", "1", "--out", str(out)], capture_output=True, check=True)
+    lines = [json.loads(l) for l in out.read_text().splitlines()]
+    assert sorted(r["method"] for r in lines) == ["nmpc", "qp"]
+    family = primer.Family(primer.Robot.FiveLink, cases=500)
+    family.t_end = 1.5
+    for rec in lines:
+        o = primer.run_case(family.case(rec["case"]), rec["method"])
+        assert o.violation_fraction == pytest.approx(rec["violation_fraction"], abs=6e-7)
+        assert o.fall == rec["fall"] and o.steps == rec["steps"]
+        assert o.tick_median_ns > 0  # the filter ran as the governor
+
+
 def test_runs_on_threads_agree_with_serial_runs():
     cfgs = []
     for mu in (0.25, 0.35):

@@ -155,6 +155,7 @@ class ConstraintStack {
   /// A user constraint c(v) ≥ 0 with its gradient ∂c/∂v.
   ConstraintStack& add(const std::string& name,
                        std::function<double(const Eigen::VectorXd&, GradientRef)> f) {
+    if (!f) throw InputError("constraint '" + name + "': no function");
     Constraint c;
     c.name = name;
     c.kind = Constraint::Kind::Custom;

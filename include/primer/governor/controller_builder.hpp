@@ -4,6 +4,7 @@
 // from the parameter rule, the thruster window and the contact relief by thruster name, and the
 // orbit table and impact velocity ratio computed from the gait.
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -22,6 +23,13 @@ struct CoordinateBound {
   std::string name = "";  ///< the constraint's name (default: "<coordinate> <= max" or ">= min")
 };
 
+/// A constraint of the user's, c(v) >= 0 on v = [q; q̇; u; F] (ConstraintLayout), with its gradient
+/// (ConstraintStack::add). It must not throw: a NaN value makes the tick a NonFiniteInput fault.
+struct CustomConstraint {
+  std::string name;
+  std::function<double(const Eigen::VectorXd& v, GradientRef grad)> function;
+};
+
 /// What the controller keeps and how it acts, by name. Every field has a default rule.
 struct ControllerOptions {
   // The governor's constraints (governor/constraints.hpp); μ and the offsets stay run-time values.
@@ -32,6 +40,7 @@ struct ControllerOptions {
   double torque_fraction = 1.0;       ///< |u_k| ≤ this × the URDF effort of each joint motor
   bool thrust_limits = true;          ///< the thrusters' URDF bounds
   std::vector<CoordinateBound> max_coordinates, min_coordinates;  ///< state bounds q_i ≤ / ≥ value
+  std::vector<CustomConstraint> custom_constraints;  ///< the user's own, after the named ones
   // The IO-linearising controller.
   double wn = 0;                      ///< output bandwidth (rad/s): Kp = wn², Kd = 2 wn; 0: the gait's gains
   // The governor.
@@ -64,6 +73,11 @@ inline ConstraintStack controllerConstraints(const Model& m, const ControllerOpt
   if (o.thrust_limits && !m.thrusters.empty()) cs.thrustLimits();
   for (const auto& b : o.max_coordinates) cs.maxCoordinate(b.coordinate, b.value, b.name);
   for (const auto& b : o.min_coordinates) cs.minCoordinate(b.coordinate, b.value, b.name);
+  for (const auto& k : o.custom_constraints) {
+    if (k.name.empty() || !k.function)
+      throw InputError(m.source + ": ControllerOptions.custom_constraints: each needs a name and a function");
+    cs.add(k.name, k.function);
+  }
   return cs;
 }
 

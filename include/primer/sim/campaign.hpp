@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "primer/compare/scalar_reference_governor.hpp"
 #include "primer/governor/parameter_rule.hpp"
 #include "primer/sim/campaign_family.hpp"
 #include "primer/sim/five_link_scenario.hpp"
@@ -33,6 +34,27 @@ struct Method {
   bool oracle = false;      ///< exact knowledge: witnesses feasibility, not compared
   bool independent = true;  ///< false: reuses the primer's prediction (reported, not a comparator)
 };
+
+/// The methods that need no optimiser: the target gait unprimed, the primer, the scalar reference
+/// governor and the oracle (sim/campaign_methods.hpp adds the NLopt-based filters).
+inline std::vector<Method> governorMethods() {
+  return {
+      {"unprimed", false, {}, false, true},
+      {"primed", true, {}, false, true},
+      {"rg", true, [](const PrimedController&) { return scalarReferenceGovernor(); }, false, true},
+      {"oracle", true, {}, true, true},
+  };
+}
+
+/// The method called name among `methods`; InputError naming `function` and the methods there are.
+inline Method methodNamed(const std::string& name, const std::string& function, const std::vector<Method>& methods) {
+  std::string names;
+  for (const Method& m : methods) {
+    if (m.name == name) return m;
+    names += (names.empty() ? "" : ", ") + m.name;
+  }
+  throw InputError(function + ": no method '" + name + "' (the methods: " + names + ")");
+}
 
 /// What one method did on one case.
 struct Outcome {
