@@ -22,7 +22,7 @@ no_repulsion|include/primer/governor/navigation.hpp|if (ct < P.zeta) pd.rho +=|i
 flip_sensitivity_exact|include/primer/governor/sensitivities.hpp|pd.dcds(i, j) = (pd.C1(k, i) - pd.C0(k, i)) / h;|pd.dcds(i, j) = -(pd.C1(k, i) - pd.C0(k, i)) / h;|test_limits|[erg]
 flip_sensitivity_table|include/primer/governor/tabulated_prediction.hpp|pd.dcds(i, j) = gov.constraints.derivative(i, pd.v, pd.constraint_values, pd.dv, pd.grad_row);|pd.dcds(i, j) = -gov.constraints.derivative(i, pd.v, pd.constraint_values, pd.dv, pd.grad_row);|test_zero_dynamics_table|
 no_impact_prediction|include/primer/governor/prediction.hpp|if (!std::isfinite(P.impact_velocity_ratio)) return kEnd;|return kEnd;|test_limits|[prediction]
-no_transition_prediction|include/primer/governor/sensitivities.hpp|detail::copyTransition(ctrl, pd.hzd);|pd.hzd.transition_end = -1;|test_limits|[prediction]
+no_transition_prediction|include/primer/governor/sensitivities.hpp|detail::copyTransition(ctrl, pd.hzd);|pd.hzd.transition.end = -1;|test_limits|[prediction]
 no_input_aware_accel|include/primer/governor/primer_update.hpp|rep.accel_bound = P.input_aware ?|rep.accel_bound = false ?|test_limits|[erg]
 no_saturation|include/primer/model/input_limits.hpp|const double v = std::clamp(u(k), inputLower(m, k), inputUpper(m, k));|const double v = u(k);|test_limits|[limits]
 no_circular_cone|include/primer/governor/constraints.hpp|if (layout_.nc < 3) return frictionPyramid(mu);|return frictionPyramid(mu);|test_limits|[cone]
@@ -52,6 +52,9 @@ touchdown_phase_coordinate_dropped|include/primer/governor/touchdown_bound.hpp| 
 py_no_nan_check|python/src/bindings.hpp|  if (!v.allFinite()) throw|  if (false) throw|primer_python|test_errors.py
 py_u_copied|python/src/bind_governor.cpp|[](const Controller& s) -> Eigen::Ref<const Eigen::VectorXd> { return s.d->u; }|[](const Controller& s) { return Eigen::VectorXd(s.d->u); }|primer_python|test_agreement.py
 py_window_dropped|python/src/bind_governor.cpp|                                w.has_value()};|                                false};|primer_python|test_agreement.py
+py_callback_error_swallowed|python/src/callbacks.hpp|  if (std::exception_ptr e = std::exchange(pendingCallbackError(), nullptr)) std::rethrow_exception(e);|  pendingCallbackError() = nullptr;|primer_python|test_callbacks.py
+py_mu_function_ignored|python/src/walk_args.hpp|    if (schedule) return called(t);|    if (false) return called(t);|primer_python|test_callbacks.py
+custom_constraints_dropped|include/primer/governor/controller_builder.hpp|    cs.add(k.name, k.function);|    (void)k;|test_controller_builder|[builder]
 EOF
 
 # Multi-line replacements are written with a literal newline inside the field; join them back.

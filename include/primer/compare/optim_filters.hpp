@@ -4,56 +4,9 @@
 // and use its prediction (predictConstraints / restriction dynamics) and constraint stack,
 // so that they differ from it only in how σ is chosen.
 //
-// SLSQP safety filter (Kind::Slsqp). Per tick the nominal prediction and its finite-difference
-// sensitivities as the primer's exact path (always exact, even where the primer tabulates): each
-// constraint's predicted minimum cmin_i over the horizon and ∂cmin_i/∂σ, then the QP
-//     min ‖σ − σ_des‖²   s.t.  cmin_i + (∂cmin_i/∂σ)(σ − σ_prev) ≥ δ ‖∂cmin_i/∂σ‖,
-//                              ‖σ − σ_prev‖_∞ ≤ σ̇_max dt,  |σ_j| ≤ max_offset,
-// with σ_des = σ_prev moved toward the target 0 by σ̇_max dt (what an unconstrained governor would
-// apply) and δ the primer's static safety margin (σ units). Solved by NLopt's SLSQP with exact
-// gradients, warm-started at σ_prev.
-//
-// It reacts only at δ, with the ∞-norm rate box, no impact taper and no handling of an
-// infeasible QP (SLSQP's last iterate, often a box corner, is applied); how often that violates
-// in the scenarios is in docs/benchmarks.md.
-//
-// QP safety filter on the primer's prediction and rate shaping (Kind::Qp): differs from the
-// primer (governor/primer_update.hpp) only in how σ is chosen. Per tick, with the filter's own
-// PrimerData (the controller's table phases):
-//   1-2. predictTick: the tabulated prediction with tangent-linear sensitivities when
-//        PrimerParams::table_nodes > 0 (exact with finite differences otherwise), every column;
-//   4.   σ̇_max = taperedRate (0 through the impact);
-//   the QP  min ‖σ − σ_des‖²  s.t.  cmin_i + g_i (σ − σ_prev) ≥ m ‖g_i‖  (rows with g_i ≠ 0),
-//                                   ‖σ − σ_prev‖₂ ≤ r dt,  |σ_j| ≤ max_offset,
-//   r = σ̇_max (the primer's ‖σ̇‖ bound), σ_des = σ_prev moved toward 0 by r dt, m = qp_margin
-//   (default δ; tuned between δ and ζ). When a violation is predicted (some cmin_i < 0), or the
-//   QP has no solution in the ball (a row inside m by more than the step can regain), it takes
-//   the primer's own step 4 on the navigation field (navigationField: recovery at the
-//   full rate σ̇_max ρ/‖ρ‖, else σ̇_max ρ / max(1, ‖ρ‖)); qp_field_fallback = false instead
-//   maximises the worst linearised margin in the ball (max t s.t. cmin_i + g_i Δσ ≥ t ‖g_i‖),
-//   which lets σ wander (σ_L in the VLIP, the knee in the five-link) and does not reach the
-//   primer's outcome. Then max_accel (limitAcceleration) and the box, as the primer.
-//   fieldSteps() counts the ticks that took the field's step: with the tuned margin they are most
-//   of them (docs/benchmarks.md), so its outcome is largely the primer's.
-//
-// Short-horizon NMPC (Kind::Nmpc). σ piecewise constant on `segments` pieces of the governor's
-// horizon; the prediction with that time-varying σ; every horizon point's constraint values as
-// inequality constraints (c_ik ≥ 0, steady state at each point as for the primer);
-//     min Σ_s ‖σ_s‖² + w_rate Σ_s ‖σ_s − σ_{s−1}‖²   (σ_0 = σ_prev),  |σ_1 − σ_prev| ≤ σ̇_max dt;
-// constraint gradients by forward differences of the prediction (re-predicted from the start of the
-// perturbed segment), SLSQP warm-started from the previous solution, at most max_eval evaluations.
-// The first segment is applied.
-//
-// Soft NMPC with the primer's rate shaping (Kind::NmpcSoft): the same NMPC, but the first piece in
-// the primer's ball ‖σ_1 − σ_prev‖ ≤ r dt (r = σ̇_max tapered, the full σ̇_max when a violation
-// is predicted, as the QP filter), every point's constraints with a margin in σ units and a slack
-// t ≥ 0 that keeps the problem feasible,  c_ik ≥ (qp_margin − t) ‖∂cmin_i/∂σ‖  (the scales
-// ‖∂cmin_i/∂σ‖ from the primer's prediction at the start of the tick, rows σ cannot influence
-// inactive), and w_slack t² in the objective; then max_accel and the box. A tick whose solution
-// relaxes the margin by more than 1 % (t > 0.01 m) returns Infeasible, as the primer does on a
-// conflict (counted by fallbacks()). With hard constraints instead of the slack an infeasible
-// tick would apply SLSQP's last iterate (docs/benchmarks.md: violations, and non-finite inputs at
-// larger margins). It is an optimiser in every tick: nothing of the primer's field step.
+// One class, OptimFilter, with Kind selecting the filter; each filter's tick is in its own header,
+// included at the end of this one: optim_filter_slsqp.hpp (Kind::Slsqp), optim_filter_qp.hpp
+// (Kind::Qp) and optim_filter_nmpc.hpp (Kind::Nmpc, Kind::NmpcSoft), where each is described.
 #include <nlopt.hpp>
 
 #include <limits>
@@ -150,55 +103,15 @@ class OptimFilter {
   long ticks() const { return ticks_; }
 
  private:
-  // ---- SLSQP safety filter -----------------------------------------------------------------
-  primer::Status slsqp() {
-    using namespace primer;
-    const PrimedController& c = *c_;
-    const PrimerParams& P = c.governor.params;
-    PrimerData& pd = d_->primer;
-    const HzdData& ctrl = d_->ctrl;
-    const Model& m = *c.model;
-    // Nominal prediction and forward-difference sensitivities, as primerUpdate steps 1-2.
-    const int K = primer::predictConstraints(m, c.vc, c.gains, c.governor, pd_, ctrl.theta, ctrl.dtheta, pd.sigma,
-                                             d_->u_free, pd_.C0);
-    if (K < 0) return pd.report.status = pd_.report.status;
-    for (int i = 0; i < nC_; ++i) {
-      int k = 0;
-      pd_.cmin(i) = pd_.C0.col(i).head(K).minCoeff(&k);
-      pd_.kmin[std::size_t(i)] = k;
-    }
-    if (finiteDifferenceSensitivities(m, c.vc, c.gains, c.governor, pd_, ctrl.theta, ctrl.dtheta, pd.sigma, d_->u_free,
-                                      0, n_) < 0)
-      return pd.report.status = pd_.report.status;
-    // The QP.
-    const double step = P.max_rate * dt_;
-    const double dist = pd.sigma.norm();
-    sigma_prev_ = pd.sigma;
-    sigma_des_ = dist <= step ? Eigen::VectorXd::Zero(n_) : Eigen::VectorXd(pd.sigma * (1.0 - step / dist));
-    rows_.clear();
-    for (int i = 0; i < nC_; ++i)
-      if (pd_.dcds.row(i).norm() > 1e-9) rows_.push_back(i);
-    for (int j = 0; j < n_; ++j) {
-      lb_[std::size_t(j)] = std::max(pd.sigma(j) - step, -P.max_offset);
-      ub_[std::size_t(j)] = std::min(pd.sigma(j) + step, P.max_offset);
-      x_[std::size_t(j)] = std::clamp(pd.sigma(j), lb_[std::size_t(j)], ub_[std::size_t(j)]);
-    }
-    opt_.set_lower_bounds(lb_);
-    opt_.set_upper_bounds(ub_);
-    opt_.set_min_objective(&OptimFilter::qpObjective, this);
-    opt_.remove_inequality_constraints();
-    if (!rows_.empty())
-      opt_.add_inequality_mconstraint(&OptimFilter::qpConstraints, this, std::vector<double>(rows_.size(), 1e-9));
-    solve();
-    bool violated = false;
-    for (int i : rows_) violated = violated || pd_.cmin(i) < 0;
-    for (int j = 0; j < n_; ++j) pd.sigma(j) = x_[std::size_t(j)];
-    pd.sigma_rate = (pd.sigma - sigma_prev_) / dt_;
-    pd.report = PrimerReport{};
-    pd.report.recovering = violated;
-    return Status::Ok;
-  }
+  // Each filter's tick, in its own header: optim_filter_slsqp.hpp, optim_filter_qp.hpp and
+  // optim_filter_nmpc.hpp (nmpc and nmpcSoft).
+  primer::Status slsqp();
+  primer::Status qp();
+  primer::Status nmpc();
+  primer::Status nmpcSoft();
 
+  // ---- shared by the filters ----------------------------------------------------------------
+  /// ‖σ − σ_des‖² (SLSQP's and the QP's objective).
   static double qpObjective(unsigned n, const double* x, double* grad, void* data) {
     auto* self = static_cast<OptimFilter*>(data);
     double f = 0;
@@ -210,18 +123,6 @@ class OptimFilter {
     return f;
   }
 
-  /// fc_r = δ ‖g_i‖ − cmin_i − g_i (x − σ_prev) ≤ 0 for the rows i with an influence.
-  static void qpConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
-    auto* self = static_cast<OptimFilter*>(data);
-    const double delta = self->c_->governor.params.delta;
-    for (unsigned r = 0; r < m; ++r) {
-      const int i = self->rows_[r];
-      const double gn = self->pd_.dcds.row(i).norm();
-      result[r] = delta * gn - self->linearised(i, x, grad ? grad + r * n : nullptr);
-    }
-  }
-
-  // ---- QP safety filter on the primer's prediction and rate shaping -----------------------
   /// What the QP and the soft NMPC take from the primer's pipeline, into pd_: steps 1-2 as
   /// primerUpdate (predictTick: the table when enabled, every sensitivity column each tick), the
   /// navigation field pd_.rho and the report's margin (navigationField), the scales
@@ -269,46 +170,6 @@ class OptimFilter {
     pd.report.recovering = violated;
   }
 
-  primer::Status qp() {
-    using namespace primer;
-    const PrimedController& c = *c_;
-    const PrimerParams& P = c.governor.params;
-    PrimerData& pd = d_->primer;
-    const int shaped = shapeTick();
-    if (shaped < 0) return pd.report.status;
-    const bool violated = shaped == 1;
-    const double dist = pd.sigma.norm();
-    sigma_des_ = dist <= radius_ ? Eigen::VectorXd::Zero(n_) : Eigen::VectorXd(pd.sigma * (1.0 - radius_ / dist));
-    bool feasible = true;
-    if (radius_ > 0) {
-      for (int j = 0; j < n_; ++j) {
-        lb_[std::size_t(j)] = std::max(pd.sigma(j) - radius_, -P.max_offset);
-        ub_[std::size_t(j)] = std::min(pd.sigma(j) + radius_, P.max_offset);
-        x_[std::size_t(j)] = std::clamp(pd.sigma(j), lb_[std::size_t(j)], ub_[std::size_t(j)]);
-      }
-      if (!violated) {
-        opt_.set_lower_bounds(lb_);
-        opt_.set_upper_bounds(ub_);
-        solve();
-        intoBall(x_);
-        feasible = qpFeasible(x_.data());
-      }
-      if ((violated || !feasible) && p_.qp_field_fallback) {
-        ++field_steps_;  // pd_.rho from shapeTick
-        const double rn = pd_.rho.norm();
-        const double r = violated ? (rn > 1e-12 ? radius_ / rn : 0.0) : radius_ / std::max(1.0, rn);
-        for (int j = 0; j < n_; ++j) x_[std::size_t(j)] = std::clamp(sigma_prev_(j) + r * pd_.rho(j), -P.max_offset, P.max_offset);
-      } else if (violated || !feasible) {
-        fallback();
-      }
-    } else {
-      for (int j = 0; j < n_; ++j) x_[std::size_t(j)] = pd.sigma(j);  // the taper holds σ through the impact
-    }
-    applyStep(violated);
-    fallbacks_ += !feasible;
-    return pd.report.status = feasible ? Status::Ok : Status::Infeasible;  // Infeasible: the QP had no solution
-  }
-
   /// σ can influence constraint i: ‖∂cmin_i/∂σ‖ = gn_(i) > 1e-9 (after shapeTick).
   bool influences(int i) const { return gn_(i) > 1e-9; }
 
@@ -321,54 +182,6 @@ class OptimFilter {
       if (grad) grad[j] = -pd_.dcds(i, j);
     }
     return lin;
-  }
-
-  /// x satisfies the QP's rows (within 1e-6 σ units).
-  bool qpFeasible(const double* x) const {
-    for (int i : rows_) {
-      if (linearised(i, x) < margin_ * gn_(i) - 1e-6 * gn_(i)) return false;
-    }
-    return true;
-  }
-
-  /// The smallest linearised margin min_i (cmin_i + g_i (x − σ_prev)) / ‖g_i‖ (σ units).
-  double worstMargin(const double* x) const {
-    double w = std::numeric_limits<double>::infinity();
-    for (int i : rows_) {
-      w = std::min(w, linearised(i, x) / gn_(i));
-    }
-    return w;
-  }
-
-  /// The QP has no solution in the ball (a margin already lost by more than the step can
-  /// regain): maximise the worst linearised margin t instead, max t s.t. cmin_i + g_i (σ − σ_prev)
-  /// ≥ t ‖g_i‖ in the same ball — the step that recovers fastest (t capped at the margin).
-  void fallback() {
-    const primer::PrimerParams& P = c_->governor.params;
-    for (int j = 0; j < n_; ++j) {
-      lbf_[std::size_t(j)] = lb_[std::size_t(j)];
-      ubf_[std::size_t(j)] = ub_[std::size_t(j)];
-      xf_[std::size_t(j)] = std::clamp(sigma_prev_(j), lb_[std::size_t(j)], ub_[std::size_t(j)]);
-    }
-    lbf_[std::size_t(n_)] = -2 * P.max_offset - 1.0;
-    ubf_[std::size_t(n_)] = margin_;
-    xf_[std::size_t(n_)] = std::clamp(worstMargin(xf_.data()), lbf_[std::size_t(n_)], ubf_[std::size_t(n_)]);
-    fb_.set_lower_bounds(lbf_);
-    fb_.set_upper_bounds(ubf_);
-    // Keep the better of the QP's iterate (σ_prev when the QP did not run) and the fallback's.
-    const double w_qp = worstMargin(x_.data());
-    double f = 0;
-    try {
-      fb_.optimize(xf_, f);
-    } catch (const std::exception&) {
-      // xf_ holds the last iterate (checked below)
-    }
-    bool ok = true;
-    for (int j = 0; j < n_; ++j) ok = ok && std::isfinite(xf_[std::size_t(j)]);
-    if (!ok) return;
-    intoBall(xf_);
-    if (worstMargin(xf_.data()) > w_qp)
-      for (int j = 0; j < n_; ++j) x_[std::size_t(j)] = xf_[std::size_t(j)];
   }
 
   /// Scales x − σ_prev (the first n_ entries) back onto the ball ‖x − σ_prev‖ ≤ r where SLSQP left
@@ -395,227 +208,12 @@ class OptimFilter {
     return d2 - self->radius_ * self->radius_;
   }
 
-  /// fc_i = margin ‖g_i‖ − cmin_i − g_i (x − σ_prev) ≤ 0 for the rows i with an influence (‖g_i‖ >
-  /// 1e-9), −1 (inactive) for the others.
-  static void qpMarginConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
-    auto* self = static_cast<OptimFilter*>(data);
-    for (unsigned r = 0; r < m; ++r) {
-      const int i = int(r);
-      if (!inactive(self, i, result[r], grad ? grad + r * n : nullptr, n)) continue;
-      result[r] = self->margin_ * self->gn_(i) - self->linearised(i, x, grad ? grad + r * n : nullptr);
-    }
-  }
-
-  static double fbObjective(unsigned n, const double* x, double* grad, void*) {
-    if (grad) {
-      std::fill(grad, grad + n, 0.0);
-      grad[n - 1] = -1.0;
-    }
-    return -x[n - 1];
-  }
-
   /// A row σ cannot influence: fc = −1 with zero gradient (returns false); true for the others.
   static bool inactive(const OptimFilter* self, int i, double& result, double* grad, unsigned n) {
     if (self->influences(i)) return true;
     result = -1.0;
     if (grad) std::fill(grad, grad + n, 0.0);
     return false;
-  }
-
-  /// fc_i = t ‖g_i‖ − cmin_i − g_i (σ − σ_prev) ≤ 0, x = (σ, t) (rows without influence inactive).
-  static void fbConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
-    auto* self = static_cast<OptimFilter*>(data);
-    const int nn = self->n_;
-    for (unsigned r = 0; r < m; ++r) {
-      const int i = int(r);
-      if (!inactive(self, i, result[r], grad ? grad + r * n : nullptr, n)) continue;
-      const double lin = self->linearised(i, x, grad ? grad + r * n : nullptr);
-      if (grad) grad[r * n + unsigned(nn)] = self->gn_(i);
-      result[r] = x[nn] * self->gn_(i) - lin;
-    }
-  }
-
-  // ---- NMPC --------------------------------------------------------------------------------
-  primer::Status nmpc() {
-    using namespace primer;
-    const PrimedController& c = *c_;
-    const PrimerParams& P = c.governor.params;
-    PrimerData& pd = d_->primer;
-    sigma_prev_ = pd.sigma;
-    pieceBounds(P.max_rate * dt_);
-    opt_.set_lower_bounds(lb_);
-    opt_.set_upper_bounds(ub_);
-    opt_.set_min_objective(&OptimFilter::nmpcObjective, this);
-    opt_.remove_inequality_constraints();
-    opt_.add_inequality_mconstraint(&OptimFilter::nmpcConstraints, this,
-                                    std::vector<double>(std::size_t(K_ * nC_), 1e-6));
-    solve();
-    for (int j = 0; j < n_; ++j) pd.sigma(j) = x_[std::size_t(j)];
-    pd.sigma_rate = (pd.sigma - sigma_prev_) / dt_;
-    pd.report = PrimerReport{};
-    pd.report.recovering = last_min_ < p_.margin;
-    return Status::Ok;
-  }
-
-  // ---- Soft NMPC with the primer's rate shaping ---------------------------------------------
-  primer::Status nmpcSoft() {
-    using namespace primer;
-    const PrimerParams& P = c_->governor.params;
-    PrimerData& pd = d_->primer;
-    const int shaped = shapeTick();  // the scales ‖∂cmin_i/∂σ‖ and the ball
-    if (shaped < 0) return pd.report.status;
-    pieceBounds(radius_);
-    const std::size_t t = std::size_t(p_.segments * n_);  // the slack
-    lb_[t] = 0;
-    ub_[t] = 10 * P.max_offset;
-    x_[t] = 0;
-    if (radius_ > 0) {
-      opt_.set_lower_bounds(lb_);
-      opt_.set_upper_bounds(ub_);
-      solve();
-      intoBall(x_);
-    } else {
-      for (int j = 0; j < n_; ++j) x_[std::size_t(j)] = pd.sigma(j);  // the taper holds σ through the impact
-    }
-    applyStep(shaped == 1);
-    const bool softened = radius_ > 0 && x_[t] > 0.01 * margin_;  // the margin relaxed by more than 1 %
-    fallbacks_ += softened;
-    return pd.report.status = softened ? Status::Infeasible : Status::Ok;
-  }
-
-  /// The NMPCs' box on σ's pieces: the first within `step` of σ_prev, all within max_offset; x_
-  /// warm-started from the last solution (σ_prev on the first tick) and clamped into the box.
-  void pieceBounds(double step) {
-    const primer::PrimerParams& P = c_->governor.params;
-    const Eigen::VectorXd& sigma = d_->primer.sigma;
-    for (int s = 0; s < p_.segments; ++s)
-      for (int j = 0; j < n_; ++j) {
-        const std::size_t k = std::size_t(s * n_ + j);
-        lb_[k] = s == 0 ? std::max(sigma(j) - step, -P.max_offset) : -P.max_offset;
-        ub_[k] = s == 0 ? std::min(sigma(j) + step, P.max_offset) : P.max_offset;
-        if (!warm_) x_[k] = sigma(j);
-        x_[k] = std::clamp(x_[k], lb_[k], ub_[k]);
-      }
-    warm_ = true;
-  }
-
-  /// Prediction with σ piecewise constant (segment s on points [seg_start_s, seg_start_{s+1})),
-  /// from point k0 on (th_/thd_ hold the path up to k0). Rows of C beyond a fault or the end of
-  /// the step (without impact ratio) repeat the last valid row. Returns false on a fault at k0.
-  bool predictSegments(const double* x, int k0, Eigen::MatrixXd& C) {
-    using namespace primer;
-    const PrimedController& c = *c_;
-    const PrimerParams& P = c.governor.params;
-    const Model& m = *c.model;
-    const double h = primer::predictionStep(P);
-    const double dir = c.vc.phaseSpan() > 0 ? 1.0 : -1.0;
-    double th = th_[std::size_t(k0)], thd = thd_[std::size_t(k0)];
-    int s = 0;
-    while (s + 1 < p_.segments && seg_start_[std::size_t(s + 1)] <= k0) ++s;
-    ManifoldPoint mp;
-    for (int k = k0; k < K_; ++k) {
-      if (s + 1 < p_.segments && k >= seg_start_[std::size_t(s + 1)]) ++s;
-      ++evaluations_;
-      const Eigen::Map<const Eigen::VectorXd> sig(x + s * n_, n_);
-      const Status st = restrictionDynamics(m, c.vc, c.gains, ws_, th, thd, sig, d_->u_free, mp);
-      if (st != Status::Ok) {
-        if (k == 0) return false;
-        for (int r = k; r < K_; ++r) C.row(r) = C.row(k - 1);
-        return true;
-      }
-      primer::packManifold(m, ws_, v_);
-      c.governor.constraints.evaluate(v_, d_->primer.constraint_values, cv_, nullptr);
-      C.row(k) = cv_.transpose();
-      th_[std::size_t(k)] = th;
-      thd_[std::size_t(k)] = thd;
-      thd += mp.ddtheta * h;
-      th += thd * h;
-      if (dir * (th - c.vc.theta_minus) > 0) {
-        if (!std::isfinite(P.impact_velocity_ratio)) {
-          for (int r = k + 1; r < K_; ++r) C.row(r) = C.row(k);
-          return true;
-        }
-        th = c.vc.theta_plus + (th - c.vc.theta_minus);
-        thd *= P.impact_velocity_ratio;
-      }
-    }
-    return true;
-  }
-
-  static double nmpcObjective(unsigned n, const double* x, double* grad, void* data) {
-    auto* self = static_cast<OptimFilter*>(data);
-    const int nn = self->n_;
-    const bool soft = self->kind_ == Kind::NmpcSoft;
-    const unsigned ns = soft ? n - 1 : n;  // σ's pieces, then (soft) the slack t
-    double f = 0;
-    for (unsigned k = 0; k < ns; ++k) {
-      f += x[k] * x[k];
-      if (grad) grad[k] = 2 * x[k];
-    }
-    if (soft) {
-      f += self->p_.w_slack * x[ns] * x[ns];
-      if (grad) grad[ns] = 2 * self->p_.w_slack * x[ns];
-    }
-    for (int s = 0; s < self->p_.segments; ++s)
-      for (int j = 0; j < nn; ++j) {
-        const double prev = s == 0 ? self->sigma_prev_(j) : x[(s - 1) * nn + j];
-        const double e = x[s * nn + j] - prev;
-        f += self->p_.w_rate * e * e;
-        if (grad) {
-          grad[s * nn + j] += 2 * self->p_.w_rate * e;
-          if (s > 0) grad[(s - 1) * nn + j] -= 2 * self->p_.w_rate * e;
-        }
-      }
-    return f;
-  }
-
-  /// fc_{k nC + i} = margin − c_i(point k) ≤ 0, gradients by forward differences.
-  static void nmpcConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
-    auto* self = static_cast<OptimFilter*>(data);
-    const auto& ctrl = self->d_->ctrl;
-    self->th_[0] = ctrl.theta;
-    self->thd_[0] = ctrl.dtheta;
-    if (!self->predictSegments(x, 0, self->C0_)) {
-      for (unsigned r = 0; r < m; ++r) result[r] = 1.0;
-      if (grad) std::fill(grad, grad + std::size_t(m) * n, 0.0);
-      self->last_min_ = -1;
-      return;
-    }
-    const int K = self->K_, nC = self->nC_;
-    self->last_min_ = self->C0_.minCoeff();
-    const bool soft = self->kind_ == Kind::NmpcSoft;
-    // Soft: the margin in σ units less the slack, (m − t) ‖∂cmin_i/∂σ‖, and rows σ cannot influence
-    // inactive, as the QP's.
-    const auto inert = [&](int i) { return soft && !self->influences(i); };
-    const auto margin = [&](int i) { return soft ? self->margin_ * self->gn_(i) : self->p_.margin; };
-    for (int k = 0; k < K; ++k)
-      for (int i = 0; i < nC; ++i)
-        result[k * nC + i] = inert(i) ? -1.0 : margin(i) - self->C0_(k, i) - (soft ? x[n - 1] * self->gn_(i) : 0.0);
-    if (!grad) return;
-    const double eps = self->c_->governor.params.fd_step;
-    self->xp_.assign(x, x + n);
-    // The path up to a segment's start does not depend on it: keep the nominal th_/thd_ there.
-    std::vector<double> th0 = self->th_, thd0 = self->thd_;
-    const unsigned ns = soft ? n - 1 : n;  // the slack's gradient is analytic (below)
-    for (unsigned v = 0; v < ns; ++v) {
-      const int s = int(v) / self->n_, k0 = self->seg_start_[std::size_t(s)];
-      self->th_ = th0;
-      self->thd_ = thd0;
-      self->xp_[v] += eps;
-      self->C1_.topRows(k0) = self->C0_.topRows(k0);
-      if (!self->predictSegments(self->xp_.data(), k0, self->C1_)) self->C1_ = self->C0_;
-      self->xp_[v] -= eps;
-      for (int k = 0; k < K; ++k)
-        for (int i = 0; i < nC; ++i) grad[std::size_t(k * nC + i) * n + v] = -(self->C1_(k, i) - self->C0_(k, i)) / eps;
-    }
-    self->th_ = th0;
-    self->thd_ = thd0;
-    for (int i = 0; i < nC && soft; ++i)
-      for (int k = 0; k < K; ++k) {
-        double* g = grad + std::size_t(k * nC + i) * n;
-        if (inert(i)) std::fill(g, g + n, 0.0);
-        else g[n - 1] = -self->gn_(i);
-      }
   }
 
   void solve() {
@@ -630,6 +228,46 @@ class OptimFilter {
     for (std::size_t k = 0; k < x_.size(); ++k)
       x_[k] = std::isfinite(x_[k]) ? std::clamp(x_[k], lb_[k], ub_[k]) : std::clamp(0.0, lb_[k], ub_[k]);
   }
+
+  // ---- the SLSQP filter's rows (optim_filter_slsqp.hpp) ---------------------------------------
+  /// fc_r = δ ‖g_i‖ − cmin_i − g_i (x − σ_prev) ≤ 0 for the rows i with an influence.
+  static void qpConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data);
+
+  // ---- the QP filter's (optim_filter_qp.hpp) --------------------------------------------------
+  /// x satisfies the QP's rows (within 1e-6 σ units).
+  bool qpFeasible(const double* x) const;
+
+  /// The smallest linearised margin min_i (cmin_i + g_i (x − σ_prev)) / ‖g_i‖ (σ units).
+  double worstMargin(const double* x) const;
+
+  /// The QP has no solution in the ball (a margin already lost by more than the step can
+  /// regain): maximise the worst linearised margin t instead, max t s.t. cmin_i + g_i (σ − σ_prev)
+  /// ≥ t ‖g_i‖ in the same ball — the step that recovers fastest (t capped at the margin).
+  void fallback();
+
+  /// fc_i = margin ‖g_i‖ − cmin_i − g_i (x − σ_prev) ≤ 0 for the rows i with an influence (‖g_i‖ >
+  /// 1e-9), −1 (inactive) for the others.
+  static void qpMarginConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data);
+
+  static double fbObjective(unsigned n, const double* x, double* grad, void*);
+
+  /// fc_i = t ‖g_i‖ − cmin_i − g_i (σ − σ_prev) ≤ 0, x = (σ, t) (rows without influence inactive).
+  static void fbConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data);
+
+  // ---- the NMPCs' (optim_filter_nmpc.hpp) -----------------------------------------------------
+  /// The NMPCs' box on σ's pieces: the first within `step` of σ_prev, all within max_offset; x_
+  /// warm-started from the last solution (σ_prev on the first tick) and clamped into the box.
+  void pieceBounds(double step);
+
+  /// Prediction with σ piecewise constant (segment s on points [seg_start_s, seg_start_{s+1})),
+  /// from point k0 on (th_/thd_ hold the path up to k0). Rows of C beyond a fault or the end of
+  /// the step (without impact ratio) repeat the last valid row. Returns false on a fault at k0.
+  bool predictSegments(const double* x, int k0, Eigen::MatrixXd& C);
+
+  static double nmpcObjective(unsigned n, const double* x, double* grad, void* data);
+
+  /// fc_{k nC + i} = margin − c_i(point k) ≤ 0, gradients by forward differences.
+  static void nmpcConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data);
 
   Kind kind_;
   OptimParams p_;
@@ -654,3 +292,7 @@ class OptimFilter {
 };
 
 }  // namespace primer_bench
+
+#include "primer/compare/optim_filter_nmpc.hpp"
+#include "primer/compare/optim_filter_qp.hpp"
+#include "primer/compare/optim_filter_slsqp.hpp"

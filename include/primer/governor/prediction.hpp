@@ -99,8 +99,8 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
   struct RestoreTransition {
     HzdData& ws;
     double end;
-    ~RestoreTransition() { ws.transition_end = end; }
-  } restore{pd.hzd, pd.hzd.transition_end};
+    ~RestoreTransition() { ws.transition.end = end; }
+  } restore{pd.hzd, pd.hzd.transition.end};
   ManifoldPoint mp;
   double prev_alpha = 0, prev_th = th;  // prev_alpha = 0: no previous point on this step
   int k = 0;
@@ -139,7 +139,7 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
     if (step == detail::kNextStep) {
       if (pd.step_rows > k + 1) pd.step_rows = k + 1;
       prev_alpha = 0;  // a new step: α of the old one is not comparable
-      pd.hzd.transition_end = -1;
+      pd.hzd.transition.end = -1;
     }
   }
   return k;

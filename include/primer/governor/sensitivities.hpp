@@ -128,8 +128,8 @@ int predictTick(const Model& m, const VirtualConstraints& vc, const ControllerGa
   // The controller tracks r(s) + c(s) + σ during a post-impact transition: so does the prediction.
   // The table holds Γ_σ only, so those ticks are predicted exactly.
   detail::copyTransition(ctrl, pd.hzd);
-  const bool transition = ctrl.s < ctrl.transition_end;
-  if (!transition) pd.hzd.transition_end = -1;  // over: not to be applied again past an impact
+  const bool transition = ctrl.transition.active(ctrl.s);
+  if (!transition) pd.hzd.transition.end = -1;  // over: not to be applied again past an impact
   int pr = kTableMiss;
   if (gov.params.table_nodes > 0 && !transition && pd.table.begin(m, vc, g, pd.sigma))
     pr = predictMinima(m, vc, g, gov, pd, ctrl, u_free, true, all_columns, columns);

@@ -62,6 +62,15 @@ struct ControllerGains {
 };
 
 /// Workspace of the HZD algorithms, sized once (no allocation in the control tick).
+/// The post-impact transition (Morris and Grizzle 2009): a cubic c(s) added to r(s) on
+/// [begin, end] so that the state right after an impact lies on the (deformed) manifold; it
+/// vanishes with its slope at s = end. The one part of HzdData that lasts from tick to tick.
+struct OutputTransition {
+  Eigen::MatrixXd coeffs;  ///< n_out × 4 coefficients in (s − begin)
+  double begin = 0, end = -1;
+  bool active(double s) const { return s < end; }
+};
+
 struct HzdData {
   Data<double> model;
   // Outputs.
@@ -69,11 +78,7 @@ struct HzdData {
   Eigen::VectorXd y, dy;       ///< y and ẏ
   Eigen::MatrixXd Jy;          ///< ∂h/∂q (n_out × nq)
   double theta = 0, dtheta = 0, s = 0;
-  // Post-impact transition (Morris and Grizzle 2009): a cubic c(s) added to r(s) on
-  // [s_0, s_end] so that the state right after an impact lies on the (deformed) manifold; it
-  // vanishes with its slope at s_end. Inactive when transition_end <= s.
-  Eigen::MatrixXd transition;  ///< n_out × 4 coefficients in (s − s_0)
-  double transition_begin = 0, transition_end = -1;
+  OutputTransition transition;  ///< the post-impact transition, from beginTransition
   // Controller.
   Eigen::MatrixXd LgLfh;       ///< decoupling matrix (n_out × n_out)
   Eigen::VectorXd Lf2h, v, u;  ///< drift, commanded ÿ, full input
@@ -83,7 +88,6 @@ struct HzdData {
   Eigen::VectorXd q, dq, ddq, nu, dnu;  ///< manifold configuration, q̇ = ν θ̇, q̈ = ν θ̈ + ν' θ̇²
   Eigen::MatrixXd Bc;                   ///< control-input columns on the pinned rows
   Eigen::MatrixXd BtB;                  ///< BcᵀBc, then its Cholesky factor (restrictionDynamics)
-  Eigen::LLT<Eigen::MatrixXd> BtB_llt;  ///< unused since BtB is factorised in place (kept for users)
   Eigen::VectorXd bstar;                ///< B* of eqs 5, 10, 11 (eq:transversality, eq:rest-dyn,
                                         ///< eq:beta1) over the pinned rows
   Eigen::VectorXd rhs_p, w_o;
@@ -93,10 +97,10 @@ struct HzdData {
 
   HzdData(const Model& m, int n_out)
       : model(m), r(n_out), dr(n_out), ddr(n_out), y(n_out), dy(n_out), Jy(n_out, m.nq),
-        transition(Eigen::MatrixXd::Zero(n_out, 4)),
+        transition{Eigen::MatrixXd::Zero(n_out, 4)},
         LgLfh(n_out, n_out), Lf2h(n_out), v(n_out), u(m.nu()), LgLfh_lu(n_out), tmp_q(m.nq),
         tmp_o(n_out), q(m.nq), dq(m.nq), ddq(m.nq), nu(m.nq), dnu(m.nq),
-        Bc(m.nq - m.nc(), n_out), BtB(n_out, n_out), BtB_llt(n_out), bstar(m.nq - m.nc()),
+        Bc(m.nq - m.nc(), n_out), BtB(n_out, n_out), bstar(m.nq - m.nc()),
         rhs_p(m.nq - m.nc()), w_o(n_out), Dnu(m.nq), bias(m.nq),
         rcond(n_out), F(m.nc()) {
     u.setZero();
@@ -106,22 +110,18 @@ struct HzdData {
 
 namespace detail {
 /// Adds the post-impact transition c(s) and its s-derivatives to ws.r, ws.dr, ws.ddr at ws.s
-/// while it is active (s < transition_end): the reference the controller tracks is r + c.
+/// while it is active: the reference the controller tracks is r + c.
 inline void addTransition(HzdData& ws) {
-  if (!(ws.s < ws.transition_end)) return;
-  const double x = std::max(0.0, ws.s - ws.transition_begin);
-  const auto& c = ws.transition;
+  if (!ws.transition.active(ws.s)) return;
+  const double x = std::max(0.0, ws.s - ws.transition.begin);
+  const auto& c = ws.transition.coeffs;
   ws.r += c.col(0) + x * (c.col(1) + x * (c.col(2) + x * c.col(3)));
   ws.dr += c.col(1) + x * (2 * c.col(2) + 3 * x * c.col(3));
   ws.ddr += 2 * c.col(2) + 6 * x * c.col(3);
 }
 
 /// Copies the post-impact transition of `from` into `to` (no allocation: both sized for n_out).
-inline void copyTransition(const HzdData& from, HzdData& to) {
-  to.transition = from.transition;
-  to.transition_begin = from.transition_begin;
-  to.transition_end = from.transition_end;
-}
+inline void copyTransition(const HzdData& from, HzdData& to) { to.transition = from.transition; }
 }  // namespace detail
 
 /// Outputs y, ẏ and ∂h/∂q for state (q, dq) into ws (eq 3 (eq:vc)).
@@ -150,7 +150,7 @@ void evaluateOutputs(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
 template <class D1, class D2, class D3>
 void beginTransition(const VirtualConstraints& vc, HzdData& ws, const Eigen::MatrixBase<D1>& q,
                      const Eigen::MatrixBase<D2>& dq, const Eigen::MatrixBase<D3>& sigma, double length) {
-  ws.transition_end = -1;
+  ws.transition.end = -1;
   evaluateOutputs(vc, ws, q, dq);
   const double sd = ws.dtheta / vc.phaseSpan();  // ds/dt
   if (!(length > 0) || !(std::abs(sd) > 1e-9)) return;
@@ -158,13 +158,13 @@ void beginTransition(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
   for (int i = 0; i < vc.size(); ++i) {
     const double e = ws.y(i) - sigma(i), de = ws.dy(i) / sd;  // error and its s-derivative
     // Cubic with c(0) = e, c'(0) = de, c(L) = 0, c'(L) = 0.
-    ws.transition(i, 0) = e;
-    ws.transition(i, 1) = de;
-    ws.transition(i, 2) = (-3 * e - 2 * de * L) / (L * L);
-    ws.transition(i, 3) = (2 * e + de * L) / (L * L * L);
+    ws.transition.coeffs(i, 0) = e;
+    ws.transition.coeffs(i, 1) = de;
+    ws.transition.coeffs(i, 2) = (-3 * e - 2 * de * L) / (L * L);
+    ws.transition.coeffs(i, 3) = (2 * e + de * L) / (L * L * L);
   }
-  ws.transition_begin = ws.s;
-  ws.transition_end = ws.s + length;
+  ws.transition.begin = ws.s;
+  ws.transition.end = ws.s + length;
 }
 
 /// The IO-linearising controller (Section 3's control law) with the primer ω entering as in eq 6
