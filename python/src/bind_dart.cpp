@@ -1,5 +1,6 @@
 // primer.dart_walk: a planar biped under the user's controller in DART, with real contact
 // (include/primer/dart/biped_walker.hpp; docs/dart.md). With the DART component only.
+#include <exception>
 #include <optional>
 
 #include "campaign_method.hpp"
@@ -115,11 +116,17 @@ void bindDart(py::module_& m) {
         const Ground g = ground("dart_walk", mu, std::move(patches));
         const std::string file = urdf ? *urdf : mm.source;
         std::optional<DartWalk> w;
+        std::exception_ptr failed;
         {
           py::gil_scoped_release release;
-          w = dartWalk(ctl, file, rl, x0, t_end, g, opt, control_dt, transition);
+          try {
+            w = dartWalk(ctl, file, rl, x0, t_end, g, opt, control_dt, transition);
+          } catch (...) {
+            failed = std::current_exception();
+          }
         }
-        rethrowCallbackError();
+        rethrowCallbackError();  // a Python callback's exception first: it is the cause
+        if (failed) std::rethrow_exception(failed);
         return std::move(*w);
       },
       py::arg("controller"), py::arg("relabeling"), py::arg("x0"), py::arg("t_end"), py::arg("mu") = py::float_(0.7),

@@ -192,9 +192,7 @@ void bindGovernor(py::module_& m) {
              c.relief.thrusters = std::move(relief);
              if (impact) c.governor.impact = {true, impact->swing};
              if (touchdown) c.governor.touchdown = touchdownBound(*mm, vc, touchdown->swing);
-             auto made = std::make_unique<Controller>(std::move(mm), std::move(c));
-             rethrowCallbackError();  // a custom constraint evaluated while validating
-             return made;
+             return afterCallbacks([&] { return std::make_unique<Controller>(std::move(mm), std::move(c)); });
            }),
            py::arg("model"), py::arg("vc"), py::arg("gains"), py::arg("constraints"), py::arg("params") = PrimerParams{},
            py::arg("primer") = true, py::arg("window") = py::none(), py::arg("relief_thrusters") = std::vector<int>{},
@@ -205,9 +203,7 @@ void bindGovernor(py::module_& m) {
       .def(py::init([](std::shared_ptr<Model> mm, const Gait& g, const ControllerOptions& o) {
              if (!mm) throw py::value_error("Controller: model is None");
              PrimedController c = buildController(*mm, g, o);
-             auto made = std::make_unique<Controller>(std::move(mm), std::move(c));
-             rethrowCallbackError();  // a custom constraint evaluated while validating
-             return made;
+             return afterCallbacks([&] { return std::make_unique<Controller>(std::move(mm), std::move(c)); });
            }),
            py::arg("model"), py::arg("gait"), py::arg("options") = ControllerOptions{},
            "The controller the options name (buildController): constraints, gains, the parameter rule, the "

@@ -1,6 +1,8 @@
 // primer.sim: the walkers and scenarios as whole runs returning the logged signals as arrays (one
 // row per control tick), the plant's departures from the controller, and the robustness
 // campaign's cases. Runs release the GIL, so Python threads can run several at once.
+#include <exception>
+
 #include "bindings.hpp"
 #include "campaign_method.hpp"
 #include "controller.hpp"
@@ -164,11 +166,17 @@ Walk walkBiped(const Controller& ctl, const Relabeling& rl, const Eigen::VectorX
 template <class T>
 py::object returnReleased(const std::function<T()>& f) {
   std::optional<T> r;
+  std::exception_ptr failed;
   {
     py::gil_scoped_release release;
-    r = f();
+    try {
+      r = f();
+    } catch (...) {
+      failed = std::current_exception();
+    }
   }
-  rethrowCallbackError();
+  rethrowCallbackError();  // a Python callback's exception first: it is the cause
+  if (failed) std::rethrow_exception(failed);
   return py::cast(std::move(*r));
 }
 

@@ -31,6 +31,20 @@ inline void keepCallbackError() {
   if (!pendingCallbackError()) pendingCallbackError() = std::current_exception();
 }
 
+/// f() (a C++ call that may run Python callbacks, with the GIL held); a callback's exception is
+/// raised first, as the cause of whatever f threw.
+template <class F>
+auto afterCallbacks(F&& f) -> decltype(f()) {
+  try {
+    auto r = f();
+    rethrowCallbackError();
+    return r;
+  } catch (...) {
+    rethrowCallbackError();
+    throw;
+  }
+}
+
 /// A Python callable shared by the C++ copies of what holds it: copying needs no GIL, and the last
 /// copy releases the callable with the GIL taken.
 using SharedCallable = std::shared_ptr<py::object>;
