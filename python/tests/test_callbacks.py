@@ -16,8 +16,11 @@ def biped():
 
 
 def options():
+    """The five-link scenario's controller options but for the knees' bounds."""
     o = primer.ControllerOptions()
     o.mu, o.min_normal_force, o.wn = 0.7, 136.0, 35.0
+    o.params = primer.FiveLinkScenario().params
+    o.relief_thrusters = ["torso_thruster"]
     return o
 
 
@@ -43,9 +46,10 @@ def test_a_custom_constraint_walks_as_the_built_in_one(biped):
     assert custom.custom_constraints == ["left_knee flexion", "right_knee flexion"]
     a, b = primer.Controller(m, gait, builtin), primer.Controller(m, gait, custom)
     assert a.constraint_names == b.constraint_names
-    wa = primer.walk(a, gait.relabeling, x0, 2.0, patches=[(1.0, 1e9, 0.3)])
-    wb = primer.walk(b, gait.relabeling, x0, 2.0, patches=[(1.0, 1e9, 0.3)])
-    assert wa.summary.samples == wb.summary.samples and wa.summary.steps == wb.summary.steps
+    wa = primer.walk(a, gait.relabeling, x0, 3.0, patches=[(1.0, 1e9, 0.3)])
+    wb = primer.walk(b, gait.relabeling, x0, 3.0, patches=[(1.0, 1e9, 0.3)])
+    assert wa.summary.falls == wb.summary.falls == 0 and wa.summary.samples == wb.summary.samples
+    assert wa.summary.steps == wb.summary.steps >= 5
     assert np.abs(wa.run.sigma).max() > 0.02
     np.testing.assert_allclose(wb.run.sigma, wa.run.sigma, atol=1e-9)
     np.testing.assert_allclose(wb.run.c, wa.run.c, atol=1e-7)
