@@ -1,4 +1,5 @@
-"""Shared fixtures: the shipped models, seeded random states, and the C++ reference program."""
+"""Shared fixtures: the shipped models, the five-link biped with its gait, seeded random states,
+and the C++ reference program."""
 import json
 import os
 import subprocess
@@ -12,6 +13,15 @@ import primer
 @pytest.fixture(scope="session")
 def models():
     return {"five_link": primer.five_link_biped(), "three_link": primer.three_link_biped(), "vlip": primer.vlip()}
+
+
+@pytest.fixture(scope="module")
+def five_link():
+    """The five-link biped, its shipped gait and the gait's state at theta+."""
+    m = primer.five_link_biped()
+    gait = primer.load_gait(primer.model_path("five_link_gait.txt"), m)
+    x0 = primer.state_on_manifold(m, gait.vc, gait.vc.theta_plus, gait.dtheta_plus)
+    return m, gait, x0
 
 
 def random_state(model, rng):

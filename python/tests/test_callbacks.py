@@ -7,14 +7,6 @@ import pytest
 import primer
 
 
-@pytest.fixture(scope="module")
-def biped():
-    m = primer.five_link_biped()
-    gait = primer.load_gait(primer.model_path("five_link_gait.txt"), m)
-    x0 = primer.state_on_manifold(m, gait.vc, gait.vc.theta_plus, gait.dtheta_plus)
-    return m, gait, x0
-
-
 def options():
     """The five-link scenario's controller options but for the knees' bounds."""
     o = primer.ControllerOptions()
@@ -35,10 +27,10 @@ def knee_bound(m, name, upper):
     return c
 
 
-def test_a_custom_constraint_walks_as_the_built_in_one(biped):
+def test_a_custom_constraint_walks_as_the_built_in_one(five_link):
     """The knees' flexion bound written in Python gives the walk of the built-in linear bound,
     onto the low-friction patch, where the primer acts."""
-    m, gait, x0 = biped
+    m, gait, x0 = five_link
     builtin, custom = options(), options()
     builtin.max_coordinates = [primer.CoordinateBound(k, 0.95, k + " flexion") for k in ("left_knee", "right_knee")]
     for k in ("left_knee", "right_knee"):
@@ -55,8 +47,8 @@ def test_a_custom_constraint_walks_as_the_built_in_one(biped):
     np.testing.assert_allclose(wb.run.c, wa.run.c, atol=1e-7)
 
 
-def test_a_stack_built_in_python_takes_a_custom_constraint(biped):
-    m, gait, _ = biped
+def test_a_stack_built_in_python_takes_a_custom_constraint(five_link):
+    m, gait, _ = five_link
     s = primer.ConstraintStack(m).friction_cone(0.5).add("knee", knee_bound(m, "left_knee", 0.9))
     assert s.names[-1] == "knee" and len(s) == 3
     q, dq, u, F = np.zeros(m.nq), np.zeros(m.nq), np.zeros(m.nu), np.array([10.0, 100.0])
@@ -66,8 +58,8 @@ def test_a_stack_built_in_python_takes_a_custom_constraint(biped):
     assert c[0] + c[1] == pytest.approx(2 * 0.5 * 100.0)  # the cone's two faces, μ F_n ± F_t
 
 
-def test_mu_as_a_function_walks_as_the_patch(biped):
-    m, gait, x0 = biped
+def test_mu_as_a_function_walks_as_the_patch(five_link):
+    m, gait, x0 = five_link
     c1, c2 = primer.Controller(m, gait, options()), primer.Controller(m, gait, options())
     told = []
 
@@ -86,8 +78,8 @@ def test_mu_as_a_function_walks_as_the_patch(biped):
 
 
 @pytest.mark.skipif(not primer.has_dart, reason="built without DART")
-def test_mu_as_a_function_walks_as_the_patch_in_dart(biped):
-    m, gait, x0 = biped
+def test_mu_as_a_function_walks_as_the_patch_in_dart(five_link):
+    m, gait, x0 = five_link
     c1, c2 = primer.Controller(m, gait, options()), primer.Controller(m, gait, options())
     a = primer.dart_walk(c1, gait.relabeling, x0, 1.5, mu=0.7, patches=[(1.0, 1e9, 0.3)])
     b = primer.dart_walk(c2, gait.relabeling, x0, 1.5, mu=lambda t: 0.3 if t >= 1.0 else 0.7)
@@ -95,10 +87,10 @@ def test_mu_as_a_function_walks_as_the_patch_in_dart(biped):
     np.testing.assert_array_equal(b.q, a.q)
 
 
-def test_an_exception_inside_the_tick_reaches_the_caller(biped):
+def test_an_exception_inside_the_tick_reaches_the_caller(five_link):
     """A constraint function that raises: the tick is a fault (u and sigma keep their values) and
     the exception is raised from tick(); the next good tick works again."""
-    m, gait, x0 = biped
+    m, gait, x0 = five_link
     fail = {"now": False}
 
     def flaky(v):
@@ -125,8 +117,8 @@ def test_an_exception_inside_the_tick_reaches_the_caller(biped):
         primer.walk(c, gait.relabeling, x0, 0.5)
 
 
-def test_bad_callbacks_raise_value_errors(biped):
-    m, gait, x0 = biped
+def test_bad_callbacks_raise_value_errors(five_link):
+    m, gait, x0 = five_link
     q, dq = x0[: m.nq], x0[m.nq:]
     for bad, match in [(lambda v: 1.0, r"must return \(value, gradient\)"),
                        (lambda v: (1.0, np.zeros(3)), "the gradient has 3 entries"),

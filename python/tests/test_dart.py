@@ -28,14 +28,6 @@ def scenario_controller(m, gait, primed=True, impact_friction=True):
     return primer.Controller(m, gait, o)
 
 
-@pytest.fixture(scope="module")
-def five_link():
-    m = primer.five_link_biped()
-    gait = primer.load_gait(primer.model_path("five_link_gait.txt"), m)
-    x0 = primer.state_on_manifold(m, gait.vc, gait.vc.theta_plus, gait.dtheta_plus)
-    return m, gait, x0
-
-
 def test_dart_walk_gives_the_example_summary(tmp_path, five_link):
     m, gait, x0 = five_link
     ref = example("dart_five_link_primer", tmp_path)
