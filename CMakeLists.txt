@@ -22,6 +22,15 @@ target_compile_definitions(primer INTERFACE
   $<BUILD_INTERFACE:PRIMER_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models">
   $<INSTALL_INTERFACE:PRIMER_MODEL_DIR="$<INSTALL_PREFIX>/${CMAKE_INSTALL_DATADIR}/primer/models">)
 
+# The same headers, compiled (docs/architecture.md, "Two ways to link"): a program that links
+# primer::compiled parses the declarations only, and libprimer_compiled defines the functions that
+# are not templates once. Link primer::primer or primer::compiled, never both.
+add_library(primer_compiled STATIC src/primer.cpp)
+add_library(primer::compiled ALIAS primer_compiled)
+set_target_properties(primer_compiled PROPERTIES EXPORT_NAME compiled POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(primer_compiled PUBLIC primer)
+target_compile_definitions(primer_compiled INTERFACE PRIMER_COMPILED)
+
 # The optional DART component (include/primer/dart/): DART as an independent plant with real
 # contact. On by default when DART 6.12 with its URDF loader is found.
 find_package(DART 6.12 QUIET COMPONENTS utils-urdf)
@@ -53,8 +62,9 @@ endif()
 # Warning flags for primer's own executables (tests, examples, benchmarks).
 add_library(primer_warnings INTERFACE)
 target_compile_options(primer_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${PRIMER_WERROR}>:-Werror>)
+target_link_libraries(primer_compiled PRIVATE $<BUILD_INTERFACE:primer_warnings>)
 
-install(TARGETS primer EXPORT primerTargets)
+install(TARGETS primer primer_compiled EXPORT primerTargets)
 if(PRIMER_WITH_DART)
   install(TARGETS primer_dart EXPORT primerTargets)
 endif()
@@ -74,7 +84,7 @@ set(PRIMER_CONFIG_WITH_DESIGN ${PRIMER_WITH_DESIGN})
 configure_package_config_file(cmake/primerConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/primerConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/primer)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/primerConfigVersion.cmake
-  COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+  COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/primerConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/primerConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/primer)
 

@@ -1,19 +1,21 @@
 # Example executables; each writes CSV and PNG files into its working directory's out/ folder.
+# They link primer::compiled, the way the README recommends; the tests use the headers alone
+# (docs/architecture.md, "Two ways to link").
 
 # model_tour [OUT_DIR]: the three shipped models and a passive fall of the three-link biped.
 add_executable(model_tour model_tour.cpp)
-target_link_libraries(model_tour PRIVATE primer::primer primer_warnings)
+target_link_libraries(model_tour PRIVATE primer::compiled primer_warnings)
 if(PRIMER_BUILD_TESTS)
   add_test(NAME example_model_tour COMMAND model_tour ${CMAKE_CURRENT_BINARY_DIR}/out)
 endif()
 # vlip_primer [OUT_DIR]: the paper's simulation, unprimed and primed (the main demo).
 add_executable(vlip_primer vlip_primer.cpp)
-target_link_libraries(vlip_primer PRIVATE primer::primer primer_warnings)
+target_link_libraries(vlip_primer PRIVATE primer::compiled primer_warnings)
 
 # three_link_walk / five_link_walk [OUT_DIR]: 20 steps on the shipped HZD gaits, CSV + PNG.
 foreach(ex three_link_walk five_link_walk)
   add_executable(${ex} ${ex}.cpp)
-  target_link_libraries(${ex} PRIVATE primer::primer primer_warnings)
+  target_link_libraries(${ex} PRIVATE primer::compiled primer_warnings)
   if(PRIMER_BUILD_TESTS)
     add_test(NAME example_${ex} COMMAND ${ex} ${CMAKE_CURRENT_BINARY_DIR}/out)
   endif()
@@ -27,7 +29,7 @@ if(PRIMER_NLOPT_LIBRARY AND PRIMER_NLOPT_INCLUDE)
   find_package(Threads REQUIRED)
   add_executable(primer_campaign ${PROJECT_SOURCE_DIR}/tools/campaign.cpp)
   target_include_directories(primer_campaign PRIVATE ${PRIMER_NLOPT_INCLUDE})
-  target_link_libraries(primer_campaign PRIVATE primer::primer primer_warnings ${PRIMER_NLOPT_LIBRARY} Threads::Threads)
+  target_link_libraries(primer_campaign PRIVATE primer::compiled primer_warnings ${PRIMER_NLOPT_LIBRARY} Threads::Threads)
   if(PRIMER_WITH_DART)  # --plant dart
     target_link_libraries(primer_campaign PRIVATE primer::dart)
     target_compile_definitions(primer_campaign PRIVATE PRIMER_WITH_DART)
@@ -59,18 +61,18 @@ endif()
 # five_link_primer [OUT_DIR]: the primer on the five-link biped (five_link_scenario.hpp), unprimed
 # and primed on a low-friction patch under a knee-flexion bound; CSV + PNG and a summary line.
 add_executable(five_link_primer five_link_primer.cpp)
-target_link_libraries(five_link_primer PRIVATE primer::primer primer_warnings)
+target_link_libraries(five_link_primer PRIVATE primer::compiled primer_warnings)
 
 # five_link_kicks [OUT_DIR]: the primed five-link biped kicked toward its knee bound, with and
 # without the output transient in the prediction; CSV + PNG and a summary line.
 add_executable(five_link_kicks five_link_kicks.cpp)
-target_link_libraries(five_link_kicks PRIVATE primer::primer primer_warnings)
+target_link_libraries(five_link_kicks PRIVATE primer::compiled primer_warnings)
 
 # dart_five_link_primer [--solver pgs|dantzig] [--time-step H] [OUT_DIR]: the five-link scenario
 # with DART as the plant (real contact: slips and falls); CSV + PNG and a summary line.
 if(PRIMER_WITH_DART)
   add_executable(dart_five_link_primer dart_five_link_primer.cpp)
-  target_link_libraries(dart_five_link_primer PRIVATE primer::dart primer_warnings)
+  target_link_libraries(dart_five_link_primer PRIVATE primer::dart primer::compiled primer_warnings)
   install(TARGETS dart_five_link_primer)
   if(PRIMER_BUILD_TESTS)
     add_test(NAME example_dart_five_link_primer COMMAND dart_five_link_primer ${CMAKE_CURRENT_BINARY_DIR}/out)

@@ -17,6 +17,14 @@ endfunction()
 add_test(NAME include_layers COMMAND ${CMAKE_COMMAND} -DPRIMER_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include
                                      -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
 
+# Header-only and compiled linkage (docs/architecture.md, "Two ways to link"): cmake/check_linkage.cmake.
+add_library(primer_header_only_symbols OBJECT header_only_symbols.cpp)
+target_link_libraries(primer_header_only_symbols PRIVATE primer::primer primer_warnings)
+add_test(NAME linkage COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+                              "-DHEADER_ONLY_OBJECT=$<TARGET_OBJECTS:primer_header_only_symbols>"
+                              -DLIBRARY=$<TARGET_FILE:primer_compiled>
+                              -P ${PROJECT_SOURCE_DIR}/cmake/check_linkage.cmake)
+
 primer_add_test(test_model test_model.cpp)
 primer_add_test(test_hzd test_hzd.cpp)
 

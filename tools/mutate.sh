@@ -13,7 +13,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 work="${PRIMER_MUTATE_DIR:-$PRIMER_ROOT/build-mutate}"
 
 # name | file | text to replace (must occur exactly once) | replacement | test target | Catch filter
-# (target primer_python: the Python module, tested by pytest on the named test file)
+# (target primer_python: the Python module, tested by pytest on the named test file; a filter
+# ctest:NAME runs that ctest after building the targets, which may be several, space-separated)
 read -r -d '' MUTATIONS <<'EOF' || true
 no_output_transient|include/primer/governor/sensitivities.hpp|  detail::predictTransient(vc, gov, pd, ctrl, transient_rows);|  pd.T.setZero();|test_limits|[transient]
 no_transient_sensitivity|include/primer/governor/transient_prediction.hpp|pd.dcds.row(i) -= pd.phiz.head(n).transpose();|(void)n;|test_limits|[transient]
@@ -54,6 +55,8 @@ py_u_copied|python/src/bind_governor.cpp|[](const Controller& s) -> Eigen::Ref<c
 py_window_dropped|python/src/bind_governor.cpp|                                w.has_value()};|                                false};|primer_python|test_agreement.py
 py_callback_error_swallowed|python/src/callbacks.hpp|  if (std::exception_ptr e = std::exchange(pendingCallbackError(), nullptr)) std::rethrow_exception(e);|  pendingCallbackError() = nullptr;|primer_python|test_callbacks.py
 py_mu_function_ignored|python/src/walk_args.hpp|    if (schedule) return called(t);|    if (false) return called(t);|primer_python|test_callbacks.py
+definition_not_inline|include/primer/governor/controller_builder.hpp|PRIMER_INLINE std::vector<int> thrusterInputs(|std::vector<int> thrusterInputs(|primer_header_only_symbols primer_compiled|ctest:linkage
+compiled_definitions_dropped|include/primer/governor/controller_builder.hpp|#if PRIMER_DEFINITIONS|#if PRIMER_DEFINITIONS && !defined(PRIMER_SOURCE)|primer_header_only_symbols primer_compiled|ctest:linkage
 custom_constraints_dropped|include/primer/governor/controller_builder.hpp|    cs.add(k.name, k.function);|    (void)k;|test_controller_builder|[builder]
 EOF
 
@@ -110,7 +113,9 @@ PY
 }
 
 run_tests() {  # run_tests TARGET FILTER: the Catch2 binary, or pytest for the Python module
-  if [ "$1" = primer_python ]; then
+  if [[ "$2" == ctest:* ]]; then
+    ctest --test-dir "$work/build" -R "^${2#ctest:}\$" --output-on-failure
+  elif [ "$1" = primer_python ]; then
     PYTHONPATH="$work/build/python" PRIMER_PYTHON_REFERENCE="$work/build/python/python_reference" MPLBACKEND=Agg \
       "$python" -m pytest -q -p no:cacheprovider "$src/python/tests/$2"
   else
@@ -131,7 +136,7 @@ for row in "${LINES[@]}"; do
     continue
   fi
   log="$work/$name.log"
-  if ! cmake --build "$work/build" -j"$(nproc)" --target "$target" $([ "$target" = primer_python ] && echo python_reference) \
+  if ! cmake --build "$work/build" -j"$(nproc)" --target $target $([ "$target" = primer_python ] && echo python_reference) \
       >"$log" 2>&1; then
     echo "$name: does not build (see $log)"
     broken=1

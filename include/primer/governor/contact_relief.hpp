@@ -17,6 +17,7 @@
 
 #include "primer/governor/constraints.hpp"
 #include "primer/hzd/virtual_constraints.hpp"
+#include "primer/model/config.hpp"
 #include "primer/model/input_limits.hpp"
 
 namespace primer {
@@ -38,9 +39,7 @@ enum class ReliefState {
 struct ReliefData {
   Eigen::VectorXd v, c, dv, du_c, tmp_o;
   Eigen::RowVectorXd grad;
-  ReliefData(const Model& m, int n_out, int nC)
-      : v(2 * m.nq + m.nu() + m.nc()), c(nC), dv(2 * m.nq + m.nu() + m.nc()), du_c(n_out), tmp_o(n_out),
-        grad(2 * m.nq + m.nu() + m.nc()) {}
+  PRIMER_INLINE ReliefData(const Model& m, int n_out, int nC);
 };
 
 /// After ioLinearizingControl at the measured state (q, dq; ctrl holds its stance dynamics,
@@ -106,5 +105,13 @@ ReliefState contactRelief(const Model& m, const ControllerGains& g, const Constr
   }
   return state;
 }
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE ReliefData::ReliefData(const Model& m, int n_out, int nC)
+    : v(2 * m.nq + m.nu() + m.nc()), c(nC), dv(2 * m.nq + m.nu() + m.nc()), du_c(n_out), tmp_o(n_out),
+      grad(2 * m.nq + m.nu() + m.nc()) {}
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

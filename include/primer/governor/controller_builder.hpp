@@ -13,6 +13,7 @@
 #include "primer/governor/parameter_rule.hpp"
 #include "primer/governor/primed_controller.hpp"
 #include "primer/hzd/gait.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -55,16 +56,27 @@ struct ControllerOptions {
 
 /// θ̇⁺/θ̇⁻ of the gait's zero dynamics at its fixed point (the zero dynamics do not depend on the
 /// output gains; g only builds the table).
-inline double impactVelocityRatio(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
-                                  double dtheta_plus) {
+PRIMER_INLINE double impactVelocityRatio(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                                         double dtheta_plus);
+
+/// The constraint stack of the options.
+PRIMER_INLINE ConstraintStack controllerConstraints(const Model& m, const ControllerOptions& o);
+
+/// A primed controller for model m (which must outlive it) walking gait g. Throws InputError or
+/// ModelError naming the option or name that does not fit.
+PRIMER_INLINE PrimedController buildController(const Model& m, const Gait& g, const ControllerOptions& o = {});
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE double impactVelocityRatio(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                                         double dtheta_plus) {
   const OrbitTable t = OrbitTable::build(m, vc, g, dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
   double dth, slope;
   t.at(vc.theta_minus, dth, slope);
   return dtheta_plus / dth;
 }
 
-/// The constraint stack of the options.
-inline ConstraintStack controllerConstraints(const Model& m, const ControllerOptions& o) {
+PRIMER_INLINE ConstraintStack controllerConstraints(const Model& m, const ControllerOptions& o) {
   ConstraintStack cs(m);
   if (o.mu > 0) cs.frictionCone(o.mu);
   const double f_min = std::isnan(o.min_normal_force) ? 0.3 * m.totalMass() * m.gravity.norm() : o.min_normal_force;
@@ -82,7 +94,7 @@ inline ConstraintStack controllerConstraints(const Model& m, const ControllerOpt
 }
 
 namespace detail {
-inline std::vector<int> thrusterInputs(const Model& m, const std::vector<std::string>& names, const char* what) {
+PRIMER_INLINE std::vector<int> thrusterInputs(const Model& m, const std::vector<std::string>& names, const char* what) {
   std::vector<int> k;
   for (const auto& n : names) {
     int idx = -1;
@@ -100,9 +112,7 @@ inline std::vector<int> thrusterInputs(const Model& m, const std::vector<std::st
 }
 }  // namespace detail
 
-/// A primed controller for model m (which must outlive it) walking gait g. Throws InputError or
-/// ModelError naming the option or name that does not fit.
-inline PrimedController buildController(const Model& m, const Gait& g, const ControllerOptions& o = {}) {
+PRIMER_INLINE PrimedController buildController(const Model& m, const Gait& g, const ControllerOptions& o) {
   g.vc.validate(m);
   if (!(o.wn >= 0) || !std::isfinite(o.wn)) throw InputError(m.source + ": ControllerOptions.wn must be >= 0");
   if (!(o.torque_fraction > 0)) throw InputError(m.source + ": ControllerOptions.torque_fraction must be positive");
@@ -131,5 +141,7 @@ inline PrimedController buildController(const Model& m, const Gait& g, const Con
   c.window.orbit = OrbitTable::build(m, g.vc, gains, g.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
   return c;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -18,6 +18,8 @@
 // controller ω = −K_d⁻¹ K_p σ.
 #include <Eigen/Dense>
 
+#include "primer/model/config.hpp"
+
 namespace primer {
 
 /// Maps between the primer ω of eq 6 (eq:output-dyn) and the manifold offset σ of eq 7 (eq:deformed-manifold)
@@ -28,18 +30,31 @@ struct Deformation {
   Eigen::MatrixXd omega_of_sigma;  ///< −K_d⁻¹ K_p
 
   Deformation() = default;
-  Deformation(const Eigen::MatrixXd& kp, const Eigen::MatrixXd& kd)
-      : Kp(kp), Kd(kd), sigma_of_omega(-kp.fullPivLu().solve(kd)), omega_of_sigma(-kd.fullPivLu().solve(kp)) {}
+  PRIMER_INLINE Deformation(const Eigen::MatrixXd& kp, const Eigen::MatrixXd& kd);
 
   /// Steady state (y_ω, ẏ_ω) of eq 8 (eq:ss_sol) under constant ω: (−K_p⁻¹K_d ω, 0).
-  Eigen::VectorXd steadyOutput(const Eigen::VectorXd& omega) const { return sigma_of_omega * omega; }
+  PRIMER_INLINE Eigen::VectorXd steadyOutput(const Eigen::VectorXd& omega) const;
 
   /// Residual of eq 12 (eq:ss-rep-set) for the primed coordinates z = (y, −(ẏ + ω)); zero on the steady-state
   /// locus.
-  Eigen::VectorXd locusResidual(const Eigen::VectorXd& y, const Eigen::VectorXd& dy,
-                                const Eigen::VectorXd& omega) const {
-    return y - sigma_of_omega * (dy + omega);  // y − K_p⁻¹K_d z₂ with z₂ = −(ẏ + ω)
-  }
+  PRIMER_INLINE Eigen::VectorXd locusResidual(const Eigen::VectorXd& y, const Eigen::VectorXd& dy,
+                                              const Eigen::VectorXd& omega) const;
 };
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE Deformation::Deformation(const Eigen::MatrixXd& kp, const Eigen::MatrixXd& kd)
+    : Kp(kp), Kd(kd), sigma_of_omega(-kp.fullPivLu().solve(kd)), omega_of_sigma(-kd.fullPivLu().solve(kp)) {}
+
+PRIMER_INLINE Eigen::VectorXd Deformation::steadyOutput(const Eigen::VectorXd& omega) const {
+  return sigma_of_omega * omega;
+}
+
+PRIMER_INLINE Eigen::VectorXd Deformation::locusResidual(const Eigen::VectorXd& y, const Eigen::VectorXd& dy,
+                                                         const Eigen::VectorXd& omega) const {
+  return y - sigma_of_omega * (dy + omega);  // y − K_p⁻¹K_d z₂ with z₂ = −(ẏ + ω)
+}
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

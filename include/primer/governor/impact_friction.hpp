@@ -15,6 +15,7 @@
 
 #include "primer/hzd/impact.hpp"
 #include "primer/hzd/zero_dynamics.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 

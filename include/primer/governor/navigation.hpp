@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "primer/governor/primer_data.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -12,7 +13,11 @@ namespace primer {
 /// Sets pd.report.margin, .critical, .violations and .unreachable (a predicted violation of a
 /// constraint σ cannot influence); returns whether a violation is predicted (cmin_i < 0, or the
 /// touchdown's c_I < 0 when the horizon reaches the impact).
-inline bool navigationField(const PrimerGovernor& gov, PrimerData& pd) {
+PRIMER_INLINE bool navigationField(const PrimerGovernor& gov, PrimerData& pd);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE bool navigationField(const PrimerGovernor& gov, PrimerData& pd) {
   const PrimerParams& P = gov.params;
   PrimerReport& rep = pd.report;
   pd.rho = -pd.sigma / std::max(pd.sigma.norm(), P.eta);
@@ -40,5 +45,7 @@ inline bool navigationField(const PrimerGovernor& gov, PrimerData& pd) {
   if (rep.impact_ahead) repel(nC, rep.impact_friction, pd.impact_dcds);
   return violated;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

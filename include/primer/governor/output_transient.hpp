@@ -12,11 +12,49 @@
 #include <vector>
 
 #include "primer/governor/constraints.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
 /// A = [[0, I], [−K_p, −K_d]], the output-error dynamics of the IO-linearised closed loop.
-inline Eigen::MatrixXd errorDynamicsMatrix(const Eigen::MatrixXd& Kp, const Eigen::MatrixXd& Kd) {
+PRIMER_INLINE Eigen::MatrixXd errorDynamicsMatrix(const Eigen::MatrixXd& Kp, const Eigen::MatrixXd& Kd);
+
+/// Whether every eigenvalue of the square matrix A has a negative real part: the Routh–Hurwitz
+/// test on its characteristic polynomial det(λI − A), whose coefficients come from the
+/// Faddeev–LeVerrier recursion. For the small A of the output-error dynamics (2 n_out ≤ ~12);
+/// λ is scaled by a bound on the roots' modulus first so that the coefficients stay near 1.
+PRIMER_INLINE bool isHurwitz(const Eigen::MatrixXd& A);
+
+/// e^{X} by scaling and squaring of the Taylor series (‖X / 2^s‖_∞ ≤ 1/4, 16 terms: rounding
+/// error only).
+PRIMER_INLINE Eigen::MatrixXd matrixExponential(const Eigen::MatrixXd& X);
+
+/// The transition matrices Φ_k = e^{A t_k} at the prediction's points t_k = k h, k < points.
+struct OutputTransient {
+  std::vector<Eigen::MatrixXd> phi;
+
+  OutputTransient() = default;
+  PRIMER_INLINE OutputTransient(const Eigen::MatrixXd& Kp, const Eigen::MatrixXd& Kd, double h, int points);
+};
+
+/// The gradient of constraint row `grad` (∂c/∂v) in z̃ = (y − σ, ẏ) into gz: its ∂c/∂q and ∂c/∂q̇
+/// on the output coordinates. False for a constraint on u or F (left to the steady state) or one
+/// that no output moves.
+template <class Row>
+bool stateConstraintGradient(const ConstraintLayout& L, const std::vector<int>& outputs, const Row& grad,
+                             Eigen::VectorXd& gz) {
+  if (grad.segment(L.u(0), L.nu + L.nc).squaredNorm() > 0) return false;
+  const int n = int(outputs.size());
+  for (int j = 0; j < n; ++j) {
+    gz(j) = grad(L.q(outputs[std::size_t(j)]));
+    gz(n + j) = grad(L.dq(outputs[std::size_t(j)]));
+  }
+  return gz.squaredNorm() > 0;
+}
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE Eigen::MatrixXd errorDynamicsMatrix(const Eigen::MatrixXd& Kp, const Eigen::MatrixXd& Kd) {
   const Eigen::Index n = Kp.rows();
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
   A.topRightCorner(n, n).setIdentity();
@@ -25,11 +63,7 @@ inline Eigen::MatrixXd errorDynamicsMatrix(const Eigen::MatrixXd& Kp, const Eige
   return A;
 }
 
-/// Whether every eigenvalue of the square matrix A has a negative real part: the Routh–Hurwitz
-/// test on its characteristic polynomial det(λI − A), whose coefficients come from the
-/// Faddeev–LeVerrier recursion. For the small A of the output-error dynamics (2 n_out ≤ ~12);
-/// λ is scaled by a bound on the roots' modulus first so that the coefficients stay near 1.
-inline bool isHurwitz(const Eigen::MatrixXd& A) {
+PRIMER_INLINE bool isHurwitz(const Eigen::MatrixXd& A) {
   const Eigen::Index N = A.rows();
   if (N == 0 || A.cols() != N || !A.allFinite()) return false;
   // p(λ) = Σ_k a_k λ^{N−k}, a_0 = 1.
@@ -60,9 +94,7 @@ inline bool isHurwitz(const Eigen::MatrixXd& A) {
   return true;
 }
 
-/// e^{X} by scaling and squaring of the Taylor series (‖X / 2^s‖_∞ ≤ 1/4, 16 terms: rounding
-/// error only).
-inline Eigen::MatrixXd matrixExponential(const Eigen::MatrixXd& X) {
+PRIMER_INLINE Eigen::MatrixXd matrixExponential(const Eigen::MatrixXd& X) {
   int squarings = 0;
   double norm = X.lpNorm<Eigen::Infinity>();
   while (norm > 0.25) {
@@ -79,31 +111,13 @@ inline Eigen::MatrixXd matrixExponential(const Eigen::MatrixXd& X) {
   return E;
 }
 
-/// The transition matrices Φ_k = e^{A t_k} at the prediction's points t_k = k h, k < points.
-struct OutputTransient {
-  std::vector<Eigen::MatrixXd> phi;
-
-  OutputTransient() = default;
-  OutputTransient(const Eigen::MatrixXd& Kp, const Eigen::MatrixXd& Kd, double h, int points) {
-    const Eigen::MatrixXd step = matrixExponential(h * errorDynamicsMatrix(Kp, Kd));
-    phi.assign(std::size_t(std::max(1, points)), Eigen::MatrixXd::Identity(step.rows(), step.cols()));
-    for (std::size_t k = 1; k < phi.size(); ++k) phi[k] = step * phi[k - 1];
-  }
-};
-
-/// The gradient of constraint row `grad` (∂c/∂v) in z̃ = (y − σ, ẏ) into gz: its ∂c/∂q and ∂c/∂q̇
-/// on the output coordinates. False for a constraint on u or F (left to the steady state) or one
-/// that no output moves.
-template <class Row>
-bool stateConstraintGradient(const ConstraintLayout& L, const std::vector<int>& outputs, const Row& grad,
-                             Eigen::VectorXd& gz) {
-  if (grad.segment(L.u(0), L.nu + L.nc).squaredNorm() > 0) return false;
-  const int n = int(outputs.size());
-  for (int j = 0; j < n; ++j) {
-    gz(j) = grad(L.q(outputs[std::size_t(j)]));
-    gz(n + j) = grad(L.dq(outputs[std::size_t(j)]));
-  }
-  return gz.squaredNorm() > 0;
+PRIMER_INLINE OutputTransient::OutputTransient(const Eigen::MatrixXd& Kp, const Eigen::MatrixXd& Kd, double h,
+                                               int points) {
+  const Eigen::MatrixXd step = matrixExponential(h * errorDynamicsMatrix(Kp, Kd));
+  phi.assign(std::size_t(std::max(1, points)), Eigen::MatrixXd::Identity(step.rows(), step.cols()));
+  for (std::size_t k = 1; k < phi.size(); ++k) phi[k] = step * phi[k - 1];
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

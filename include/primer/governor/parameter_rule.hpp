@@ -9,6 +9,7 @@
 
 #include "primer/governor/primer_params.hpp"
 #include "primer/governor/thruster_window.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -20,21 +21,31 @@ struct ParameterRule {
 };
 
 /// The rule's horizon (s) for the gait (vc, θ̇⁺) under the gains g.
-inline double ruleHorizon(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, double dtheta_plus,
-                          const ParameterRule& rule = {}) {
-  return rule.horizon_fraction * OrbitTable::build(m, vc, g, dtheta_plus, Eigen::VectorXd::Zero(m.nu())).stepTime();
-}
+PRIMER_INLINE double ruleHorizon(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                                 double dtheta_plus, const ParameterRule& rule = {});
 
 /// PrimerParams for the gait (vc, θ̇⁺) under the gains g: the horizon, its points and the
 /// table's nodes by the rule; base's other fields are kept (impact_velocity_ratio is the robot's
 /// impact, not the rule's).
-inline PrimerParams ruleParams(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
-                               double dtheta_plus, PrimerParams base = {}, const ParameterRule& rule = {}) {
+PRIMER_INLINE PrimerParams ruleParams(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                                      double dtheta_plus, PrimerParams base = {}, const ParameterRule& rule = {});
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE double ruleHorizon(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                                 double dtheta_plus, const ParameterRule& rule) {
+  return rule.horizon_fraction * OrbitTable::build(m, vc, g, dtheta_plus, Eigen::VectorXd::Zero(m.nu())).stepTime();
+}
+
+PRIMER_INLINE PrimerParams ruleParams(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                                      double dtheta_plus, PrimerParams base, const ParameterRule& rule) {
   base.horizon = ruleHorizon(m, vc, g, dtheta_plus, rule);
   base.horizon_points = rule.horizon_points;
   const int degree = int(vc.bezier_coeffs.cols()) - 1;
   base.table_nodes = std::max(rule.min_nodes, rule.nodes_per_degree * degree);
   return base;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -5,16 +5,12 @@
 #include <cmath>
 
 #include "primer/governor/primer_data.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
 /// Fills v = [q; q̇; u; F] from the restriction-dynamics workspace.
-inline void packManifold(const Model& m, const HzdData& ws, Eigen::VectorXd& v) {
-  v.segment(0, m.nq) = ws.q;
-  v.segment(m.nq, m.nq) = ws.dq;
-  v.segment(2 * m.nq, m.nu()) = ws.u;
-  v.segment(2 * m.nq + m.nu(), m.nc()) = ws.F;
-}
+PRIMER_INLINE void packManifold(const Model& m, const HzdData& ws, Eigen::VectorXd& v);
 
 /// Steady-state constraint values on Γ_σ at (θ, θ̇) into pd.c (v packed into pd.v).
 template <class D1, class D2>
@@ -65,20 +61,11 @@ double alphaZero(const Model& m, const VirtualConstraints& vc, const ControllerG
 /// scaled by the impact's velocity ratio). Returns kSameStep, kNextStep, or kEnd when the ratio
 /// is not known (the prediction ends with the step).
 enum StepChange { kSameStep, kNextStep, kEnd };
-inline StepChange nextStep(const VirtualConstraints& vc, const PrimerParams& P, double dir, double& th, double& thd) {
-  if (!(dir * (th - vc.theta_minus) > 0)) return kSameStep;
-  if (!std::isfinite(P.impact_velocity_ratio)) return kEnd;
-  th = vc.theta_plus + (th - vc.theta_minus);
-  thd *= P.impact_velocity_ratio;
-  return kNextStep;
-}
+PRIMER_INLINE StepChange nextStep(const VirtualConstraints& vc, const PrimerParams& P, double dir, double& th,
+                                  double& thd);
 
 /// A prediction crossed θ⁻ after point k at phase rate θ̇⁻ (for the touchdown's friction).
-inline void noteImpact(PrimerData& pd, int k, double dtheta_minus) {
-  pd.impact_ahead = true;
-  pd.impact_row = k;
-  pd.impact_dtheta = dtheta_minus;
-}
+PRIMER_INLINE void noteImpact(PrimerData& pd, int k, double dtheta_minus);
 
 }  // namespace detail
 
@@ -144,5 +131,33 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
   }
   return k;
 }
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE void packManifold(const Model& m, const HzdData& ws, Eigen::VectorXd& v) {
+  v.segment(0, m.nq) = ws.q;
+  v.segment(m.nq, m.nq) = ws.dq;
+  v.segment(2 * m.nq, m.nu()) = ws.u;
+  v.segment(2 * m.nq + m.nu(), m.nc()) = ws.F;
+}
+
+namespace detail {
+PRIMER_INLINE StepChange nextStep(const VirtualConstraints& vc, const PrimerParams& P, double dir, double& th,
+                                  double& thd) {
+  if (!(dir * (th - vc.theta_minus) > 0)) return kSameStep;
+  if (!std::isfinite(P.impact_velocity_ratio)) return kEnd;
+  th = vc.theta_plus + (th - vc.theta_minus);
+  thd *= P.impact_velocity_ratio;
+  return kNextStep;
+}
+
+PRIMER_INLINE void noteImpact(PrimerData& pd, int k, double dtheta_minus) {
+  pd.impact_ahead = true;
+  pd.impact_row = k;
+  pd.impact_dtheta = dtheta_minus;
+}
+}  // namespace detail
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

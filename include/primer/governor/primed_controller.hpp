@@ -9,6 +9,7 @@
 #include "primer/governor/contact_relief.hpp"
 #include "primer/governor/primer_update.hpp"
 #include "primer/governor/thruster_window.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -44,7 +45,44 @@ struct PrimedController {
 /// governor's gains against the controller's (the governor's σ–ω map and the output transient
 /// are built from them), its constraint stack against the model, the thruster window's inputs.
 /// PrimedControllerData calls it, so the tick itself has nothing left to throw about.
-inline void validate(const PrimedController& c) {
+PRIMER_INLINE void validate(const PrimedController& c);
+
+struct PrimedControllerData {
+  HzdData ctrl;       ///< controller workspace (outputs, decoupling matrix; ctrl.u the law's demand)
+  HzdData thrust_ws;  ///< thruster-window scratch
+  PrimerData primer;
+  Eigen::VectorXd u_free, omega;
+  Eigen::VectorXd u;  ///< the tick's command: ctrl.u saturated at the model's limits
+  int saturated = 0;  ///< inputs the last good tick clamped
+  long saturated_ticks = 0;  ///< good ticks with at least one input clamped, since construction
+  WindowState window = WindowState::Off;  ///< what the thruster window did in the last tick
+  ReliefState relief = ReliefState::Off;  ///< what the contact relief did in the last tick
+  ReliefData relief_data;
+  Status status = Status::Ok;
+
+  PRIMER_INLINE explicit PrimedControllerData(const PrimedController& c);
+
+  /// The zero-dynamics table's nodes: spaced along the window's target orbit when it has one
+  /// (OrbitTable::tablePhases: dense where θ̇ is slow), else uniform in s.
+  PRIMER_INLINE static std::vector<double> tablePhases(const PrimedController& c);
+};
+
+/// One control tick at the measured stance state: writes the command into d.u (the law's demand
+/// d.ctrl.u saturated at the model's limits, d.saturated entries clamped) and advances the primer by
+/// dt. Never throws, never aborts and never allocates for the built-in constraints: a state of the
+/// wrong size or dt <= 0 returns InvalidArgument, a NaN/Inf NonFiniteInput, a numerical failure its
+/// Status. On a fault (isFault) d.u and d.primer.sigma keep their last valid values; on
+/// Infeasible and Unreachable d.u is this tick's, finite and inside the limits, and σ has moved
+/// along the navigation field. d.primer.report holds the status and the phase θ where it happened
+/// (docs/reliability.md). q and dq bind without a copy when they are contiguous (a VectorXd, a
+/// segment of one, a Map); any other expression is copied, which allocates.
+PRIMER_INLINE Status controlTick(const PrimedController& c, PrimedControllerData& d,
+                                const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& dq,
+                                double dt);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE void validate(const PrimedController& c) {
   if (!c.model) throw InputError("PrimedController: no model");
   const Model& m = *c.model;
   c.vc.validate(m);
@@ -74,45 +112,21 @@ inline void validate(const PrimedController& c) {
     throw InputError(m.source + ": PrimerGovernor::touchdown: the bound's height is not finite (build it with touchdownBound)");
 }
 
-struct PrimedControllerData {
-  HzdData ctrl;       ///< controller workspace (outputs, decoupling matrix; ctrl.u the law's demand)
-  HzdData thrust_ws;  ///< thruster-window scratch
-  PrimerData primer;
-  Eigen::VectorXd u_free, omega;
-  Eigen::VectorXd u;  ///< the tick's command: ctrl.u saturated at the model's limits
-  int saturated = 0;  ///< inputs the last good tick clamped
-  long saturated_ticks = 0;  ///< good ticks with at least one input clamped, since construction
-  WindowState window = WindowState::Off;  ///< what the thruster window did in the last tick
-  ReliefState relief = ReliefState::Off;  ///< what the contact relief did in the last tick
-  ReliefData relief_data;
-  Status status = Status::Ok;
+PRIMER_INLINE PrimedControllerData::PrimedControllerData(const PrimedController& c)
+    : ctrl((validate(c), *c.model), c.vc.size()), thrust_ws(*c.model, c.vc.size()),
+      primer(*c.model, c.vc, c.governor, tablePhases(c)), u_free(Eigen::VectorXd::Zero(c.model->nu())),
+      omega(Eigen::VectorXd::Zero(c.vc.size())), u(Eigen::VectorXd::Zero(c.model->nu())),
+      relief_data(*c.model, c.vc.size(), c.governor.constraints.size()) {}
 
-  explicit PrimedControllerData(const PrimedController& c)
-      : ctrl((validate(c), *c.model), c.vc.size()), thrust_ws(*c.model, c.vc.size()),
-        primer(*c.model, c.vc, c.governor, tablePhases(c)), u_free(Eigen::VectorXd::Zero(c.model->nu())),
-        omega(Eigen::VectorXd::Zero(c.vc.size())), u(Eigen::VectorXd::Zero(c.model->nu())),
-        relief_data(*c.model, c.vc.size(), c.governor.constraints.size()) {}
+PRIMER_INLINE std::vector<double> PrimedControllerData::tablePhases(const PrimedController& c) {
+  const int nodes = c.governor.params.table_nodes;
+  if (nodes <= 0 || c.window.orbit.xi.size() < 2) return {};
+  return c.window.orbit.tablePhases(nodes);
+}
 
-  /// The zero-dynamics table's nodes: spaced along the window's target orbit when it has one
-  /// (OrbitTable::tablePhases: dense where θ̇ is slow), else uniform in s.
-  static std::vector<double> tablePhases(const PrimedController& c) {
-    const int nodes = c.governor.params.table_nodes;
-    if (nodes <= 0 || c.window.orbit.xi.size() < 2) return {};
-    return c.window.orbit.tablePhases(nodes);
-  }
-};
-
-/// One control tick at the measured stance state: writes the command into d.u (the law's demand
-/// d.ctrl.u saturated at the model's limits, d.saturated entries clamped) and advances the primer by
-/// dt. Never throws, never aborts and never allocates for the built-in constraints: a state of the
-/// wrong size or dt <= 0 returns InvalidArgument, a NaN/Inf NonFiniteInput, a numerical failure its
-/// Status. On a fault (isFault) d.u and d.primer.sigma keep their last valid values; on
-/// Infeasible and Unreachable d.u is this tick's, finite and inside the limits, and σ has moved
-/// along the navigation field. d.primer.report holds the status and the phase θ where it happened
-/// (docs/reliability.md).
-template <class D1, class D2>
-Status controlTick(const PrimedController& c, PrimedControllerData& d, const Eigen::MatrixBase<D1>& q,
-                   const Eigen::MatrixBase<D2>& dq, double dt) {
+PRIMER_INLINE Status controlTick(const PrimedController& c, PrimedControllerData& d,
+                                const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& dq,
+                                double dt) {
   const Model& m = *c.model;
   // A fault at the measured state (arguments, window, controller) is this tick's report.
   auto fault = [&](Status s, double th) {
@@ -157,5 +171,7 @@ Status controlTick(const PrimedController& c, PrimedControllerData& d, const Eig
     return fault(Status::InvalidArgument, th);
   }
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -6,6 +6,7 @@
 
 #include "primer/governor/primer_params.hpp"
 #include "primer/hzd/zero_dynamics_table.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -74,34 +75,41 @@ struct PrimerData {
   /// table_phases: node phases of the zero-dynamics table (used when params.table_nodes > 0);
   /// empty: table_nodes nodes uniform in s (PrimedControllerData passes OrbitTable::tablePhases
   /// of the thruster window's target orbit when it has one).
-  PrimerData(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov,
-             std::vector<double> table_phases = {})
-      : hzd(m, vc.size()), sigma(Eigen::VectorXd::Zero(vc.size())), sigma_rate(Eigen::VectorXd::Zero(vc.size())),
-        v(Eigen::VectorXd::Zero(gov.constraints.layout().size())), c(gov.constraints.size()),
-        cmin(gov.constraints.size()),
-        C0(std::max(1, gov.params.horizon_points), gov.constraints.size()),
-        C1(std::max(1, gov.params.horizon_points), gov.constraints.size()),
-        T(std::max(1, gov.params.horizon_points), gov.constraints.size()), kmin(gov.constraints.size()),
-        v0(gov.constraints.layout().size()),
-        dcds(gov.constraints.size(), vc.size()),
-        grad_v(gov.constraints.size(), gov.constraints.layout().size()), c0(gov.constraints.size()),
-        sig_tmp(vc.size()), rho(vc.size()), z(2 * vc.size()), gz(2 * vc.size()), phiz(2 * vc.size()),
-        tmp_n(vc.size()), unit(vc.size()), gain_col(vc.size()), tan_a(vc.size()), tan_b(vc.size()),
-        dv(gov.constraints.layout().size()), grad_row(gov.constraints.layout().size()), impact(m),
-        impact_dcds(vc.size()), touchdown_dz(vc.size()), impact_error(2 * vc.size()), impact_sigma(vc.size()),
-        rows_needed(std::size_t(std::max(1, gov.params.horizon_points)), 0),
-        table(m, vc.size(),
-              table_phases.empty() ? ZeroDynamicsTable::uniformPhases(gov.params.table_nodes) : std::move(table_phases),
-              gov.params.table_tolerance, gov.params.table_accuracy),
-        transient(gov.deformation.Kp, gov.deformation.Kd,
-                  predictionStep(gov.params), gov.params.horizon_points),
-        constraint_values(gov.constraints.defaults()) {
-    const int points = std::max(1, gov.params.horizon_points);
-    path.resize(std::size_t(points));
-    path_w.resize(table.size(), points);
-    path_v.resize(v.size(), points);
-    path_tangent.resize(3 * vc.size(), points);
-  }
+  PRIMER_INLINE PrimerData(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov,
+                           std::vector<double> table_phases = {});
 };
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE PrimerData::PrimerData(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov,
+                                     std::vector<double> table_phases)
+    : hzd(m, vc.size()), sigma(Eigen::VectorXd::Zero(vc.size())), sigma_rate(Eigen::VectorXd::Zero(vc.size())),
+      v(Eigen::VectorXd::Zero(gov.constraints.layout().size())), c(gov.constraints.size()),
+      cmin(gov.constraints.size()),
+      C0(std::max(1, gov.params.horizon_points), gov.constraints.size()),
+      C1(std::max(1, gov.params.horizon_points), gov.constraints.size()),
+      T(std::max(1, gov.params.horizon_points), gov.constraints.size()), kmin(gov.constraints.size()),
+      v0(gov.constraints.layout().size()),
+      dcds(gov.constraints.size(), vc.size()),
+      grad_v(gov.constraints.size(), gov.constraints.layout().size()), c0(gov.constraints.size()),
+      sig_tmp(vc.size()), rho(vc.size()), z(2 * vc.size()), gz(2 * vc.size()), phiz(2 * vc.size()),
+      tmp_n(vc.size()), unit(vc.size()), gain_col(vc.size()), tan_a(vc.size()), tan_b(vc.size()),
+      dv(gov.constraints.layout().size()), grad_row(gov.constraints.layout().size()), impact(m),
+      impact_dcds(vc.size()), touchdown_dz(vc.size()), impact_error(2 * vc.size()), impact_sigma(vc.size()),
+      rows_needed(std::size_t(std::max(1, gov.params.horizon_points)), 0),
+      table(m, vc.size(),
+            table_phases.empty() ? ZeroDynamicsTable::uniformPhases(gov.params.table_nodes) : std::move(table_phases),
+            gov.params.table_tolerance, gov.params.table_accuracy),
+      transient(gov.deformation.Kp, gov.deformation.Kd,
+                predictionStep(gov.params), gov.params.horizon_points),
+      constraint_values(gov.constraints.defaults()) {
+  const int points = std::max(1, gov.params.horizon_points);
+  path.resize(std::size_t(points));
+  path_w.resize(table.size(), points);
+  path_v.resize(v.size(), points);
+  path_tangent.resize(3 * vc.size(), points);
+}
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -13,6 +13,7 @@
 #include "primer/governor/output_transient.hpp"
 #include "primer/governor/touchdown_bound.hpp"
 #include "primer/hzd/virtual_constraints.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -63,31 +64,41 @@ struct PrimerGovernor {
   ImpactFriction impact;  ///< the touchdown impulse in the cone at the stack's μ (off by default)
   TouchdownBound touchdown;  ///< σ does not delay the touchdown past θ⁻ (off by default)
 
-  PrimerGovernor(ConstraintStack c, const ControllerGains& g, PrimerParams p = {})
-      : constraints(std::move(c)), params(checkedParams(p)), deformation(checkedGains(g).Kp, g.Kd) {
-    if (!isHurwitz(errorDynamicsMatrix(g.Kp, g.Kd)))
-      throw InputError("PrimerGovernor: the output-error dynamics are not stable for these gains "
-                       "(A = [[0, I], [-Kp, -Kd]] has an eigenvalue with real part >= 0)");
-  }
+  PRIMER_INLINE PrimerGovernor(ConstraintStack c, const ControllerGains& g, PrimerParams p = {});
 
  private:
-  static const PrimerParams& checkedParams(const PrimerParams& p) {
-    auto refuse = [](const char* what) { throw InputError(std::string("PrimerGovernor: PrimerParams::") + what); };
-    if (!(std::isfinite(p.horizon) && p.horizon > 0))
-      refuse("horizon must be finite and positive (s); governor/parameter_rule.hpp derives one from the gait");
-    if (p.horizon_points < 1) refuse("horizon_points must be at least 1");
-    if (!(std::isfinite(p.max_rate) && p.max_rate > 0)) refuse("max_rate must be finite and positive");
-    if (!(p.max_offset > 0)) refuse("max_offset must be positive");
-    if (!(p.eta > 0 && p.zeta >= 0 && p.delta >= 0)) refuse("eta must be positive, zeta and delta not negative");
-    if (p.table_nodes < 0) refuse("table_nodes must be 0 (exact prediction) or positive");
-    return p;
-  }
-  static const ControllerGains& checkedGains(const ControllerGains& g) {
-    if (g.Kp.rows() != g.Kp.cols() || g.Kd.rows() != g.Kp.rows() || g.Kd.cols() != g.Kp.rows())
-      throw InputError("PrimerGovernor: Kp and Kd must be square and of the same size");
-    if (!g.Kp.allFinite() || !g.Kd.allFinite()) throw InputError("PrimerGovernor: gains are not finite");
-    return g;
-  }
+  PRIMER_INLINE static const PrimerParams& checkedParams(const PrimerParams& p);
+  PRIMER_INLINE static const ControllerGains& checkedGains(const ControllerGains& g);
 };
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE PrimerGovernor::PrimerGovernor(ConstraintStack c, const ControllerGains& g, PrimerParams p)
+    : constraints(std::move(c)), params(checkedParams(p)), deformation(checkedGains(g).Kp, g.Kd) {
+  if (!isHurwitz(errorDynamicsMatrix(g.Kp, g.Kd)))
+    throw InputError("PrimerGovernor: the output-error dynamics are not stable for these gains "
+                     "(A = [[0, I], [-Kp, -Kd]] has an eigenvalue with real part >= 0)");
+}
+
+PRIMER_INLINE const PrimerParams& PrimerGovernor::checkedParams(const PrimerParams& p) {
+  auto refuse = [](const char* what) { throw InputError(std::string("PrimerGovernor: PrimerParams::") + what); };
+  if (!(std::isfinite(p.horizon) && p.horizon > 0))
+    refuse("horizon must be finite and positive (s); governor/parameter_rule.hpp derives one from the gait");
+  if (p.horizon_points < 1) refuse("horizon_points must be at least 1");
+  if (!(std::isfinite(p.max_rate) && p.max_rate > 0)) refuse("max_rate must be finite and positive");
+  if (!(p.max_offset > 0)) refuse("max_offset must be positive");
+  if (!(p.eta > 0 && p.zeta >= 0 && p.delta >= 0)) refuse("eta must be positive, zeta and delta not negative");
+  if (p.table_nodes < 0) refuse("table_nodes must be 0 (exact prediction) or positive");
+  return p;
+}
+
+PRIMER_INLINE const ControllerGains& PrimerGovernor::checkedGains(const ControllerGains& g) {
+  if (g.Kp.rows() != g.Kp.cols() || g.Kd.rows() != g.Kp.rows() || g.Kd.cols() != g.Kp.rows())
+    throw InputError("PrimerGovernor: Kp and Kd must be square and of the same size");
+  if (!g.Kp.allFinite() || !g.Kd.allFinite()) throw InputError("PrimerGovernor: gains are not finite");
+  return g;
+}
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -6,24 +6,41 @@
 #include <limits>
 
 #include "primer/governor/primer_data.hpp"
+#include "primer/model/config.hpp"
 #include "primer/model/input_limits.hpp"
 
 namespace primer {
 
 /// σ̇_max at phase θ, tapered linearly to 0 over the last impact_taper of the phase s: the
 /// deformed manifold is impact-invariant only if σ does not move through the impact.
-inline double taperedRate(const VirtualConstraints& vc, const PrimerParams& P, double theta) {
-  const double s_now = (theta - vc.theta_plus) / vc.phaseSpan();
-  return P.impact_taper > 0 ? P.max_rate * std::clamp((1.0 - s_now) / P.impact_taper, 0.0, 1.0) : P.max_rate;
-}
+PRIMER_INLINE double taperedRate(const VirtualConstraints& vc, const PrimerParams& P, double theta);
 
 /// The largest ‖σ̈‖ whose input demand fits the model's limits: output accelerations stay below
 /// ‖σ̈‖ (the outputs follow σ through K_p/(s² + K_d s + K_p)), control input j then moves by at most
 /// Σ_i |M_ji| ‖σ̈‖ from its steady-state value u_j (pd.v0), M = (L_gL_fh)⁻¹ at the measured state,
 /// and its margin to the nearer limit is min(u_max − u_j, u_j − u_min). 0 when a steady-state
 /// input is at or beyond its limit; ∞ without control inputs.
-inline double inputAccelBound(const Model& m, const ControllerGains& g, PrimerData& pd, const HzdData& ctrl,
-                              const ConstraintLayout& L) {
+PRIMER_INLINE double inputAccelBound(const Model& m, const ControllerGains& g, PrimerData& pd, const HzdData& ctrl,
+                                     const ConstraintLayout& L);
+
+/// The rate from which σ̇ can still brake to zero at acceleration `accel` before the impact
+/// (‖σ̇‖ ≤ √(2 accel τ), τ the time to θ⁻ at the current θ̇): with the taper, σ stops moving by
+/// the impact also when its acceleration is bounded. ∞ when θ̇ does not advance the phase.
+PRIMER_INLINE double brakingRate(const VirtualConstraints& vc, double theta, double dtheta, double accel);
+
+/// The new rate σ̇ may differ from the last tick's pd.sigma_rate by at most accel·dt (in place;
+/// pd.sig_tmp as scratch).
+PRIMER_INLINE void limitAcceleration(double accel, PrimerData& pd, Eigen::VectorXd& rate, double dt);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE double taperedRate(const VirtualConstraints& vc, const PrimerParams& P, double theta) {
+  const double s_now = (theta - vc.theta_plus) / vc.phaseSpan();
+  return P.impact_taper > 0 ? P.max_rate * std::clamp((1.0 - s_now) / P.impact_taper, 0.0, 1.0) : P.max_rate;
+}
+
+PRIMER_INLINE double inputAccelBound(const Model& m, const ControllerGains& g, PrimerData& pd, const HzdData& ctrl,
+                                     const ConstraintLayout& L) {
   const int n = int(g.control_inputs.size());
   double bound = std::numeric_limits<double>::infinity();
   pd.gain_col.setZero();  // Σ_i |M_ji| for each control input j
@@ -42,22 +59,19 @@ inline double inputAccelBound(const Model& m, const ControllerGains& g, PrimerDa
   return bound;
 }
 
-/// The rate from which σ̇ can still brake to zero at acceleration `accel` before the impact
-/// (‖σ̇‖ ≤ √(2 accel τ), τ the time to θ⁻ at the current θ̇): with the taper, σ stops moving by
-/// the impact also when its acceleration is bounded. ∞ when θ̇ does not advance the phase.
-inline double brakingRate(const VirtualConstraints& vc, double theta, double dtheta, double accel) {
+PRIMER_INLINE double brakingRate(const VirtualConstraints& vc, double theta, double dtheta, double accel) {
   const double ds = dtheta / vc.phaseSpan();  // ṡ
   if (!(ds > 0) || !std::isfinite(accel)) return std::numeric_limits<double>::infinity();
   const double tau = std::max(0.0, 1.0 - (theta - vc.theta_plus) / vc.phaseSpan()) / ds;
   return std::sqrt(2.0 * accel * tau);
 }
 
-/// The new rate σ̇ may differ from the last tick's pd.sigma_rate by at most accel·dt (in place;
-/// pd.sig_tmp as scratch).
-inline void limitAcceleration(double accel, PrimerData& pd, Eigen::VectorXd& rate, double dt) {
+PRIMER_INLINE void limitAcceleration(double accel, PrimerData& pd, Eigen::VectorXd& rate, double dt) {
   pd.sig_tmp = rate - pd.sigma_rate;
   const double jump = pd.sig_tmp.norm(), allowed = accel * dt;
   if (jump > allowed) rate = pd.sigma_rate + (allowed / jump) * pd.sig_tmp;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

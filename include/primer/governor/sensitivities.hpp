@@ -6,6 +6,7 @@
 #include "primer/governor/prediction.hpp"
 #include "primer/governor/tabulated_prediction.hpp"
 #include "primer/governor/transient_prediction.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -86,8 +87,36 @@ namespace detail {
 /// and pd.impact_dcds, after a prediction of this tick reached the impact: the output error at
 /// the impact is e = Φ(t) z̃ with z̃ = (y − σ, ẏ) measured now (as for the state constraints), so
 /// σ + h e_j moves it by −h Φ(t) e_j.
-inline Status impactSensitivity(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov,
-                                PrimerData& pd, const HzdData& ctrl) {
+PRIMER_INLINE Status impactSensitivity(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov,
+                                       PrimerData& pd, const HzdData& ctrl);
+}  // namespace detail
+
+/// Steps 1-2 of a tick: predictMinima on the zero-dynamics table when it is enabled
+/// (PrimerParams::table_nodes > 0) and can serve the tick, else (also during a post-impact
+/// transition) on the exact prediction from the start. Sets pd.report.tabulated; returns 0 or −1
+/// on a fault (in the report).
+template <class D1>
+int predictTick(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, const PrimerGovernor& gov,
+                PrimerData& pd, const HzdData& ctrl, const Eigen::MatrixBase<D1>& u_free, bool all_columns,
+                int columns) {
+  // The controller tracks r(s) + c(s) + σ during a post-impact transition: so does the prediction.
+  // The table holds Γ_σ only, so those ticks are predicted exactly.
+  detail::copyTransition(ctrl, pd.hzd);
+  const bool transition = ctrl.transition.active(ctrl.s);
+  if (!transition) pd.hzd.transition.end = -1;  // over: not to be applied again past an impact
+  int pr = kTableMiss;
+  if (gov.params.table_nodes > 0 && !transition && pd.table.begin(m, vc, g, pd.sigma))
+    pr = predictMinima(m, vc, g, gov, pd, ctrl, u_free, true, all_columns, columns);
+  pd.report.tabulated = pr != kTableMiss;
+  if (!pd.report.tabulated) pr = predictMinima(m, vc, g, gov, pd, ctrl, u_free, false, all_columns, columns);
+  return pr;
+}
+
+#if PRIMER_DEFINITIONS
+
+namespace detail {
+PRIMER_INLINE Status impactSensitivity(const Model& m, const VirtualConstraints& vc, const PrimerGovernor& gov,
+                                       PrimerData& pd, const HzdData& ctrl) {
   const int n = vc.size();
   const double h = gov.params.fd_step, mu = pd.constraint_values.friction;
   const Eigen::MatrixXd& phi = pd.transient.phi[std::size_t(std::min(pd.impact_row + 1, int(pd.transient.phi.size()) - 1))];
@@ -117,25 +146,6 @@ inline Status impactSensitivity(const Model& m, const VirtualConstraints& vc, co
 }
 }  // namespace detail
 
-/// Steps 1-2 of a tick: predictMinima on the zero-dynamics table when it is enabled
-/// (PrimerParams::table_nodes > 0) and can serve the tick, else (also during a post-impact
-/// transition) on the exact prediction from the start. Sets pd.report.tabulated; returns 0 or −1
-/// on a fault (in the report).
-template <class D1>
-int predictTick(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, const PrimerGovernor& gov,
-                PrimerData& pd, const HzdData& ctrl, const Eigen::MatrixBase<D1>& u_free, bool all_columns,
-                int columns) {
-  // The controller tracks r(s) + c(s) + σ during a post-impact transition: so does the prediction.
-  // The table holds Γ_σ only, so those ticks are predicted exactly.
-  detail::copyTransition(ctrl, pd.hzd);
-  const bool transition = ctrl.transition.active(ctrl.s);
-  if (!transition) pd.hzd.transition.end = -1;  // over: not to be applied again past an impact
-  int pr = kTableMiss;
-  if (gov.params.table_nodes > 0 && !transition && pd.table.begin(m, vc, g, pd.sigma))
-    pr = predictMinima(m, vc, g, gov, pd, ctrl, u_free, true, all_columns, columns);
-  pd.report.tabulated = pr != kTableMiss;
-  if (!pd.report.tabulated) pr = predictMinima(m, vc, g, gov, pd, ctrl, u_free, false, all_columns, columns);
-  return pr;
-}
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "primer/hzd/zero_dynamics.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -49,24 +50,9 @@ struct OrbitTable {
     return t;
   }
   /// θ̇* and dθ̇*/dθ at θ (clamped to the table), with the sign of the step direction.
-  void at(double theta, double& dtheta, double& slope) const {
-    if (xi.size() < 2) throw InputError("OrbitTable: empty table (build it with OrbitTable::build)");
-    const double x = std::clamp((theta - theta0) / step, 0.0, double(xi.size() - 1));
-    const int k = std::min(int(x), int(xi.size()) - 2);
-    const double a = x - k;
-    const double e = (1 - a) * xi[k] + a * xi[k + 1];
-    const double dir = step > 0 ? 1.0 : -1.0;
-    dtheta = dir * std::sqrt(2.0 * std::max(e, 0.0));
-    slope = (xi[k + 1] - xi[k]) / step / std::max(std::abs(dtheta), 1e-6) * dir;
-  }
+  PRIMER_INLINE void at(double theta, double& dtheta, double& slope) const;
   /// Time along the orbit at each grid point, t = ∫ dθ / θ̇* (trapezoidal); back() is the step time.
-  std::vector<double> times() const {
-    if (xi.size() < 2) throw InputError("OrbitTable: empty table (build it with OrbitTable::build)");
-    std::vector<double> t(xi.size(), 0.0);
-    for (std::size_t k = 1; k < xi.size(); ++k)
-      t[k] = t[k - 1] + 0.5 * std::abs(step) * (1 / std::sqrt(2 * xi[k - 1]) + 1 / std::sqrt(2 * xi[k]));
-    return t;
-  }
+  PRIMER_INLINE std::vector<double> times() const;
   /// The step time of the undeformed orbit, s.
   double stepTime() const { return times().back(); }
   /// count phases s ∈ [0, 1] equally spaced in τ = (s + t(s)/T)/2, the mean of the phase and of
@@ -74,28 +60,7 @@ struct OrbitTable {
   /// continued with the end spacings `extension` past either end: node phases of a
   /// ZeroDynamicsTable dense where θ̇ is slow (where the coefficients change fastest in s, e.g.
   /// the VLIP's step ends) without leaving the fast part of the step sparse.
-  std::vector<double> tablePhases(int count, double extension = 0.1) const {
-    if (xi.size() < 2) throw InputError("OrbitTable: empty table (build it with OrbitTable::build)");
-    count = std::max(count, 4);
-    const std::size_t N = xi.size();
-    std::vector<double> t = times();
-    const double T = t.back();
-    for (std::size_t k = 0; k < N; ++k) t[k] = 0.5 * (double(k) / double(N - 1) + t[k] / T);  // τ
-    std::vector<double> s;
-    std::size_t k = 0;
-    for (int j = 0; j < count; ++j) {
-      const double tj = double(j) / (count - 1);
-      while (k + 2 < N && t[k + 1] < tj) ++k;
-      const double a = std::clamp((tj - t[k]) / (t[k + 1] - t[k]), 0.0, 1.0);
-      s.push_back((double(k) + a) / double(N - 1));
-    }
-    const double h0 = s[1] - s[0], h1 = s[s.size() - 1] - s[s.size() - 2];
-    std::vector<double> out;
-    for (int e = int(std::ceil(extension / h0 - 1e-9)); e > 0; --e) out.push_back(-e * h0);
-    out.insert(out.end(), s.begin(), s.end());
-    for (int e = 1; e <= int(std::ceil(extension / h1 - 1e-9)); ++e) out.push_back(1.0 + e * h1);
-    return out;
-  }
+  PRIMER_INLINE std::vector<double> tablePhases(int count, double extension = 0.1) const;
 };
 
 /// What the window did in a tick.
@@ -106,15 +71,7 @@ enum class WindowState {
   CannotAct,  ///< inside the window, but the thrusters have no effect on θ here (B* B_T ≈ 0)
 };
 
-inline const char* toString(WindowState s) {
-  switch (s) {
-    case WindowState::Off: return "off";
-    case WindowState::Acting: return "acting";
-    case WindowState::Saturated: return "saturated";
-    case WindowState::CannotAct: return "cannot act (the thrusters do not move the phase here)";
-  }
-  return "unknown";
-}
+PRIMER_INLINE const char* toString(WindowState s);
 
 struct ThrusterWindow {
   double s_begin = 0.05, s_end = 0.4;  ///< window in the normalised phase s
@@ -125,14 +82,7 @@ struct ThrusterWindow {
 
 /// Throws InputError when a window input is not a thruster of m, u_free does not have nu
 /// entries, or the orbit table was never built while the window has thrusters.
-inline void checkWindow(const Model& m, const ThrusterWindow& w, Eigen::Index u_free_size) {
-  const int na = int(m.actuators.size());
-  for (int k : w.thrusters)
-    if (k < na || k >= m.nu() || u_free_size != m.nu())
-      throw InputError(m.source + ": thruster window: input " + std::to_string(k) + " is not a thruster");
-  if (!w.thrusters.empty() && w.orbit.xi.size() < 2)
-    throw InputError(m.source + ": thruster window: the target orbit table is empty (build it with OrbitTable::build)");
-}
+PRIMER_INLINE void checkWindow(const Model& m, const ThrusterWindow& w, Eigen::Index u_free_size);
 
 /// Thrust for the window (written into the thruster entries of u_free, others untouched) and what
 /// the window did (*state_out, if given). Outside the window the thrusters are off. Returns the status of the
@@ -188,5 +138,70 @@ Status windowThrust(const Model& m, const VirtualConstraints& vc, const Controll
   }
   return Status::Ok;
 }
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE void OrbitTable::at(double theta, double& dtheta, double& slope) const {
+  if (xi.size() < 2) throw InputError("OrbitTable: empty table (build it with OrbitTable::build)");
+  const double x = std::clamp((theta - theta0) / step, 0.0, double(xi.size() - 1));
+  const int k = std::min(int(x), int(xi.size()) - 2);
+  const double a = x - k;
+  const double e = (1 - a) * xi[k] + a * xi[k + 1];
+  const double dir = step > 0 ? 1.0 : -1.0;
+  dtheta = dir * std::sqrt(2.0 * std::max(e, 0.0));
+  slope = (xi[k + 1] - xi[k]) / step / std::max(std::abs(dtheta), 1e-6) * dir;
+}
+
+PRIMER_INLINE std::vector<double> OrbitTable::times() const {
+  if (xi.size() < 2) throw InputError("OrbitTable: empty table (build it with OrbitTable::build)");
+  std::vector<double> t(xi.size(), 0.0);
+  for (std::size_t k = 1; k < xi.size(); ++k)
+    t[k] = t[k - 1] + 0.5 * std::abs(step) * (1 / std::sqrt(2 * xi[k - 1]) + 1 / std::sqrt(2 * xi[k]));
+  return t;
+}
+
+PRIMER_INLINE std::vector<double> OrbitTable::tablePhases(int count, double extension) const {
+  if (xi.size() < 2) throw InputError("OrbitTable: empty table (build it with OrbitTable::build)");
+  count = std::max(count, 4);
+  const std::size_t N = xi.size();
+  std::vector<double> t = times();
+  const double T = t.back();
+  for (std::size_t k = 0; k < N; ++k) t[k] = 0.5 * (double(k) / double(N - 1) + t[k] / T);  // τ
+  std::vector<double> s;
+  std::size_t k = 0;
+  for (int j = 0; j < count; ++j) {
+    const double tj = double(j) / (count - 1);
+    while (k + 2 < N && t[k + 1] < tj) ++k;
+    const double a = std::clamp((tj - t[k]) / (t[k + 1] - t[k]), 0.0, 1.0);
+    s.push_back((double(k) + a) / double(N - 1));
+  }
+  const double h0 = s[1] - s[0], h1 = s[s.size() - 1] - s[s.size() - 2];
+  std::vector<double> out;
+  for (int e = int(std::ceil(extension / h0 - 1e-9)); e > 0; --e) out.push_back(-e * h0);
+  out.insert(out.end(), s.begin(), s.end());
+  for (int e = 1; e <= int(std::ceil(extension / h1 - 1e-9)); ++e) out.push_back(1.0 + e * h1);
+  return out;
+}
+
+PRIMER_INLINE const char* toString(WindowState s) {
+  switch (s) {
+    case WindowState::Off: return "off";
+    case WindowState::Acting: return "acting";
+    case WindowState::Saturated: return "saturated";
+    case WindowState::CannotAct: return "cannot act (the thrusters do not move the phase here)";
+  }
+  return "unknown";
+}
+
+PRIMER_INLINE void checkWindow(const Model& m, const ThrusterWindow& w, Eigen::Index u_free_size) {
+  const int na = int(m.actuators.size());
+  for (int k : w.thrusters)
+    if (k < na || k >= m.nu() || u_free_size != m.nu())
+      throw InputError(m.source + ": thruster window: input " + std::to_string(k) + " is not a thruster");
+  if (!w.thrusters.empty() && w.orbit.xi.size() < 2)
+    throw InputError(m.source + ": thruster window: the target orbit table is empty (build it with OrbitTable::build)");
+}
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -15,6 +15,7 @@
 #include <cmath>
 
 #include "primer/hzd/zero_dynamics.hpp"
+#include "primer/model/config.hpp"
 #include "primer/model/errors.hpp"
 #include "primer/model/kinematics.hpp"
 
@@ -48,7 +49,18 @@ double swingHeightAtEnd(const Model& m, const VirtualConstraints& vc, const Body
 
 /// The bound for a gait: its swing foot's height at θ⁻ with σ = 0. Throws ModelError or
 /// InputError when vc or the swing foot does not fit the model.
-inline TouchdownBound touchdownBound(const Model& m, const VirtualConstraints& vc, const BodyPoint& swing) {
+PRIMER_INLINE TouchdownBound touchdownBound(const Model& m, const VirtualConstraints& vc, const BodyPoint& swing);
+
+/// Projects σ onto {z_sw(θ⁻; σ) ≤ height}: minimum-norm Gauss-Newton steps along ∂z/∂σ until the
+/// foot is on or below the bound (in the tick σ has left the set by one tick's step at most, and
+/// one or two steps reach it; at most eight). Returns whether σ moved. dz is scratch of σ's
+/// size. No allocation.
+PRIMER_INLINE bool projectTouchdown(const Model& m, const VirtualConstraints& vc, const TouchdownBound& b, HzdData& ws,
+                                    Eigen::VectorXd& sigma, Eigen::RowVectorXd& dz);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE TouchdownBound touchdownBound(const Model& m, const VirtualConstraints& vc, const BodyPoint& swing) {
   vc.validate(m);
   if (swing.body < 0 || swing.body >= int(m.bodies.size()))
     throw InputError(m.source + ": touchdownBound: the swing foot is not a body of this model (take it from the "
@@ -58,12 +70,8 @@ inline TouchdownBound touchdownBound(const Model& m, const VirtualConstraints& v
   return {true, swing, swingHeightAtEnd(m, vc, swing, ws, Eigen::VectorXd::Zero(vc.size()), dz)};
 }
 
-/// Projects σ onto {z_sw(θ⁻; σ) ≤ height}: minimum-norm Gauss-Newton steps along ∂z/∂σ until the
-/// foot is on or below the bound (in the tick σ has left the set by one tick's step at most, and
-/// one or two steps reach it; at most eight). Returns whether σ moved. dz is scratch of σ's
-/// size. No allocation.
-inline bool projectTouchdown(const Model& m, const VirtualConstraints& vc, const TouchdownBound& b, HzdData& ws,
-                             Eigen::VectorXd& sigma, Eigen::RowVectorXd& dz) {
+PRIMER_INLINE bool projectTouchdown(const Model& m, const VirtualConstraints& vc, const TouchdownBound& b, HzdData& ws,
+                                    Eigen::VectorXd& sigma, Eigen::RowVectorXd& dz) {
   bool moved = false;
   for (int it = 0; it < 8; ++it) {
     const double excess = swingHeightAtEnd(m, vc, b.swing, ws, sigma, dz) - b.height;
@@ -74,5 +82,7 @@ inline bool projectTouchdown(const Model& m, const VirtualConstraints& vc, const
   }
   return moved;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

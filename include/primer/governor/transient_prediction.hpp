@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "primer/governor/primer_data.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -14,8 +15,20 @@ namespace detail {
 /// (output_transient.hpp). Point 0 keeps the steady state: with its transient it would be the
 /// measured state itself, which no σ changes. After the impact the post-impact transition takes
 /// the error over.
-inline void predictTransient(const VirtualConstraints& vc, const PrimerGovernor& gov, PrimerData& pd,
-                             const HzdData& ctrl, int rows) {
+PRIMER_INLINE void predictTransient(const VirtualConstraints& vc, const PrimerGovernor& gov, PrimerData& pd,
+                                    const HzdData& ctrl, int rows);
+
+/// The transient's share of ∂c_i/∂σ at each minimum: z̃ moves by −σ, so ∂T/∂σ_j = −(Φ_kᵀ g_i)_j
+/// (the first n entries; after predictTransient, which left pd.grad_v at the current point).
+PRIMER_INLINE void transientSensitivities(const VirtualConstraints& vc, const PrimerGovernor& gov, PrimerData& pd,
+                                         int rows);
+}  // namespace detail
+
+#if PRIMER_DEFINITIONS
+
+namespace detail {
+PRIMER_INLINE void predictTransient(const VirtualConstraints& vc, const PrimerGovernor& gov, PrimerData& pd,
+                                    const HzdData& ctrl, int rows) {
   pd.T.setZero();
   if (!gov.params.output_transient) return;
   const int n = vc.size();
@@ -33,10 +46,8 @@ inline void predictTransient(const VirtualConstraints& vc, const PrimerGovernor&
   }
 }
 
-/// The transient's share of ∂c_i/∂σ at each minimum: z̃ moves by −σ, so ∂T/∂σ_j = −(Φ_kᵀ g_i)_j
-/// (the first n entries; after predictTransient, which left pd.grad_v at the current point).
-inline void transientSensitivities(const VirtualConstraints& vc, const PrimerGovernor& gov, PrimerData& pd,
-                                  int rows) {
+PRIMER_INLINE void transientSensitivities(const VirtualConstraints& vc, const PrimerGovernor& gov, PrimerData& pd,
+                                         int rows) {
   if (!gov.params.output_transient) return;
   const int n = vc.size();
   for (int i = 0; i < gov.constraints.size(); ++i) {
@@ -48,5 +59,7 @@ inline void transientSensitivities(const VirtualConstraints& vc, const PrimerGov
   }
 }
 }  // namespace detail
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -9,6 +9,7 @@
 #include <vector>
 #include "primer/hzd/impact.hpp"
 #include "primer/hzd/zero_dynamics.hpp"
+#include "primer/model/config.hpp"
 #include "primer/model/input_limits.hpp"
 
 namespace primer {
@@ -58,9 +59,21 @@ struct WalkStats {
 /// Guard of a planar biped (shared by HzdClosedLoop and sim/biped_walker.hpp): the swing-foot
 /// height above the ground while armed (phase s > arm_phase and the swing foot moving down),
 /// else +1, so lift-off and mid-step scuffing do not trigger an impact.
-inline double swingFootGuard(const Model& m, const VirtualConstraints& vc, const Relabeling& rl,
-                             Data<double>& d, const Eigen::VectorXd& x, double arm_phase,
-                             double ground_height) {
+PRIMER_INLINE double swingFootGuard(const Model& m, const VirtualConstraints& vc, const Relabeling& rl,
+                                    Data<double>& d, const Eigen::VectorXd& x, double arm_phase,
+                                    double ground_height);
+
+/// Reset map of a planar biped (shared by HzdClosedLoop and sim/biped_walker.hpp): rigid impact
+/// (impactMap) then relabelling (relabel), in place on x = [q; q̇]. Fills the step record r
+/// (index and t_start are the caller's); on failure x is left unchanged and r.status says why.
+PRIMER_INLINE Status impactReset(const Model& m, const VirtualConstraints& vc, const Relabeling& rl,
+                                 Data<double>& d, double t, Eigen::VectorXd& x, StepRecord& r);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE double swingFootGuard(const Model& m, const VirtualConstraints& vc, const Relabeling& rl,
+                                    Data<double>& d, const Eigen::VectorXd& x, double arm_phase,
+                                    double ground_height) {
   const int n = m.nq;
   const double s = (vc.phase.dot(x.head(n)) - vc.theta_plus) / vc.phaseSpan();
   if (!(s > arm_phase)) return 1.0;
@@ -70,11 +83,8 @@ inline double swingFootGuard(const Model& m, const VirtualConstraints& vc, const
   return pointPosition(d, rl.swing).z() - ground_height;
 }
 
-/// Reset map of a planar biped (shared by HzdClosedLoop and sim/biped_walker.hpp): rigid impact
-/// (impactMap) then relabelling (relabel), in place on x = [q; q̇]. Fills the step record r
-/// (index and t_start are the caller's); on failure x is left unchanged and r.status says why.
-inline Status impactReset(const Model& m, const VirtualConstraints& vc, const Relabeling& rl,
-                          Data<double>& d, double t, Eigen::VectorXd& x, StepRecord& r) {
+PRIMER_INLINE Status impactReset(const Model& m, const VirtualConstraints& vc, const Relabeling& rl,
+                                 Data<double>& d, double t, Eigen::VectorXd& x, StepRecord& r) {
   const int n = m.nq;
   const Eigen::VectorXd q = x.head(n), dq = x.tail(n);
   r.t_impact = t;
@@ -97,5 +107,7 @@ inline Status impactReset(const Model& m, const VirtualConstraints& vc, const Re
   r.x_plus = x;
   return Status::Ok;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "primer/hzd/biped_step.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -23,13 +24,8 @@ namespace primer {
 /// reset) for HybridSimulator and the full-state Poincaré map (poincare.hpp).
 class HzdClosedLoop {
  public:
-  HzdClosedLoop(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
-               const Relabeling& rl)
-      : omega(Eigen::VectorXd::Zero(vc.size())), u_free(Eigen::VectorXd::Zero(m.nu())),
-        m_(m), vc_(vc), g_(g), rl_(rl), ws_(m, vc.size()), dg_(m), di_(m), u_(Eigen::VectorXd::Zero(m.nu())),
-        F_(Eigen::VectorXd::Zero(m.nc())), y_(Eigen::VectorXd::Zero(vc.size())), u_flow_(Eigen::VectorXd::Zero(m.nu())) {
-    vc.validate(m);
-  }
+  PRIMER_INLINE HzdClosedLoop(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                              const Relabeling& rl);
 
   // Inputs held between control updates (a governor may change them in afterStep's hook).
   const Model& model() const { return m_; }
@@ -46,56 +42,17 @@ class HzdClosedLoop {
 
   int stateSize() const { return 2 * m_.nq; }
 
-  void flow(double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
-    const int n = m_.nq;
-    const Status st = ioLinearizingControl(m_, vc_, g_, ws_, x.head(n), x.tail(n), omega, u_free);
-    if (st != Status::Ok) {
-      fail(st, "controller failed in flow");
-      dx.setZero();
-      return;
-    }
-    dx.head(n) = x.tail(n);
-    dx.tail(n) = ws_.model.qdd0;
-    u_flow_ = ws_.u;
-    saturate(m_, u_flow_);  // the motors and thrusters apply at most their limits
-    dx.tail(n).noalias() += ws_.model.qdd_u * u_flow_;
-  }
+  PRIMER_INLINE void flow(double, const Eigen::VectorXd& x, Eigen::VectorXd& dx);
 
   /// Swing-foot height while armed (s > arm_phase and the foot moving down), else +1.
   double guard(double, const Eigen::VectorXd& x) {
     return swingFootGuard(m_, vc_, rl_, dg_, x, arm_phase, ground_height);
   }
 
-  void reset(double t, Eigen::VectorXd& x) {
-    StepRecord r;
-    r.index = int(steps_.size());
-    r.t_start = t_step_start_;
-    const Status st = impactReset(m_, vc_, rl_, di_, t, x, r);
-    steps_.push_back(r);
-    if (st != Status::Ok) {
-      fail(st, "impact map failed");
-      return;
-    }
-    t_step_start_ = t;
-  }
+  PRIMER_INLINE void reset(double t, Eigen::VectorXd& x);
 
   /// Control, GRF and outputs at the accepted state (for logs and statistics), then the hook.
-  void afterStep(double t, const Eigen::VectorXd& x) {
-    const int n = m_.nq;
-    const Status st = ioLinearizingControl(m_, vc_, g_, ws_, x.head(n), x.tail(n), omega, u_free);
-    if (st != Status::Ok) {
-      fail(st, "controller failed");
-      return;
-    }
-    u_ = ws_.u;
-    saturate(m_, u_);
-    F_ = ws_.model.F0;
-    F_.noalias() += ws_.model.Lambda * u_;
-    y_ = ws_.y;
-    s_ = ws_.s;
-    stats_.add(m_, u_, F_, y_);
-    if (on_step) on_step(t, x, *this);
-  }
+  PRIMER_INLINE void afterStep(double t, const Eigen::VectorXd& x);
 
   Status status() const { return status_; }
   std::string message() const { return message_; }
@@ -108,22 +65,10 @@ class HzdClosedLoop {
   double phase() const { return s_; }
 
   /// Forgets records, statistics and failures; the next step is taken to start at t0.
-  void restart(double t0 = 0) {
-    steps_.clear();
-    stats_ = WalkStats{};
-    status_ = Status::Ok;
-    message_.clear();
-    t_step_start_ = t0;
-  }
+  PRIMER_INLINE void restart(double t0 = 0);
 
  private:
-  void fail(Status st, const char* what) {
-    if (status_ != Status::Ok) return;
-    status_ = st;
-    std::ostringstream os;
-    os << what << " at phase s = " << ws_.s << ": " << toString(st);
-    message_ = os.str();
-  }
+  PRIMER_INLINE void fail(Status st, const char* what);
 
   const Model& m_;
   VirtualConstraints vc_;
@@ -139,5 +84,78 @@ class HzdClosedLoop {
   Status status_ = Status::Ok;
   std::string message_;
 };
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE HzdClosedLoop::HzdClosedLoop(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                                           const Relabeling& rl)
+    : omega(Eigen::VectorXd::Zero(vc.size())), u_free(Eigen::VectorXd::Zero(m.nu())),
+      m_(m), vc_(vc), g_(g), rl_(rl), ws_(m, vc.size()), dg_(m), di_(m), u_(Eigen::VectorXd::Zero(m.nu())),
+      F_(Eigen::VectorXd::Zero(m.nc())), y_(Eigen::VectorXd::Zero(vc.size())), u_flow_(Eigen::VectorXd::Zero(m.nu())) {
+  vc.validate(m);
+}
+
+PRIMER_INLINE void HzdClosedLoop::flow(double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
+  const int n = m_.nq;
+  const Status st = ioLinearizingControl(m_, vc_, g_, ws_, x.head(n), x.tail(n), omega, u_free);
+  if (st != Status::Ok) {
+    fail(st, "controller failed in flow");
+    dx.setZero();
+    return;
+  }
+  dx.head(n) = x.tail(n);
+  dx.tail(n) = ws_.model.qdd0;
+  u_flow_ = ws_.u;
+  saturate(m_, u_flow_);  // the motors and thrusters apply at most their limits
+  dx.tail(n).noalias() += ws_.model.qdd_u * u_flow_;
+}
+
+PRIMER_INLINE void HzdClosedLoop::reset(double t, Eigen::VectorXd& x) {
+  StepRecord r;
+  r.index = int(steps_.size());
+  r.t_start = t_step_start_;
+  const Status st = impactReset(m_, vc_, rl_, di_, t, x, r);
+  steps_.push_back(r);
+  if (st != Status::Ok) {
+    fail(st, "impact map failed");
+    return;
+  }
+  t_step_start_ = t;
+}
+
+PRIMER_INLINE void HzdClosedLoop::afterStep(double t, const Eigen::VectorXd& x) {
+  const int n = m_.nq;
+  const Status st = ioLinearizingControl(m_, vc_, g_, ws_, x.head(n), x.tail(n), omega, u_free);
+  if (st != Status::Ok) {
+    fail(st, "controller failed");
+    return;
+  }
+  u_ = ws_.u;
+  saturate(m_, u_);
+  F_ = ws_.model.F0;
+  F_.noalias() += ws_.model.Lambda * u_;
+  y_ = ws_.y;
+  s_ = ws_.s;
+  stats_.add(m_, u_, F_, y_);
+  if (on_step) on_step(t, x, *this);
+}
+
+PRIMER_INLINE void HzdClosedLoop::restart(double t0) {
+  steps_.clear();
+  stats_ = WalkStats{};
+  status_ = Status::Ok;
+  message_.clear();
+  t_step_start_ = t0;
+}
+
+PRIMER_INLINE void HzdClosedLoop::fail(Status st, const char* what) {
+  if (status_ != Status::Ok) return;
+  status_ = st;
+  std::ostringstream os;
+  os << what << " at phase s = " << ws_.s << ": " << toString(st);
+  message_ = os.str();
+}
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

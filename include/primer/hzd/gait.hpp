@@ -32,6 +32,7 @@
 #include "primer/hzd/gait_parser.hpp"
 #include "primer/hzd/impact.hpp"
 #include "primer/hzd/virtual_constraints.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -49,7 +50,18 @@ struct Gait {
 };
 
 /// Parses gait text for `model`; `path` names the source in error messages.
-inline Gait parseGait(const std::string& text, const Model& model, const std::string& path = "<string>") {
+PRIMER_INLINE Gait parseGait(const std::string& text, const Model& model, const std::string& path = "<string>");
+
+/// Loads a gait file for `model` (throws ModelError naming the file and field).
+PRIMER_INLINE Gait loadGait(const std::string& path, const Model& model);
+
+/// Writes a gait in the format above (numbers with 17 significant digits: lossless).
+PRIMER_INLINE void saveGait(const std::string& path, const Gait& g, const Model& m,
+                            const std::string& header_comment = "");
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE Gait parseGait(const std::string& text, const Model& model, const std::string& path) {
   detail::GaitParser p(path, text);
   Gait g;
   const Model& m = model;
@@ -137,8 +149,7 @@ inline Gait parseGait(const std::string& text, const Model& model, const std::st
   return g;
 }
 
-/// Loads a gait file for `model` (throws ModelError naming the file and field).
-inline Gait loadGait(const std::string& path, const Model& model) {
+PRIMER_INLINE Gait loadGait(const std::string& path, const Model& model) {
   std::ifstream in(path);
   if (!in) throw ModelError(path + ": cannot open gait file");
   std::stringstream ss;
@@ -146,9 +157,8 @@ inline Gait loadGait(const std::string& path, const Model& model) {
   return parseGait(ss.str(), model, path);
 }
 
-/// Writes a gait in the format above (numbers with 17 significant digits: lossless).
-inline void saveGait(const std::string& path, const Gait& g, const Model& m,
-                     const std::string& header_comment = "") {
+PRIMER_INLINE void saveGait(const std::string& path, const Gait& g, const Model& m,
+                            const std::string& header_comment) {
   std::ofstream out(path);
   if (!out) throw Error(path + ": cannot open for writing");
   auto num = [](double v) {
@@ -195,5 +205,7 @@ inline void saveGait(const std::string& path, const Gait& g, const Model& m,
   out << "dtheta_plus: " << num(g.dtheta_plus) << "\n";
   for (const auto& [k, v] : g.info) out << "info " << k << ": " << num(v) << "\n";
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "primer/hzd/zero_dynamics_map.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -29,9 +30,15 @@ struct GaitReport {
   double effort = 0;                     ///< ∫ |u_act|² dt / step length (N² m s)
 };
 
-inline GaitReport gaitReport(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
-                             const Relabeling& rl, const ZeroDynamicsMap& zd, double dtheta_plus,
-                             int samples = 100, double s_lo = 0.0, double s_hi = 0.97) {
+PRIMER_INLINE GaitReport gaitReport(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                                    const Relabeling& rl, const ZeroDynamicsMap& zd, double dtheta_plus,
+                                    int samples = 100, double s_lo = 0.0, double s_hi = 0.97);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE GaitReport gaitReport(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                                    const Relabeling& rl, const ZeroDynamicsMap& zd, double dtheta_plus,
+                                    int samples, double s_lo, double s_hi) {
   GaitReport r;
   r.dtheta_plus = dtheta_plus;
   r.status = zd.status;
@@ -99,5 +106,7 @@ inline GaitReport gaitReport(const Model& m, const VirtualConstraints& vc, const
   r.effort /= std::max(1e-9, std::abs(r.step_length));
   return r;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

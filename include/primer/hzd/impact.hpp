@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "primer/model/cholesky.hpp"
+#include "primer/model/config.hpp"
 #include "primer/model/dynamics.hpp"
 
 namespace primer {
@@ -28,38 +29,9 @@ struct Relabeling {
   /// Builds the relabelling from coordinate-name pairs, negated coordinate names and the swing
   /// contact link/point. Throws ModelError if it would not be an involution (relabelling twice is
   /// the identity) or touches p_1 or q_n, which the impact sets from the new stance foot.
-  static Relabeling make(const Model& m, const std::vector<std::pair<std::string, std::string>>& swaps,
-                         const std::vector<std::string>& negated, const std::string& swing_link,
-                         const Eigen::Vector3d& swing_point) {
-    if (m.stance != StanceKind::Planar)
-      throw ModelError(m.source + ": leg relabelling is defined for planar models");
-    Relabeling r;
-    r.swing = m.point(swing_link, swing_point);
-    r.perm.resize(m.nq);
-    r.sign.assign(m.nq, 1.0);
-    for (int i = 0; i < m.nq; ++i) r.perm[i] = i;
-    auto joint = [&](const std::string& name, const char* what) {
-      const int i = m.coordinate(name);
-      if (i == m.qn || std::find(m.p1.begin(), m.p1.end(), i) != m.p1.end())
-        throw ModelError(m.source + ": relabelling: '" + name + "' cannot be " + what +
-                         " (p_1 and q_n follow from the new stance foot)");
-      return i;
-    };
-    for (const auto& [a, b] : swaps) {
-      const int ia = joint(a, "swapped"), ib = joint(b, "swapped");
-      if (ia == ib || r.perm[ia] != ia || r.perm[ib] != ib)
-        throw ModelError(m.source + ": relabelling: swap '" + a + " " + b +
-                         "' must pair two coordinates that no other swap uses");
-      r.perm[ia] = ib;
-      r.perm[ib] = ia;
-    }
-    for (const auto& n : negated) r.sign[joint(n, "negated")] = -1.0;
-    for (int i = 0; i < m.nq; ++i)
-      if (r.sign[i] != r.sign[r.perm[i]])
-        throw ModelError(m.source + ": relabelling: '" + m.coordinate_names[i] + "' is swapped with '" +
-                         m.coordinate_names[r.perm[i]] + "'; negate both or neither");
-    return r;
-  }
+  PRIMER_INLINE static Relabeling make(const Model& m, const std::vector<std::pair<std::string, std::string>>& swaps,
+                                       const std::vector<std::string>& negated, const std::string& swing_link,
+                                       const Eigen::Vector3d& swing_point);
 };
 
 /// Result of an impact: post-impact velocity (old labels) and the impulsive GRF on the new
@@ -73,8 +45,84 @@ struct ImpactResult {
 };
 
 /// Rigid impact at the swing foot (planar: [x, z] components of the contact).
-inline ImpactResult impactMap(const Model& m, Data<double>& d, const Relabeling& rl,
-                              const Eigen::VectorXd& q, const Eigen::VectorXd& dq_minus) {
+PRIMER_INLINE ImpactResult impactMap(const Model& m, Data<double>& d, const Relabeling& rl,
+                                     const Eigen::VectorXd& q, const Eigen::VectorXd& dq_minus);
+
+/// Workspace of impactImpulse (one per thread): sized for the model, reused without allocation.
+struct ImpactImpulseData {
+  Eigen::MatrixXd L;       ///< D, then its Cholesky factor (nq × nq)
+  Eigen::MatrixXd DiJt;    ///< D⁻¹ J_2ᵀ over the contact rows (nq × nc)
+  Eigen::MatrixXd Lambda;  ///< J_2 D⁻¹ J_2ᵀ, then its Cholesky factor (nc × nc)
+  Eigen::VectorXd impulse; ///< F_imp, world [x, z] (planar) or [x, y, z] (spatial), N s
+  PRIMER_INLINE explicit ImpactImpulseData(const Model& m);
+};
+
+/// The impulse of the rigid impact above alone, without allocation: eliminating q̇⁺ gives
+///   F_imp = −(J_2 D⁻¹ J_2ᵀ)⁻¹ J_2 q̇⁻,
+/// linear in q̇⁻. Into w.impulse; SingularMassMatrix when D or J_2 D⁻¹ J_2ᵀ is not positive definite.
+PRIMER_INLINE Status impactImpulse(const Model& m, Data<double>& d, const BodyPoint& swing, const Eigen::VectorXd& q,
+                                   const Eigen::VectorXd& dq_minus, ImpactImpulseData& w);
+
+/// Swaps the legs: the swing foot becomes the stance foot at p_1, q_n becomes the pitch of the
+/// new stance link, joint coordinates are permuted and
+/// negated. Relabelling twice is the identity.
+PRIMER_INLINE void relabel(const Model& m, Data<double>& d, const Relabeling& rl, const Eigen::VectorXd& q,
+                           const Eigen::VectorXd& dq, Eigen::VectorXd& q_new, Eigen::VectorXd& dq_new);
+
+/// VLIP touchdown: the massless leg is placed at a new foot point; the point mass keeps its
+/// position and velocity (a massless leg carries no momentum), so the new (θ, L, φ) and their
+/// rates follow from spherical coordinates of the mass about the new foot. Coordinates are the
+/// shipped VLIP's q = [pendulum θ, leg L, p1_x, p1_y, p1_z, heading φ].
+PRIMER_INLINE void vlipTouchdown(const Model& m, Data<double>& d, const Eigen::VectorXd& q,
+                                 const Eigen::VectorXd& dq, const Eigen::Vector3d& new_foot,
+                                 Eigen::VectorXd& q_new, Eigen::VectorXd& dq_new);
+
+/// VLIP touchdown for alternating feet, expressed in the mirrored stance frame so that every step
+/// looks like the first: the new foot is placed on the ground at the mirror image of the mass's
+/// horizontal offset (relative position (x, y) -> (−x, −y)), then the world is reflected y -> −y.
+/// The mass's position and velocity are continuous (massless leg); in the new frame the foot is
+/// at the origin, φ -> π − φ, θ and L are unchanged, and the velocity is reflected.
+PRIMER_INLINE void vlipMirroredTouchdown(const Model& m, Data<double>& d, const Eigen::VectorXd& q,
+                                         const Eigen::VectorXd& dq, Eigen::VectorXd& q_new,
+                                         Eigen::VectorXd& dq_new);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE Relabeling Relabeling::make(const Model& m, const std::vector<std::pair<std::string, std::string>>& swaps,
+                                          const std::vector<std::string>& negated, const std::string& swing_link,
+                                          const Eigen::Vector3d& swing_point) {
+  if (m.stance != StanceKind::Planar)
+    throw ModelError(m.source + ": leg relabelling is defined for planar models");
+  Relabeling r;
+  r.swing = m.point(swing_link, swing_point);
+  r.perm.resize(m.nq);
+  r.sign.assign(m.nq, 1.0);
+  for (int i = 0; i < m.nq; ++i) r.perm[i] = i;
+  auto joint = [&](const std::string& name, const char* what) {
+    const int i = m.coordinate(name);
+    if (i == m.qn || std::find(m.p1.begin(), m.p1.end(), i) != m.p1.end())
+      throw ModelError(m.source + ": relabelling: '" + name + "' cannot be " + what +
+                       " (p_1 and q_n follow from the new stance foot)");
+    return i;
+  };
+  for (const auto& [a, b] : swaps) {
+    const int ia = joint(a, "swapped"), ib = joint(b, "swapped");
+    if (ia == ib || r.perm[ia] != ia || r.perm[ib] != ib)
+      throw ModelError(m.source + ": relabelling: swap '" + a + " " + b +
+                       "' must pair two coordinates that no other swap uses");
+    r.perm[ia] = ib;
+    r.perm[ib] = ia;
+  }
+  for (const auto& n : negated) r.sign[joint(n, "negated")] = -1.0;
+  for (int i = 0; i < m.nq; ++i)
+    if (r.sign[i] != r.sign[r.perm[i]])
+      throw ModelError(m.source + ": relabelling: '" + m.coordinate_names[i] + "' is swapped with '" +
+                       m.coordinate_names[r.perm[i]] + "'; negate both or neither");
+  return r;
+}
+
+PRIMER_INLINE ImpactResult impactMap(const Model& m, Data<double>& d, const Relabeling& rl,
+                                     const Eigen::VectorXd& q, const Eigen::VectorXd& dq_minus) {
   ImpactResult res;
   if (!q.allFinite() || !dq_minus.allFinite()) {
     res.status = Status::NonFiniteInput;
@@ -105,21 +153,11 @@ inline ImpactResult impactMap(const Model& m, Data<double>& d, const Relabeling&
   return res;
 }
 
-/// Workspace of impactImpulse (one per thread): sized for the model, reused without allocation.
-struct ImpactImpulseData {
-  Eigen::MatrixXd L;       ///< D, then its Cholesky factor (nq × nq)
-  Eigen::MatrixXd DiJt;    ///< D⁻¹ J_2ᵀ over the contact rows (nq × nc)
-  Eigen::MatrixXd Lambda;  ///< J_2 D⁻¹ J_2ᵀ, then its Cholesky factor (nc × nc)
-  Eigen::VectorXd impulse; ///< F_imp, world [x, z] (planar) or [x, y, z] (spatial), N s
-  explicit ImpactImpulseData(const Model& m)
-      : L(m.nq, m.nq), DiJt(m.nq, m.nc()), Lambda(m.nc(), m.nc()), impulse(m.nc()) {}
-};
+PRIMER_INLINE ImpactImpulseData::ImpactImpulseData(const Model& m)
+    : L(m.nq, m.nq), DiJt(m.nq, m.nc()), Lambda(m.nc(), m.nc()), impulse(m.nc()) {}
 
-/// The impulse of the rigid impact above alone, without allocation: eliminating q̇⁺ gives
-///   F_imp = −(J_2 D⁻¹ J_2ᵀ)⁻¹ J_2 q̇⁻,
-/// linear in q̇⁻. Into w.impulse; SingularMassMatrix when D or J_2 D⁻¹ J_2ᵀ is not positive definite.
-inline Status impactImpulse(const Model& m, Data<double>& d, const BodyPoint& swing, const Eigen::VectorXd& q,
-                            const Eigen::VectorXd& dq_minus, ImpactImpulseData& w) {
+PRIMER_INLINE Status impactImpulse(const Model& m, Data<double>& d, const BodyPoint& swing, const Eigen::VectorXd& q,
+                                   const Eigen::VectorXd& dq_minus, ImpactImpulseData& w) {
   if (!q.allFinite() || !dq_minus.allFinite()) return Status::NonFiniteInput;
   w.L = massMatrix(m, d, q);
   pointJacobian(m, d, swing, d.J);
@@ -136,11 +174,8 @@ inline Status impactImpulse(const Model& m, Data<double>& d, const BodyPoint& sw
   return Status::Ok;
 }
 
-/// Swaps the legs: the swing foot becomes the stance foot at p_1, q_n becomes the pitch of the
-/// new stance link, joint coordinates are permuted and
-/// negated. Relabelling twice is the identity.
-inline void relabel(const Model& m, Data<double>& d, const Relabeling& rl, const Eigen::VectorXd& q,
-                    const Eigen::VectorXd& dq, Eigen::VectorXd& q_new, Eigen::VectorXd& dq_new) {
+PRIMER_INLINE void relabel(const Model& m, Data<double>& d, const Relabeling& rl, const Eigen::VectorXd& q,
+                           const Eigen::VectorXd& dq, Eigen::VectorXd& q_new, Eigen::VectorXd& dq_new) {
   forwardKinematics(m, d, q);
   forwardVelocities(m, d, dq);
   const Eigen::Vector3d p2 = pointPosition(d, rl.swing);
@@ -165,8 +200,8 @@ inline void relabel(const Model& m, Data<double>& d, const Relabeling& rl, const
 namespace detail {
 /// VLIP coordinates (θ, L, φ) and rates of a mass at `rel` from the foot with velocity v:
 /// v = e_r L̇ + e_θ L θ̇ + e_φ L sinθ φ̇. Other coordinates keep q's values, rates of p_1 are zero.
-inline void vlipFromMass(const Model& m, const Eigen::Vector3d& rel, const Eigen::Vector3d& v,
-                         Eigen::VectorXd& q, Eigen::VectorXd& dq) {
+PRIMER_INLINE void vlipFromMass(const Model& m, const Eigen::Vector3d& rel, const Eigen::Vector3d& v,
+                                Eigen::VectorXd& q, Eigen::VectorXd& dq) {
   const int ith = m.coordinate("pendulum"), il = m.coordinate("leg"), iph = m.qn;
   const double L = rel.norm(), th = std::acos(std::clamp(rel.z() / L, -1.0, 1.0));
   const double ph = std::atan2(rel.y(), rel.x());
@@ -183,13 +218,9 @@ inline void vlipFromMass(const Model& m, const Eigen::Vector3d& rel, const Eigen
 }
 }  // namespace detail
 
-/// VLIP touchdown: the massless leg is placed at a new foot point; the point mass keeps its
-/// position and velocity (a massless leg carries no momentum), so the new (θ, L, φ) and their
-/// rates follow from spherical coordinates of the mass about the new foot. Coordinates are the
-/// shipped VLIP's q = [pendulum θ, leg L, p1_x, p1_y, p1_z, heading φ].
-inline void vlipTouchdown(const Model& m, Data<double>& d, const Eigen::VectorXd& q,
-                          const Eigen::VectorXd& dq, const Eigen::Vector3d& new_foot,
-                          Eigen::VectorXd& q_new, Eigen::VectorXd& dq_new) {
+PRIMER_INLINE void vlipTouchdown(const Model& m, Data<double>& d, const Eigen::VectorXd& q,
+                                 const Eigen::VectorXd& dq, const Eigen::Vector3d& new_foot,
+                                 Eigen::VectorXd& q_new, Eigen::VectorXd& dq_new) {
   const BodyPoint mass{m.frame("body").body, Eigen::Vector3d::Zero()};
   forwardKinematics(m, d, q);
   forwardVelocities(m, d, dq);
@@ -198,14 +229,9 @@ inline void vlipTouchdown(const Model& m, Data<double>& d, const Eigen::VectorXd
   detail::vlipFromMass(m, pointPosition(d, mass) - new_foot, pointVelocity(d, mass), q_new, dq_new);
 }
 
-/// VLIP touchdown for alternating feet, expressed in the mirrored stance frame so that every step
-/// looks like the first: the new foot is placed on the ground at the mirror image of the mass's
-/// horizontal offset (relative position (x, y) -> (−x, −y)), then the world is reflected y -> −y.
-/// The mass's position and velocity are continuous (massless leg); in the new frame the foot is
-/// at the origin, φ -> π − φ, θ and L are unchanged, and the velocity is reflected.
-inline void vlipMirroredTouchdown(const Model& m, Data<double>& d, const Eigen::VectorXd& q,
-                                  const Eigen::VectorXd& dq, Eigen::VectorXd& q_new,
-                                  Eigen::VectorXd& dq_new) {
+PRIMER_INLINE void vlipMirroredTouchdown(const Model& m, Data<double>& d, const Eigen::VectorXd& q,
+                                         const Eigen::VectorXd& dq, Eigen::VectorXd& q_new,
+                                         Eigen::VectorXd& dq_new) {
   const BodyPoint mass{m.frame("body").body, Eigen::Vector3d::Zero()};
   forwardKinematics(m, d, q);
   forwardVelocities(m, d, dq);
@@ -217,5 +243,7 @@ inline void vlipMirroredTouchdown(const Model& m, Data<double>& d, const Eigen::
   detail::vlipFromMass(m, Eigen::Vector3d(-rel.x(), rel.y(), rel.z()), Eigen::Vector3d(v.x(), -v.y(), v.z()),
                        q_new, dq_new);
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -9,6 +9,7 @@
 
 #include "primer/hzd/impact.hpp"
 #include "primer/hzd/zero_dynamics.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -26,8 +27,18 @@ struct ManifoldImpact {
   double invariance_error = 0;        ///< distance of (q⁺, q̇⁺) from the manifold at s = 0
 };
 
-inline ManifoldImpact manifoldImpact(const Model& m, const VirtualConstraints& vc,
-                                     const Relabeling& rl) {
+PRIMER_INLINE ManifoldImpact manifoldImpact(const Model& m, const VirtualConstraints& vc,
+                                            const Relabeling& rl);
+
+/// Sets θ⁺, α_0 and α_1 from θ⁻, α_{M−1}, α_M so that the impact maps the end of the manifold
+/// into its start (hybrid invariance of the zero dynamics). Requires M ≥ 3 so that α_1 and
+/// α_{M−1} are distinct columns.
+PRIMER_INLINE Status makeImpactInvariant(const Model& m, VirtualConstraints& vc, const Relabeling& rl);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE ManifoldImpact manifoldImpact(const Model& m, const VirtualConstraints& vc,
+                                            const Relabeling& rl) {
   ManifoldImpact r;
   HzdData ws(m, vc.size());
   Data<double>& d = ws.model;
@@ -63,10 +74,7 @@ inline ManifoldImpact manifoldImpact(const Model& m, const VirtualConstraints& v
   return r;
 }
 
-/// Sets θ⁺, α_0 and α_1 from θ⁻, α_{M−1}, α_M so that the impact maps the end of the manifold
-/// into its start (hybrid invariance of the zero dynamics). Requires M ≥ 3 so that α_1 and
-/// α_{M−1} are distinct columns.
-inline Status makeImpactInvariant(const Model& m, VirtualConstraints& vc, const Relabeling& rl) {
+PRIMER_INLINE Status makeImpactInvariant(const Model& m, VirtualConstraints& vc, const Relabeling& rl) {
   const int M = int(vc.bezier_coeffs.cols()) - 1;
   if (M < 3) throw InputError("makeImpactInvariant: Bezier degree must be at least 3");
   HzdData ws(m, vc.size());
@@ -91,5 +99,7 @@ inline Status makeImpactInvariant(const Model& m, VirtualConstraints& vc, const 
     vc.bezier_coeffs(i, 1) = vc.bezier_coeffs(i, 0) + vc.phaseSpan() / M * dqp(vc.outputs[i]) / dth;
   return Status::Ok;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

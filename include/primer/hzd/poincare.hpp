@@ -12,13 +12,54 @@
 
 #include "primer/hzd/closed_loop.hpp"
 #include "primer/integrate/hybrid_simulator.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
 /// Eigenvalues of a small real matrix. Householder reduction to Hessenberg form here, then
 /// Eigen's real Schur iteration: Eigen's own HessenbergDecomposition instantiates a block
 /// Householder product that GCC 12 flags with a false -Wmaybe-uninitialized (fatal under -Werror).
-inline Eigen::VectorXcd eigenvaluesOf(const Eigen::MatrixXd& J) {
+PRIMER_INLINE Eigen::VectorXcd eigenvaluesOf(const Eigen::MatrixXd& J);
+
+/// The closed loop's Poincaré map on the post-impact section, in the coordinates
+/// z = [q_P; q̇_P] of the pinned coordinates (p_1 only translates the robot and ṗ_1 = 0).
+class FullStatePoincare {
+ public:
+  PRIMER_INLINE FullStatePoincare(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                                  const Relabeling& rl, double h = 1e-3);
+
+  int size() const { return 2 * int(pinned_.size()); }
+  PRIMER_INLINE Eigen::VectorXd fromState(const Eigen::VectorXd& x) const;
+  PRIMER_INLINE Eigen::VectorXd toState(const Eigen::VectorXd& z) const;
+
+  /// One step: from post-impact z to the next post-impact z (and the step's duration).
+  PRIMER_INLINE Status map(const Eigen::VectorXd& z, Eigen::VectorXd& z_next, double* period = nullptr);
+
+  /// Central-difference Jacobian of the map at z.
+  PRIMER_INLINE Status jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, double eps = 1e-6);
+
+  /// Newton's method on P(z) − z = 0, starting from z. The map's image lies in the
+  /// post-impact section, so DP has one zero eigenvalue and DP − I stays invertible.
+  PRIMER_INLINE Status fixedPoint(Eigen::VectorXd& z, int iterations = 8, double tol = 1e-10);
+
+  static Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& J) { return eigenvaluesOf(J); }
+
+  HzdClosedLoop& system() { return sys_; }
+  double max_step_time = 5.0;  ///< a step longer than this counts as a failure
+  double residual = 0;         ///< |P(z) − z| at the last fixedPoint iterate
+  std::string message;
+
+ private:
+  const Model& m_;
+  HzdClosedLoop sys_;
+  HybridSimulator sim_;
+  double h_;
+  std::vector<int> pinned_;
+};
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE Eigen::VectorXcd eigenvaluesOf(const Eigen::MatrixXd& J) {
   const int n = int(J.rows());
   Eigen::MatrixXd H = J;
   for (int k = 0; k + 2 < n; ++k) {
@@ -50,106 +91,85 @@ inline Eigen::VectorXcd eigenvaluesOf(const Eigen::MatrixXd& J) {
   return ev;
 }
 
-/// The closed loop's Poincaré map on the post-impact section, in the coordinates
-/// z = [q_P; q̇_P] of the pinned coordinates (p_1 only translates the robot and ṗ_1 = 0).
-class FullStatePoincare {
- public:
-  FullStatePoincare(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
-                    const Relabeling& rl, double h = 1e-3)
-      : m_(m), sys_(m, vc, g, rl), sim_(2 * m.nq), h_(h) {
-    Data<double> d(m);
-    pinned_ = d.pinned;
-  }
+PRIMER_INLINE FullStatePoincare::FullStatePoincare(const Model& m, const VirtualConstraints& vc,
+                                                   const ControllerGains& g, const Relabeling& rl, double h)
+    : m_(m), sys_(m, vc, g, rl), sim_(2 * m.nq), h_(h) {
+  Data<double> d(m);
+  pinned_ = d.pinned;
+}
 
-  int size() const { return 2 * int(pinned_.size()); }
-  Eigen::VectorXd fromState(const Eigen::VectorXd& x) const {
-    Eigen::VectorXd z(size());
-    const int np = int(pinned_.size());
-    for (int i = 0; i < np; ++i) {
-      z(i) = x(pinned_[i]);
-      z(np + i) = x(m_.nq + pinned_[i]);
-    }
-    return z;
+PRIMER_INLINE Eigen::VectorXd FullStatePoincare::fromState(const Eigen::VectorXd& x) const {
+  Eigen::VectorXd z(size());
+  const int np = int(pinned_.size());
+  for (int i = 0; i < np; ++i) {
+    z(i) = x(pinned_[i]);
+    z(np + i) = x(m_.nq + pinned_[i]);
   }
-  Eigen::VectorXd toState(const Eigen::VectorXd& z) const {
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * m_.nq);
-    const int np = int(pinned_.size());
-    for (int i = 0; i < np; ++i) {
-      x(pinned_[i]) = z(i);
-      x(m_.nq + pinned_[i]) = z(np + i);
-    }
-    return x;
-  }
+  return z;
+}
 
-  /// One step: from post-impact z to the next post-impact z (and the step's duration).
-  Status map(const Eigen::VectorXd& z, Eigen::VectorXd& z_next, double* period = nullptr) {
-    sys_.restart(0.0);
-    SimOptions o;
-    o.max_events = 1;
-    const SimResult r = sim_.run(sys_, toState(z), 0.0, max_step_time, h_, o);
-    message = r.message;
-    if (r.status != Status::Ok) return r.status;
-    if (r.event_times.empty()) {
-      message = "no impact within " + std::to_string(max_step_time) + " s";
-      return Status::Diverged;
-    }
-    z_next = fromState(r.x);
-    if (period) *period = r.event_times.front();
-    return Status::Ok;
+PRIMER_INLINE Eigen::VectorXd FullStatePoincare::toState(const Eigen::VectorXd& z) const {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * m_.nq);
+  const int np = int(pinned_.size());
+  for (int i = 0; i < np; ++i) {
+    x(pinned_[i]) = z(i);
+    x(m_.nq + pinned_[i]) = z(np + i);
   }
+  return x;
+}
 
-  /// Central-difference Jacobian of the map at z.
-  Status jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, double eps = 1e-6) {
-    const int n = size();
-    J.resize(n, n);
-    Eigen::VectorXd zp, zm;
-    for (int i = 0; i < n; ++i) {
-      Eigen::VectorXd a = z, b = z;
-      a(i) += eps;
-      b(i) -= eps;
-      Status st = map(a, zp);
-      if (st != Status::Ok) return st;
-      st = map(b, zm);
-      if (st != Status::Ok) return st;
-      J.col(i) = (zp - zm) / (2 * eps);
-    }
-    return Status::Ok;
+PRIMER_INLINE Status FullStatePoincare::map(const Eigen::VectorXd& z, Eigen::VectorXd& z_next, double* period) {
+  sys_.restart(0.0);
+  SimOptions o;
+  o.max_events = 1;
+  const SimResult r = sim_.run(sys_, toState(z), 0.0, max_step_time, h_, o);
+  message = r.message;
+  if (r.status != Status::Ok) return r.status;
+  if (r.event_times.empty()) {
+    message = "no impact within " + std::to_string(max_step_time) + " s";
+    return Status::Diverged;
   }
+  z_next = fromState(r.x);
+  if (period) *period = r.event_times.front();
+  return Status::Ok;
+}
 
-  /// Newton's method on P(z) − z = 0, starting from z. The map's image lies in the
-  /// post-impact section, so DP has one zero eigenvalue and DP − I stays invertible.
-  Status fixedPoint(Eigen::VectorXd& z, int iterations = 8, double tol = 1e-10) {
-    Eigen::VectorXd pz;
-    Eigen::MatrixXd J;
-    for (int it = 0; it < iterations; ++it) {
-      Status st = map(z, pz);
-      if (st != Status::Ok) return st;
-      const Eigen::VectorXd res = pz - z;
-      residual = res.norm();
-      if (residual < tol) return Status::Ok;
-      st = jacobian(z, J);
-      if (st != Status::Ok) return st;
-      z -= (J - Eigen::MatrixXd::Identity(size(), size())).fullPivLu().solve(res);
-    }
+PRIMER_INLINE Status FullStatePoincare::jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, double eps) {
+  const int n = size();
+  J.resize(n, n);
+  Eigen::VectorXd zp, zm;
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd a = z, b = z;
+    a(i) += eps;
+    b(i) -= eps;
+    Status st = map(a, zp);
+    if (st != Status::Ok) return st;
+    st = map(b, zm);
+    if (st != Status::Ok) return st;
+    J.col(i) = (zp - zm) / (2 * eps);
+  }
+  return Status::Ok;
+}
+
+PRIMER_INLINE Status FullStatePoincare::fixedPoint(Eigen::VectorXd& z, int iterations, double tol) {
+  Eigen::VectorXd pz;
+  Eigen::MatrixXd J;
+  for (int it = 0; it < iterations; ++it) {
     Status st = map(z, pz);
     if (st != Status::Ok) return st;
-    residual = (pz - z).norm();
-    return residual < 1e3 * tol ? Status::Ok : Status::Diverged;
+    const Eigen::VectorXd res = pz - z;
+    residual = res.norm();
+    if (residual < tol) return Status::Ok;
+    st = jacobian(z, J);
+    if (st != Status::Ok) return st;
+    z -= (J - Eigen::MatrixXd::Identity(size(), size())).fullPivLu().solve(res);
   }
+  Status st = map(z, pz);
+  if (st != Status::Ok) return st;
+  residual = (pz - z).norm();
+  return residual < 1e3 * tol ? Status::Ok : Status::Diverged;
+}
 
-  static Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& J) { return eigenvaluesOf(J); }
-
-  HzdClosedLoop& system() { return sys_; }
-  double max_step_time = 5.0;  ///< a step longer than this counts as a failure
-  double residual = 0;         ///< |P(z) − z| at the last fixedPoint iterate
-  std::string message;
-
- private:
-  const Model& m_;
-  HzdClosedLoop sys_;
-  HybridSimulator sim_;
-  double h_;
-  std::vector<int> pinned_;
-};
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "primer/hzd/zero_dynamics.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -24,9 +25,15 @@ struct TransversalityReport {
 };
 
 /// Samples s = k / samples, k = 0..samples, on Γ_σ (σ empty: the undeformed manifold).
-inline TransversalityReport transversalityAlongGait(const Model& m, const VirtualConstraints& vc,
-                                                    const ControllerGains& g, int samples = 200,
-                                                    const Eigen::VectorXd& sigma = Eigen::VectorXd()) {
+PRIMER_INLINE TransversalityReport transversalityAlongGait(const Model& m, const VirtualConstraints& vc,
+                                                           const ControllerGains& g, int samples = 200,
+                                                           const Eigen::VectorXd& sigma = Eigen::VectorXd());
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE TransversalityReport transversalityAlongGait(const Model& m, const VirtualConstraints& vc,
+                                                           const ControllerGains& g, int samples,
+                                                           const Eigen::VectorXd& sigma) {
   TransversalityReport rep;
   rep.samples = samples + 1;
   HzdData ws(m, vc.size());
@@ -63,5 +70,7 @@ inline TransversalityReport transversalityAlongGait(const Model& m, const Virtua
   if (rep.alpha_changes_sign && rep.status == Status::Ok) rep.status = Status::LostTransversality;
   return rep;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -13,6 +13,7 @@
 
 #include "primer/hzd/bezier.hpp"
 #include "primer/model/condition_number.hpp"
+#include "primer/model/config.hpp"
 #include "primer/model/stance.hpp"
 
 namespace primer {
@@ -29,29 +30,7 @@ struct VirtualConstraints {
   double phaseSpan() const { return theta_minus - theta_plus; }
 
   /// Throws ModelError naming the field if the constraints do not fit the model.
-  void validate(const Model& m) const {
-    const std::string w = m.source + ": virtual constraints: ";
-    if (outputs.empty()) throw ModelError(w + "no outputs");
-    if (int(outputs.size()) != m.nq - m.nc() - 1)
-      throw ModelError(w + "need one output per coordinate other than p_1 and q_n (" +
-                       std::to_string(m.nq - m.nc() - 1) + "), got " + std::to_string(outputs.size()));
-    for (int o : outputs) {
-      if (o < 0 || o >= m.nq) throw ModelError(w + "output index out of range");
-      if (o == m.qn) throw ModelError(w + "q_n cannot be an output");
-      for (int k : m.p1)
-        if (o == k) throw ModelError(w + "p_1 cannot be an output");
-    }
-    if (phase.size() != m.nq) throw ModelError(w + "phase vector must have size nq");
-    if (!phase.allFinite()) throw ModelError(w + "phase vector is not finite");
-    for (int k : m.p1)
-      if (phase(k) != 0) throw ModelError(w + "phase must not depend on p_1");
-    if (phase(m.qn) == 0) throw ModelError(w + "phase must depend on q_n");
-    if (!std::isfinite(theta_plus) || !std::isfinite(theta_minus) || theta_plus == theta_minus)
-      throw ModelError(w + "theta_plus and theta_minus must be finite and distinct");
-    if (bezier_coeffs.rows() != int(outputs.size()) || bezier_coeffs.cols() < 2)
-      throw ModelError(w + "the Bezier coefficients (alpha) must be n_out x (M+1) with M >= 1");
-    if (!bezier_coeffs.allFinite()) throw ModelError(w + "the Bezier coefficients (alpha) are not finite");
-  }
+  PRIMER_INLINE void validate(const Model& m) const;
 };
 
 /// Gains and input split of the IO-linearising controller.
@@ -95,33 +74,16 @@ struct HzdData {
   RcondWorkspace rcond;  ///< scratch of rcondEstimate (n_out)
   Eigen::VectorXd F;                    ///< GRF on the manifold
 
-  HzdData(const Model& m, int n_out)
-      : model(m), r(n_out), dr(n_out), ddr(n_out), y(n_out), dy(n_out), Jy(n_out, m.nq),
-        transition{Eigen::MatrixXd::Zero(n_out, 4)},
-        LgLfh(n_out, n_out), Lf2h(n_out), v(n_out), u(m.nu()), LgLfh_lu(n_out), tmp_q(m.nq),
-        tmp_o(n_out), q(m.nq), dq(m.nq), ddq(m.nq), nu(m.nq), dnu(m.nq),
-        Bc(m.nq - m.nc(), n_out), BtB(n_out, n_out), bstar(m.nq - m.nc()),
-        rhs_p(m.nq - m.nc()), w_o(n_out), Dnu(m.nq), bias(m.nq),
-        rcond(n_out), F(m.nc()) {
-    u.setZero();
-    q.setZero();
-  }
+  PRIMER_INLINE HzdData(const Model& m, int n_out);
 };
 
 namespace detail {
 /// Adds the post-impact transition c(s) and its s-derivatives to ws.r, ws.dr, ws.ddr at ws.s
 /// while it is active: the reference the controller tracks is r + c.
-inline void addTransition(HzdData& ws) {
-  if (!ws.transition.active(ws.s)) return;
-  const double x = std::max(0.0, ws.s - ws.transition.begin);
-  const auto& c = ws.transition.coeffs;
-  ws.r += c.col(0) + x * (c.col(1) + x * (c.col(2) + x * c.col(3)));
-  ws.dr += c.col(1) + x * (2 * c.col(2) + 3 * x * c.col(3));
-  ws.ddr += 2 * c.col(2) + 6 * x * c.col(3);
-}
+PRIMER_INLINE void addTransition(HzdData& ws);
 
 /// Copies the post-impact transition of `from` into `to` (no allocation: both sized for n_out).
-inline void copyTransition(const HzdData& from, HzdData& to) { to.transition = from.transition; }
+PRIMER_INLINE void copyTransition(const HzdData& from, HzdData& to);
 }  // namespace detail
 
 /// Outputs y, ẏ and ∂h/∂q for state (q, dq) into ws (eq 3 (eq:vc)).
@@ -178,30 +140,13 @@ void beginTransition(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
 namespace detail {
 /// Sizes and indices the controller relies on (a mismatch would read or write out of bounds):
 /// throws InputError naming the mismatch. O(n_out) integer checks, no allocation on success.
-inline void checkControllerShape(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
-                                 Eigen::Index omega_size, Eigen::Index u_free_size) {
-  const int n = vc.size();
-  const char* what = nullptr;
-  if (vc.phase.size() != m.nq) what = "phase vector size differs from nq";
-  else if (vc.bezier_coeffs.rows() != n || vc.bezier_coeffs.cols() < 1) what = "alpha must have one row per output";
-  else if (int(g.control_inputs.size()) != n) what = "need one control input per output";
-  else if (g.Kp.rows() != n || g.Kp.cols() != n || g.Kd.rows() != n || g.Kd.cols() != n)
-    what = "Kp and Kd must be n_out x n_out";
-  else if (omega_size != n) what = "omega must have one entry per output";
-  else if (u_free_size != m.nu()) what = "u_free must have nu entries";
-  for (int i = 0; !what && i < n; ++i) {
-    if (vc.outputs[i] < 0 || vc.outputs[i] >= m.nq) what = "output coordinate index out of range";
-    else if (g.control_inputs[i] < 0 || g.control_inputs[i] >= m.nu()) what = "control input index out of range";
-  }
-  if (what) throw InputError(m.source + ": controller: " + what);
-}
+PRIMER_INLINE void checkControllerShape(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                                        Eigen::Index omega_size, Eigen::Index u_free_size);
 
 /// Gains and outputs are finite (a NaN gain or gait coefficient must not read as a singularity).
-inline bool gainsFinite(const ControllerGains& g) { return g.Kp.allFinite() && g.Kd.allFinite(); }
+PRIMER_INLINE bool gainsFinite(const ControllerGains& g);
 /// θ± and the phase vector are finite (an infinite θ⁻ would freeze s at 0 without any NaN).
-inline bool phaseFinite(const VirtualConstraints& vc) {
-  return std::isfinite(vc.theta_plus) && std::isfinite(vc.theta_minus) && vc.phase.allFinite();
-}
+PRIMER_INLINE bool phaseFinite(const VirtualConstraints& vc);
 }  // namespace detail
 
 template <class D1, class D2, class D3, class D4>
@@ -244,5 +189,82 @@ Status ioLinearizingControl(const Model& m, const VirtualConstraints& vc, const 
   for (int j = 0; j < n; ++j) ws.u(g.control_inputs[j]) = ws.w_o(j);
   return Status::Ok;
 }
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE void VirtualConstraints::validate(const Model& m) const {
+  const std::string w = m.source + ": virtual constraints: ";
+  if (outputs.empty()) throw ModelError(w + "no outputs");
+  if (int(outputs.size()) != m.nq - m.nc() - 1)
+    throw ModelError(w + "need one output per coordinate other than p_1 and q_n (" +
+                     std::to_string(m.nq - m.nc() - 1) + "), got " + std::to_string(outputs.size()));
+  for (int o : outputs) {
+    if (o < 0 || o >= m.nq) throw ModelError(w + "output index out of range");
+    if (o == m.qn) throw ModelError(w + "q_n cannot be an output");
+    for (int k : m.p1)
+      if (o == k) throw ModelError(w + "p_1 cannot be an output");
+  }
+  if (phase.size() != m.nq) throw ModelError(w + "phase vector must have size nq");
+  if (!phase.allFinite()) throw ModelError(w + "phase vector is not finite");
+  for (int k : m.p1)
+    if (phase(k) != 0) throw ModelError(w + "phase must not depend on p_1");
+  if (phase(m.qn) == 0) throw ModelError(w + "phase must depend on q_n");
+  if (!std::isfinite(theta_plus) || !std::isfinite(theta_minus) || theta_plus == theta_minus)
+    throw ModelError(w + "theta_plus and theta_minus must be finite and distinct");
+  if (bezier_coeffs.rows() != int(outputs.size()) || bezier_coeffs.cols() < 2)
+    throw ModelError(w + "the Bezier coefficients (alpha) must be n_out x (M+1) with M >= 1");
+  if (!bezier_coeffs.allFinite()) throw ModelError(w + "the Bezier coefficients (alpha) are not finite");
+}
+
+PRIMER_INLINE HzdData::HzdData(const Model& m, int n_out)
+    : model(m), r(n_out), dr(n_out), ddr(n_out), y(n_out), dy(n_out), Jy(n_out, m.nq),
+      transition{Eigen::MatrixXd::Zero(n_out, 4)},
+      LgLfh(n_out, n_out), Lf2h(n_out), v(n_out), u(m.nu()), LgLfh_lu(n_out), tmp_q(m.nq),
+      tmp_o(n_out), q(m.nq), dq(m.nq), ddq(m.nq), nu(m.nq), dnu(m.nq),
+      Bc(m.nq - m.nc(), n_out), BtB(n_out, n_out), bstar(m.nq - m.nc()),
+      rhs_p(m.nq - m.nc()), w_o(n_out), Dnu(m.nq), bias(m.nq),
+      rcond(n_out), F(m.nc()) {
+  u.setZero();
+  q.setZero();
+}
+
+namespace detail {
+PRIMER_INLINE void addTransition(HzdData& ws) {
+  if (!ws.transition.active(ws.s)) return;
+  const double x = std::max(0.0, ws.s - ws.transition.begin);
+  const auto& c = ws.transition.coeffs;
+  ws.r += c.col(0) + x * (c.col(1) + x * (c.col(2) + x * c.col(3)));
+  ws.dr += c.col(1) + x * (2 * c.col(2) + 3 * x * c.col(3));
+  ws.ddr += 2 * c.col(2) + 6 * x * c.col(3);
+}
+
+PRIMER_INLINE void copyTransition(const HzdData& from, HzdData& to) { to.transition = from.transition; }
+
+PRIMER_INLINE void checkControllerShape(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
+                                        Eigen::Index omega_size, Eigen::Index u_free_size) {
+  const int n = vc.size();
+  const char* what = nullptr;
+  if (vc.phase.size() != m.nq) what = "phase vector size differs from nq";
+  else if (vc.bezier_coeffs.rows() != n || vc.bezier_coeffs.cols() < 1) what = "alpha must have one row per output";
+  else if (int(g.control_inputs.size()) != n) what = "need one control input per output";
+  else if (g.Kp.rows() != n || g.Kp.cols() != n || g.Kd.rows() != n || g.Kd.cols() != n)
+    what = "Kp and Kd must be n_out x n_out";
+  else if (omega_size != n) what = "omega must have one entry per output";
+  else if (u_free_size != m.nu()) what = "u_free must have nu entries";
+  for (int i = 0; !what && i < n; ++i) {
+    if (vc.outputs[i] < 0 || vc.outputs[i] >= m.nq) what = "output coordinate index out of range";
+    else if (g.control_inputs[i] < 0 || g.control_inputs[i] >= m.nu()) what = "control input index out of range";
+  }
+  if (what) throw InputError(m.source + ": controller: " + what);
+}
+
+PRIMER_INLINE bool gainsFinite(const ControllerGains& g) { return g.Kp.allFinite() && g.Kd.allFinite(); }
+
+PRIMER_INLINE bool phaseFinite(const VirtualConstraints& vc) {
+  return std::isfinite(vc.theta_plus) && std::isfinite(vc.theta_minus) && vc.phase.allFinite();
+}
+}  // namespace detail
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

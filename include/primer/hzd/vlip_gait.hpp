@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "primer/hzd/virtual_constraints.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -27,7 +28,11 @@ struct VlipGait {
 };
 
 /// Fits the LIP walk's (θ(φ), L(φ)) by least squares in the normalised phase s.
-inline VlipGait designVlipGait(const Model& m, const VlipGaitSpec& g) {
+PRIMER_INLINE VlipGait designVlipGait(const Model& m, const VlipGaitSpec& g);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE VlipGait designVlipGait(const Model& m, const VlipGaitSpec& g) {
   const double om = std::sqrt(-m.gravity.z() / g.height);
   auto at = [&](double t, double& phi, double& theta, double& L, double& dphi) {
     const double x = g.speed / om * std::sinh(om * t), y = g.lateral * std::cosh(om * t);
@@ -70,5 +75,7 @@ inline VlipGait designVlipGait(const Model& m, const VlipGaitSpec& g) {
   out.vc.bezier_coeffs = A.colPivHouseholderQr().solve(Y).transpose();
   return out;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -14,6 +14,7 @@
 // the p_1 rows of eq 1.
 #include "primer/hzd/virtual_constraints.hpp"
 #include "primer/model/cholesky.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -63,53 +64,7 @@ namespace detail {
 /// Cholesky factor of BcᵀBc (ws.BtB), B* (ws.bstar) and α, β_1, β_2 into p (eqs 5, 11 (eq:transversality,
 /// eq:beta1)). Shared by
 /// restrictionDynamics and the tabulated zero dynamics (zero_dynamics_table.hpp).
-inline Status manifoldProjection(const Model& m, const ControllerGains& g, HzdData& ws, ManifoldPoint& p) {
-  // A non-finite gait parameter (α, phase, θ±) or p_1 in ws.q: report it, not a singularity.
-  // (Sums: a NaN or Inf entry makes the sum non-finite; cheaper than testing every entry.)
-  if (!std::isfinite(ws.q.sum() + ws.nu.sum() + ws.dnu.sum())) return Status::NonFiniteInput;
-  Data<double>& d = ws.model;
-  // One kinematics pass serves B and the three inverse dynamics (world_dynamics.hpp):
-  // D ν (q̇ = 0, q̈ = ν), D ν' + C(q, ν) ν (q̇ = ν, q̈ = ν', no gravity, eq 11 (eq:beta1)) and G.
-  worldKinematics(m, d, ws.q);
-  worldInputMatrix(m, d);
-  worldRestrictionTerms(m, d, ws.nu, ws.dnu, ws.Dnu, ws.bias, d.G);
-  if (!std::isfinite(ws.Dnu.sum() + ws.bias.sum() + d.G.sum() + d.B.sum()))
-    return Status::NonFiniteInput;  // a model parameter
-  const auto& pinned = d.pinned;
-  const int np = int(pinned.size()), n = int(g.control_inputs.size());
-  // B*: projection of e_qn onto the left null space of the control columns, normalised:
-  // B* ∝ e_qn − Bc (BcᵀBc)⁻¹ Bcᵀ e_qn (BcᵀBc factorised in place, ws.BtB holds its Cholesky factor).
-  for (int j = 0; j < n; ++j)
-    for (int r = 0; r < np; ++r) ws.Bc(r, j) = d.B(pinned[r], g.control_inputs[j]);
-  for (int j = 0; j < n; ++j)
-    for (int i = j; i < n; ++i) {
-      double v = 0;
-      for (int r = 0; r < np; ++r) v += ws.Bc(r, i) * ws.Bc(r, j);
-      ws.BtB(i, j) = v;
-    }
-  if (!detail::choleskyInPlace(ws.BtB)) return Status::SingularDecoupling;
-  for (int j = 0; j < n; ++j) ws.w_o(j) = ws.Bc(np - 1, j);  // Bcᵀ e_qn (q_n is the last pinned coordinate)
-  detail::choleskySolveInPlace(ws.BtB, ws.w_o);
-  double nb2 = 0;
-  for (int r = 0; r < np; ++r) {
-    double v = r == np - 1 ? 1.0 : 0.0;
-    for (int j = 0; j < n; ++j) v -= ws.Bc(r, j) * ws.w_o(j);
-    ws.bstar(r) = v;
-    nb2 += v * v;
-  }
-  const double nb = std::sqrt(nb2);
-  if (!(nb > 1e-12)) return Status::SingularDecoupling;
-  ws.bstar /= nb;
-  // α = B* D ν (eq 5 (eq:transversality)), β_1 = B*(D ν' + C(q, ν) ν), β_2 = B* G (eq 11 (eq:beta1)), over the
-  // pinned rows.
-  p.alpha = p.beta1 = p.beta2 = 0;
-  for (int r = 0; r < np; ++r) {
-    p.alpha += ws.bstar(r) * ws.Dnu(pinned[r]);
-    p.beta1 += ws.bstar(r) * ws.bias(pinned[r]);
-    p.beta2 += ws.bstar(r) * d.G(pinned[r]);
-  }
-  return Status::Ok;
-}
+PRIMER_INLINE Status manifoldProjection(const Model& m, const ControllerGains& g, HzdData& ws, ManifoldPoint& p);
 }  // namespace detail
 
 /// α, β_1, β_2 (eqs 5, 10, 11 (eq:transversality, eq:rest-dyn, eq:beta1)) and θ̈ at (θ, θ̇) on Γ_σ; also the
@@ -178,8 +133,63 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
 }
 
 /// Configuration and velocity [q; q̇] on the manifold Γ_σ at (θ, θ̇), p_1 = 0.
-inline Eigen::VectorXd stateOnManifold(const Model& m, const VirtualConstraints& vc, double theta,
-                                       double dtheta, const Eigen::VectorXd& sigma = Eigen::VectorXd()) {
+PRIMER_INLINE Eigen::VectorXd stateOnManifold(const Model& m, const VirtualConstraints& vc, double theta,
+                                              double dtheta, const Eigen::VectorXd& sigma = Eigen::VectorXd());
+
+#if PRIMER_DEFINITIONS
+
+namespace detail {
+PRIMER_INLINE Status manifoldProjection(const Model& m, const ControllerGains& g, HzdData& ws, ManifoldPoint& p) {
+  // A non-finite gait parameter (α, phase, θ±) or p_1 in ws.q: report it, not a singularity.
+  // (Sums: a NaN or Inf entry makes the sum non-finite; cheaper than testing every entry.)
+  if (!std::isfinite(ws.q.sum() + ws.nu.sum() + ws.dnu.sum())) return Status::NonFiniteInput;
+  Data<double>& d = ws.model;
+  // One kinematics pass serves B and the three inverse dynamics (world_dynamics.hpp):
+  // D ν (q̇ = 0, q̈ = ν), D ν' + C(q, ν) ν (q̇ = ν, q̈ = ν', no gravity, eq 11 (eq:beta1)) and G.
+  worldKinematics(m, d, ws.q);
+  worldInputMatrix(m, d);
+  worldRestrictionTerms(m, d, ws.nu, ws.dnu, ws.Dnu, ws.bias, d.G);
+  if (!std::isfinite(ws.Dnu.sum() + ws.bias.sum() + d.G.sum() + d.B.sum()))
+    return Status::NonFiniteInput;  // a model parameter
+  const auto& pinned = d.pinned;
+  const int np = int(pinned.size()), n = int(g.control_inputs.size());
+  // B*: projection of e_qn onto the left null space of the control columns, normalised:
+  // B* ∝ e_qn − Bc (BcᵀBc)⁻¹ Bcᵀ e_qn (BcᵀBc factorised in place, ws.BtB holds its Cholesky factor).
+  for (int j = 0; j < n; ++j)
+    for (int r = 0; r < np; ++r) ws.Bc(r, j) = d.B(pinned[r], g.control_inputs[j]);
+  for (int j = 0; j < n; ++j)
+    for (int i = j; i < n; ++i) {
+      double v = 0;
+      for (int r = 0; r < np; ++r) v += ws.Bc(r, i) * ws.Bc(r, j);
+      ws.BtB(i, j) = v;
+    }
+  if (!detail::choleskyInPlace(ws.BtB)) return Status::SingularDecoupling;
+  for (int j = 0; j < n; ++j) ws.w_o(j) = ws.Bc(np - 1, j);  // Bcᵀ e_qn (q_n is the last pinned coordinate)
+  detail::choleskySolveInPlace(ws.BtB, ws.w_o);
+  double nb2 = 0;
+  for (int r = 0; r < np; ++r) {
+    double v = r == np - 1 ? 1.0 : 0.0;
+    for (int j = 0; j < n; ++j) v -= ws.Bc(r, j) * ws.w_o(j);
+    ws.bstar(r) = v;
+    nb2 += v * v;
+  }
+  const double nb = std::sqrt(nb2);
+  if (!(nb > 1e-12)) return Status::SingularDecoupling;
+  ws.bstar /= nb;
+  // α = B* D ν (eq 5 (eq:transversality)), β_1 = B*(D ν' + C(q, ν) ν), β_2 = B* G (eq 11 (eq:beta1)), over the
+  // pinned rows.
+  p.alpha = p.beta1 = p.beta2 = 0;
+  for (int r = 0; r < np; ++r) {
+    p.alpha += ws.bstar(r) * ws.Dnu(pinned[r]);
+    p.beta1 += ws.bstar(r) * ws.bias(pinned[r]);
+    p.beta2 += ws.bstar(r) * d.G(pinned[r]);
+  }
+  return Status::Ok;
+}
+}  // namespace detail
+
+PRIMER_INLINE Eigen::VectorXd stateOnManifold(const Model& m, const VirtualConstraints& vc, double theta,
+                                              double dtheta, const Eigen::VectorXd& sigma) {
   HzdData ws(m, vc.size());
   ws.q.setZero();
   const Eigen::VectorXd sg = sigma.size() ? sigma : Eigen::VectorXd::Zero(vc.size());
@@ -189,5 +199,7 @@ inline Eigen::VectorXd stateOnManifold(const Model& m, const VirtualConstraints&
   for (int k : m.p1) x(k) = 0.0;
   return x;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "primer/hzd/impact_invariance.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -22,45 +23,60 @@ struct ZeroDynamicsMap {
   double sign = 1;               ///< sign of θ̇ on the gait (sign of θ⁻ − θ⁺)
 
   /// ζ⁻* of the fixed point (NaN if none: needs a δ² < 1 and b > 0).
-  double zetaMinusStar() const {
-    const double z = b / (1 - a * delta * delta);
-    return (status == Status::Ok && a * delta * delta < 1 && z > 0) ? z : std::nan("");
-  }
+  PRIMER_INLINE double zetaMinusStar() const;
   /// θ̇⁺ at the fixed point, NaN if none or if the fixed orbit stalls inside the step.
-  double fixedPoint() const {
-    const double zm = zetaMinusStar();
-    if (!std::isfinite(zm)) return zm;
-    const double zp = delta * delta * zm;
-    for (std::size_t i = 0; i < a_i.size(); ++i)
-      if (!(a_i[i] * zp + b_i[i] > 0)) return std::nan("");
-    return sign * std::sqrt(2 * zp);
-  }
+  PRIMER_INLINE double fixedPoint() const;
   double eigenvalue() const { return a * delta * delta; }  ///< dP/dθ̇⁺ = dP/dζ⁺
   /// Next post-impact θ̇⁺ from θ̇⁺ (NaN if the step is not completed: θ̇ reaches 0).
-  double operator()(double dtheta_plus) const {
-    const double zp = 0.5 * dtheta_plus * dtheta_plus;
-    for (std::size_t i = 0; i < a_i.size(); ++i)
-      if (!(a_i[i] * zp + b_i[i] > 0)) return std::nan("");
-    return delta * sign * std::sqrt(2 * (a * zp + b));
-  }
+  PRIMER_INLINE double operator()(double dtheta_plus) const;
   /// Duration of the step started with θ̇⁺ (trapezoid in θ of 1/|θ̇|).
-  double stepTime(double dtheta_plus) const {
-    const double zp = 0.5 * dtheta_plus * dtheta_plus;
-    double T = 0;
-    for (std::size_t i = 1; i < theta.size(); ++i) {  // clamped so a stalling orbit stays finite
-      const double v0 = std::sqrt(std::max(1e-12, 2 * (a_i[i - 1] * zp + b_i[i - 1])));
-      const double v1 = std::sqrt(std::max(1e-12, 2 * (a_i[i] * zp + b_i[i])));
-      T += 0.5 * std::abs(theta[i] - theta[i - 1]) * (1 / v0 + 1 / v1);
-    }
-    return T;
-  }
+  PRIMER_INLINE double stepTime(double dtheta_plus) const;
 };
 
 /// Builds the restricted Poincaré map by RK4 in θ on `steps` intervals (free inputs held).
-inline ZeroDynamicsMap zeroDynamicsMap(const Model& m, const VirtualConstraints& vc,
-                                       const ControllerGains& g, const Relabeling& rl,
-                                       int steps = 400,
-                                       const Eigen::VectorXd& u_free = Eigen::VectorXd()) {
+PRIMER_INLINE ZeroDynamicsMap zeroDynamicsMap(const Model& m, const VirtualConstraints& vc,
+                                              const ControllerGains& g, const Relabeling& rl,
+                                              int steps = 400,
+                                              const Eigen::VectorXd& u_free = Eigen::VectorXd());
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE double ZeroDynamicsMap::zetaMinusStar() const {
+  const double z = b / (1 - a * delta * delta);
+  return (status == Status::Ok && a * delta * delta < 1 && z > 0) ? z : std::nan("");
+}
+
+PRIMER_INLINE double ZeroDynamicsMap::fixedPoint() const {
+  const double zm = zetaMinusStar();
+  if (!std::isfinite(zm)) return zm;
+  const double zp = delta * delta * zm;
+  for (std::size_t i = 0; i < a_i.size(); ++i)
+    if (!(a_i[i] * zp + b_i[i] > 0)) return std::nan("");
+  return sign * std::sqrt(2 * zp);
+}
+
+PRIMER_INLINE double ZeroDynamicsMap::operator()(double dtheta_plus) const {
+  const double zp = 0.5 * dtheta_plus * dtheta_plus;
+  for (std::size_t i = 0; i < a_i.size(); ++i)
+    if (!(a_i[i] * zp + b_i[i] > 0)) return std::nan("");
+  return delta * sign * std::sqrt(2 * (a * zp + b));
+}
+
+PRIMER_INLINE double ZeroDynamicsMap::stepTime(double dtheta_plus) const {
+  const double zp = 0.5 * dtheta_plus * dtheta_plus;
+  double T = 0;
+  for (std::size_t i = 1; i < theta.size(); ++i) {  // clamped so a stalling orbit stays finite
+    const double v0 = std::sqrt(std::max(1e-12, 2 * (a_i[i - 1] * zp + b_i[i - 1])));
+    const double v1 = std::sqrt(std::max(1e-12, 2 * (a_i[i] * zp + b_i[i])));
+    T += 0.5 * std::abs(theta[i] - theta[i - 1]) * (1 / v0 + 1 / v1);
+  }
+  return T;
+}
+
+PRIMER_INLINE ZeroDynamicsMap zeroDynamicsMap(const Model& m, const VirtualConstraints& vc,
+                                              const ControllerGains& g, const Relabeling& rl,
+                                              int steps,
+                                              const Eigen::VectorXd& u_free) {
   ZeroDynamicsMap z;
   const ManifoldImpact imp = manifoldImpact(m, vc, rl);
   z.status = imp.status;
@@ -113,5 +129,7 @@ inline ZeroDynamicsMap zeroDynamicsMap(const Model& m, const VirtualConstraints&
   z.b = zb;
   return z;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "primer/hzd/zero_dynamics.hpp"
+#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -37,58 +38,12 @@ class ZeroDynamicsTable {
   /// OrbitTable::tablePhases); max_tolerance: the widest ∞-norm distance in σ at which a node is
   /// kept; accuracy: the relative linearisation error the per-node tolerances aim at. Sized once
   /// for the model and n_out outputs; no allocation afterwards.
-  ZeroDynamicsTable(const Model& m, int n_out, std::vector<double> phases, double max_tolerance,
-                    double accuracy = 1e-3)
-      : ws_(m, n_out), n_(n_out), nf_(m.nu() - n_out), nc_(m.nc()), s_(std::move(phases)),
-        max_tol_(max_tolerance), accuracy_(accuracy) {
-    if (nf_ < 0) throw InputError("ZeroDynamicsTable: more outputs than inputs");
-    if (!(max_tolerance > 0 && std::isfinite(max_tolerance)))
-      throw InputError("ZeroDynamicsTable: the tolerance must be finite and > 0");
-    if (!(accuracy > 0 && std::isfinite(accuracy)))
-      throw InputError("ZeroDynamicsTable: the accuracy must be finite and > 0");
-    if (s_.size() < 4) throw InputError("ZeroDynamicsTable: need at least 4 nodes");
-    for (std::size_t k = 0; k < s_.size(); ++k)
-      if (!std::isfinite(s_[k]) || (k > 0 && !(s_[k] > s_[k - 1])))
-        throw InputError("ZeroDynamicsTable: node phases must be finite and strictly increasing");
-    nodes_ = int(s_.size());
-    W_ = 3 + nf_ + (3 + nf_) * (n_ + nc_);
-    val_.resize(W_, nodes_);
-    lin_.resize(W_, nodes_);
-    jac_.resize(W_, n_ * nodes_);
-    at_.resize(n_, nodes_);
-    w_.resize(W_);
-    dth_.resize(W_);
-    dsig_.resize(W_, n_);
-    tmp_.resize(W_);
-    pred_.resize(W_);
-    scale_ = Eigen::VectorXd::Zero(W_);
-    tol_.assign(std::size_t(nodes_), max_tol_ / 16);
-    sigma_.setConstant(n_, std::numeric_limits<double>::quiet_NaN());
-    sig_fd_.resize(n_);
-    x_.resize(m.nq - m.nc());
-    free_.reserve(std::size_t(m.nu()));
-    state_.assign(std::size_t(nodes_), kEmpty);
-    stamp_.assign(std::size_t(nodes_), -1);
-    // Cubic Lagrange on nodes i − 1 … i + 2 for the interval [s_i, s_i+1): 1/Π_b≠a (s_a − s_b).
-    den_.assign(std::size_t(4 * nodes_), 0.0);
-    for (int i = 1; i + 2 < nodes_; ++i)
-      for (int a = 0; a < 4; ++a) {
-        double v = 1;
-        for (int b = 0; b < 4; ++b)
-          if (b != a) v *= s_[std::size_t(i - 1 + a)] - s_[std::size_t(i - 1 + b)];
-        den_[std::size_t(4 * i + a)] = 1 / v;
-      }
-  }
+  PRIMER_INLINE ZeroDynamicsTable(const Model& m, int n_out, std::vector<double> phases, double max_tolerance,
+                                  double accuracy = 1e-3);
 
   /// count nodes uniform over the step s ∈ [0, 1], continued with the same spacing `extension`
   /// past either end (a step that ends late, or starts early, stays inside the table).
-  static std::vector<double> uniformPhases(int count, double extension = 0.1) {
-    const double h = 1.0 / std::max(count - 1, 3);
-    const int extra = int(std::ceil(extension / h - 1e-9));
-    std::vector<double> s;
-    for (int k = -extra; k <= std::max(count - 1, 3) + extra; ++k) s.push_back(k * h);
-    return s;
-  }
+  PRIMER_INLINE static std::vector<double> uniformPhases(int count, double extension = 0.1);
 
   const std::vector<double>& phases() const { return s_; }
   int size() const { return W_; }                  ///< W, the coefficients per node
@@ -135,32 +90,7 @@ class ZeroDynamicsTable {
   /// (dynamicsSize() for θ̈ alone, size() for the inputs and GRF too); its stencil into
   /// stencil(). False when θ lies outside the table or a node around it could not be evaluated
   /// (a fault there: the exact restrictionDynamics reports which).
-  bool interpolate(double theta, int count) {
-    const double x = (theta - vc_->theta_plus) / vc_->phaseSpan();
-    if (!(x >= s_[1] && x < s_[std::size_t(nodes_ - 2)])) return false;
-    const int i = int(std::upper_bound(s_.begin(), s_.end(), x) - s_.begin()) - 1;
-    const double* p = &s_[std::size_t(i - 1)];
-    const double d[4] = {x - p[0], x - p[1], x - p[2], x - p[3]};
-    const double* den = &den_[std::size_t(4 * i)];
-    const double dx = 1 / vc_->phaseSpan();
-    Stencil& st = stencil_;
-    st.interval = i;
-    st.c[0] = d[1] * d[2] * d[3] * den[0];
-    st.c[1] = d[0] * d[2] * d[3] * den[1];
-    st.c[2] = d[0] * d[1] * d[3] * den[2];
-    st.c[3] = d[0] * d[1] * d[2] * den[3];
-    st.dc[0] = (d[2] * d[3] + d[1] * d[3] + d[1] * d[2]) * den[0] * dx;  // product rule
-    st.dc[1] = (d[2] * d[3] + d[0] * d[3] + d[0] * d[2]) * den[1] * dx;
-    st.dc[2] = (d[1] * d[3] + d[0] * d[3] + d[0] * d[1]) * den[2] * dx;
-    st.dc[3] = (d[1] * d[2] + d[0] * d[2] + d[0] * d[1]) * den[3] * dx;
-    for (int a = 0; a < 4; ++a)
-      if (!ready(i - 1 + a)) return false;
-    const double* c = st.c;
-    // Contiguous node columns, the node loop outside.
-    w_.head(count) = c[0] * lin_.col(i - 1).head(count) + c[1] * lin_.col(i).head(count) +
-                     c[2] * lin_.col(i + 1).head(count) + c[3] * lin_.col(i + 2).head(count);
-    return true;
-  }
+  PRIMER_INLINE bool interpolate(double theta, int count);
   const Eigen::VectorXd& coefficients() const { return w_; }
   const Stencil& stencil() const { return stencil_; }
 
@@ -169,25 +99,7 @@ class ZeroDynamicsTable {
   /// outputs from `first` on (cyclic). Exact derivatives of what interpolate computes (the nodes'
   /// σ-linearisation is affine in σ), so the prediction's tangent-linear sensitivities are those
   /// of the table.
-  void differentiate(const Stencil& st, int count, int first, int columns) {
-    const int i = st.interval;
-    const double* c = st.dc;
-    dth_.head(count) = c[0] * lin_.col(i - 1).head(count) + c[1] * lin_.col(i).head(count) +
-                       c[2] * lin_.col(i + 1).head(count) + c[3] * lin_.col(i + 2).head(count);
-    c = st.c;
-    if (count == W_ && columns == n_) {  // a node's n Jacobian columns are contiguous: one pass
-      dsig_ = c[0] * jac_.middleCols((i - 1) * n_, n_) + c[1] * jac_.middleCols(i * n_, n_) +
-              c[2] * jac_.middleCols((i + 1) * n_, n_) + c[3] * jac_.middleCols((i + 2) * n_, n_);
-      return;
-    }
-    for (int r = 0; r < columns; ++r) {
-      const int j = (first + r) % n_;
-      dsig_.col(j).head(count) = c[0] * jac_.col((i - 1) * n_ + j).head(count) +
-                                 c[1] * jac_.col(i * n_ + j).head(count) +
-                                 c[2] * jac_.col((i + 1) * n_ + j).head(count) +
-                                 c[3] * jac_.col((i + 2) * n_ + j).head(count);
-    }
-  }
+  PRIMER_INLINE void differentiate(const Stencil& st, int count, int first, int columns);
   const Eigen::VectorXd& thetaDerivative() const { return dth_; }
   const Eigen::MatrixXd& sigmaDerivative() const { return dsig_; }
 
@@ -275,66 +187,12 @@ class ZeroDynamicsTable {
   }
 
   /// ready's slow path: re-evaluates node k when σ has moved past its tolerance, then linearises.
-  bool prepare(int k) {
-    char& s = state_[std::size_t(k)];
-    // Failed nodes are retried (the fault may have been at another σ); a failure sends the
-    // caller to the exact path, which reports it.
-    if (s != kValid || (sigma_ - at_.col(k)).cwiseAbs().maxCoeff() > tol_[std::size_t(k)])
-      if (!compute(k)) return false;
-    lin_.col(k) = val_.col(k);
-    for (int j = 0; j < n_; ++j) lin_.col(k) += (sigma_(j) - at_(j, k)) * jac_.col(k * n_ + j);
-    stamp_[std::size_t(k)] = version_;
-    return true;
-  }
+  PRIMER_INLINE bool prepare(int k);
 
   /// Evaluates node k at the current σ (value and Jacobian) and sets its tolerance.
-  bool compute(int k) {
-    const std::size_t K = std::size_t(k);
-    const bool refresh = state_[K] == kValid;
-    double travel = 0;
-    if (refresh) {  // what the old linearisation predicts here, to measure the curvature
-      pred_ = val_.col(k);
-      for (int j = 0; j < n_; ++j) pred_ += (sigma_(j) - at_(j, k)) * jac_.col(k * n_ + j);
-      travel = (sigma_ - at_.col(k)).cwiseAbs().maxCoeff();
-    }
-    state_[K] = kFailed;
-    const double theta = vc_->theta_plus + s_[K] * vc_->phaseSpan();
-    ++evaluations_;
-    if (evaluate(*m_, *vc_, *g_, theta, sigma_, val_.col(k)) != Status::Ok || !val_.col(k).allFinite()) return false;
-    for (int j = 0; j < n_; ++j) {
-      sig_fd_ = sigma_;
-      sig_fd_(j) += kFdStep;
-      ++evaluations_;
-      if (evaluate(*m_, *vc_, *g_, theta, sig_fd_, tmp_) != Status::Ok || !tmp_.allFinite()) return false;
-      jac_.col(k * n_ + j) = (tmp_ - val_.col(k)) / kFdStep;
-    }
-    at_.col(k) = sigma_;
-    state_[K] = kValid;
-    scale_ = scale_.cwiseMax(val_.col(k).cwiseAbs());
-    if (refresh && travel > 0) {
-      // Error ≈ c δ²: the tolerance at which it reaches `accuracy`.
-      const double floor = 1e-6 * scale_.maxCoeff() + 1e-300;
-      double e = 0;
-      for (int r = 0; r < W_; ++r) e = std::max(e, std::abs(val_(r, k) - pred_(r)) / std::max(scale_(r), floor));
-      tol_[K] = std::clamp(travel * std::sqrt(accuracy_ / std::max(e, 1e-300)), max_tol_ / 64, max_tol_);
-    } else {  // a new node starts from its neighbours' tolerance, or narrow until it has measured
-      double t = -1;
-      if (k > 0 && state_[K - 1] == kValid) t = tol_[K - 1];
-      if (k + 1 < nodes_ && state_[K + 1] == kValid) t = t < 0 ? tol_[K + 1] : std::min(t, tol_[K + 1]);
-      tol_[K] = t < 0 ? max_tol_ / 16 : t;
-    }
-    return true;
-  }
+  PRIMER_INLINE bool compute(int k);
 
-  static double checksum(const VirtualConstraints& vc, const ControllerGains& g) {
-    double s = vc.theta_plus + 3.0 * vc.theta_minus;
-    for (Eigen::Index c = 0; c < vc.bezier_coeffs.cols(); ++c)
-      for (Eigen::Index r = 0; r < vc.bezier_coeffs.rows(); ++r) s += vc.bezier_coeffs(r, c) * double(1 + r + 7 * c);
-    for (Eigen::Index i = 0; i < vc.phase.size(); ++i) s += vc.phase(i) * double(13 + i);
-    for (std::size_t i = 0; i < g.control_inputs.size(); ++i) s += double(g.control_inputs[i]) * double(17 + i);
-    for (std::size_t i = 0; i < vc.outputs.size(); ++i) s += double(vc.outputs[i]) * double(29 + i);
-    return s;
-  }
+  PRIMER_INLINE static double checksum(const VirtualConstraints& vc, const ControllerGains& g);
 
   HzdData ws_;
   int n_, nf_, nc_;
@@ -357,5 +215,167 @@ class ZeroDynamicsTable {
   const ControllerGains* g_ = nullptr;
   double key_ = std::numeric_limits<double>::quiet_NaN();
 };
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE ZeroDynamicsTable::ZeroDynamicsTable(const Model& m, int n_out, std::vector<double> phases,
+                                                   double max_tolerance, double accuracy)
+    : ws_(m, n_out), n_(n_out), nf_(m.nu() - n_out), nc_(m.nc()), s_(std::move(phases)),
+      max_tol_(max_tolerance), accuracy_(accuracy) {
+  if (nf_ < 0) throw InputError("ZeroDynamicsTable: more outputs than inputs");
+  if (!(max_tolerance > 0 && std::isfinite(max_tolerance)))
+    throw InputError("ZeroDynamicsTable: the tolerance must be finite and > 0");
+  if (!(accuracy > 0 && std::isfinite(accuracy)))
+    throw InputError("ZeroDynamicsTable: the accuracy must be finite and > 0");
+  if (s_.size() < 4) throw InputError("ZeroDynamicsTable: need at least 4 nodes");
+  for (std::size_t k = 0; k < s_.size(); ++k)
+    if (!std::isfinite(s_[k]) || (k > 0 && !(s_[k] > s_[k - 1])))
+      throw InputError("ZeroDynamicsTable: node phases must be finite and strictly increasing");
+  nodes_ = int(s_.size());
+  W_ = 3 + nf_ + (3 + nf_) * (n_ + nc_);
+  val_.resize(W_, nodes_);
+  lin_.resize(W_, nodes_);
+  jac_.resize(W_, n_ * nodes_);
+  at_.resize(n_, nodes_);
+  w_.resize(W_);
+  dth_.resize(W_);
+  dsig_.resize(W_, n_);
+  tmp_.resize(W_);
+  pred_.resize(W_);
+  scale_ = Eigen::VectorXd::Zero(W_);
+  tol_.assign(std::size_t(nodes_), max_tol_ / 16);
+  sigma_.setConstant(n_, std::numeric_limits<double>::quiet_NaN());
+  sig_fd_.resize(n_);
+  x_.resize(m.nq - m.nc());
+  free_.reserve(std::size_t(m.nu()));
+  state_.assign(std::size_t(nodes_), kEmpty);
+  stamp_.assign(std::size_t(nodes_), -1);
+  // Cubic Lagrange on nodes i − 1 … i + 2 for the interval [s_i, s_i+1): 1/Π_b≠a (s_a − s_b).
+  den_.assign(std::size_t(4 * nodes_), 0.0);
+  for (int i = 1; i + 2 < nodes_; ++i)
+    for (int a = 0; a < 4; ++a) {
+      double v = 1;
+      for (int b = 0; b < 4; ++b)
+        if (b != a) v *= s_[std::size_t(i - 1 + a)] - s_[std::size_t(i - 1 + b)];
+      den_[std::size_t(4 * i + a)] = 1 / v;
+    }
+}
+
+PRIMER_INLINE std::vector<double> ZeroDynamicsTable::uniformPhases(int count, double extension) {
+  const double h = 1.0 / std::max(count - 1, 3);
+  const int extra = int(std::ceil(extension / h - 1e-9));
+  std::vector<double> s;
+  for (int k = -extra; k <= std::max(count - 1, 3) + extra; ++k) s.push_back(k * h);
+  return s;
+}
+
+PRIMER_INLINE bool ZeroDynamicsTable::interpolate(double theta, int count) {
+  const double x = (theta - vc_->theta_plus) / vc_->phaseSpan();
+  if (!(x >= s_[1] && x < s_[std::size_t(nodes_ - 2)])) return false;
+  const int i = int(std::upper_bound(s_.begin(), s_.end(), x) - s_.begin()) - 1;
+  const double* p = &s_[std::size_t(i - 1)];
+  const double d[4] = {x - p[0], x - p[1], x - p[2], x - p[3]};
+  const double* den = &den_[std::size_t(4 * i)];
+  const double dx = 1 / vc_->phaseSpan();
+  Stencil& st = stencil_;
+  st.interval = i;
+  st.c[0] = d[1] * d[2] * d[3] * den[0];
+  st.c[1] = d[0] * d[2] * d[3] * den[1];
+  st.c[2] = d[0] * d[1] * d[3] * den[2];
+  st.c[3] = d[0] * d[1] * d[2] * den[3];
+  st.dc[0] = (d[2] * d[3] + d[1] * d[3] + d[1] * d[2]) * den[0] * dx;  // product rule
+  st.dc[1] = (d[2] * d[3] + d[0] * d[3] + d[0] * d[2]) * den[1] * dx;
+  st.dc[2] = (d[1] * d[3] + d[0] * d[3] + d[0] * d[1]) * den[2] * dx;
+  st.dc[3] = (d[1] * d[2] + d[0] * d[2] + d[0] * d[1]) * den[3] * dx;
+  for (int a = 0; a < 4; ++a)
+    if (!ready(i - 1 + a)) return false;
+  const double* c = st.c;
+  // Contiguous node columns, the node loop outside.
+  w_.head(count) = c[0] * lin_.col(i - 1).head(count) + c[1] * lin_.col(i).head(count) +
+                   c[2] * lin_.col(i + 1).head(count) + c[3] * lin_.col(i + 2).head(count);
+  return true;
+}
+
+PRIMER_INLINE void ZeroDynamicsTable::differentiate(const Stencil& st, int count, int first, int columns) {
+  const int i = st.interval;
+  const double* c = st.dc;
+  dth_.head(count) = c[0] * lin_.col(i - 1).head(count) + c[1] * lin_.col(i).head(count) +
+                     c[2] * lin_.col(i + 1).head(count) + c[3] * lin_.col(i + 2).head(count);
+  c = st.c;
+  if (count == W_ && columns == n_) {  // a node's n Jacobian columns are contiguous: one pass
+    dsig_ = c[0] * jac_.middleCols((i - 1) * n_, n_) + c[1] * jac_.middleCols(i * n_, n_) +
+            c[2] * jac_.middleCols((i + 1) * n_, n_) + c[3] * jac_.middleCols((i + 2) * n_, n_);
+    return;
+  }
+  for (int r = 0; r < columns; ++r) {
+    const int j = (first + r) % n_;
+    dsig_.col(j).head(count) = c[0] * jac_.col((i - 1) * n_ + j).head(count) +
+                               c[1] * jac_.col(i * n_ + j).head(count) +
+                               c[2] * jac_.col((i + 1) * n_ + j).head(count) +
+                               c[3] * jac_.col((i + 2) * n_ + j).head(count);
+  }
+}
+
+PRIMER_INLINE bool ZeroDynamicsTable::prepare(int k) {
+  char& s = state_[std::size_t(k)];
+  // Failed nodes are retried (the fault may have been at another σ); a failure sends the
+  // caller to the exact path, which reports it.
+  if (s != kValid || (sigma_ - at_.col(k)).cwiseAbs().maxCoeff() > tol_[std::size_t(k)])
+    if (!compute(k)) return false;
+  lin_.col(k) = val_.col(k);
+  for (int j = 0; j < n_; ++j) lin_.col(k) += (sigma_(j) - at_(j, k)) * jac_.col(k * n_ + j);
+  stamp_[std::size_t(k)] = version_;
+  return true;
+}
+
+PRIMER_INLINE bool ZeroDynamicsTable::compute(int k) {
+  const std::size_t K = std::size_t(k);
+  const bool refresh = state_[K] == kValid;
+  double travel = 0;
+  if (refresh) {  // what the old linearisation predicts here, to measure the curvature
+    pred_ = val_.col(k);
+    for (int j = 0; j < n_; ++j) pred_ += (sigma_(j) - at_(j, k)) * jac_.col(k * n_ + j);
+    travel = (sigma_ - at_.col(k)).cwiseAbs().maxCoeff();
+  }
+  state_[K] = kFailed;
+  const double theta = vc_->theta_plus + s_[K] * vc_->phaseSpan();
+  ++evaluations_;
+  if (evaluate(*m_, *vc_, *g_, theta, sigma_, val_.col(k)) != Status::Ok || !val_.col(k).allFinite()) return false;
+  for (int j = 0; j < n_; ++j) {
+    sig_fd_ = sigma_;
+    sig_fd_(j) += kFdStep;
+    ++evaluations_;
+    if (evaluate(*m_, *vc_, *g_, theta, sig_fd_, tmp_) != Status::Ok || !tmp_.allFinite()) return false;
+    jac_.col(k * n_ + j) = (tmp_ - val_.col(k)) / kFdStep;
+  }
+  at_.col(k) = sigma_;
+  state_[K] = kValid;
+  scale_ = scale_.cwiseMax(val_.col(k).cwiseAbs());
+  if (refresh && travel > 0) {
+    // Error ≈ c δ²: the tolerance at which it reaches `accuracy`.
+    const double floor = 1e-6 * scale_.maxCoeff() + 1e-300;
+    double e = 0;
+    for (int r = 0; r < W_; ++r) e = std::max(e, std::abs(val_(r, k) - pred_(r)) / std::max(scale_(r), floor));
+    tol_[K] = std::clamp(travel * std::sqrt(accuracy_ / std::max(e, 1e-300)), max_tol_ / 64, max_tol_);
+  } else {  // a new node starts from its neighbours' tolerance, or narrow until it has measured
+    double t = -1;
+    if (k > 0 && state_[K - 1] == kValid) t = tol_[K - 1];
+    if (k + 1 < nodes_ && state_[K + 1] == kValid) t = t < 0 ? tol_[K + 1] : std::min(t, tol_[K + 1]);
+    tol_[K] = t < 0 ? max_tol_ / 16 : t;
+  }
+  return true;
+}
+
+PRIMER_INLINE double ZeroDynamicsTable::checksum(const VirtualConstraints& vc, const ControllerGains& g) {
+  double s = vc.theta_plus + 3.0 * vc.theta_minus;
+  for (Eigen::Index c = 0; c < vc.bezier_coeffs.cols(); ++c)
+    for (Eigen::Index r = 0; r < vc.bezier_coeffs.rows(); ++r) s += vc.bezier_coeffs(r, c) * double(1 + r + 7 * c);
+  for (Eigen::Index i = 0; i < vc.phase.size(); ++i) s += vc.phase(i) * double(13 + i);
+  for (std::size_t i = 0; i < g.control_inputs.size(); ++i) s += double(g.control_inputs[i]) * double(17 + i);
+  for (std::size_t i = 0; i < vc.outputs.size(); ++i) s += double(vc.outputs[i]) * double(29 + i);
+  return s;
+}
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -12,6 +12,7 @@
 
 #include <Eigen/Dense>
 
+#include "primer/model/config.hpp"
 #include "primer/model/errors.hpp"
 
 namespace primer {
@@ -21,14 +22,7 @@ class CsvLog {
   CsvLog() = default;
   CsvLog(const std::string& path, const std::vector<std::string>& header) { open(path, header); }
 
-  void open(const std::string& path, const std::vector<std::string>& header) {
-    out_.open(path);
-    if (!out_) throw Error(path + ": cannot open for writing");
-    path_ = path;
-    width_ = header.size();
-    for (std::size_t i = 0; i < header.size(); ++i) out_ << (i ? "," : "") << header[i];
-    out_ << '\n';
-  }
+  PRIMER_INLINE void open(const std::string& path, const std::vector<std::string>& header);
   bool isOpen() const { return out_.is_open(); }
   std::size_t width() const { return width_; }
 
@@ -48,29 +42,13 @@ class CsvLog {
   }
 
   /// Flushes and closes the file; throws Error naming it if anything could not be written.
-  void close() {
-    if (!out_.is_open()) return;
-    out_.flush();
-    const bool ok = bool(out_);
-    out_.close();
-    if (!ok || out_.fail()) throw Error(path_ + ": write failed");
-  }
+  PRIMER_INLINE void close();
 
   /// Header names "prefix[name]" for a list of names (e.g. coordinate names).
-  static std::vector<std::string> names(const std::string& prefix, const std::vector<std::string>& n) {
-    std::vector<std::string> out;
-    for (const auto& s : n) out.push_back(prefix + s);
-    return out;
-  }
+  PRIMER_INLINE static std::vector<std::string> names(const std::string& prefix, const std::vector<std::string>& n);
 
  private:
-  void value(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    if (n_) buf_ += ',';
-    buf_ += buf;
-    ++n_;
-  }
+  PRIMER_INLINE void value(double v);
   void put(double v) { value(v); }
   void put(int v) { value(double(v)); }
   template <class Derived>
@@ -84,10 +62,47 @@ class CsvLog {
 };
 
 /// Concatenates header pieces.
-inline std::vector<std::string> concatNames(std::initializer_list<std::vector<std::string>> parts) {
+PRIMER_INLINE std::vector<std::string> concatNames(std::initializer_list<std::vector<std::string>> parts);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE void CsvLog::open(const std::string& path, const std::vector<std::string>& header) {
+  out_.open(path);
+  if (!out_) throw Error(path + ": cannot open for writing");
+  path_ = path;
+  width_ = header.size();
+  for (std::size_t i = 0; i < header.size(); ++i) out_ << (i ? "," : "") << header[i];
+  out_ << '\n';
+}
+
+PRIMER_INLINE void CsvLog::close() {
+  if (!out_.is_open()) return;
+  out_.flush();
+  const bool ok = bool(out_);
+  out_.close();
+  if (!ok || out_.fail()) throw Error(path_ + ": write failed");
+}
+
+PRIMER_INLINE std::vector<std::string> CsvLog::names(const std::string& prefix, const std::vector<std::string>& n) {
+  std::vector<std::string> out;
+  for (const auto& s : n) out.push_back(prefix + s);
+  return out;
+}
+
+PRIMER_INLINE void CsvLog::value(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  if (n_) buf_ += ',';
+  buf_ += buf;
+  ++n_;
+}
+
+PRIMER_INLINE std::vector<std::string> concatNames(std::initializer_list<std::vector<std::string>> parts) {
   std::vector<std::string> out;
   for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
   return out;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

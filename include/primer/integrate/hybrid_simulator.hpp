@@ -26,6 +26,7 @@
 
 #include <Eigen/Dense>
 
+#include "primer/model/config.hpp"
 #include "primer/model/errors.hpp"
 #include "primer/model/status.hpp"
 #include "primer/integrate/rk4.hpp"
@@ -46,15 +47,7 @@ enum class StopReason {
   SystemStop  ///< the system reported a status other than Ok
 };
 
-inline const char* toString(StopReason r) {
-  switch (r) {
-    case StopReason::EndTime: return "end time reached";
-    case StopReason::MaxEvents: return "maximum number of events reached";
-    case StopReason::Diverged: return "diverged";
-    case StopReason::SystemStop: return "stopped by the system";
-  }
-  return "unknown";
-}
+PRIMER_INLINE const char* toString(StopReason r);
 
 struct SimResult {
   Status status = Status::Ok;
@@ -91,8 +84,7 @@ std::string systemMessage(const Sys& s) {
 /// Preallocated hybrid integrator; reuse one across runs to avoid allocation.
 class HybridSimulator {
  public:
-  explicit HybridSimulator(Eigen::Index n)
-      : rk_(Eigen::VectorXd::Zero(n)), x_(n), xb_(n), xt_(n) {}
+  PRIMER_INLINE explicit HybridSimulator(Eigen::Index n);
 
   template <class Sys>
   SimResult run(Sys& sys, const Eigen::VectorXd& x0, double t0, double t_end, double h,
@@ -202,21 +194,7 @@ class HybridSimulator {
   }
 
  private:
-  bool checkState(const Eigen::VectorXd& x, double t, double bound, SimResult& res) const {
-    for (Eigen::Index i = 0; i < x.size(); ++i) {
-      if (!std::isfinite(x(i)) || std::abs(x(i)) > bound) {
-        res.status = Status::Diverged;
-        res.reason = StopReason::Diverged;
-        std::ostringstream os;
-        os << "state component " << i << " is " << x(i) << " at t = " << t
-           << (std::isfinite(x(i)) ? " (exceeds the bound " : " (non-finite; bound ")
-           << bound << ")";
-        res.message = os.str();
-        return false;
-      }
-    }
-    return true;
-  }
+  PRIMER_INLINE bool checkState(const Eigen::VectorXd& x, double t, double bound, SimResult& res) const;
 
  private:
   Rk4<Eigen::VectorXd> rk_;
@@ -230,5 +208,38 @@ SimResult simulate(Sys& sys, const Eigen::VectorXd& x0, double t0, double t_end,
   HybridSimulator sim(x0.size());
   return sim.run(sys, x0, t0, t_end, h, opt);
 }
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE const char* toString(StopReason r) {
+  switch (r) {
+    case StopReason::EndTime: return "end time reached";
+    case StopReason::MaxEvents: return "maximum number of events reached";
+    case StopReason::Diverged: return "diverged";
+    case StopReason::SystemStop: return "stopped by the system";
+  }
+  return "unknown";
+}
+
+PRIMER_INLINE HybridSimulator::HybridSimulator(Eigen::Index n)
+    : rk_(Eigen::VectorXd::Zero(n)), x_(n), xb_(n), xt_(n) {}
+
+PRIMER_INLINE bool HybridSimulator::checkState(const Eigen::VectorXd& x, double t, double bound, SimResult& res) const {
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x(i)) || std::abs(x(i)) > bound) {
+      res.status = Status::Diverged;
+      res.reason = StopReason::Diverged;
+      std::ostringstream os;
+      os << "state component " << i << " is " << x(i) << " at t = " << t
+         << (std::isfinite(x(i)) ? " (exceeds the bound " : " (non-finite; bound ")
+         << bound << ")";
+      res.message = os.str();
+      return false;
+    }
+  }
+  return true;
+}
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -7,13 +7,22 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "primer/model/config.hpp"
 #include "primer/model/dynamics.hpp"
 
 namespace primer {
 
 /// Christoffel symbols of the first kind, Γ[k](i, j) = ½(∂D_kj/∂q_i + ∂D_ki/∂q_j − ∂D_ij/∂q_k),
 /// so that (C(q, qd) qd)_k = qdᵀ Γ[k] qd (eq 11 (eq:beta1)'s Q_k). Uses forward-mode AutoDiff of D.
-inline std::vector<Eigen::MatrixXd> christoffelSymbols(const Model& m, const Eigen::VectorXd& q) {
+PRIMER_INLINE std::vector<Eigen::MatrixXd> christoffelSymbols(const Model& m, const Eigen::VectorXd& q);
+
+/// Coriolis matrix C(q, qd) with C_kj = Σ_i Γ[k](i, j) qd_i, so that Ḋ − 2C is skew-symmetric.
+PRIMER_INLINE Eigen::MatrixXd coriolisMatrix(const Model& m, const Eigen::VectorXd& q,
+                                             const Eigen::VectorXd& qd);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE std::vector<Eigen::MatrixXd> christoffelSymbols(const Model& m, const Eigen::VectorXd& q) {
   using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
   Data<AD> d(m);
   VecX<AD> qa(m.nq);
@@ -31,13 +40,14 @@ inline std::vector<Eigen::MatrixXd> christoffelSymbols(const Model& m, const Eig
   return G;
 }
 
-/// Coriolis matrix C(q, qd) with C_kj = Σ_i Γ[k](i, j) qd_i, so that Ḋ − 2C is skew-symmetric.
-inline Eigen::MatrixXd coriolisMatrix(const Model& m, const Eigen::VectorXd& q,
-                                      const Eigen::VectorXd& qd) {
+PRIMER_INLINE Eigen::MatrixXd coriolisMatrix(const Model& m, const Eigen::VectorXd& q,
+                                             const Eigen::VectorXd& qd) {
   const auto G = christoffelSymbols(m, q);
   Eigen::MatrixXd C(m.nq, m.nq);
   for (int k = 0; k < m.nq; ++k) C.row(k) = qd.transpose() * G[k];
   return C;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -7,12 +7,14 @@
 
 #include <Eigen/LU>
 
+#include "primer/model/config.hpp"
+
 namespace primer {
 
 /// Scratch of rcondEstimate for n × n matrices.
 struct RcondWorkspace {
   Eigen::VectorXd v, t, t2, sign, old_sign;
-  explicit RcondWorkspace(Eigen::Index n) : v(n), t(n), t2(n), sign(n), old_sign(n) {}
+  PRIMER_INLINE explicit RcondWorkspace(Eigen::Index n);
 };
 
 /// Reciprocal 1-norm condition number estimate of A from its LU: the algorithm of Eigen's
@@ -20,8 +22,15 @@ struct RcondWorkspace {
 /// to the summation order of ‖A‖₁), with the vectors preallocated in ws: Eigen's allocates.
 /// For 2 x 2 it is exact, |det A| / (‖A‖₁ ‖A‖_∞) (A⁻¹ = adj(A) / det A and ‖adj A‖₁ = ‖A‖_∞),
 /// at most the estimate (which bounds ‖A⁻¹‖₁ from below) and cheaper than its solves.
-inline double rcondEstimate(const Eigen::MatrixXd& A, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
-                            RcondWorkspace& ws) {
+PRIMER_INLINE double rcondEstimate(const Eigen::MatrixXd& A, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+                                   RcondWorkspace& ws);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE RcondWorkspace::RcondWorkspace(Eigen::Index n) : v(n), t(n), t2(n), sign(n), old_sign(n) {}
+
+PRIMER_INLINE double rcondEstimate(const Eigen::MatrixXd& A, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+                                   RcondWorkspace& ws) {
   const Eigen::Index n = A.rows();
   if (n == 0) return std::numeric_limits<double>::infinity();
   double matrix_norm = 0;  // ‖A‖₁, as PartialPivLU computes it
@@ -72,5 +81,7 @@ inline double rcondEstimate(const Eigen::MatrixXd& A, const Eigen::PartialPivLU<
   const double inverse_norm = std::max(lower_bound, alternate_lower_bound);
   return inverse_norm == 0 ? 0 : (1 / inverse_norm) / matrix_norm;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

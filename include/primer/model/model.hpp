@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "primer/model/config.hpp"
 #include "primer/model/errors.hpp"
 #include "primer/model/finite.hpp"
 #include "primer/model/status.hpp"
@@ -98,51 +99,69 @@ struct Model {
 
   int nu() const { return int(actuators.size() + thrusters.size()); }
   int nc() const { return int(p1.size()); }
-  double totalMass() const {
-    double m = 0;
-    for (const auto& b : bodies) m += b.mass;
-    return m;
-  }
+  PRIMER_INLINE double totalMass() const;
   /// Index of the coordinate `name`, or −1.
-  int findCoordinate(const std::string& name) const {
-    for (int i = 0; i < nq; ++i)
-      if (coordinate_names[i] == name) return i;
-    return -1;
-  }
+  PRIMER_INLINE int findCoordinate(const std::string& name) const;
   /// Index in u of the actuator or thruster `name` (u = [joint motors; thrusters]), or −1.
-  int findInput(const std::string& name) const {
-    for (std::size_t k = 0; k < actuators.size(); ++k)
-      if (actuators[k].name == name) return int(k);
-    for (std::size_t k = 0; k < thrusters.size(); ++k)
-      if (thrusters[k].name == name) return int(actuators.size() + k);
-    return -1;
-  }
+  PRIMER_INLINE int findInput(const std::string& name) const;
   /// Index of the coordinate `name`; throws ModelError if there is none.
-  int coordinate(const std::string& name) const {
-    const int i = findCoordinate(name);
-    if (i < 0) throw ModelError(source + ": no coordinate named '" + name + "'");
-    return i;
-  }
-  const Frame& frame(const std::string& name) const {
-    for (const auto& f : frames)
-      if (f.name == name) return f;
-    throw ModelError(source + ": no link named '" + name + "'");
-  }
+  PRIMER_INLINE int coordinate(const std::string& name) const;
+  PRIMER_INLINE const Frame& frame(const std::string& name) const;
   /// A point given in a URDF link's frame, re-expressed in the body that carries that link.
-  BodyPoint point(const std::string& link, const Eigen::Vector3d& p) const {
-    const Frame& f = frame(link);
-    return {f.body, f.in_body.apply(p)};
-  }
+  PRIMER_INLINE BodyPoint point(const std::string& link, const Eigen::Vector3d& p) const;
   /// Indices of the coordinates that are neither p_1 nor q_n, in order.
-  std::vector<int> shapeCoordinates() const {
-    std::vector<int> out;
-    for (int i = 0; i < nq; ++i) {
-      bool skip = i == qn;
-      for (int k : p1) skip = skip || k == i;
-      if (!skip) out.push_back(i);
-    }
-    return out;
-  }
+  PRIMER_INLINE std::vector<int> shapeCoordinates() const;
 };
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE double Model::totalMass() const {
+  double m = 0;
+  for (const auto& b : bodies) m += b.mass;
+  return m;
+}
+
+PRIMER_INLINE int Model::findCoordinate(const std::string& name) const {
+  for (int i = 0; i < nq; ++i)
+    if (coordinate_names[i] == name) return i;
+  return -1;
+}
+
+PRIMER_INLINE int Model::findInput(const std::string& name) const {
+  for (std::size_t k = 0; k < actuators.size(); ++k)
+    if (actuators[k].name == name) return int(k);
+  for (std::size_t k = 0; k < thrusters.size(); ++k)
+    if (thrusters[k].name == name) return int(actuators.size() + k);
+  return -1;
+}
+
+PRIMER_INLINE int Model::coordinate(const std::string& name) const {
+  const int i = findCoordinate(name);
+  if (i < 0) throw ModelError(source + ": no coordinate named '" + name + "'");
+  return i;
+}
+
+PRIMER_INLINE const Frame& Model::frame(const std::string& name) const {
+  for (const auto& f : frames)
+    if (f.name == name) return f;
+  throw ModelError(source + ": no link named '" + name + "'");
+}
+
+PRIMER_INLINE BodyPoint Model::point(const std::string& link, const Eigen::Vector3d& p) const {
+  const Frame& f = frame(link);
+  return {f.body, f.in_body.apply(p)};
+}
+
+PRIMER_INLINE std::vector<int> Model::shapeCoordinates() const {
+  std::vector<int> out;
+  for (int i = 0; i < nq; ++i) {
+    bool skip = i == qn;
+    for (int k : p1) skip = skip || k == i;
+    if (!skip) out.push_back(i);
+  }
+  return out;
+}
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -4,6 +4,8 @@
 // the same code runs with double and Eigen::AutoDiffScalar.
 #include <Eigen/Dense>
 
+#include "primer/model/config.hpp"
+
 namespace primer {
 
 template <class S> using Vec3 = Eigen::Matrix<S, 3, 1>;
@@ -17,9 +19,9 @@ template <class S> using MatX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>
 struct Transform {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  Transform operator*(const Transform& o) const { return {R * o.R, R * o.p + p}; }
-  Transform inverse() const { return {R.transpose(), -(R.transpose() * p)}; }
-  Eigen::Vector3d apply(const Eigen::Vector3d& x) const { return R * x + p; }
+  PRIMER_INLINE Transform operator*(const Transform& o) const;
+  PRIMER_INLINE Transform inverse() const;
+  PRIMER_INLINE Eigen::Vector3d apply(const Eigen::Vector3d& x) const;
 };
 
 template <class S>
@@ -71,8 +73,17 @@ Mat6<S> motionTransform(const Mat3<S>& E, const Vec3<S>& r) {
 }
 
 /// Spatial inertia about a body frame's origin from mass, COM and rotational inertia about the COM.
-inline Eigen::Matrix<double, 6, 6> spatialInertia(double m, const Eigen::Vector3d& c,
-                                                  const Eigen::Matrix3d& Ic) {
+PRIMER_INLINE Eigen::Matrix<double, 6, 6> spatialInertia(double m, const Eigen::Vector3d& c,
+                                                         const Eigen::Matrix3d& Ic);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE Transform Transform::operator*(const Transform& o) const { return {R * o.R, R * o.p + p}; }
+PRIMER_INLINE Transform Transform::inverse() const { return {R.transpose(), -(R.transpose() * p)}; }
+PRIMER_INLINE Eigen::Vector3d Transform::apply(const Eigen::Vector3d& x) const { return R * x + p; }
+
+PRIMER_INLINE Eigen::Matrix<double, 6, 6> spatialInertia(double m, const Eigen::Vector3d& c,
+                                                         const Eigen::Matrix3d& Ic) {
   Eigen::Matrix<double, 6, 6> I;
   const Eigen::Matrix3d C = skew<double>(c);
   I.topLeftCorner<3, 3>() = Ic + m * C * C.transpose();
@@ -81,5 +92,7 @@ inline Eigen::Matrix<double, 6, 6> spatialInertia(double m, const Eigen::Vector3
   I.bottomRightCorner<3, 3>() = m * Eigen::Matrix3d::Identity();
   return I;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

@@ -13,6 +13,7 @@
 
 #include <tinyxml.h>
 
+#include "primer/model/config.hpp"
 #include "primer/model/errors.hpp"
 #include "primer/model/model.hpp"
 #include "primer/model/urdf_xml.hpp"
@@ -26,8 +27,51 @@ using ThrusterDecls = std::vector<std::pair<std::string, const TiXmlElement*>>;
 /// Checks a link's inertia is physical: mass >= 0, rotational inertia symmetric positive
 /// semi-definite with principal moments obeying the triangle inequality. Point masses and massless
 /// links (zero inertia) are valid.
-inline void checkInertia(const std::string& source, const std::string& link, double mass,
-                         const Eigen::Matrix3d& I) {
+PRIMER_INLINE void checkInertia(const std::string& source, const std::string& link, double mass,
+                                const Eigen::Matrix3d& I);
+
+/// Every <link> has a unique name; returns the names.
+PRIMER_INLINE std::set<std::string> checkLinkNames(const std::string& source, const TiXmlElement* robot);
+
+/// <robot> has a name and a version urdfdom reads; material names are unique.
+PRIMER_INLINE void checkRobotAttributes(const std::string& source, const TiXmlElement* robot);
+
+/// A joint's <limit>: required on revolute and prismatic joints, numbers urdfdom reads.
+PRIMER_INLINE void checkJointLimit(const std::string& source, const TiXmlElement* j, const std::string& what,
+                                   const std::string& type);
+
+/// The other joint elements urdfdom parses (and rejects the model over).
+PRIMER_INLINE void checkJointExtras(const std::string& source, const TiXmlElement* j, const std::string& what);
+
+/// Every <joint>: unique name, supported type, known parent and child links, at most one parent
+/// joint per link, then its elements. Returns child link -> joint.
+PRIMER_INLINE std::map<std::string, std::string> checkJoints(const std::string& source, const TiXmlElement* robot,
+                                                             const std::set<std::string>& links);
+
+/// The links form one tree: a single root, and no loop of joints off the root.
+PRIMER_INLINE void checkTree(const std::string& source, const TiXmlElement* robot, const std::set<std::string>& links,
+                             const std::map<std::string, std::string>& parent_joint);
+
+/// Every <inertial>: a <mass>, numeric inertia entries, physical values (checkInertia), its origin.
+PRIMER_INLINE void checkInertials(const std::string& source, const TiXmlElement* robot);
+
+/// Every <thruster> has a name and names a known link; returns them in document order.
+PRIMER_INLINE ThrusterDecls collectThrusters(const std::string& source, const TiXmlElement* robot,
+                                             const std::set<std::string>& links);
+
+/// Checks on the raw XML that urdfdom would otherwise only log, so that every rejection names the
+/// file and element. Returns the thruster declarations.
+PRIMER_INLINE ThrusterDecls precheck(const std::string& source, const TiXmlElement* robot);
+
+/// Every number of a built model is finite. Each URDF attribute is checked on input, but
+/// combinations can still overflow (masses of links merged through fixed joints, chained origins
+/// of ~1e308), and a NaN model would make every algorithm return NaN.
+PRIMER_INLINE void checkFinite(const Model& m);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE void checkInertia(const std::string& source, const std::string& link, double mass,
+                                const Eigen::Matrix3d& I) {
   const std::string where = source + ": link '" + link + "': ";
   if (!std::isfinite(mass) || !I.allFinite()) throw ModelError(where + "non-finite inertial");
   if (mass < 0) throw ModelError(where + "negative mass " + std::to_string(mass));
@@ -44,8 +88,7 @@ inline void checkInertia(const std::string& source, const std::string& link, dou
     throw ModelError(where + "rotational inertia without mass");
 }
 
-/// Every <link> has a unique name; returns the names.
-inline std::set<std::string> checkLinkNames(const std::string& source, const TiXmlElement* robot) {
+PRIMER_INLINE std::set<std::string> checkLinkNames(const std::string& source, const TiXmlElement* robot) {
   std::set<std::string> links;
   for (const TiXmlElement* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
     const char* n = l->Attribute("name");
@@ -56,8 +99,7 @@ inline std::set<std::string> checkLinkNames(const std::string& source, const TiX
   return links;
 }
 
-/// <robot> has a name and a version urdfdom reads; material names are unique.
-inline void checkRobotAttributes(const std::string& source, const TiXmlElement* robot) {
+PRIMER_INLINE void checkRobotAttributes(const std::string& source, const TiXmlElement* robot) {
   if (!robot->Attribute("name")) throw ModelError(source + ": <robot> has no name attribute");
   if (const char* v = robot->Attribute("version")) {
     // urdfdom reads "major.minor" (two integers) and supports 1.0 only.
@@ -81,9 +123,8 @@ inline void checkRobotAttributes(const std::string& source, const TiXmlElement* 
       if (!materials.insert(n).second) throw ModelError(source + ": duplicate material '" + std::string(n) + "'");
 }
 
-/// A joint's <limit>: required on revolute and prismatic joints, numbers urdfdom reads.
-inline void checkJointLimit(const std::string& source, const TiXmlElement* j, const std::string& what,
-                            const std::string& type) {
+PRIMER_INLINE void checkJointLimit(const std::string& source, const TiXmlElement* j, const std::string& what,
+                                   const std::string& type) {
   const TiXmlElement* lim = j->FirstChildElement("limit");
   if ((type == "revolute" || type == "prismatic") && !lim)
     throw ModelError(source + ": " + what + " (" + type + ") needs a <limit>");
@@ -100,8 +141,7 @@ inline void checkJointLimit(const std::string& source, const TiXmlElement* j, co
   }
 }
 
-/// The other joint elements urdfdom parses (and rejects the model over).
-inline void checkJointExtras(const std::string& source, const TiXmlElement* j, const std::string& what) {
+PRIMER_INLINE void checkJointExtras(const std::string& source, const TiXmlElement* j, const std::string& what) {
   if (const TiXmlElement* sc = j->FirstChildElement("safety_controller")) {
     attrDouble(source, sc, "k_velocity", what + " safety_controller", true, 0);
     for (const char* a : {"soft_lower_limit", "soft_upper_limit", "k_position"})
@@ -120,10 +160,8 @@ inline void checkJointExtras(const std::string& source, const TiXmlElement* j, c
   }
 }
 
-/// Every <joint>: unique name, supported type, known parent and child links, at most one parent
-/// joint per link, then its elements. Returns child link -> joint.
-inline std::map<std::string, std::string> checkJoints(const std::string& source, const TiXmlElement* robot,
-                                                      const std::set<std::string>& links) {
+PRIMER_INLINE std::map<std::string, std::string> checkJoints(const std::string& source, const TiXmlElement* robot,
+                                                             const std::set<std::string>& links) {
   std::set<std::string> joint_names;
   std::map<std::string, std::string> parent_joint;  // child link -> joint
   for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
@@ -161,9 +199,8 @@ inline std::map<std::string, std::string> checkJoints(const std::string& source,
   return parent_joint;
 }
 
-/// The links form one tree: a single root, and no loop of joints off the root.
-inline void checkTree(const std::string& source, const TiXmlElement* robot, const std::set<std::string>& links,
-                      const std::map<std::string, std::string>& parent_joint) {
+PRIMER_INLINE void checkTree(const std::string& source, const TiXmlElement* robot, const std::set<std::string>& links,
+                             const std::map<std::string, std::string>& parent_joint) {
   std::vector<std::string> roots;
   for (const std::string& l : links)
     if (!parent_joint.count(l)) roots.push_back(l);
@@ -195,8 +232,7 @@ inline void checkTree(const std::string& source, const TiXmlElement* robot, cons
   }
 }
 
-/// Every <inertial>: a <mass>, numeric inertia entries, physical values (checkInertia), its origin.
-inline void checkInertials(const std::string& source, const TiXmlElement* robot) {
+PRIMER_INLINE void checkInertials(const std::string& source, const TiXmlElement* robot) {
   for (const TiXmlElement* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
     const std::string what = "link '" + std::string(l->Attribute("name")) + "'";
     const TiXmlElement* in = l->FirstChildElement("inertial");
@@ -217,9 +253,8 @@ inline void checkInertials(const std::string& source, const TiXmlElement* robot)
   }
 }
 
-/// Every <thruster> has a name and names a known link; returns them in document order.
-inline ThrusterDecls collectThrusters(const std::string& source, const TiXmlElement* robot,
-                                      const std::set<std::string>& links) {
+PRIMER_INLINE ThrusterDecls collectThrusters(const std::string& source, const TiXmlElement* robot,
+                                             const std::set<std::string>& links) {
   ThrusterDecls thrusters;
   for (const TiXmlElement* t = robot->FirstChildElement("thruster"); t; t = t->NextSiblingElement("thruster")) {
     const char* n = t->Attribute("name");
@@ -233,9 +268,7 @@ inline ThrusterDecls collectThrusters(const std::string& source, const TiXmlElem
   return thrusters;
 }
 
-/// Checks on the raw XML that urdfdom would otherwise only log, so that every rejection names the
-/// file and element. Returns the thruster declarations.
-inline ThrusterDecls precheck(const std::string& source, const TiXmlElement* robot) {
+PRIMER_INLINE ThrusterDecls precheck(const std::string& source, const TiXmlElement* robot) {
   const std::set<std::string> links = checkLinkNames(source, robot);
   checkRobotAttributes(source, robot);
   const std::map<std::string, std::string> parent_joint = checkJoints(source, robot, links);
@@ -244,10 +277,7 @@ inline ThrusterDecls precheck(const std::string& source, const TiXmlElement* rob
   return collectThrusters(source, robot, links);
 }
 
-/// Every number of a built model is finite. Each URDF attribute is checked on input, but
-/// combinations can still overflow (masses of links merged through fixed joints, chained origins
-/// of ~1e308), and a NaN model would make every algorithm return NaN.
-inline void checkFinite(const Model& m) {
+PRIMER_INLINE void checkFinite(const Model& m) {
   for (const Body& b : m.bodies) {
     const Joint& j = b.joint;
     const bool ok = std::isfinite(b.mass) && b.com.allFinite() && b.inertia_com.allFinite() &&
@@ -264,6 +294,8 @@ inline void checkFinite(const Model& m) {
     if (!t.at.point.allFinite() || !t.direction.allFinite() || !std::isfinite(t.max_thrust))
       throw ModelError(m.source + ": thruster '" + t.name + "': placement or direction is not finite");
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace detail
 }  // namespace primer

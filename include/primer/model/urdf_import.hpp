@@ -16,6 +16,7 @@
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "primer/model/config.hpp"
 #include "primer/model/errors.hpp"
 #include "primer/model/kinematics.hpp"
 #include "primer/model/model.hpp"
@@ -25,7 +26,25 @@ namespace primer::detail {
 
 /// Removes each floating or planar joint whose parent is a root link without inertia (a "world"
 /// or "base" placeholder), and that link; refuses one anywhere else. Returns whether it removed any.
-inline bool stripBaseJoints(const std::string& source, TiXmlElement* robot, std::vector<std::string>& warnings) {
+PRIMER_INLINE bool stripBaseJoints(const std::string& source, TiXmlElement* robot, std::vector<std::string>& warnings);
+
+/// Warnings for what urdfdom reads differently from what the file may mean: <transmission>
+/// elements (primer actuates a joint when its <limit effort> is > 0) and revolute or prismatic
+/// joints without a range (urdfdom gives them [0, 0]).
+PRIMER_INLINE void importWarnings(const TiXmlElement* robot, std::vector<std::string>& warnings);
+
+/// urdfdom's model of the text, with what urdfdom logs (console_bridge) captured instead of
+/// printed: returned in `log` (one line per message). urdfdom's console is global, so parses are
+/// serialised.
+PRIMER_INLINE urdf::ModelInterfaceSharedPtr parseUrdfCaptured(const std::string& xml, std::vector<std::string>& log);
+
+/// A planar model's joints must turn about (revolute) or slide in (prismatic) the world's y normal
+/// and its thrusters push in the x-z plane, at q = 0; otherwise its planar dynamics would be wrong.
+PRIMER_INLINE void checkPlanar(const Model& m);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE bool stripBaseJoints(const std::string& source, TiXmlElement* robot, std::vector<std::string>& warnings) {
   std::set<std::string> children;
   for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint"))
     if (const TiXmlElement* c = j->FirstChildElement("child"))
@@ -64,10 +83,7 @@ inline bool stripBaseJoints(const std::string& source, TiXmlElement* robot, std:
   return removed;
 }
 
-/// Warnings for what urdfdom reads differently from what the file may mean: <transmission>
-/// elements (primer actuates a joint when its <limit effort> is > 0) and revolute or prismatic
-/// joints without a range (urdfdom gives them [0, 0]).
-inline void importWarnings(const TiXmlElement* robot, std::vector<std::string>& warnings) {
+PRIMER_INLINE void importWarnings(const TiXmlElement* robot, std::vector<std::string>& warnings) {
   auto effortOf = [&](const std::string& joint) -> double {
     for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint"))
       if (j->Attribute("name") && joint == j->Attribute("name")) {
@@ -102,10 +118,7 @@ inline void importWarnings(const TiXmlElement* robot, std::vector<std::string>& 
   }
 }
 
-/// urdfdom's model of the text, with what urdfdom logs (console_bridge) captured instead of
-/// printed: returned in `log` (one line per message). urdfdom's console is global, so parses are
-/// serialised.
-inline urdf::ModelInterfaceSharedPtr parseUrdfCaptured(const std::string& xml, std::vector<std::string>& log) {
+PRIMER_INLINE urdf::ModelInterfaceSharedPtr parseUrdfCaptured(const std::string& xml, std::vector<std::string>& log) {
   struct Capture : console_bridge::OutputHandler {
     std::vector<std::string>* lines;
     void log(const std::string& text, console_bridge::LogLevel, const char*, int) override { lines->push_back(text); }
@@ -120,9 +133,7 @@ inline urdf::ModelInterfaceSharedPtr parseUrdfCaptured(const std::string& xml, s
   return urdf::parseURDF(xml);
 }
 
-/// A planar model's joints must turn about (revolute) or slide in (prismatic) the world's y normal
-/// and its thrusters push in the x-z plane, at q = 0; otherwise its planar dynamics would be wrong.
-inline void checkPlanar(const Model& m) {
+PRIMER_INLINE void checkPlanar(const Model& m) {
   if (m.stance != StanceKind::Planar) return;
   Data<double> d(m);
   forwardKinematics(m, d, Eigen::VectorXd::Zero(m.nq));
@@ -149,5 +160,7 @@ inline void checkPlanar(const Model& m) {
                                                  " at q = 0, out of a planar model's x-z plane" + fix);
   }
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer::detail

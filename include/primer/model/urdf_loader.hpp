@@ -22,6 +22,7 @@
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "primer/model/config.hpp"
 #include "primer/model/errors.hpp"
 #include "primer/model/model.hpp"
 #include "primer/model/urdf_checks.hpp"
@@ -41,14 +42,54 @@ struct StanceOptions {
 
 namespace detail {
 
-inline Transform translation(const Eigen::Vector3d& p) {
+PRIMER_INLINE Transform translation(const Eigen::Vector3d& p);
+
+/// Parses the XML (naming the element a syntax error left open) and returns its <robot> element.
+PRIMER_INLINE TiXmlElement* parseXml(TiXmlDocument& doc, const std::string& xml, const std::string& source);
+
+/// urdfdom's model of the (prechecked) text, with the stance options checked against it; what
+/// urdfdom logs goes into the error, or into the warnings when it accepts the model.
+PRIMER_INLINE urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const StanceOptions& opt,
+                                                      const std::string& source, std::vector<std::string>& warnings);
+
+/// Virtual root chain that places the stance contact point at p_1, ending in the stance link's body
+/// and frame. Returns the number of p_1 coordinates.
+PRIMER_INLINE std::size_t addStanceChain(Model& m, const StanceOptions& opt);
+
+/// The body whose joint is q_n: the planar stance pitch, or the spatial stance's phase_joint.
+PRIMER_INLINE int phaseBody(const Model& m, const StanceOptions& opt, std::size_t n_p1);
+
+/// Coordinate indices [joints (tree order) except the phase joint; p_1; q_n], then the coordinate
+/// names, joint ranges and actuators (sorted by coordinate).
+PRIMER_INLINE void assignCoordinates(Model& m, const StanceOptions& opt, std::size_t n_p1,
+                                     const std::vector<PendingJoint>& pending);
+
+/// Motion subspaces in body frames.
+PRIMER_INLINE void setMotionSubspaces(Model& m);
+
+/// The thrusters declared in the XML, located in the bodies carrying their links.
+PRIMER_INLINE void addThrusters(Model& m, const ThrusterDecls& thruster_xml);
+
+}  // namespace detail
+
+/// Builds a stance Model from URDF text. `source` names the file in error messages.
+PRIMER_INLINE Model loadModelFromString(const std::string& xml, const StanceOptions& opt,
+                                        const std::string& source = "<string>");
+
+/// Builds a stance Model from a URDF file.
+PRIMER_INLINE Model loadModel(const std::string& path, const StanceOptions& opt);
+
+#if PRIMER_DEFINITIONS
+
+namespace detail {
+
+PRIMER_INLINE Transform translation(const Eigen::Vector3d& p) {
   Transform T;
   T.p = p;
   return T;
 }
 
-/// Parses the XML (naming the element a syntax error left open) and returns its <robot> element.
-inline TiXmlElement* parseXml(TiXmlDocument& doc, const std::string& xml, const std::string& source) {
+PRIMER_INLINE TiXmlElement* parseXml(TiXmlDocument& doc, const std::string& xml, const std::string& source) {
   const std::size_t bad = invalidUtf8(xml);
   if (bad != std::string::npos) {
     char byte[8];
@@ -68,10 +109,8 @@ inline TiXmlElement* parseXml(TiXmlDocument& doc, const std::string& xml, const 
   return robot;
 }
 
-/// urdfdom's model of the (prechecked) text, with the stance options checked against it; what
-/// urdfdom logs goes into the error, or into the warnings when it accepts the model.
-inline urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const StanceOptions& opt,
-                                               const std::string& source, std::vector<std::string>& warnings) {
+PRIMER_INLINE urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const StanceOptions& opt,
+                                                      const std::string& source, std::vector<std::string>& warnings) {
   urdf::ModelInterfaceSharedPtr urdf;
   std::vector<std::string> log;
   try {
@@ -91,9 +130,7 @@ inline urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const Sta
   return urdf;
 }
 
-/// Virtual root chain that places the stance contact point at p_1, ending in the stance link's body
-/// and frame. Returns the number of p_1 coordinates.
-inline std::size_t addStanceChain(Model& m, const StanceOptions& opt) {
+PRIMER_INLINE std::size_t addStanceChain(Model& m, const StanceOptions& opt) {
   const bool planar = opt.kind == StanceKind::Planar;
   const std::vector<std::pair<std::string, Eigen::Vector3d>> p1_axes =
       planar ? std::vector<std::pair<std::string, Eigen::Vector3d>>{{"p1_x", Eigen::Vector3d::UnitX()},
@@ -131,8 +168,7 @@ inline std::size_t addStanceChain(Model& m, const StanceOptions& opt) {
   return p1_axes.size();
 }
 
-/// The body whose joint is q_n: the planar stance pitch, or the spatial stance's phase_joint.
-inline int phaseBody(const Model& m, const StanceOptions& opt, std::size_t n_p1) {
+PRIMER_INLINE int phaseBody(const Model& m, const StanceOptions& opt, std::size_t n_p1) {
   int phase_body = -1;
   if (opt.kind == StanceKind::Planar) {
     phase_body = int(n_p1);
@@ -148,10 +184,8 @@ inline int phaseBody(const Model& m, const StanceOptions& opt, std::size_t n_p1)
   return phase_body;
 }
 
-/// Coordinate indices [joints (tree order) except the phase joint; p_1; q_n], then the coordinate
-/// names, joint ranges and actuators (sorted by coordinate).
-inline void assignCoordinates(Model& m, const StanceOptions& opt, std::size_t n_p1,
-                              const std::vector<PendingJoint>& pending) {
+PRIMER_INLINE void assignCoordinates(Model& m, const StanceOptions& opt, std::size_t n_p1,
+                                     const std::vector<PendingJoint>& pending) {
   const int phase_body = phaseBody(m, opt, n_p1);
   int next = 0;
   for (std::size_t i = 0; i < m.bodies.size(); ++i)
@@ -183,8 +217,7 @@ inline void assignCoordinates(Model& m, const StanceOptions& opt, std::size_t n_
                        "another phase_joint");
 }
 
-/// Motion subspaces in body frames.
-inline void setMotionSubspaces(Model& m) {
+PRIMER_INLINE void setMotionSubspaces(Model& m) {
   for (Body& b : m.bodies) {
     Eigen::Matrix<double, 6, 1> s0 = Eigen::Matrix<double, 6, 1>::Zero();
     if (b.joint.type == JointType::Revolute) s0.head<3>() = b.joint.axis;
@@ -196,8 +229,7 @@ inline void setMotionSubspaces(Model& m) {
   }
 }
 
-/// The thrusters declared in the XML, located in the bodies carrying their links.
-inline void addThrusters(Model& m, const ThrusterDecls& thruster_xml) {
+PRIMER_INLINE void addThrusters(Model& m, const ThrusterDecls& thruster_xml) {
   const std::string& source = m.source;
   for (const auto& [name, e] : thruster_xml) {
     const std::string what = "thruster '" + name + "'";
@@ -219,9 +251,8 @@ inline void addThrusters(Model& m, const ThrusterDecls& thruster_xml) {
 
 }  // namespace detail
 
-/// Builds a stance Model from URDF text. `source` names the file in error messages.
-inline Model loadModelFromString(const std::string& xml, const StanceOptions& opt,
-                                 const std::string& source = "<string>") {
+PRIMER_INLINE Model loadModelFromString(const std::string& xml, const StanceOptions& opt,
+                                        const std::string& source) {
   TiXmlDocument doc;
   TiXmlElement* robot = detail::parseXml(doc, xml, source);
   std::vector<std::string> warnings;
@@ -253,13 +284,14 @@ inline Model loadModelFromString(const std::string& xml, const StanceOptions& op
   return m;
 }
 
-/// Builds a stance Model from a URDF file.
-inline Model loadModel(const std::string& path, const StanceOptions& opt) {
+PRIMER_INLINE Model loadModel(const std::string& path, const StanceOptions& opt) {
   std::ifstream in(path);
   if (!in) throw ModelError(path + ": cannot open file");
   std::stringstream ss;
   ss << in.rdbuf();
   return loadModelFromString(ss.str(), opt, path);
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace primer

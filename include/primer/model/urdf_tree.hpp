@@ -10,19 +10,14 @@
 #include <tinyxml.h>
 #include <urdf_model/model.h>
 
+#include "primer/model/config.hpp"
 #include "primer/model/errors.hpp"
 #include "primer/model/model.hpp"
 
 namespace primer {
 namespace detail {
 
-inline Transform toTransform(const urdf::Pose& pose) {
-  Transform T;
-  const Eigen::Quaterniond qt(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
-  T.R = qt.normalized().toRotationMatrix();
-  T.p = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  return T;
-}
+PRIMER_INLINE Transform toTransform(const urdf::Pose& pose);
 
 /// A moving joint's range and effort, applied once its coordinate index is known.
 struct PendingJoint {
@@ -31,8 +26,35 @@ struct PendingJoint {
 };
 
 /// urdfdom's joints in document order (urdfdom stores them in a map).
-inline std::vector<urdf::JointSharedPtr> jointsInDocumentOrder(const urdf::ModelInterface& urdf,
-                                                               const TiXmlElement* robot) {
+PRIMER_INLINE std::vector<urdf::JointSharedPtr> jointsInDocumentOrder(const urdf::ModelInterface& urdf,
+                                                                      const TiXmlElement* robot);
+
+/// Adds a link's <inertial> to a body (the link frame placed at link_in_body), combining masses,
+/// centres of mass and rotational inertias.
+PRIMER_INLINE void addLinkInertia(Model& m, int body, const Transform& link_in_body, const urdf::Link& link);
+
+/// The body of a moving joint reached from link frame fa: forwards (fwd) as in the URDF, backwards
+/// (rev) with pre = fa, the axis negated and post = origin^-1 (Joint, model.hpp).
+PRIMER_INLINE Body bodyForJoint(const urdf::Joint& j, const Frame& fa, const std::string& bname, const Transform& T,
+                                bool fwd, bool rev);
+
+/// Breadth-first walk of the URDF joint graph from `root`, whose frame m already holds: adds the
+/// bodies and frames of every other link and all inertias. Returns the moving joints' ranges.
+PRIMER_INLINE std::vector<PendingJoint> addJointTree(Model& m, const urdf::ModelInterface& urdf,
+                                                     const TiXmlElement* robot, const std::string& root);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE Transform toTransform(const urdf::Pose& pose) {
+  Transform T;
+  const Eigen::Quaterniond qt(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+  T.R = qt.normalized().toRotationMatrix();
+  T.p = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return T;
+}
+
+PRIMER_INLINE std::vector<urdf::JointSharedPtr> jointsInDocumentOrder(const urdf::ModelInterface& urdf,
+                                                                      const TiXmlElement* robot) {
   std::vector<urdf::JointSharedPtr> joints;
   for (const auto& kv : urdf.joints_) joints.push_back(kv.second);
   std::vector<std::string> doc_order;
@@ -45,9 +67,7 @@ inline std::vector<urdf::JointSharedPtr> jointsInDocumentOrder(const urdf::Model
   return joints;
 }
 
-/// Adds a link's <inertial> to a body (the link frame placed at link_in_body), combining masses,
-/// centres of mass and rotational inertias.
-inline void addLinkInertia(Model& m, int body, const Transform& link_in_body, const urdf::Link& link) {
+PRIMER_INLINE void addLinkInertia(Model& m, int body, const Transform& link_in_body, const urdf::Link& link) {
   if (!link.inertial) return;
   const urdf::Inertial& in = *link.inertial;
   const Transform Tc = link_in_body * toTransform(in.origin);
@@ -66,10 +86,8 @@ inline void addLinkInertia(Model& m, int body, const Transform& link_in_body, co
   b.mass = mt;
 }
 
-/// The body of a moving joint reached from link frame fa: forwards (fwd) as in the URDF, backwards
-/// (rev) with pre = fa, the axis negated and post = origin^-1 (Joint, model.hpp).
-inline Body bodyForJoint(const urdf::Joint& j, const Frame& fa, const std::string& bname, const Transform& T,
-                         bool fwd, bool rev) {
+PRIMER_INLINE Body bodyForJoint(const urdf::Joint& j, const Frame& fa, const std::string& bname, const Transform& T,
+                                bool fwd, bool rev) {
   Body b;
   b.name = bname;
   b.parent = fa.body;
@@ -89,10 +107,8 @@ inline Body bodyForJoint(const urdf::Joint& j, const Frame& fa, const std::strin
   return b;
 }
 
-/// Breadth-first walk of the URDF joint graph from `root`, whose frame m already holds: adds the
-/// bodies and frames of every other link and all inertias. Returns the moving joints' ranges.
-inline std::vector<PendingJoint> addJointTree(Model& m, const urdf::ModelInterface& urdf,
-                                              const TiXmlElement* robot, const std::string& root) {
+PRIMER_INLINE std::vector<PendingJoint> addJointTree(Model& m, const urdf::ModelInterface& urdf,
+                                                     const TiXmlElement* robot, const std::string& root) {
   const std::vector<urdf::JointSharedPtr> joints = jointsInDocumentOrder(urdf, robot);
   addLinkInertia(m, m.frame(root).body, m.frame(root).in_body, *urdf.getLink(root));
   std::vector<std::string> queue{root};
@@ -133,6 +149,8 @@ inline std::vector<PendingJoint> addJointTree(Model& m, const urdf::ModelInterfa
   }
   return pending;
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace detail
 }  // namespace primer

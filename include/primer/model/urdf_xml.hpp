@@ -11,6 +11,7 @@
 
 #include <tinyxml.h>
 
+#include "primer/model/config.hpp"
 #include "primer/model/errors.hpp"
 #include "primer/model/spatial.hpp"
 
@@ -21,7 +22,30 @@ namespace detail {
 /// a code point above U+10FFFF, or a sequence cut short), or npos. TinyXML reads a multi-byte
 /// character by the length its first byte announces: a sequence cut short at the end of the text
 /// makes it read past the buffer (found by fuzz_urdf), so the loader refuses such text first.
-inline std::size_t invalidUtf8(const std::string& s) {
+PRIMER_INLINE std::size_t invalidUtf8(const std::string& s);
+
+/// The number syntax urdfdom accepts (urdf::strToDouble: classic locale, the whole text), finite.
+/// Checking it here means urdfdom never rejects a number primer accepted, so every rejection can
+/// name the element.
+PRIMER_INLINE bool parseNumber(const std::string& text, double& v);
+
+PRIMER_INLINE double attrDouble(const std::string& source, const TiXmlElement* e, const char* name,
+                                const std::string& what, bool required, double fallback);
+
+PRIMER_INLINE Eigen::Vector3d attrVector(const std::string& source, const TiXmlElement* e,
+                                         const char* name, const std::string& what,
+                                         const Eigen::Vector3d& fallback);
+
+PRIMER_INLINE Transform originOf(const std::string& source, const TiXmlElement* e,
+                                 const std::string& what);
+
+/// After a TinyXML parse error: finds the element left open or closed by the wrong tag, so the
+/// message can name it ("link 'shin' opened at line 5 is not closed ..."). Empty if none found.
+PRIMER_INLINE std::string xmlErrorContext(const std::string& xml);
+
+#if PRIMER_DEFINITIONS
+
+PRIMER_INLINE std::size_t invalidUtf8(const std::string& s) {
   const std::size_t n = s.size();
   std::size_t i = 0;
   while (i < n) {
@@ -49,18 +73,15 @@ inline std::size_t invalidUtf8(const std::string& s) {
   return std::string::npos;
 }
 
-/// The number syntax urdfdom accepts (urdf::strToDouble: classic locale, the whole text), finite.
-/// Checking it here means urdfdom never rejects a number primer accepted, so every rejection can
-/// name the element.
-inline bool parseNumber(const std::string& text, double& v) {
+PRIMER_INLINE bool parseNumber(const std::string& text, double& v) {
   std::istringstream in(text);
   in.imbue(std::locale::classic());
   in >> v;
   return !in.fail() && in.eof() && std::isfinite(v);
 }
 
-inline double attrDouble(const std::string& source, const TiXmlElement* e, const char* name,
-                         const std::string& what, bool required, double fallback) {
+PRIMER_INLINE double attrDouble(const std::string& source, const TiXmlElement* e, const char* name,
+                                const std::string& what, bool required, double fallback) {
   const char* a = e->Attribute(name);
   if (!a) {
     if (required) throw ModelError(source + ": " + what + ": missing attribute '" + name + "'");
@@ -73,9 +94,9 @@ inline double attrDouble(const std::string& source, const TiXmlElement* e, const
   return v;
 }
 
-inline Eigen::Vector3d attrVector(const std::string& source, const TiXmlElement* e,
-                                  const char* name, const std::string& what,
-                                  const Eigen::Vector3d& fallback) {
+PRIMER_INLINE Eigen::Vector3d attrVector(const std::string& source, const TiXmlElement* e,
+                                         const char* name, const std::string& what,
+                                         const Eigen::Vector3d& fallback) {
   const char* a = e ? e->Attribute(name) : nullptr;
   if (!a) return fallback;
   // urdfdom's rule (urdf::Vector3::init): pieces separated by single spaces, empty pieces skipped,
@@ -99,8 +120,8 @@ inline Eigen::Vector3d attrVector(const std::string& source, const TiXmlElement*
   return Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
 }
 
-inline Transform originOf(const std::string& source, const TiXmlElement* e,
-                          const std::string& what) {
+PRIMER_INLINE Transform originOf(const std::string& source, const TiXmlElement* e,
+                                 const std::string& what) {
   const TiXmlElement* o = e->FirstChildElement("origin");
   Transform T;
   T.p = attrVector(source, o, "xyz", what + " origin", Eigen::Vector3d::Zero());
@@ -112,9 +133,7 @@ inline Transform originOf(const std::string& source, const TiXmlElement* e,
   return T;
 }
 
-/// After a TinyXML parse error: finds the element left open or closed by the wrong tag, so the
-/// message can name it ("link 'shin' opened at line 5 is not closed ..."). Empty if none found.
-inline std::string xmlErrorContext(const std::string& xml) {
+PRIMER_INLINE std::string xmlErrorContext(const std::string& xml) {
   struct Open {
     std::string label;
     std::string name;
@@ -180,6 +199,8 @@ inline std::string xmlErrorContext(const std::string& xml) {
     return stack.back().label + " opened at line " + std::to_string(stack.back().line) + " is not closed";
   return "";
 }
+
+#endif  // PRIMER_DEFINITIONS
 
 }  // namespace detail
 }  // namespace primer
