@@ -19,6 +19,10 @@ target_link_libraries(primer_bench PRIVATE primer::primer primer_warnings benchm
 add_executable(primer_instructions instructions.cpp)
 target_include_directories(primer_instructions PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(primer_instructions PRIVATE primer::primer primer_warnings)
+# The same program with the tick from libprimer_compiled, as the examples link it.
+add_executable(primer_instructions_compiled instructions.cpp)
+target_include_directories(primer_instructions_compiled PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(primer_instructions_compiled PRIVATE primer::compiled primer_warnings)
 
 # With the tests on, a smoke run of the micro-benchmarks (a few iterations each, the comparators'
 # included; the slow scenario, closed-loop and example benchmarks excluded), so that a benchmark

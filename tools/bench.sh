@@ -11,7 +11,7 @@
 #   tools/bench.sh --no-scenarios  micro-benchmarks only
 #   tools/bench.sh --instructions  instead of timings: instructions of the primer tick and of the
 #                                  closed loop under callgrind (primer_instructions), which the
-#                                  host's load does not move
+#                                  host's load does not move, header-only and with primer::compiled
 #   tools/bench.sh -- ARGS         extra arguments for both primer_bench runs
 # Build directory: $PRIMER_BENCH_DIR (default build-bench/); JSON results in it (micro.json,
 # scenarios.json; callgrind.*.out with --instructions); CPU model and core count printed first.
@@ -40,10 +40,10 @@ command -v python3 >/dev/null 2>&1 || PRIMER_PACKAGES+=(python3)  # formats the 
 primer_install_packages
 dir="${PRIMER_BENCH_DIR:-$PRIMER_ROOT/build-bench}"
 target=primer_bench
-[ "$instructions" -eq 1 ] && target=primer_instructions
+[ "$instructions" -eq 1 ] && target="primer_instructions primer_instructions_compiled"
 primer_log "build: $dir (Release, $target)"
 cmake -S "$PRIMER_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release -DPRIMER_BUILD_BENCH=ON >/dev/null
-cmake --build "$dir" -j"$(nproc)" --target "$target"
+cmake --build "$dir" -j"$(nproc)" --target $target
 bench="$dir/bench/primer_bench"
 
 model="$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)"
@@ -51,11 +51,12 @@ echo "Machine: ${model:-unknown CPU}, $(nproc) cores; $(date -u +%Y-%m-%d)"
 echo
 
 if [ "$instructions" -eq 1 ]; then
-  # callgrind's "Collected" count of what primer_instructions instruments (bench/instructions.cpp).
-  count() {  # count NAME ARGS...: prints the tool's output line; the count into $ir
+  # callgrind's "Collected" count of what primer_instructions instruments (bench/instructions.cpp),
+  # header-only; primer_instructions_compiled is the same program linking primer::compiled.
+  count() {  # count NAME ARGS...: prints the tool's output line; the count into $ir ($binary)
     local log="$dir/callgrind.$1.log"
     out="$(valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$dir/callgrind.$1.out" \
-      "$dir/bench/primer_instructions" "${@:2}" 2>"$log")" || { cat "$log" >&2; exit 1; }
+      "$dir/bench/${binary:-primer_instructions}" "${@:2}" 2>"$log")" || { cat "$log" >&2; exit 1; }
     ir="$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$log")"
     [ -n "$ir" ] && [ "$ir" -gt 0 ] || {
       primer_log "callgrind collected nothing for $1: was primer_instructions built before valgrind" \
@@ -63,22 +64,27 @@ if [ "$instructions" -eq 1 ]; then
       exit 1
     }
   }
-  echo "| tick (TickTabulated) | ticks | instructions per tick | node evaluations per tick |"
-  echo "|---|---:|---:|---:|"
+  echo "| tick (TickTabulated) | ticks | instructions per tick | with primer::compiled | node evaluations per tick |"
+  echo "|---|---:|---:|---:|---:|"
   for m in vlip three_link five_link; do
     primer_log "callgrind: tick, $m"
+    binary=primer_instructions_compiled count "tick.$m.compiled" tick "$m" 3
+    compiled=$ir
     count "tick.$m" tick "$m" 3
     read -r _ _ ticks _ evals _ <<<"$out"
-    echo "| $m | $ticks | $((ir / ticks)) | $(printf '%.3g' "$evals") |"
+    echo "| $m | $ticks | $((ir / ticks)) | $((compiled / ticks)) | $(printf '%.3g' "$evals") |"
   done
   echo
-  echo "| closed loop (ClosedLoopTabulated) | simulated s | instructions per 1 ms control period |"
-  echo "|---|---:|---:|"
+  echo "| closed loop (ClosedLoopTabulated) | simulated s | instructions per 1 ms control period | with primer::compiled |"
+  echo "|---|---:|---:|---:|"
+  per_period() { awk -v ir="$1" -v t="$2" 'BEGIN { printf "%.0f", ir / (t * 1000) }'; }
   for m in vlip three_link five_link; do
     primer_log "callgrind: closed loop, $m"
+    binary=primer_instructions_compiled count "closed_loop.$m.compiled" closed-loop "$m"
+    compiled=$ir
     count "closed_loop.$m" closed-loop "$m"
     read -r _ _ sim _ <<<"$out"
-    echo "| $m | $sim | $(awk -v ir="$ir" -v t="$sim" 'BEGIN { printf "%.0f", ir / (t * 1000) }') |"
+    echo "| $m | $sim | $(per_period "$ir" "$sim") | $(per_period "$compiled" "$sim") |"
   done
   exit 0
 fi

@@ -27,15 +27,11 @@ inline std::vector<OrbitSample> sampleOrbit(const Model& m, const Gait& g, int s
   Data<double> d(m);
   const Eigen::VectorXd sigma = Eigen::VectorXd::Zero(g.vc.size()), uf = Eigen::VectorXd::Zero(m.nu());
   const double zp = 0.5 * g.dtheta_plus * g.dtheta_plus;
-  const int nodes = int(zd.theta.size());
   for (int k = 0; k <= samples; ++k) {
     OrbitSample o;
     o.s = double(k) / samples;
     o.theta = g.vc.theta_plus + o.s * g.vc.phaseSpan();
-    const double f = o.s * (nodes - 1);
-    const int i0 = std::min(nodes - 2, int(f));
-    const double w = f - i0;
-    const double zeta = (1 - w) * (zd.a_i[i0] * zp + zd.b_i[i0]) + w * (zd.a_i[i0 + 1] * zp + zd.b_i[i0 + 1]);
+    const double zeta = zd.zetaAt(o.s, zp);
     if (!(zeta > 0)) return {};
     o.dtheta = zd.sign * std::sqrt(2 * zeta);
     ManifoldPoint p;

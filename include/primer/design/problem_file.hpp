@@ -6,6 +6,7 @@
 #include <set>
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include <yaml-cpp/yaml.h>
 
@@ -177,27 +178,27 @@ inline ProblemFile parseProblemFile(const std::string& yaml, const std::string& 
     }
     if (root["degree"]) p.degree = r.integer(root["degree"], "degree");
     if (const YAML::Node b = root["bounds"]) {
-      r.keys(b, "bounds", {"friction", "normal_force", "torque", "joint_margin", "clearance", "clearance_window",
-                           "touchdown_speed", "liftoff_speed", "eigenvalue", "min_phase_rate", "speed", "step_length"});
+      // Each key once: the numbers and the bands [lo, hi] of GaitBounds.
+      using Numbers = std::pair<const char*, double GaitBounds::*>;
+      using Bands = std::pair<const char*, Band GaitBounds::*>;
+      static const Numbers numbers[] = {
+          {"friction", &GaitBounds::friction},         {"normal_force", &GaitBounds::normal_force},
+          {"torque", &GaitBounds::torque},             {"joint_margin", &GaitBounds::joint_margin},
+          {"clearance", &GaitBounds::clearance},       {"touchdown_speed", &GaitBounds::touchdown_speed},
+          {"liftoff_speed", &GaitBounds::liftoff_speed}, {"eigenvalue", &GaitBounds::eigenvalue},
+          {"min_phase_rate", &GaitBounds::min_phase_rate}};
+      static const Bands bands[] = {{"clearance_window", &GaitBounds::clearance_window},
+                                    {"speed", &GaitBounds::speed},
+                                    {"step_length", &GaitBounds::step_length}};
+      std::set<std::string> allowed;
+      for (const auto& n : numbers) allowed.insert(n.first);
+      for (const auto& n : bands) allowed.insert(n.first);
+      r.keys(b, "bounds", allowed);
       GaitBounds& gb = p.bounds;
-      auto num = [&](const char* k, double& v) {
-        if (b[k]) v = r.number(b[k], std::string("bounds.") + k);
-      };
-      auto bnd = [&](const char* k, Band& v) {
-        if (b[k]) v = r.band(b[k], std::string("bounds.") + k);
-      };
-      num("friction", gb.friction);
-      num("normal_force", gb.normal_force);
-      num("torque", gb.torque);
-      num("joint_margin", gb.joint_margin);
-      num("clearance", gb.clearance);
-      bnd("clearance_window", gb.clearance_window);
-      num("touchdown_speed", gb.touchdown_speed);
-      num("liftoff_speed", gb.liftoff_speed);
-      num("eigenvalue", gb.eigenvalue);
-      num("min_phase_rate", gb.min_phase_rate);
-      bnd("speed", gb.speed);
-      bnd("step_length", gb.step_length);
+      for (const auto& [k, v] : numbers)
+        if (b[k]) gb.*v = r.number(b[k], std::string("bounds.") + k);
+      for (const auto& [k, v] : bands)
+        if (b[k]) gb.*v = r.band(b[k], std::string("bounds.") + k);
     }
     if (const YAML::Node s = root["search"]) {
       r.keys(s, "search", {"rounds", "evaluations_per_round"});

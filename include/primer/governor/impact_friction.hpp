@@ -13,9 +13,9 @@
 // (output_transient.hpp), as the state constraints are predicted, so the prediction adds it too.
 #include <cmath>
 
+#include "primer/governor/touchdown_bound.hpp"
 #include "primer/hzd/impact.hpp"
 #include "primer/hzd/zero_dynamics.hpp"
-#include "primer/model/config.hpp"
 
 namespace primer {
 
@@ -38,14 +38,10 @@ double touchdownPhase(const Model& m, const VirtualConstraints& vc, const Impact
     const double ds = (th - vc.theta_minus) / span;
     return std::isfinite(th) && ds >= -0.3 && ds <= 0.1;
   };
-  for (int k : m.p1) ws.q(k) = 0.0;
   double th = near(start) ? start : vc.theta_minus;
   for (int it = 0; it < 8; ++it) {
-    manifoldState(m, vc, ws, th, 1.0, sigma);
-    forwardKinematics(m, ws.model, ws.q);
-    const double z = pointPosition(ws.model, imp.swing).z();
+    const double z = swingHeight(m, vc, imp.swing, ws, th, sigma);
     if (std::abs(z) < 1e-9) return th;
-    pointJacobian(m, ws.model, imp.swing, ws.model.J);
     const double next = th - z / ws.model.J.row(2).dot(ws.nu);
     if (!near(next)) break;
     th = next;

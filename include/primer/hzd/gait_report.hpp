@@ -64,17 +64,11 @@ PRIMER_INLINE GaitReport gaitReport(const Model& m, const VirtualConstraints& vc
   ws.q.setZero();
   Data<double> d(m);
   const Eigen::VectorXd sigma = Eigen::VectorXd::Zero(vc.size()), uf = Eigen::VectorXd::Zero(m.nu());
-  const int nodes = int(zd.theta.size());
   double prev_u2 = 0, prev_dth = 0;
   for (int k = 0; k <= samples; ++k) {
     const double s = double(k) / samples;
     const double th = vc.theta_plus + s * vc.phaseSpan();
-    // ζ at θ by linear interpolation between the map's nodes.
-    const double f = s * (nodes - 1);
-    const int i0 = std::min(nodes - 2, int(f));
-    const double w = f - i0;
-    const double zeta = (1 - w) * (zd.a_i[i0] * zp + zd.b_i[i0]) + w * (zd.a_i[i0 + 1] * zp + zd.b_i[i0 + 1]);
-    const double dth = zd.sign * std::sqrt(std::max(0.0, 2 * zeta));
+    const double dth = zd.sign * std::sqrt(std::max(0.0, 2 * zd.zetaAt(s, zp)));
     ManifoldPoint p;
     const Status st = restrictionDynamics(m, vc, g, ws, th, dth, sigma, uf, p);
     if (st != Status::Ok) {

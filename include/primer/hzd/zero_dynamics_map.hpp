@@ -4,6 +4,7 @@
 //      dζ/dθ = θ̈ = −(2 β_1 ζ + β_2 − B* B_free u_free) / α,
 //    so over a step ζ⁻ = a ζ⁺ + b, and the impact on the manifold gives θ̇⁺ = δ θ̇⁻: the map
 //    ζ⁺ ↦ δ² (a ζ⁺ + b) has the fixed point ζ⁻* = b / (1 − a δ²) and eigenvalue a δ².
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -31,6 +32,9 @@ struct ZeroDynamicsMap {
   PRIMER_INLINE double operator()(double dtheta_plus) const;
   /// Duration of the step started with θ̇⁺ (trapezoid in θ of 1/|θ̇|).
   PRIMER_INLINE double stepTime(double dtheta_plus) const;
+  /// ζ = ½θ̇² at the step's fraction s ∈ [0, 1] of the orbit started with ζ⁺, linear between the
+  /// nodes (uniform in θ).
+  PRIMER_INLINE double zetaAt(double s, double zeta_plus) const;
 };
 
 /// Builds the restricted Poincaré map by RK4 in θ on `steps` intervals (free inputs held).
@@ -71,6 +75,14 @@ PRIMER_INLINE double ZeroDynamicsMap::stepTime(double dtheta_plus) const {
     T += 0.5 * std::abs(theta[i] - theta[i - 1]) * (1 / v0 + 1 / v1);
   }
   return T;
+}
+
+PRIMER_INLINE double ZeroDynamicsMap::zetaAt(double s, double zeta_plus) const {
+  const int nodes = int(theta.size());
+  const double f = s * (nodes - 1);
+  const int i0 = std::min(nodes - 2, int(f));
+  const double w = f - i0;
+  return (1 - w) * (a_i[i0] * zeta_plus + b_i[i0]) + w * (a_i[i0 + 1] * zeta_plus + b_i[i0 + 1]);
 }
 
 PRIMER_INLINE ZeroDynamicsMap zeroDynamicsMap(const Model& m, const VirtualConstraints& vc,
