@@ -42,6 +42,7 @@ double touchdownPhase(const Model& m, const VirtualConstraints& vc, const Impact
   for (int it = 0; it < 8; ++it) {
     const double z = swingHeight(m, vc, imp.swing, ws, th, sigma);
     if (std::abs(z) < 1e-9) return th;
+    pointJacobian(m, ws.model, imp.swing, ws.model.J);
     const double next = th - z / ws.model.J.row(2).dot(ws.nu);
     if (!near(next)) break;
     th = next;

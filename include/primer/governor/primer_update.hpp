@@ -5,9 +5,8 @@
 //   σ̇ = σ̇_max · ρ(σ) / max(1, ‖ρ‖)   (no violation predicted)
 //   σ̇ = σ̇_max · ρ / ‖ρ‖              (a violation is predicted: recover)
 //
-// - Prediction: the internal state (θ, θ̇) is propagated along the restriction dynamics (eq 10 (eq:rest-dyn))
-// on
-//   Γ_σ (with the post-impact transition c(s) while the controller tracks it) over a short
+// - Prediction: the internal state (θ, θ̇) is propagated along the restriction dynamics
+//   (eq 10 (eq:rest-dyn)) on Γ_σ (with the post-impact transition c(s) while the controller tracks it) over a short
 //   horizon; the constraints are evaluated on those steady-state points (inputs and GRF are
 //   algebraic there, as in Section 4 of the paper), and the state constraints also carry the
 //   output error's closed-form decay e^{At} z̃ (output_transient.hpp), which replaces the ERG's
@@ -20,9 +19,8 @@
 // - The "extra condition" for convergence to Γ_σ with time-varying σ is the rate bound σ̇_max: the
 //   outputs follow σ through the stable filter K_p/(s² + K_d s + K_p), so the tracking error stays
 //   below ‖K_d K_p⁻¹‖ σ̇_max (scalar gains: k_d/k_p · σ̇_max) once transients decay (tested).
-// - Input-aware acceleration bound: through the same filter (eq 6 (eq:output-dyn), eq:output-dyn) the outputs'
-// ÿ stay below
-//   sup ‖σ̈‖ (its impulse response is positive with unit gain), so the input a moving σ adds to the
+// - Input-aware acceleration bound: through the same filter (eq 6 (eq:output-dyn)) the outputs' ÿ
+//   stay below sup ‖σ̈‖ (its impulse response is positive with unit gain), so the input a moving σ adds to the
 //   steady state is at most |(L_gL_fh)⁻¹| σ̈; σ̈ is bounded so that this fits in the margin the
 //   steady-state inputs leave to the model's limits, σ̇ so that it can reverse within the
 //   prediction horizon (a violation seen at its end is still met) and brake in time for the

@@ -4,10 +4,9 @@
 // (θ, θ̇) back to the target periodic orbit θ̇*(θ), so that a gait the primer has deformed
 // returns to the same step-to-step fixed point.
 //
-// On the manifold, eq 10 (eq:rest-dyn) with thrust reads α θ̈ = −β_1 θ̇² − β_2 + b_T T, b_T = B* B_T. The
-// window
-// law asks θ̈ = θ̈*(θ) + k (θ̇*(θ) − θ̇) and solves for T (least norm over the window's thrusters),
-// saturated at the thrust limits.
+// On the manifold, eq 10 (eq:rest-dyn) with thrust reads α θ̈ = −β_1 θ̇² − β_2 + b_T T,
+// b_T = B* B_T. The window law asks θ̈ = θ̈*(θ) + k (θ̇*(θ) − θ̇) and solves for T (least norm over
+// the window's thrusters), saturated at the thrust limits.
 #include <algorithm>
 #include <cmath>
 #include <vector>

@@ -28,8 +28,8 @@ struct TouchdownBound {
   double height = 0;  ///< the swing foot's height at θ⁻ on the gait (σ = 0): the bound
 };
 
-/// The swing foot's height above the stance foot on Γ_σ at phase θ, with the foot's point Jacobian
-/// into ws.model.J. `ws` is restriction-dynamics scratch (its q and dq are overwritten). No
+/// The swing foot's height above the stance foot on Γ_σ at phase θ, its kinematics left in ws.model
+/// (for pointJacobian). `ws` is restriction-dynamics scratch (its q and dq are overwritten). No
 /// allocation.
 template <class D1>
 double swingHeight(const Model& m, const VirtualConstraints& vc, const BodyPoint& swing, HzdData& ws, double theta,
@@ -37,9 +37,7 @@ double swingHeight(const Model& m, const VirtualConstraints& vc, const BodyPoint
   for (int k : m.p1) ws.q(k) = 0.0;
   manifoldState(m, vc, ws, theta, 1.0, sigma);
   forwardKinematics(m, ws.model, ws.q);
-  const double z = pointPosition(ws.model, swing).z();
-  pointJacobian(m, ws.model, swing, ws.model.J);
-  return z;
+  return pointPosition(ws.model, swing).z();
 }
 
 /// The swing foot's height at θ⁻ on Γ_σ, and ∂z/∂σ into dz (size n_out). `ws` as in swingHeight.
@@ -47,6 +45,7 @@ template <class D1>
 double swingHeightAtEnd(const Model& m, const VirtualConstraints& vc, const BodyPoint& swing, HzdData& ws,
                         const Eigen::MatrixBase<D1>& sigma, Eigen::RowVectorXd& dz) {
   const double z = swingHeight(m, vc, swing, ws, vc.theta_minus, sigma);
+  pointJacobian(m, ws.model, swing, ws.model.J);
   // σ_i moves its output coordinate by one and q_n by −c_k/c_n, at θ = cᵀq held at θ⁻.
   const double cn = vc.phase(m.qn);
   for (int i = 0; i < vc.size(); ++i) {
