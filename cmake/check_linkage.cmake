@@ -2,8 +2,11 @@
 #   - the headers alone (HEADER_ONLY_OBJECT, every header compiled without a macro) define no
 #     strong symbol of primer: everything they define is inline, so two translation units can
 #     include them;
-#   - libprimer_compiled (LIBRARY) defines each entry point the README's example uses.
+#   - libprimer_compiled (LIBRARY) defines each entry point the README's example uses, and not
+#     modelPath, whose PRIMER_MODEL_DIR is the user's (an installed library would otherwise look
+#     for the models in the build tree).
 #   cmake -DNM=<nm> -DHEADER_ONLY_OBJECT=<obj> -DLIBRARY=<lib> -P cmake/check_linkage.cmake
+cmake_policy(SET CMP0007 NEW)  # nm's lines are list elements, empty ones included
 foreach(v NM HEADER_ONLY_OBJECT LIBRARY)
   if(NOT ${v})
     message(FATAL_ERROR "check_linkage.cmake: pass -D${v}=...")
@@ -52,5 +55,10 @@ endforeach()
 if(missing)
   message(FATAL_ERROR "libprimer_compiled does not define:\n${missing}")
 endif()
-list(LENGTH library n)
-message(STATUS "check_linkage: the headers define no strong symbol; libprimer_compiled defines the entry points (${n} symbols)")
+foreach(line IN LISTS library)
+  if(line MATCHES " [TW] (primer::modelPath\\(.*)$")
+    message(FATAL_ERROR "libprimer_compiled defines ${CMAKE_MATCH_1}: it must stay inline in the user's code, "
+                        "which defines PRIMER_MODEL_DIR")
+  endif()
+endforeach()
+message(STATUS "check_linkage: the headers define no strong symbol; libprimer_compiled defines the entry points")
