@@ -94,7 +94,7 @@ void restrictionDynamicsBench(benchmark::State& st, Setup& s) {
     const TickState& t = s.states[k];
     const double th = c.vc.phase.dot(t.q), thd = c.vc.phase.dot(t.dq);
     benchmark::DoNotOptimize(restrictionDynamics(s.m(), c.vc, c.gains, ws, th, thd, t.sigma, u_free, mp));
-    benchmark::DoNotOptimize(ws.F.data());
+    benchmark::DoNotOptimize(ws.zd.F.data());
     if (++k == s.states.size()) k = 0;
   }
 }

@@ -43,11 +43,11 @@ void exercise(const primer::Model& m, const primer::Gait& g) {
     const double th = g.vc.theta_plus + s * g.vc.phaseSpan();
     const Eigen::VectorXd x = primer::stateOnManifold(m, g.vc, th, g.dtheta_plus);
     const primer::Status st = primer::ioLinearizingControl(m, g.vc, g.gains, ws, x.head(m.nq), x.tail(m.nq), zero, uf);
-    if (st == primer::Status::Ok && !(ws.u.allFinite() && ws.y.allFinite()))
+    if (st == primer::Status::Ok && !(ws.u.allFinite() && ws.outputs.y.allFinite()))
       fail("ioLinearizingControl returned Ok with non-finite results", "");
     primer::ManifoldPoint p;
     const primer::Status rs = primer::restrictionDynamics(m, g.vc, g.gains, ws, th, g.dtheta_plus, zero, uf, p);
-    if (rs == primer::Status::Ok && !(std::isfinite(p.ddtheta) && ws.u.allFinite() && ws.F.allFinite()))
+    if (rs == primer::Status::Ok && !(std::isfinite(p.ddtheta) && ws.u.allFinite() && ws.zd.F.allFinite()))
       fail("restrictionDynamics returned Ok with non-finite results", "");
   }
   const primer::TransversalityReport r = primer::transversalityAlongGait(m, g.vc, g.gains, 8);

@@ -55,10 +55,10 @@ struct Setup {
 inline Eigen::VectorXd manifoldPoint(const primer::Model& m, const primer::VirtualConstraints& vc, double theta,
                                      double dtheta, const Eigen::VectorXd& sigma) {
   primer::HzdData ws(m, vc.size());
-  ws.q.setZero();
+  ws.zd.q.setZero();
   primer::manifoldState(m, vc, ws, theta, dtheta, sigma);
   Eigen::VectorXd x(2 * m.nq);
-  x << ws.q, ws.dq;
+  x << ws.zd.q, ws.zd.dq;
   for (int k : m.p1) x(k) = 0.0;
   return x;
 }

@@ -117,21 +117,21 @@ struct ScaledPhase {
 inline ScaledPhase scaledPhase(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, double s0) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(vc.size()), uf = Eigen::VectorXd::Zero(m.nu());
   HzdData ws(m, vc.size());
-  ws.q.setZero();
+  ws.zd.q.setZero();
   ManifoldPoint p;
   REQUIRE(restrictionDynamics(m, vc, g, ws, vc.theta_plus + s0 * vc.phaseSpan(), 1.0, zero, uf, p) == Status::Ok);
   ScaledPhase out;
-  out.q0 = ws.q;
+  out.q0 = ws.zd.q;
   out.alpha0 = p.alpha;
   // With θ = w q_n + c_outᵀ q_out the tangent is ν_w = [ν_out; (1 − c_outᵀν_out)/w]:
   // α(w) = A + B/w with A = B* D [ν_out; 0], B = B* D [0; 1 − c_outᵀν_out].
   const auto& P = ws.model.pinned;
-  Eigen::VectorXd nu_out = ws.nu, nu_n = Eigen::VectorXd::Zero(m.nq);
+  Eigen::VectorXd nu_out = ws.zd.nu, nu_n = Eigen::VectorXd::Zero(m.nq);
   nu_out(m.qn) = 0;
-  nu_n(m.qn) = ws.nu(m.qn) * vc.phase(m.qn);
-  massMatrix(m, ws.model, ws.q);  // restrictionDynamics does not compute D
+  nu_n(m.qn) = ws.zd.nu(m.qn) * vc.phase(m.qn);
+  massMatrix(m, ws.model, ws.zd.q);  // restrictionDynamics does not compute D
   const Eigen::MatrixXd Dpp = ws.model.D(P, P);
-  const double A = ws.bstar.dot(Dpp * nu_out(P)), B = ws.bstar.dot(Dpp * nu_n(P));
+  const double A = ws.zd.bstar.dot(Dpp * nu_out(P)), B = ws.zd.bstar.dot(Dpp * nu_n(P));
   REQUIRE(std::abs(A) > 1e-6);
   out.w = -B / A;
   out.vc = scaledConstraints(m, vc, out.q0, s0, out.w);

@@ -18,7 +18,7 @@ struct TableUse {
       const Status st = primerUpdate(*c.model, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
       ++ticks;
       tabulated += d.primer.report.tabulated;
-      if (!d.ctrl.transition.active(d.ctrl.s)) {
+      if (!d.ctrl.outputs.transition.active(d.ctrl.outputs.s)) {
         ++outside;
         tabulated_outside += d.primer.report.tabulated;
       }

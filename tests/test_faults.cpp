@@ -63,7 +63,7 @@ struct VlipSetup {
     HzdData ws(m, 2);
     manifoldState(m, gait.vc, ws, gait.vc.theta_plus + s * gait.vc.phaseSpan(), gait.dtheta_plus, Eigen::VectorXd::Zero(2));
     Eigen::VectorXd x(2 * m.nq);
-    x << ws.q, ws.dq;
+    x << ws.zd.q, ws.zd.dq;
     return x;
   }
 };
@@ -312,17 +312,17 @@ TEST_CASE("Faults: L_gL_fh loses rank exactly where α vanishes (scaled phase, S
   const ControllerGains& g = t.gait.gains;
   const test::ScaledPhase sp = test::scaledPhase(m, t.gait.vc, g, 0.5);
   HzdData ws(m, 2);
-  ws.q.setZero();
+  ws.zd.q.setZero();
   manifoldState(m, sp.vc, ws, sp.theta0, 1.0, Eigen::VectorXd::Zero(2));
-  REQUIRE((ws.q - sp.q0).norm() < 1e-12);
-  const Eigen::VectorXd q = ws.q, dq = ws.dq, zero = Eigen::VectorXd::Zero(2), uf = Eigen::VectorXd::Zero(m.nu());
+  REQUIRE((ws.zd.q - sp.q0).norm() < 1e-12);
+  const Eigen::VectorXd q = ws.zd.q, dq = ws.zd.dq, zero = Eigen::VectorXd::Zero(2), uf = Eigen::VectorXd::Zero(m.nu());
   HzdData c(m, 2);
   CHECK(ioLinearizingControl(m, sp.vc, g, c, q, dq, zero, uf) == Status::SingularDecoupling);
-  CHECK(c.LgLfh_lu.rcond() < g.min_rcond);
+  CHECK(c.io.LgLfh_lu.rcond() < g.min_rcond);
   CHECK(c.u.allFinite());
   // Away from that point the same constraints are regular.
   manifoldState(m, sp.vc, ws, sp.vc.theta_plus + 0.1 * sp.vc.phaseSpan(), 1.0, zero);
-  const Eigen::VectorXd q1 = ws.q, dq1 = ws.dq;
+  const Eigen::VectorXd q1 = ws.zd.q, dq1 = ws.zd.dq;
   CHECK(ioLinearizingControl(m, sp.vc, g, c, q1, dq1, zero, uf) == Status::Ok);
   // The scan along the gait finds both failures at s = 0.5.
   const TransversalityReport rep = transversalityAlongGait(m, sp.vc, g, 100);
@@ -347,9 +347,9 @@ TEST_CASE("Faults: a vanishing α is reported by the governor with the phase whe
   SECTION("at the singular point itself") {
     PrimerData pd(m, sp.vc, gov);
     HzdData ctrl(m, 2);
-    ctrl.q.setZero();
+    ctrl.zd.q.setZero();
     manifoldState(m, sp.vc, ctrl, sp.theta0, 1.0, zero);
-    const Eigen::VectorXd q = ctrl.q, dq = ctrl.dq;
+    const Eigen::VectorXd q = ctrl.zd.q, dq = ctrl.zd.dq;
     evaluateOutputs(sp.vc, ctrl, q, dq);
     CHECK(primerUpdate(m, sp.vc, g, gov, pd, ctrl, uf, 1e-3) == Status::LostTransversality);
     CHECK(pd.report.status == Status::LostTransversality);
@@ -366,9 +366,9 @@ TEST_CASE("Faults: a vanishing α is reported by the governor with the phase whe
       const double th = sp.theta0 + side * 0.01 * std::abs(sp.vc.phaseSpan());
       const double thd = -side * 0.5;
       HzdData ctrl(m, 2), ws(m, 2);
-      ws.q.setZero();
+      ws.zd.q.setZero();
       manifoldState(m, sp.vc, ws, th, thd, zero);
-      const Eigen::VectorXd q = ws.q, dq = ws.dq;
+      const Eigen::VectorXd q = ws.zd.q, dq = ws.zd.dq;
       REQUIRE(ioLinearizingControl(m, sp.vc, g, ctrl, q, dq, zero, uf) == Status::Ok);
       PrimerData pd(m, sp.vc, gov);
       const Status st = primerUpdate(m, sp.vc, g, gov, pd, ctrl, uf, 1e-3);
@@ -402,15 +402,15 @@ TEST_CASE("Faults: a controller fault at the measured state is this tick's Prime
   PrimedController c{&m, sp.vc, g, PrimerGovernor(cs, g), ThrusterWindow{}, false, false};
   PrimedControllerData d(c);
   HzdData ws(m, 2);
-  ws.q.setZero();
+  ws.zd.q.setZero();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(2);
   manifoldState(m, sp.vc, ws, sp.vc.theta_plus + 0.1 * sp.vc.phaseSpan(), 1.0, zero);
-  Eigen::VectorXd q = ws.q, dq = ws.dq;
+  Eigen::VectorXd q = ws.zd.q, dq = ws.zd.dq;
   REQUIRE(controlTick(c, d, q, dq, 1e-3) == Status::Ok);
   const Eigen::VectorXd u_good = d.ctrl.u;
   manifoldState(m, sp.vc, ws, sp.theta0, 1.0, zero);
-  q = ws.q;
-  dq = ws.dq;
+  q = ws.zd.q;
+  dq = ws.zd.dq;
   CHECK(controlTick(c, d, q, dq, 1e-3) == Status::SingularDecoupling);
   CHECK(d.primer.report.status == Status::SingularDecoupling);
   CHECK(d.primer.report.phase_at_fault == Approx(sp.theta0).margin(1e-12));

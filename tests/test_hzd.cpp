@@ -42,7 +42,7 @@ TEST_CASE("Restriction dynamics equal the full closed loop on the manifold", "[h
   for (auto& s : allSetups(rng)) {
     const Model& m = s.model;
     s.vc.validate(m);
-    HzdData zd(m, s.vc.size()), cl(m, s.vc.size());
+    HzdData rd(m, s.vc.size()), cl(m, s.vc.size());
     std::uniform_real_distribution<double> th(s.vc.theta_plus, s.vc.theta_minus), dth(0.2, 2.0),
         sig(-0.05, 0.05);
     const Eigen::VectorXd u_free = Eigen::VectorXd::Zero(m.nu());
@@ -50,20 +50,20 @@ TEST_CASE("Restriction dynamics equal the full closed loop on the manifold", "[h
       Eigen::VectorXd sigma(s.vc.size());
       for (int i = 0; i < sigma.size(); ++i) sigma(i) = k % 2 ? sig(rng) : 0.0;
       ManifoldPoint p;
-      REQUIRE(restrictionDynamics(m, s.vc, s.gains, zd, th(rng), dth(rng), sigma, u_free, p) ==
+      REQUIRE(restrictionDynamics(m, s.vc, s.gains, rd, th(rng), dth(rng), sigma, u_free, p) ==
               Status::Ok);
       // Full model on the same state: with the state on Γ_σ and ω = −K_d⁻¹ K_p σ the commanded
       // output acceleration is zero, i.e. the state stays on the deformed manifold.
       const Eigen::VectorXd omega = -s.gains.Kd.inverse() * s.gains.Kp * sigma;
-      REQUIRE(ioLinearizingControl(m, s.vc, s.gains, cl, zd.q, zd.dq, omega, u_free) == Status::Ok);
+      REQUIRE(ioLinearizingControl(m, s.vc, s.gains, cl, rd.zd.q, rd.zd.dq, omega, u_free) == Status::Ok);
       const Data<double>& d = cl.model;
       const Eigen::VectorXd ddq = d.qdd0 + d.qdd_u * cl.u;
       const double ddtheta_full = s.vc.phase.dot(ddq);
       CHECK_THAT(ddtheta_full, WithinAbs(p.ddtheta, 1e-8 * (1 + std::abs(p.ddtheta))));
       // Inputs and GRF on the manifold are the closed loop's.
-      CHECK((cl.u - zd.u).norm() < 1e-7 * (1 + cl.u.norm()));
+      CHECK((cl.u - rd.u).norm() < 1e-7 * (1 + cl.u.norm()));
       const Eigen::VectorXd F = d.F0 + d.Lambda * cl.u;
-      CHECK((F - zd.F).norm() < 1e-7 * (1 + F.norm()));
+      CHECK((F - rd.zd.F).norm() < 1e-7 * (1 + F.norm()));
     }
   }
 }

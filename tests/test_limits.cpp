@@ -55,7 +55,7 @@ struct Vlip {
     HzdData ws(m, 2);
     manifoldState(m, gait.vc, ws, gait.vc.theta_plus + s * gait.vc.phaseSpan(), gait.dtheta_plus, sigma);
     Eigen::VectorXd x(2 * m.nq);
-    x << ws.q, ws.dq;
+    x << ws.zd.q, ws.zd.dq;
     return x;
   }
 };
@@ -507,7 +507,7 @@ TEST_CASE("Input-aware acceleration: the bound follows the steady-state inputs' 
   REQUIRE(std::isfinite(A));
   REQUIRE(A > 0);
   // Closed form at this state: M = (L_gL_fh)⁻¹, margin_j to the nearer limit of the steady input.
-  const Eigen::MatrixXd M = ob.ctrl.LgLfh.inverse();
+  const Eigen::MatrixXd M = ob.ctrl.io.LgLfh.inverse();
   const ConstraintLayout& L = ob.cs.layout();
   double expected = std::numeric_limits<double>::infinity();
   for (int j = 0; j < 2; ++j) {
@@ -611,7 +611,7 @@ TEST_CASE("Contact relief: the torso thruster keeps the five-link's friction dem
   const auto outputAccel = [&](const Eigen::VectorXd& u) {
     const Eigen::VectorXd qdd = dd.qdd0 + dd.qdd_u * u;
     Eigen::VectorXd a(gait.vc.size());
-    for (int i = 0; i < gait.vc.size(); ++i) a(i) = off.ctrl.Jy.row(i).dot(qdd);
+    for (int i = 0; i < gait.vc.size(); ++i) a(i) = off.ctrl.outputs.Jy.row(i).dot(qdd);
     return a;
   };
   CHECK((outputAccel(on.u) - outputAccel(off.u)).norm() < 1e-8 * (1 + outputAccel(off.u).norm()));

@@ -32,7 +32,7 @@ Eigen::VectorXd manifoldStart(const test::Setup& s, const Eigen::VectorXd& sigma
   HzdData ws(s.model, s.vc.size());
   manifoldState(s.model, s.vc, ws, s.vc.theta_plus + 0.3 * s.vc.phaseSpan(), dtheta, sigma);
   Eigen::VectorXd x(2 * s.model.nq);
-  x << ws.q, ws.dq;
+  x << ws.zd.q, ws.zd.dq;
   return x;
 }
 
@@ -56,10 +56,10 @@ TEST_CASE("Constant primer: outputs converge to the steady state of eqs 7, 8 (eq
     // (K_p = λ², K_d = 2λ) and y(0) = ẏ(0) = 0, y − σ = −σ (1 + λt) e^{−λt}.
     const double lam = std::sqrt(s.gains.Kp(0, 0)), T = 0.4;
     const Eigen::VectorXd expected = sigma * (1 - (1 + lam * T) * std::exp(-lam * T));
-    CHECK((ws.y - expected).norm() < 1e-6 * sigma.norm());
-    CHECK((ws.dy - sigma * lam * lam * T * std::exp(-lam * T)).norm() < 1e-5 * sigma.norm());
+    CHECK((ws.outputs.y - expected).norm() < 1e-6 * sigma.norm());
+    CHECK((ws.outputs.dy - sigma * lam * lam * T * std::exp(-lam * T)).norm() < 1e-5 * sigma.norm());
     // Eq 12 (eq:ss-rep-set): the primed state z = (y, −(ẏ + ω)) approaches the locus Y_ω.
-    CHECK(def.locusResidual(ws.y, ws.dy, omega).norm() < 0.01 * sigma.norm());
+    CHECK(def.locusResidual(ws.outputs.y, ws.outputs.dy, omega).norm() < 0.01 * sigma.norm());
   }
 }
 
@@ -77,11 +77,11 @@ TEST_CASE("The shift deformation keeps relative degree and transversality", "[pr
       REQUIRE(restrictionDynamics(m, s.vc, s.gains, a, th, 1.0, Eigen::VectorXd::Zero(n), u_free, p0) == Status::Ok);
       REQUIRE(restrictionDynamics(m, s.vc, s.gains, b, th, 1.0, sigma, u_free, p1) == Status::Ok);
       // null(∂h/∂q) = ν is the same on the deformed manifold (Section 3).
-      CHECK((a.nu - b.nu).norm() < 1e-14);
+      CHECK((a.zd.nu - b.zd.nu).norm() < 1e-14);
       CHECK(std::abs(p1.alpha) > 0.1 * std::abs(p0.alpha));  // eq 5 (eq:transversality) does not vanish
       // Relative degree 2: the decoupling matrix stays invertible on Γ_σ.
-      REQUIRE(ioLinearizingControl(m, s.vc, s.gains, ctrl, b.q, b.dq, Eigen::VectorXd::Zero(n), u_free) == Status::Ok);
-      CHECK(ctrl.LgLfh_lu.rcond() > 1e-6);
+      REQUIRE(ioLinearizingControl(m, s.vc, s.gains, ctrl, b.zd.q, b.zd.dq, Eigen::VectorXd::Zero(n), u_free) == Status::Ok);
+      CHECK(ctrl.io.LgLfh_lu.rcond() > 1e-6);
     }
   }
 }
@@ -110,7 +110,7 @@ TEST_CASE("Extra condition: a rate-bounded primer keeps the outputs within the p
     };
     x = rk4Step(f, t, x, h);
     evaluateOutputs(s.vc, ws, x.head(m.nq), x.tail(m.nq));
-    if (t > 0.15) worst = std::max(worst, (ws.y - Eigen::VectorXd::Constant(2, rho * (t + h))).cwiseAbs().maxCoeff());
+    if (t > 0.15) worst = std::max(worst, (ws.outputs.y - Eigen::VectorXd::Constant(2, rho * (t + h))).cwiseAbs().maxCoeff());
   }
   CHECK(worst <= 1.05 * kd / kp * rho);
   CHECK(worst >= 0.5 * kd / kp * rho);  // the bound is tight: the lag is real
@@ -304,12 +304,12 @@ TEST_CASE("Round-robin sensitivities: one column per tick, all after a step boun
   const Eigen::Vector2d sigma0(0.02, -0.01);
   auto state = [&](double s) {
     HzdData ws(m, n);
-    ws.q.setZero();
+    ws.zd.q.setZero();
     double thd, slope;
     exact.window.orbit.at(vc.theta_plus + s * vc.phaseSpan(), thd, slope);
     manifoldState(m, vc, ws, vc.theta_plus + s * vc.phaseSpan(), thd, sigma0);
     Eigen::VectorXd x(2 * m.nq);
-    x << ws.q, ws.dq;
+    x << ws.zd.q, ws.zd.dq;
     return x;
   };
   auto tick = [&](const PrimedController& c, PrimedControllerData& d, const Eigen::VectorXd& x) {

@@ -32,12 +32,12 @@ struct Fixture {
     const double th = gait.vc.theta_plus + s * gait.vc.phaseSpan();
     double thd, slope;
     c.window.orbit.at(th, thd, slope);
-    ctrl.theta = th;
-    ctrl.dtheta = thd;
+    ctrl.outputs.theta = th;
+    ctrl.outputs.dtheta = thd;
   }
   double predictedMin(const Eigen::VectorXd& sigma) {
     PrimerData tmp(m, gait.vc, gov);
-    return detail::predictedMinimum(m, gait.vc, c.gains, gov, tmp, ctrl.theta, ctrl.dtheta, sigma, u_free);
+    return detail::predictedMinimum(m, gait.vc, c.gains, gov, tmp, ctrl.outputs.theta, ctrl.outputs.dtheta, sigma, u_free);
   }
 };
 

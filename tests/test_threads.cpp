@@ -113,7 +113,7 @@ Trace walkVlip(const VlipShared& s, const PrimedController& c, double t_end, Vli
   HzdData ws(s.m, 2);
   manifoldState(s.m, s.gait.vc, ws, s.gait.vc.theta_plus, s.gait.dtheta_plus, Eigen::VectorXd::Zero(2));
   Eigen::VectorXd x0(2 * s.m.nq);
-  x0 << ws.q, ws.dq;
+  x0 << ws.zd.q, ws.zd.dq;
   walker.control(0.0, x0);
   Trace tr;
   struct System {
@@ -222,7 +222,7 @@ TEST_CASE("Threads: controlTick on two threads with one shared PrimedController,
     manifoldState(s.m, s.gait.vc, ws, s.gait.vc.theta_plus + sk * s.gait.vc.phaseSpan(), s.gait.dtheta_plus,
                   Eigen::VectorXd::Zero(2));
     Eigen::VectorXd x(2 * s.m.nq);
-    x << ws.q, ws.dq;
+    x << ws.zd.q, ws.zd.dq;
     states.push_back(x);
   }
   std::function<Trace()> run = [&] {

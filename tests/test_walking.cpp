@@ -165,8 +165,8 @@ TEST_CASE("Shift deformation keeps null(dh/dq) and eq 5 (eq:transversality) (Sec
     const VirtualConstraints& vc = b.gait.vc;
     const TransversalityReport t0 = transversalityAlongGait(m, vc, b.gait.gains, 50);
     HzdData w0(m, vc.size()), w1(m, vc.size()), wo(m, vc.size());
-    w0.q.setZero();
-    w1.q.setZero();
+    w0.zd.q.setZero();
+    w1.zd.q.setZero();
     for (int k = 0; k < 10; ++k) {
       const Eigen::VectorXd sigma = randomVector(rng, vc.size(), -0.05, 0.05);
       for (double s : {0.1, 0.5, 0.9}) {
@@ -174,12 +174,12 @@ TEST_CASE("Shift deformation keeps null(dh/dq) and eq 5 (eq:transversality) (Sec
         manifoldState(m, vc, w0, th, 1.0, Eigen::VectorXd::Zero(vc.size()));
         manifoldState(m, vc, w1, th, 1.0, sigma);
         // The tangent ν = [r'; 1] (general phase: zero_dynamics.hpp) does not depend on σ ...
-        CHECK((w1.nu - w0.nu).norm() < 1e-14);
-        CHECK((w1.q - w0.q).norm() > 1e-4);  // ... although the manifold moved
+        CHECK((w1.zd.nu - w0.zd.nu).norm() < 1e-14);
+        CHECK((w1.zd.q - w0.zd.q).norm() > 1e-4);  // ... although the manifold moved
         // ... and spans null(∂h/∂q) on the shifted manifold.
-        evaluateOutputs(vc, wo, w1.q, w1.nu);
-        CHECK(wo.dy.norm() < 1e-12);
-        CHECK((wo.y - (w1.q(vc.outputs) - w0.q(vc.outputs))).norm() < 1e-12);  // y = σ
+        evaluateOutputs(vc, wo, w1.zd.q, w1.zd.nu);
+        CHECK(wo.outputs.dy.norm() < 1e-12);
+        CHECK((wo.outputs.y - (w1.zd.q(vc.outputs) - w0.zd.q(vc.outputs))).norm() < 1e-12);  // y = σ
       }
       const TransversalityReport t = transversalityAlongGait(m, vc, b.gait.gains, 50, sigma);
       CHECK(t.status == Status::Ok);
@@ -208,10 +208,10 @@ TEST_CASE("Scaling deformation w q_n in the phase can make eq 5 (eq:transversali
       auto scaled = [&](double w) { return test::scaledConstraints(m, vc, q0, s0, w); };
       const VirtualConstraints vw = scaled(w_star);
       HzdData wz(m, vc.size());
-      wz.q.setZero();
+      wz.zd.q.setZero();
       ManifoldPoint pz;
       const Status st = restrictionDynamics(m, vw, g, wz, vw.theta_plus + s0 * vw.phaseSpan(), 1.0, zero, uf, pz);
-      CHECK((wz.q - q0).norm() < 1e-12);
+      CHECK((wz.zd.q - q0).norm() < 1e-12);
       CHECK(st == Status::LostTransversality);
       CHECK(std::abs(pz.alpha) < 1e-9);
       // α changes sign across w*: the scaling family passes through a transversality loss.
@@ -257,7 +257,7 @@ TEST_CASE("Restricted Poincaré map: fixed point, eigenvalue, time-domain check"
       void reset(double, Eigen::VectorXd&) {}
       void afterStep(double, const Eigen::VectorXd&) {}
     } sys{m, g, HzdData(m, g.vc.size())};
-    sys.ws.q.setZero();
+    sys.ws.zd.q.setZero();
     Eigen::VectorXd x0(2);
     x0 << g.vc.theta_plus, v;
     SimOptions o;
@@ -283,8 +283,8 @@ TEST_CASE("Full-state Poincaré map: fixed point agrees with the zero dynamics, 
     // On the fixed point the outputs vanish: the periodic orbit lies in the zero dynamics.
     HzdData ws(m, g.vc.size());
     evaluateOutputs(g.vc, ws, x.head(m.nq), x.tail(m.nq));
-    CHECK(ws.y.norm() < 1e-6);
-    CHECK(ws.dy.norm() < 1e-5);
+    CHECK(ws.outputs.y.norm() < 1e-6);
+    CHECK(ws.outputs.dy.norm() < 1e-5);
     Eigen::MatrixXd J;
     REQUIRE(P.jacobian(z, J) == Status::Ok);
     const Eigen::VectorXcd ev = FullStatePoincare::eigenvalues(J);

@@ -138,32 +138,32 @@ TEST_CASE("restrictionDynamics equals its definition by two inverse dynamics", "
     VectorXd sigma(vc.size()), u_free = VectorXd::Zero(m.nu());
     for (int i = 0; i < vc.size(); ++i) sigma(i) = 0.05 * u(rng);
     u_free(m.nu() - 1) = 20 * u(rng);  // the torso thruster, a free input
-    ws.q.setZero();
+    ws.zd.q.setZero();
     ManifoldPoint p;
     REQUIRE(restrictionDynamics(m, vc, g, ws, th, thd, sigma, u_free, p) == Status::Ok);
-    const MatrixXd D = massMatrix(m, ref, ws.q);
-    const MatrixXd B = inputMatrix(m, ref, ws.q);
-    const VectorXd Dnu = D * ws.nu;
-    const VectorXd bias = rnea(m, ref, ws.q, ws.nu, ws.dnu, 0.0);
-    const VectorXd G = gravityVector(m, ref, ws.q);
+    const MatrixXd D = massMatrix(m, ref, ws.zd.q);
+    const MatrixXd B = inputMatrix(m, ref, ws.zd.q);
+    const VectorXd Dnu = D * ws.zd.nu;
+    const VectorXd bias = rnea(m, ref, ws.zd.q, ws.zd.nu, ws.zd.dnu, 0.0);
+    const VectorXd G = gravityVector(m, ref, ws.zd.q);
     VectorXd uf = u_free;
     for (int k : g.control_inputs) uf(k) = 0;
     const VectorXd Bu = B * uf;
-    const double alpha = ws.bstar.dot(Dnu(P)), beta1 = ws.bstar.dot(bias(P)), beta2 = ws.bstar.dot(G(P));
-    const double thrust = ws.bstar.dot(Bu(P));
+    const double alpha = ws.zd.bstar.dot(Dnu(P)), beta1 = ws.zd.bstar.dot(bias(P)), beta2 = ws.zd.bstar.dot(G(P));
+    const double thrust = ws.zd.bstar.dot(Bu(P));
     CHECK(p.alpha == Approx(alpha).epsilon(1e-10));
     CHECK(p.beta1 == Approx(beta1).epsilon(1e-10));
     CHECK(p.beta2 == Approx(beta2).epsilon(1e-10));
     CHECK(p.thrust == Approx(thrust).margin(1e-10));
     const double dd = (-beta1 * thd * thd - beta2 + thrust) / alpha;
     CHECK(p.ddtheta == Approx(dd).epsilon(1e-10));
-    VectorXd ddq = ws.nu * dd + ws.dnu * thd * thd;
+    VectorXd ddq = ws.zd.nu * dd + ws.zd.dnu * thd * thd;
     for (int k : m.p1) ddq(k) = 0;
-    const VectorXd tau = rnea(m, ref, ws.q, VectorXd(ws.nu * thd), ddq);
+    const VectorXd tau = rnea(m, ref, ws.zd.q, VectorXd(ws.zd.nu * thd), ddq);
     // Manifold inputs reproduce the pinned rows of eq 1 (eq:full-model); the GRF are its p_1 rows.
     const VectorXd r = tau - B * ws.u;
     CHECK(VectorXd(r(P)).cwiseAbs().maxCoeff() <= 1e-9 * scaleOf(tau));
-    for (int c = 0; c < m.nc(); ++c) CHECK(ws.F(c) == Approx(r(m.p1[c])).margin(1e-9 * scaleOf(tau)));
+    for (int c = 0; c < m.nc(); ++c) CHECK(ws.zd.F(c) == Approx(r(m.p1[c])).margin(1e-9 * scaleOf(tau)));
   }
 }
 

@@ -66,7 +66,7 @@ TEST_CASE("Zero-dynamics table: its coefficients reproduce restrictionDynamics e
     const Model& m = s.m();
     ZeroDynamicsTable t(m, c.vc.size(), ZeroDynamicsTable::uniformPhases(20), 0.02);
     HzdData ws(m, c.vc.size());
-    ws.q.setZero();
+    ws.zd.q.setZero();
     Eigen::VectorXd w(t.size()), u(m.nu()), F(m.nc());
     std::uniform_real_distribution<double> U(-1, 1);
     for (const auto& st : s.states) {
@@ -82,9 +82,9 @@ TEST_CASE("Zero-dynamics table: its coefficients reproduce restrictionDynamics e
       CHECK(alpha == Approx(p.alpha).epsilon(1e-12));
       CHECK(ddth == Approx(p.ddtheta).epsilon(1e-10).margin(1e-10));
       t.inputsAndForces(w, c.gains, p.ddtheta, thd, u_free, u, F);
-      const double su = 1.0 + ws.u.cwiseAbs().maxCoeff(), sf = 1.0 + ws.F.cwiseAbs().maxCoeff();
+      const double su = 1.0 + ws.u.cwiseAbs().maxCoeff(), sf = 1.0 + ws.zd.F.cwiseAbs().maxCoeff();
       CHECK((u - ws.u).cwiseAbs().maxCoeff() / su < 1e-10);
-      CHECK((F - ws.F).cwiseAbs().maxCoeff() / sf < 1e-10);
+      CHECK((F - ws.zd.F).cwiseAbs().maxCoeff() / sf < 1e-10);
     }
   }
 }
@@ -214,10 +214,10 @@ TEST_CASE("Tabulated primer: the tangent-linear sensitivities are the derivative
         sp(j) += eps;
         sm(j) -= eps;
         REQUIRE(pd.table.begin(m, c.vc, c.gains, sp));
-        REQUIRE(detail::predictTabulated(m, c.vc, c.gains, c.governor, pd, d.ctrl.theta, d.ctrl.dtheta, sp, d.u_free,
+        REQUIRE(detail::predictTabulated(m, c.vc, c.gains, c.governor, pd, d.ctrl.outputs.theta, d.ctrl.outputs.dtheta, sp, d.u_free,
                                          Cp) > 0);
         REQUIRE(pd.table.begin(m, c.vc, c.gains, sm));
-        REQUIRE(detail::predictTabulated(m, c.vc, c.gains, c.governor, pd, d.ctrl.theta, d.ctrl.dtheta, sm, d.u_free,
+        REQUIRE(detail::predictTabulated(m, c.vc, c.gains, c.governor, pd, d.ctrl.outputs.theta, d.ctrl.outputs.dtheta, sm, d.u_free,
                                          Cm) > 0);
         for (int i = 0; i < nC; ++i) fd(i, j) = (Cp(kmin[std::size_t(i)], i) - Cm(kmin[std::size_t(i)], i)) / (2 * eps);
       }
@@ -342,9 +342,9 @@ TEST_CASE("Tabulated primer: outside the table and at faults the exact path answ
     for (double side : {-1.0, 1.0}) {
       const double th = sp.theta0 + side * 0.01 * std::abs(sp.vc.phaseSpan());
       HzdData ctrl(m, 2);
-      ctrl.q.setZero();
+      ctrl.zd.q.setZero();
       manifoldState(m, sp.vc, ctrl, th, -side * 0.5, zero);
-      const Eigen::VectorXd q = ctrl.q, dq = ctrl.dq;
+      const Eigen::VectorXd q = ctrl.zd.q, dq = ctrl.zd.dq;
       evaluateOutputs(sp.vc, ctrl, q, dq);
       PrimerData pe(m, sp.vc, exact), ptab(m, sp.vc, tab);
       const Status a = primerUpdate(m, sp.vc, g, exact, pe, ctrl, uf, 1e-3);

@@ -23,7 +23,7 @@ no_repulsion|include/primer/governor/navigation.hpp|if (ct < P.zeta) pd.rho +=|i
 flip_sensitivity_exact|include/primer/governor/sensitivities.hpp|pd.dcds(i, j) = (pd.C1(k, i) - pd.C0(k, i)) / h;|pd.dcds(i, j) = -(pd.C1(k, i) - pd.C0(k, i)) / h;|test_limits|[erg]
 flip_sensitivity_table|include/primer/governor/tabulated_prediction.hpp|pd.dcds(i, j) = gov.constraints.derivative(i, pd.v, pd.constraint_values, pd.dv, pd.grad_row);|pd.dcds(i, j) = -gov.constraints.derivative(i, pd.v, pd.constraint_values, pd.dv, pd.grad_row);|test_zero_dynamics_table|
 no_impact_prediction|include/primer/governor/prediction.hpp|if (!std::isfinite(P.impact_velocity_ratio)) return kEnd;|return kEnd;|test_limits|[prediction]
-no_transition_prediction|include/primer/governor/sensitivities.hpp|detail::copyTransition(ctrl, pd.hzd);|pd.hzd.transition.end = -1;|test_limits|[prediction]
+no_transition_prediction|include/primer/governor/sensitivities.hpp|detail::copyTransition(ctrl, pd.hzd);|pd.hzd.outputs.transition.end = -1;|test_limits|[prediction]
 no_input_aware_accel|include/primer/governor/primer_update.hpp|rep.accel_bound = P.input_aware ?|rep.accel_bound = false ?|test_limits|[erg]
 no_saturation|include/primer/model/input_limits.hpp|const double v = std::clamp(u(k), inputLower(m, k), inputUpper(m, k));|const double v = u(k);|test_limits|[limits]
 no_circular_cone|include/primer/governor/constraints.hpp|if (layout_.nc < 3) return frictionPyramid(mu);|return frictionPyramid(mu);|test_limits|[cone]
@@ -47,7 +47,7 @@ yaml_unknown_keys|include/primer/design/problem_file.hpp|      if (!allowed.coun
 builder_no_impact_ratio|include/primer/governor/controller_builder.hpp|    pp.impact_velocity_ratio = impactVelocityRatio(m, g.vc, g.gains, g.dtheta_plus);|    (void)0;|test_controller_builder|[builder]
 impact_friction_ignored|include/primer/governor/controller_builder.hpp|  if (o.impact_friction && o.mu > 0 && m.stance == StanceKind::Planar) c.governor.impact = {true, g.relabeling.swing};|  (void)0;|test_impact_friction|[five_link]
 touchdown_at_theta_minus|include/primer/governor/impact_friction.hpp|  double th = near(start) ? start : vc.theta_minus;|  double th = vc.theta_minus; (void)start; return th;|test_impact_friction|[impact]
-impulse_velocity_error_dropped|include/primer/governor/impact_friction.hpp|    ws.dq(k) += e(n + i);|    (void)0;|test_impact_friction|[impact]
+impulse_velocity_error_dropped|include/primer/governor/impact_friction.hpp|    ws.zd.dq(k) += e(n + i);|    (void)0;|test_impact_friction|[impact]
 touchdown_bound_ignored|include/primer/governor/primer_update.hpp|  if (gov.touchdown.enabled)|  if (false)|test_touchdown_bound|[five_link]
 touchdown_phase_coordinate_dropped|include/primer/governor/touchdown_bound.hpp|    dz(i) = ws.model.J(2, k) - ws.model.J(2, m.qn) * vc.phase(k) / cn;|    dz(i) = ws.model.J(2, k); (void)cn;|test_touchdown_bound|[touchdown]
 py_no_nan_check|python/src/bindings.hpp|  if (!v.allFinite()) throw|  if (false) throw|primer_python|test_errors.py

@@ -159,8 +159,8 @@ inline double OptimFilter::nmpcObjective(unsigned n, const double* x, double* gr
 inline void OptimFilter::nmpcConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
   auto* self = static_cast<OptimFilter*>(data);
   const auto& ctrl = self->d_->ctrl;
-  self->th_[0] = ctrl.theta;
-  self->thd_[0] = ctrl.dtheta;
+  self->th_[0] = ctrl.outputs.theta;
+  self->thd_[0] = ctrl.outputs.dtheta;
   if (!self->predictSegments(x, 0, self->C0_)) {
     for (unsigned r = 0; r < m; ++r) result[r] = 1.0;
     if (grad) std::fill(grad, grad + std::size_t(m) * n, 0.0);

@@ -152,7 +152,7 @@ class OptimFilter {
       gn_(i) = pd_.dcds.row(i).norm();
       if (influences(i)) rows_.push_back(i);
     }
-    const double rate = primer::taperedRate(c.vc, c.governor.params, ctrl.theta);
+    const double rate = primer::taperedRate(c.vc, c.governor.params, ctrl.outputs.theta);
     radius_ = rate * dt_;
     return violated ? 1 : 0;
   }

@@ -62,7 +62,7 @@ Status scalarReferenceGovernorUpdate(const Model& m, const VirtualConstraints& v
   PrimerReport& rep = pd.report;
   rep = PrimerReport{};
   if (!std::isfinite(dt)) return rep.status = Status::NonFiniteInput;
-  const double th = ctrl.theta, thd = ctrl.dtheta;
+  const double th = ctrl.outputs.theta, thd = ctrl.outputs.dtheta;
   const double dist = pd.sigma.norm();  // ‖r − v‖ with r = 0
   const double kmax = rp.rate_limited && dist > 0 ? std::min(1.0, P.max_rate * dt / dist) : 1.0;
   auto admissible = [&](double kappa, double& cmin) {

@@ -23,7 +23,7 @@ inline std::vector<OrbitSample> sampleOrbit(const Model& m, const Gait& g, int s
   std::vector<OrbitSample> out;
   if (zd.status != Status::Ok || !std::isfinite(g.dtheta_plus)) return out;
   HzdData ws(m, g.vc.size());
-  ws.q.setZero();
+  ws.zd.q.setZero();
   Data<double> d(m);
   const Eigen::VectorXd sigma = Eigen::VectorXd::Zero(g.vc.size()), uf = Eigen::VectorXd::Zero(m.nu());
   const double zp = 0.5 * g.dtheta_plus * g.dtheta_plus;
@@ -36,10 +36,10 @@ inline std::vector<OrbitSample> sampleOrbit(const Model& m, const Gait& g, int s
     o.dtheta = zd.sign * std::sqrt(2 * zeta);
     ManifoldPoint p;
     if (restrictionDynamics(m, g.vc, g.gains, ws, o.theta, o.dtheta, sigma, uf, p) != Status::Ok) return {};
-    o.q = ws.q;
-    o.dq = ws.dq;
+    o.q = ws.zd.q;
+    o.dq = ws.zd.dq;
     o.u = ws.u;
-    o.grf = Eigen::Vector2d(ws.F(0), ws.F(ws.F.size() - 1));
+    o.grf = Eigen::Vector2d(ws.zd.F(0), ws.zd.F(ws.zd.F.size() - 1));
     forwardKinematics(m, d, o.q);
     o.swing_foot = pointPosition(d, g.relabeling.swing);
     out.push_back(std::move(o));

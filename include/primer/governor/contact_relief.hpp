@@ -63,8 +63,8 @@ ReliefState contactRelief(const Model& m, const ControllerGains& g, const Constr
     rd.v.segment(L.u(0), m.nu()) = ctrl.u;
     rd.v.segment(L.F(0), m.nc()) = d.F0;
     rd.v.segment(L.F(0), m.nc()).noalias() += d.Lambda * ctrl.u;
-    rd.tmp_o.noalias() = ctrl.Jy.lazyProduct(d.qdd_u.col(k));
-    rd.du_c = ctrl.LgLfh_lu.solve(rd.tmp_o);
+    rd.tmp_o.noalias() = ctrl.outputs.Jy.lazyProduct(d.qdd_u.col(k));
+    rd.du_c = ctrl.io.LgLfh_lu.solve(rd.tmp_o);
     rd.du_c *= -1.0;
     rd.dv.setZero();
     rd.dv(L.u(k)) = 1.0;

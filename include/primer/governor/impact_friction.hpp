@@ -43,7 +43,7 @@ double touchdownPhase(const Model& m, const VirtualConstraints& vc, const Impact
     const double z = swingHeight(m, vc, imp.swing, ws, th, sigma);
     if (std::abs(z) < 1e-9) return th;
     pointJacobian(m, ws.model, imp.swing, ws.model.J);
-    const double next = th - z / ws.model.J.row(2).dot(ws.nu);
+    const double next = th - z / ws.model.J.row(2).dot(ws.zd.nu);
     if (!near(next)) break;
     th = next;
   }
@@ -68,10 +68,10 @@ Status impactFrictionMargin(const Model& m, const VirtualConstraints& vc, const 
   const double cn = vc.phase(m.qn);
   for (int i = 0; i < n; ++i) {  // the velocity error at constant θ̇
     const int k = vc.outputs[i];
-    ws.dq(k) += e(n + i);
-    ws.dq(m.qn) -= vc.phase(k) * e(n + i) / cn;
+    ws.zd.dq(k) += e(n + i);
+    ws.zd.dq(m.qn) -= vc.phase(k) * e(n + i) / cn;
   }
-  const Status st = impactImpulse(m, ws.model, imp.swing, ws.q, ws.dq, w);
+  const Status st = impactImpulse(m, ws.model, imp.swing, ws.zd.q, ws.zd.dq, w);
   if (st != Status::Ok) return st;
   const int nc = m.nc();
   const double fn = w.impulse(nc - 1), ft = w.impulse.head(nc - 1).norm(), norm = std::hypot(fn, ft);

@@ -86,8 +86,8 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
   struct RestoreTransition {
     HzdData& ws;
     double end;
-    ~RestoreTransition() { ws.transition.end = end; }
-  } restore{pd.hzd, pd.hzd.transition.end};
+    ~RestoreTransition() { ws.outputs.transition.end = end; }
+  } restore{pd.hzd, pd.hzd.outputs.transition.end};
   ManifoldPoint mp;
   double prev_alpha = 0, prev_th = th;  // prev_alpha = 0: no previous point on this step
   int k = 0;
@@ -126,7 +126,7 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
     if (step == detail::kNextStep) {
       if (pd.step_rows > k + 1) pd.step_rows = k + 1;
       prev_alpha = 0;  // a new step: α of the old one is not comparable
-      pd.hzd.transition.end = -1;
+      pd.hzd.outputs.transition.end = -1;
     }
   }
   return k;
@@ -135,10 +135,10 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
 #if PRIMER_DEFINITIONS
 
 PRIMER_INLINE void packManifold(const Model& m, const HzdData& ws, Eigen::VectorXd& v) {
-  v.segment(0, m.nq) = ws.q;
-  v.segment(m.nq, m.nq) = ws.dq;
+  v.segment(0, m.nq) = ws.zd.q;
+  v.segment(m.nq, m.nq) = ws.zd.dq;
   v.segment(2 * m.nq, m.nu()) = ws.u;
-  v.segment(2 * m.nq + m.nu(), m.nc()) = ws.F;
+  v.segment(2 * m.nq + m.nu(), m.nc()) = ws.zd.F;
 }
 
 namespace detail {

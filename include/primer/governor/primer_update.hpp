@@ -47,13 +47,13 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
   rep = PrimerReport{};
   // Columns kept from earlier ticks are only valid within the same step and after a good tick.
   const double dir = vc.phaseSpan() > 0 ? 1.0 : -1.0;
-  if (dir * (ctrl.theta - pd.last_theta) < 0) pd.dcds_valid = false;
-  pd.last_theta = ctrl.theta;
+  if (dir * (ctrl.outputs.theta - pd.last_theta) < 0) pd.dcds_valid = false;
+  pd.last_theta = ctrl.outputs.theta;
   const bool all_columns = P.sensitivity_outputs <= 0 || P.sensitivity_outputs >= n || !pd.dcds_valid;
   pd.dcds_valid = false;  // until this tick completes
   if (!std::isfinite(dt) || !(dt > 0)) {
     rep.status = std::isfinite(dt) ? Status::InvalidArgument : Status::NonFiniteInput;
-    rep.phase_at_fault = ctrl.theta;
+    rep.phase_at_fault = ctrl.outputs.theta;
     return rep.status;
   }
   // 1-2. Predicted minima and their sensitivities, on the table when it is enabled; a tick it
@@ -85,10 +85,10 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
   const double rn = pd.rho.norm();
   rep.accel_bound = P.input_aware ? std::min(P.max_accel, inputAccelBound(m, g, pd, ctrl, gov.constraints.layout()))
                                   : P.max_accel;
-  double rate = taperedRate(vc, P, ctrl.theta);
+  double rate = taperedRate(vc, P, ctrl.outputs.theta);
   if (P.input_aware)  // a rate it can reverse within the horizon, and stop from before the impact
     rate = std::min({rate, 0.5 * rep.accel_bound * P.horizon,
-                     brakingRate(vc, ctrl.theta, ctrl.dtheta, rep.accel_bound)});
+                     brakingRate(vc, ctrl.outputs.theta, ctrl.outputs.dtheta, rep.accel_bound)});
   rep.recovering = violated;
   const bool stalled = violated && !(rn > 1e-12);  // the field vanishes at a predicted violation
   if (violated && !stalled) pd.tmp_n = (rate / rn) * pd.rho;

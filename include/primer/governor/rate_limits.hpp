@@ -47,7 +47,7 @@ PRIMER_INLINE double inputAccelBound(const Model& m, const ControllerGains& g, P
   for (int i = 0; i < n; ++i) {
     pd.unit.setZero();
     pd.unit(i) = 1.0;
-    pd.tmp_n = ctrl.LgLfh_lu.solve(pd.unit);  // column i of M
+    pd.tmp_n = ctrl.io.LgLfh_lu.solve(pd.unit);  // column i of M
     pd.gain_col += pd.tmp_n.cwiseAbs();
   }
   for (int j = 0; j < n; ++j) {

@@ -53,9 +53,9 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
   pd.step_rows = P.horizon_points;
   pd.impact_ahead = false;
   const int K =
-      tabulated ? detail::predictTabulated(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0, first,
+      tabulated ? detail::predictTabulated(m, vc, g, gov, pd, ctrl.outputs.theta, ctrl.outputs.dtheta, pd.sigma, u_free, pd.C0, first,
                                            columns)
-                : predictConstraints(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, pd.C0, -1, &pd.v0);
+                : predictConstraints(m, vc, g, gov, pd, ctrl.outputs.theta, ctrl.outputs.dtheta, pd.sigma, u_free, pd.C0, -1, &pd.v0);
   if (K < 0) return K;
   if (tabulated) pd.v0 = pd.path_v.col(0);
   pd.c0 = pd.C0.row(0).transpose();
@@ -75,7 +75,7 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
     detail::transientSensitivities(vc, gov, pd, transient_rows);
     return 0;
   }
-  if (finiteDifferenceSensitivities(m, vc, g, gov, pd, ctrl.theta, ctrl.dtheta, pd.sigma, u_free, first, columns,
+  if (finiteDifferenceSensitivities(m, vc, g, gov, pd, ctrl.outputs.theta, ctrl.outputs.dtheta, pd.sigma, u_free, first, columns,
                                     needed) < 0)
     return -1;
   detail::transientSensitivities(vc, gov, pd, transient_rows);
@@ -102,8 +102,8 @@ int predictTick(const Model& m, const VirtualConstraints& vc, const ControllerGa
   // The controller tracks r(s) + c(s) + σ during a post-impact transition: so does the prediction.
   // The table holds Γ_σ only, so those ticks are predicted exactly.
   detail::copyTransition(ctrl, pd.hzd);
-  const bool transition = ctrl.transition.active(ctrl.s);
-  if (!transition) pd.hzd.transition.end = -1;  // over: not to be applied again past an impact
+  const bool transition = ctrl.outputs.transition.active(ctrl.outputs.s);
+  if (!transition) pd.hzd.outputs.transition.end = -1;  // over: not to be applied again past an impact
   int pr = kTableMiss;
   if (gov.params.table_nodes > 0 && !transition && pd.table.begin(m, vc, g, pd.sigma))
     pr = predictMinima(m, vc, g, gov, pd, ctrl, u_free, true, all_columns, columns);
@@ -124,8 +124,8 @@ PRIMER_INLINE Status impactSensitivity(const Model& m, const VirtualConstraints&
   const double dtheta = pd.impact_dtheta;
   if (gov.params.output_transient) {
     for (int j = 0; j < n; ++j) {
-      pd.z(j) = ctrl.y(j) - pd.sigma(j);
-      pd.z(n + j) = ctrl.dy(j);
+      pd.z(j) = ctrl.outputs.y(j) - pd.sigma(j);
+      pd.z(n + j) = ctrl.outputs.dy(j);
     }
     pd.impact_error.noalias() = phi * pd.z;
   }

@@ -48,7 +48,7 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
     if (k == 0) alpha0 = alpha;
     if (!(alpha * alpha0 > 0) || !(std::abs(alpha) > 1e-9) || !std::isfinite(ddth)) return kTableMiss;
     manifoldState(m, vc, pd.hzd, th, thd, sigma);  // q, q̇ = ν θ̇ on Γ_σ
-    T.inputsAndForces(w, g, ddth, thd, u_free, pd.hzd.u, pd.hzd.F);
+    T.inputsAndForces(w, g, ddth, thd, u_free, pd.hzd.u, pd.hzd.zd.F);
     packManifold(m, pd.hzd, pd.v);
     gov.constraints.evaluate(pd.v, pd.constraint_values, pd.c, nullptr);
     if (!pd.c.allFinite()) {  // a custom constraint, friction coefficient or bound
@@ -125,11 +125,11 @@ void tabulatedSensitivities(const Model& m, const VirtualConstraints& vc, const 
       pd.dv.setZero();
       for (int i = 0; i < n; ++i) {
         const int q = vc.outputs[std::size_t(i)];
-        pd.dv(q) = pd.hzd.nu(q) * a + (i == j ? 1.0 : 0.0);
-        pd.dv(nq + q) = pd.hzd.dnu(q) * thd * a + pd.hzd.nu(q) * b;
+        pd.dv(q) = pd.hzd.zd.nu(q) * a + (i == j ? 1.0 : 0.0);
+        pd.dv(nq + q) = pd.hzd.zd.dnu(q) * thd * a + pd.hzd.zd.nu(q) * b;
       }
-      pd.dv(m.qn) = pd.hzd.nu(m.qn) * a - vc.phase(vc.outputs[std::size_t(j)]) / cn;
-      pd.dv(nq + m.qn) = pd.hzd.dnu(m.qn) * thd * a + pd.hzd.nu(m.qn) * b;
+      pd.dv(m.qn) = pd.hzd.zd.nu(m.qn) * a - vc.phase(vc.outputs[std::size_t(j)]) / cn;
+      pd.dv(nq + m.qn) = pd.hzd.zd.dnu(m.qn) * thd * a + pd.hzd.zd.nu(m.qn) * b;
       const double dz[2] = {dddth, 2 * thd * b};
       for (int e = 0; e < rows; ++e) {
         double v = w(base + e) * dz[0] + w(base + rows + e) * dz[1];

@@ -114,7 +114,7 @@ Status windowThrust(const Model& m, const VirtualConstraints& vc, const Controll
   const Data<double>& d = ws.model;
   const auto bT = [&](int k) {  // B* B_T over the pinned rows (a loop: no IndexedView index copy)
     double b = 0;
-    for (std::size_t r = 0; r < d.pinned.size(); ++r) b += ws.bstar(Eigen::Index(r)) * d.B(d.pinned[r], k);
+    for (std::size_t r = 0; r < d.pinned.size(); ++r) b += ws.zd.bstar(Eigen::Index(r)) * d.B(d.pinned[r], k);
     return b;
   };
   double bb = 0;

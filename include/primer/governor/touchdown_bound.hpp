@@ -34,9 +34,9 @@ struct TouchdownBound {
 template <class D1>
 double swingHeight(const Model& m, const VirtualConstraints& vc, const BodyPoint& swing, HzdData& ws, double theta,
                    const Eigen::MatrixBase<D1>& sigma) {
-  for (int k : m.p1) ws.q(k) = 0.0;
+  for (int k : m.p1) ws.zd.q(k) = 0.0;
   manifoldState(m, vc, ws, theta, 1.0, sigma);
-  forwardKinematics(m, ws.model, ws.q);
+  forwardKinematics(m, ws.model, ws.zd.q);
   return pointPosition(ws.model, swing).z();
 }
 

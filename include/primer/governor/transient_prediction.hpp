@@ -33,8 +33,8 @@ PRIMER_INLINE void predictTransient(const VirtualConstraints& vc, const PrimerGo
   if (!gov.params.output_transient) return;
   const int n = vc.size();
   for (int j = 0; j < n; ++j) {
-    pd.z(j) = ctrl.y(j) - pd.sigma(j);
-    pd.z(n + j) = ctrl.dy(j);
+    pd.z(j) = ctrl.outputs.y(j) - pd.sigma(j);
+    pd.z(n + j) = ctrl.outputs.dy(j);
   }
   gov.constraints.evaluate(pd.v0, pd.constraint_values, pd.c, &pd.grad_v);
   for (int i = 0; i < gov.constraints.size(); ++i) {

@@ -134,8 +134,8 @@ PRIMER_INLINE void HzdClosedLoop::afterStep(double t, const Eigen::VectorXd& x) 
   saturate(m_, u_);
   F_ = ws_.model.F0;
   F_.noalias() += ws_.model.Lambda * u_;
-  y_ = ws_.y;
-  s_ = ws_.s;
+  y_ = ws_.outputs.y;
+  s_ = ws_.outputs.s;
   stats_.add(m_, u_, F_, y_);
   if (on_step) on_step(t, x, *this);
 }
@@ -152,7 +152,7 @@ PRIMER_INLINE void HzdClosedLoop::fail(Status st, const char* what) {
   if (status_ != Status::Ok) return;
   status_ = st;
   std::ostringstream os;
-  os << what << " at phase s = " << ws_.s << ": " << toString(st);
+  os << what << " at phase s = " << ws_.outputs.s << ": " << toString(st);
   message_ = os.str();
 }
 

@@ -61,7 +61,7 @@ PRIMER_INLINE GaitReport gaitReport(const Model& m, const VirtualConstraints& vc
   r.impact_friction_ratio = std::abs(imp.impulse(0) / imp.impulse(1));
   r.liftoff_velocity = imp.liftoff_velocity * dth_minus;
   HzdData ws(m, vc.size());
-  ws.q.setZero();
+  ws.zd.q.setZero();
   Data<double> d(m);
   const Eigen::VectorXd sigma = Eigen::VectorXd::Zero(vc.size()), uf = Eigen::VectorXd::Zero(m.nu());
   double prev_u2 = 0, prev_dth = 0;
@@ -75,7 +75,7 @@ PRIMER_INLINE GaitReport gaitReport(const Model& m, const VirtualConstraints& vc
       r.status = st;
       return r;
     }
-    const double Fx = ws.F(0), Fz = ws.F(ws.F.size() - 1);
+    const double Fx = ws.zd.F(0), Fz = ws.zd.F(ws.zd.F.size() - 1);
     r.min_normal_force = std::min(r.min_normal_force, Fz);
     r.max_friction_ratio = std::max(r.max_friction_ratio, Fz > 0 ? std::abs(Fx) / Fz : 1e9);
     const double u2 = ws.u.head(int(m.actuators.size())).squaredNorm();
@@ -89,11 +89,11 @@ PRIMER_INLINE GaitReport gaitReport(const Model& m, const VirtualConstraints& vc
       r.max_torque_ratio = std::max(r.max_torque_ratio, std::abs(ws.u(int(a))) / m.actuators[a].effort_limit);
     }
     for (int j = 0; j < m.nq; ++j) {
-      if (std::isfinite(m.lower[j])) r.joint_limit_margin = std::min(r.joint_limit_margin, ws.q(j) - m.lower[j]);
-      if (std::isfinite(m.upper[j])) r.joint_limit_margin = std::min(r.joint_limit_margin, m.upper[j] - ws.q(j));
+      if (std::isfinite(m.lower[j])) r.joint_limit_margin = std::min(r.joint_limit_margin, ws.zd.q(j) - m.lower[j]);
+      if (std::isfinite(m.upper[j])) r.joint_limit_margin = std::min(r.joint_limit_margin, m.upper[j] - ws.zd.q(j));
     }
     if (s >= s_lo && s <= s_hi) {
-      forwardKinematics(m, d, ws.q);
+      forwardKinematics(m, d, ws.zd.q);
       r.min_swing_height = std::min(r.min_swing_height, pointPosition(d, rl.swing).z());
     }
   }

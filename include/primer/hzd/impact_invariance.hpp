@@ -42,11 +42,11 @@ PRIMER_INLINE ManifoldImpact manifoldImpact(const Model& m, const VirtualConstra
   ManifoldImpact r;
   HzdData ws(m, vc.size());
   Data<double>& d = ws.model;
-  ws.q.setZero();
+  ws.zd.q.setZero();
   manifoldState(m, vc, ws, vc.theta_minus, 1.0, Eigen::VectorXd::Zero(vc.size()));
-  for (int k : m.p1) ws.q(k) = 0.0;
-  r.q_minus = ws.q;
-  r.nu_minus = ws.nu;
+  for (int k : m.p1) ws.zd.q(k) = 0.0;
+  r.q_minus = ws.zd.q;
+  r.nu_minus = ws.zd.nu;
   forwardKinematics(m, d, r.q_minus);
   const Eigen::Vector3d p2 = pointPosition(d, rl.swing);
   r.swing_height = p2.z();
@@ -68,7 +68,7 @@ PRIMER_INLINE ManifoldImpact manifoldImpact(const Model& m, const VirtualConstra
   for (int i = 0; i < vc.size(); ++i) {
     const int k = vc.outputs[i];
     e = std::max(e, std::abs(r.q_plus(k) - vc.bezier_coeffs(i, 0)));
-    e = std::max(e, std::abs(r.dq_plus(k) - ws.dq(k)));
+    e = std::max(e, std::abs(r.dq_plus(k) - ws.zd.dq(k)));
   }
   r.invariance_error = e;
   return r;
@@ -78,18 +78,18 @@ PRIMER_INLINE Status makeImpactInvariant(const Model& m, VirtualConstraints& vc,
   const int M = int(vc.bezier_coeffs.cols()) - 1;
   if (M < 3) throw InputError("makeImpactInvariant: Bezier degree must be at least 3");
   HzdData ws(m, vc.size());
-  ws.q.setZero();
+  ws.zd.q.setZero();
   manifoldState(m, vc, ws, vc.theta_minus, 1.0, Eigen::VectorXd::Zero(vc.size()));
-  for (int k : m.p1) ws.q(k) = 0.0;
-  Eigen::VectorXd qm = ws.q, qp, dqp;
+  for (int k : m.p1) ws.zd.q(k) = 0.0;
+  Eigen::VectorXd qm = ws.zd.q, qp, dqp;
   relabel(m, ws.model, rl, qm, Eigen::VectorXd::Zero(m.nq), qp, dqp);
   vc.theta_plus = vc.phase.dot(qp);
   for (int i = 0; i < vc.size(); ++i) vc.bezier_coeffs(i, 0) = qp(vc.outputs[i]);
   if (!(std::abs(vc.phaseSpan()) > 1e-9)) return Status::LostTransversality;
   // Tangent at s = 1 with the new Δθ, its impact, and the matching slope at s = 0.
   manifoldState(m, vc, ws, vc.theta_minus, 1.0, Eigen::VectorXd::Zero(vc.size()));
-  for (int k : m.p1) ws.q(k) = 0.0;
-  const Eigen::VectorXd num = ws.nu;
+  for (int k : m.p1) ws.zd.q(k) = 0.0;
+  const Eigen::VectorXd num = ws.zd.nu;
   const ImpactResult imp = impactMap(m, ws.model, rl, qm, num);
   if (imp.status != Status::Ok) return imp.status;
   relabel(m, ws.model, rl, qm, imp.dq_plus, qp, dqp);

@@ -37,7 +37,7 @@ PRIMER_INLINE TransversalityReport transversalityAlongGait(const Model& m, const
   TransversalityReport rep;
   rep.samples = samples + 1;
   HzdData ws(m, vc.size());
-  ws.q.setZero();
+  ws.zd.q.setZero();
   const Eigen::VectorXd sg = sigma.size() ? sigma : Eigen::VectorXd::Zero(vc.size());
   const Eigen::VectorXd uf = Eigen::VectorXd::Zero(m.nu()), om = Eigen::VectorXd::Zero(vc.size());
   double prev_alpha = 0;
@@ -58,9 +58,9 @@ PRIMER_INLINE TransversalityReport transversalityAlongGait(const Model& m, const
     if (k > 0 && p.alpha * prev_alpha < 0) rep.alpha_changes_sign = true;
     prev_alpha = p.alpha;
     // The decoupling matrix depends on q only; evaluate it at the manifold configuration.
-    const Eigen::VectorXd q = ws.q, dq = ws.dq;
+    const Eigen::VectorXd q = ws.zd.q, dq = ws.zd.dq;
     st = ioLinearizingControl(m, vc, g, ws, q, dq, om, uf);
-    const double rc = ws.LgLfh_lu.rcond();
+    const double rc = ws.io.LgLfh_lu.rcond();
     if (st != Status::Ok && rep.status == Status::Ok) rep.status = st;
     if (rc < rep.min_rcond) {
       rep.min_rcond = rc;

@@ -40,7 +40,6 @@ struct ControllerGains {
   double min_rcond = 1e-9;          ///< below this reciprocal condition number L_gL_fh is singular
 };
 
-/// Workspace of the HZD algorithms, sized once (no allocation in the control tick).
 /// The post-impact transition (Morris and Grizzle 2009): a cubic c(s) added to r(s) on
 /// [begin, end] so that the state right after an impact lies on the (deformed) manifold; it
 /// vanishes with its slope at s = end. The one part of HzdData that lasts from tick to tick.
@@ -50,35 +49,56 @@ struct OutputTransition {
   bool active(double s) const { return s < end; }
 };
 
-struct HzdData {
-  Data<double> model;
-  // Outputs.
-  Eigen::VectorXd r, dr, ddr;  ///< r(s), dr/ds, d²r/ds²
-  Eigen::VectorXd y, dy;       ///< y and ẏ
-  Eigen::MatrixXd Jy;          ///< ∂h/∂q (n_out × nq)
-  double theta = 0, dtheta = 0, s = 0;
-  OutputTransition transition;  ///< the post-impact transition, from beginTransition
-  // Controller.
-  Eigen::MatrixXd LgLfh;       ///< decoupling matrix (n_out × n_out)
-  Eigen::VectorXd Lf2h, v, u;  ///< drift, commanded ÿ, full input
+/// The phase and the outputs at one state (evaluateOutputs; restrictionDynamics fills the phase
+/// and the reference at its manifold point).
+struct OutputData {
+  double theta = 0, dtheta = 0, s = 0;  ///< θ, its rate θ̇ and the normalised phase s
+  Eigen::VectorXd r, dr, ddr;           ///< r(s), dr/ds, d²r/ds² (the transition included)
+  Eigen::VectorXd y, dy;                ///< y and ẏ
+  Eigen::MatrixXd Jy;                   ///< ∂h/∂q (n_out × nq)
+  OutputTransition transition;          ///< the post-impact transition, from beginTransition
+
+  PRIMER_INLINE OutputData(int n_out, int nq);
+};
+
+/// The decoupling of the IO-linearising law (ioLinearizingControl).
+struct IoLawData {
+  Eigen::MatrixXd LgLfh;  ///< decoupling matrix (n_out × n_out)
   Eigen::PartialPivLU<Eigen::MatrixXd> LgLfh_lu;
-  Eigen::VectorXd tmp_q, tmp_o;
-  // Zero dynamics on the manifold.
+  RcondWorkspace rcond;   ///< scratch of rcondEstimate (n_out)
+  Eigen::VectorXd Lf2h, v;  ///< drift and the commanded ÿ
+
+  PRIMER_INLINE explicit IoLawData(int n_out);
+};
+
+/// The zero dynamics on the manifold (manifoldPoint, restrictionDynamics).
+struct ZeroDynamicsData {
   Eigen::VectorXd q, dq, ddq, nu, dnu;  ///< manifold configuration, q̇ = ν θ̇, q̈ = ν θ̈ + ν' θ̇²
+  Eigen::VectorXd Dnu, bias;            ///< D ν and D ν' + C(q, ν) ν (nq)
   Eigen::MatrixXd Bc;                   ///< control-input columns on the pinned rows
-  Eigen::MatrixXd BtB;                  ///< BcᵀBc, then its Cholesky factor (restrictionDynamics)
+  Eigen::MatrixXd BtB;                  ///< BcᵀBc, then its Cholesky factor
   Eigen::VectorXd bstar;                ///< B* of eqs 5, 10, 11 (eq:transversality, eq:rest-dyn,
                                         ///< eq:beta1) over the pinned rows
-  Eigen::VectorXd rhs_p, w_o;
-  Eigen::VectorXd Dnu, bias;            ///< D ν and D ν' + C(q, ν) ν (nq)
-  RcondWorkspace rcond;  ///< scratch of rcondEstimate (n_out)
   Eigen::VectorXd F;                    ///< GRF on the manifold
+
+  PRIMER_INLINE ZeroDynamicsData(const Model& m, int n_out);
+};
+
+/// Workspace of the HZD algorithms, sized once (no allocation in the control tick): one part per
+/// algorithm, the input they compute, and their shared scratch.
+struct HzdData {
+  Data<double> model;    ///< the stance dynamics at the current state
+  OutputData outputs;    ///< phase, reference and outputs
+  IoLawData io;          ///< the IO-linearising law's decoupling
+  ZeroDynamicsData zd;   ///< the zero dynamics on the manifold
+  Eigen::VectorXd u;     ///< the input the last law computed (size nu)
+  Eigen::VectorXd tmp_q, tmp_o, w_o;  ///< scratch (nq, n_out, n_out)
 
   PRIMER_INLINE HzdData(const Model& m, int n_out);
 };
 
 namespace detail {
-/// Adds the post-impact transition c(s) and its s-derivatives to ws.r, ws.dr, ws.ddr at ws.s
+/// Adds the post-impact transition c(s) and its s-derivatives to ws.outputs.r, ws.outputs.dr, ws.outputs.ddr at ws.outputs.s
 /// while it is active: the reference the controller tracks is r + c.
 PRIMER_INLINE void addTransition(HzdData& ws);
 
@@ -91,19 +111,19 @@ template <class D1, class D2>
 void evaluateOutputs(const VirtualConstraints& vc, HzdData& ws, const Eigen::MatrixBase<D1>& q,
                      const Eigen::MatrixBase<D2>& dq) {
   const double Dth = vc.phaseSpan();
-  ws.theta = vc.phase.dot(q);
-  ws.dtheta = vc.phase.dot(dq);
-  ws.s = (ws.theta - vc.theta_plus) / Dth;
-  bezier(vc.bezier_coeffs, ws.s, ws.r, ws.dr, ws.ddr);
+  ws.outputs.theta = vc.phase.dot(q);
+  ws.outputs.dtheta = vc.phase.dot(dq);
+  ws.outputs.s = (ws.outputs.theta - vc.theta_plus) / Dth;
+  bezier(vc.bezier_coeffs, ws.outputs.s, ws.outputs.r, ws.outputs.dr, ws.outputs.ddr);
   detail::addTransition(ws);
   const int n = vc.size();
-  ws.Jy.noalias() = -(ws.dr / Dth) * vc.phase.transpose();
+  ws.outputs.Jy.noalias() = -(ws.outputs.dr / Dth) * vc.phase.transpose();
   for (int i = 0; i < n; ++i) {
-    ws.Jy(i, vc.outputs[i]) += 1.0;
-    ws.y(i) = q(vc.outputs[i]) - ws.r(i);
+    ws.outputs.Jy(i, vc.outputs[i]) += 1.0;
+    ws.outputs.y(i) = q(vc.outputs[i]) - ws.outputs.r(i);
   }
   // lazyProduct here and below: a few rows, where Eigen's GEMV kernel costs more to dispatch than to run.
-  ws.dy.noalias() = ws.Jy.lazyProduct(dq);
+  ws.outputs.dy.noalias() = ws.outputs.Jy.lazyProduct(dq);
 }
 
 /// Starts a post-impact transition at state (q, dq): the output reference becomes
@@ -112,21 +132,21 @@ void evaluateOutputs(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
 template <class D1, class D2, class D3>
 void beginTransition(const VirtualConstraints& vc, HzdData& ws, const Eigen::MatrixBase<D1>& q,
                      const Eigen::MatrixBase<D2>& dq, const Eigen::MatrixBase<D3>& sigma, double length) {
-  ws.transition.end = -1;
+  ws.outputs.transition.end = -1;
   evaluateOutputs(vc, ws, q, dq);
-  const double sd = ws.dtheta / vc.phaseSpan();  // ds/dt
+  const double sd = ws.outputs.dtheta / vc.phaseSpan();  // ds/dt
   if (!(length > 0) || !(std::abs(sd) > 1e-9)) return;
   const double L = length;
   for (int i = 0; i < vc.size(); ++i) {
-    const double e = ws.y(i) - sigma(i), de = ws.dy(i) / sd;  // error and its s-derivative
+    const double e = ws.outputs.y(i) - sigma(i), de = ws.outputs.dy(i) / sd;  // error and its s-derivative
     // Cubic with c(0) = e, c'(0) = de, c(L) = 0, c'(L) = 0.
-    ws.transition.coeffs(i, 0) = e;
-    ws.transition.coeffs(i, 1) = de;
-    ws.transition.coeffs(i, 2) = (-3 * e - 2 * de * L) / (L * L);
-    ws.transition.coeffs(i, 3) = (2 * e + de * L) / (L * L * L);
+    ws.outputs.transition.coeffs(i, 0) = e;
+    ws.outputs.transition.coeffs(i, 1) = de;
+    ws.outputs.transition.coeffs(i, 2) = (-3 * e - 2 * de * L) / (L * L);
+    ws.outputs.transition.coeffs(i, 3) = (2 * e + de * L) / (L * L * L);
   }
-  ws.transition.begin = ws.s;
-  ws.transition.end = ws.s + length;
+  ws.outputs.transition.begin = ws.outputs.s;
+  ws.outputs.transition.end = ws.outputs.s + length;
 }
 
 /// The IO-linearising controller (Section 3's control law) with the primer ω entering as in eq 6
@@ -162,7 +182,7 @@ Status ioLinearizingControl(const Model& m, const VirtualConstraints& vc, const 
   if (st != Status::Ok) return st;
   evaluateOutputs(vc, ws, q, dq);
   // Finite state and model but non-finite outputs: a gait parameter (α, phase, θ±) is not finite.
-  if (!ws.y.allFinite() || !ws.dy.allFinite() || !ws.ddr.allFinite()) return Status::NonFiniteInput;
+  if (!ws.outputs.y.allFinite() || !ws.outputs.dy.allFinite() || !ws.outputs.ddr.allFinite()) return Status::NonFiniteInput;
   const Data<double>& d = ws.model;
   // q̈ = qdd0 + qdd_u u: split into the control columns and the known (free) inputs. ws.u is
   // written only on success, so after a failure it still holds the last valid input.
@@ -173,17 +193,17 @@ Status ioLinearizingControl(const Model& m, const VirtualConstraints& vc, const 
     if (!control && u_free(k) != 0.0) ws.tmp_q.noalias() += d.qdd_u.col(k) * u_free(k);
   }
   const double Dth = vc.phaseSpan();
-  ws.Lf2h.noalias() = ws.Jy.lazyProduct(ws.tmp_q);
-  ws.Lf2h -= ws.ddr * (ws.dtheta * ws.dtheta / (Dth * Dth));  // (d/dt ∂h/∂q) q̇
+  ws.io.Lf2h.noalias() = ws.outputs.Jy.lazyProduct(ws.tmp_q);
+  ws.io.Lf2h -= ws.outputs.ddr * (ws.outputs.dtheta * ws.outputs.dtheta / (Dth * Dth));  // (d/dt ∂h/∂q) q̇
   const int n = vc.size();
-  for (int j = 0; j < n; ++j) ws.LgLfh.col(j).noalias() = ws.Jy.lazyProduct(d.qdd_u.col(g.control_inputs[j]));
-  ws.v.noalias() = -g.Kp.lazyProduct(ws.y);
-  ws.tmp_o = ws.dy + omega;
-  ws.v.noalias() -= g.Kd.lazyProduct(ws.tmp_o);
-  ws.LgLfh_lu.compute(ws.LgLfh);
-  if (!(rcondEstimate(ws.LgLfh, ws.LgLfh_lu, ws.rcond) > g.min_rcond)) return Status::SingularDecoupling;
-  ws.tmp_o = ws.v - ws.Lf2h;
-  ws.w_o = ws.LgLfh_lu.solve(ws.tmp_o);
+  for (int j = 0; j < n; ++j) ws.io.LgLfh.col(j).noalias() = ws.outputs.Jy.lazyProduct(d.qdd_u.col(g.control_inputs[j]));
+  ws.io.v.noalias() = -g.Kp.lazyProduct(ws.outputs.y);
+  ws.tmp_o = ws.outputs.dy + omega;
+  ws.io.v.noalias() -= g.Kd.lazyProduct(ws.tmp_o);
+  ws.io.LgLfh_lu.compute(ws.io.LgLfh);
+  if (!(rcondEstimate(ws.io.LgLfh, ws.io.LgLfh_lu, ws.io.rcond) > g.min_rcond)) return Status::SingularDecoupling;
+  ws.tmp_o = ws.io.v - ws.io.Lf2h;
+  ws.w_o = ws.io.LgLfh_lu.solve(ws.tmp_o);
   if (!ws.w_o.allFinite()) return Status::SingularDecoupling;
   ws.u = u_free;
   for (int j = 0; j < n; ++j) ws.u(g.control_inputs[j]) = ws.w_o(j);
@@ -216,29 +236,32 @@ PRIMER_INLINE void VirtualConstraints::validate(const Model& m) const {
   if (!bezier_coeffs.allFinite()) throw ModelError(w + "the Bezier coefficients (alpha) are not finite");
 }
 
+PRIMER_INLINE OutputData::OutputData(int n_out, int nq)
+    : r(n_out), dr(n_out), ddr(n_out), y(n_out), dy(n_out), Jy(n_out, nq),
+      transition{Eigen::MatrixXd::Zero(n_out, 4)} {}
+
+PRIMER_INLINE IoLawData::IoLawData(int n_out)
+    : LgLfh(n_out, n_out), LgLfh_lu(n_out), rcond(n_out), Lf2h(n_out), v(n_out) {}
+
+PRIMER_INLINE ZeroDynamicsData::ZeroDynamicsData(const Model& m, int n_out)
+    : q(Eigen::VectorXd::Zero(m.nq)), dq(m.nq), ddq(m.nq), nu(m.nq), dnu(m.nq), Dnu(m.nq), bias(m.nq),
+      Bc(m.nq - m.nc(), n_out), BtB(n_out, n_out), bstar(m.nq - m.nc()), F(m.nc()) {}
+
 PRIMER_INLINE HzdData::HzdData(const Model& m, int n_out)
-    : model(m), r(n_out), dr(n_out), ddr(n_out), y(n_out), dy(n_out), Jy(n_out, m.nq),
-      transition{Eigen::MatrixXd::Zero(n_out, 4)},
-      LgLfh(n_out, n_out), Lf2h(n_out), v(n_out), u(m.nu()), LgLfh_lu(n_out), tmp_q(m.nq),
-      tmp_o(n_out), q(m.nq), dq(m.nq), ddq(m.nq), nu(m.nq), dnu(m.nq),
-      Bc(m.nq - m.nc(), n_out), BtB(n_out, n_out), bstar(m.nq - m.nc()),
-      rhs_p(m.nq - m.nc()), w_o(n_out), Dnu(m.nq), bias(m.nq),
-      rcond(n_out), F(m.nc()) {
-  u.setZero();
-  q.setZero();
-}
+    : model(m), outputs(n_out, m.nq), io(n_out), zd(m, n_out), u(Eigen::VectorXd::Zero(m.nu())),
+      tmp_q(m.nq), tmp_o(n_out), w_o(n_out) {}
 
 namespace detail {
 PRIMER_INLINE void addTransition(HzdData& ws) {
-  if (!ws.transition.active(ws.s)) return;
-  const double x = std::max(0.0, ws.s - ws.transition.begin);
-  const auto& c = ws.transition.coeffs;
-  ws.r += c.col(0) + x * (c.col(1) + x * (c.col(2) + x * c.col(3)));
-  ws.dr += c.col(1) + x * (2 * c.col(2) + 3 * x * c.col(3));
-  ws.ddr += 2 * c.col(2) + 6 * x * c.col(3);
+  if (!ws.outputs.transition.active(ws.outputs.s)) return;
+  const double x = std::max(0.0, ws.outputs.s - ws.outputs.transition.begin);
+  const auto& c = ws.outputs.transition.coeffs;
+  ws.outputs.r += c.col(0) + x * (c.col(1) + x * (c.col(2) + x * c.col(3)));
+  ws.outputs.dr += c.col(1) + x * (2 * c.col(2) + 3 * x * c.col(3));
+  ws.outputs.ddr += 2 * c.col(2) + 6 * x * c.col(3);
 }
 
-PRIMER_INLINE void copyTransition(const HzdData& from, HzdData& to) { to.transition = from.transition; }
+PRIMER_INLINE void copyTransition(const HzdData& from, HzdData& to) { to.outputs.transition = from.outputs.transition; }
 
 PRIMER_INLINE void checkControllerShape(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                                         Eigen::Index omega_size, Eigen::Index u_free_size) {

@@ -24,44 +24,44 @@ struct ManifoldPoint {
   double alpha = 0, beta1 = 0, beta2 = 0, thrust = 0;  ///< thrust = B* B_free u_free
 };
 
-/// Configuration and velocity on the manifold Γ_σ at (θ, θ̇) into ws.q, ws.dq, ws.nu, ws.dnu.
-/// p_1 is taken from ws.q (set it to the stance foot position; dynamics do not depend on it).
+/// Configuration and velocity on the manifold Γ_σ at (θ, θ̇) into ws.zd.q, ws.zd.dq, ws.zd.nu, ws.zd.dnu.
+/// p_1 is taken from ws.zd.q (set it to the stance foot position; dynamics do not depend on it).
 /// While ws holds an active post-impact transition c(s) (beginTransition, copyTransition), the
 /// manifold is the one the controller tracks then, q_out = r(s) + c(s) + σ.
 template <class D1>
 void manifoldState(const Model& m, const VirtualConstraints& vc, HzdData& ws, double theta,
                    double dtheta, const Eigen::MatrixBase<D1>& sigma) {
   const double Dth = vc.phaseSpan();
-  ws.s = (theta - vc.theta_plus) / Dth;
-  bezier(vc.bezier_coeffs, ws.s, ws.r, ws.dr, ws.ddr);
+  ws.outputs.s = (theta - vc.theta_plus) / Dth;
+  bezier(vc.bezier_coeffs, ws.outputs.s, ws.outputs.r, ws.outputs.dr, ws.outputs.ddr);
   detail::addTransition(ws);
   const int n = vc.size();
   const double cn = vc.phase(m.qn);
   double rest = theta, nu_c = 0, dnu_c = 0;
-  ws.nu.setZero();
-  ws.dnu.setZero();
+  ws.zd.nu.setZero();
+  ws.zd.dnu.setZero();
   for (int i = 0; i < n; ++i) {
     const int k = vc.outputs[i];
-    ws.q(k) = ws.r(i) + sigma(i);
-    ws.nu(k) = ws.dr(i) / Dth;
-    ws.dnu(k) = ws.ddr(i) / (Dth * Dth);
-    rest -= vc.phase(k) * ws.q(k);
-    nu_c += vc.phase(k) * ws.nu(k);
-    dnu_c += vc.phase(k) * ws.dnu(k);
+    ws.zd.q(k) = ws.outputs.r(i) + sigma(i);
+    ws.zd.nu(k) = ws.outputs.dr(i) / Dth;
+    ws.zd.dnu(k) = ws.outputs.ddr(i) / (Dth * Dth);
+    rest -= vc.phase(k) * ws.zd.q(k);
+    nu_c += vc.phase(k) * ws.zd.nu(k);
+    dnu_c += vc.phase(k) * ws.zd.dnu(k);
   }
-  ws.q(m.qn) = rest / cn;
-  ws.nu(m.qn) = (1.0 - nu_c) / cn;
-  ws.dnu(m.qn) = -dnu_c / cn;
-  ws.dq = ws.nu * dtheta;
-  ws.theta = theta;
-  ws.dtheta = dtheta;
+  ws.zd.q(m.qn) = rest / cn;
+  ws.zd.nu(m.qn) = (1.0 - nu_c) / cn;
+  ws.zd.dnu(m.qn) = -dnu_c / cn;
+  ws.zd.dq = ws.zd.nu * dtheta;
+  ws.outputs.theta = theta;
+  ws.outputs.dtheta = dtheta;
 }
 
 namespace detail {
 /// The θ̇-independent part of the restriction dynamics at θ on Γ_σ (after manifoldState): one
 /// world-coordinates kinematics pass, B, and one three-fold inverse-dynamics pass for D ν,
 /// D ν' + C(q, ν) ν and G (no mass matrix), then the control columns Bc on the pinned rows, the
-/// Cholesky factor of BcᵀBc (ws.BtB), B* (ws.bstar) and α, β_1, β_2 into p (eqs 5, 11 (eq:transversality,
+/// Cholesky factor of BcᵀBc (ws.zd.BtB), B* (ws.zd.bstar) and α, β_1, β_2 into p (eqs 5, 11 (eq:transversality,
 /// eq:beta1)). Shared by
 /// restrictionDynamics and the tabulated zero dynamics (zero_dynamics_table.hpp).
 PRIMER_INLINE Status manifoldProjection(const Model& m, const ControllerGains& g, HzdData& ws, ManifoldPoint& p);
@@ -69,13 +69,13 @@ PRIMER_INLINE Status manifoldProjection(const Model& m, const ControllerGains& g
 
 /// α, β_1, β_2 (eqs 5, 10, 11 (eq:transversality, eq:rest-dyn, eq:beta1)) and θ̈ at (θ, θ̇) on Γ_σ; also the
 /// manifold's control inputs
-/// (ws.u, with the free inputs from u_free) and GRF (ws.F). Returns LostTransversality when α
+/// (ws.u, with the free inputs from u_free) and GRF (ws.zd.F). Returns LostTransversality when α
 /// vanishes (|α| below alpha_tol), SingularDecoupling when the control columns lose rank,
 /// NonFiniteInput for a NaN/Inf in (θ, θ̇), σ, u_free, the gait or the model (never NaN).
 /// The hot path of the exact primer prediction ((1 + n_out) × horizon_points calls a tick):
 /// one world-coordinates kinematics pass and one three-fold inverse-dynamics pass, no mass matrix
 /// (ws.model.D is not computed here; call massMatrix for it); after the call ws.model holds B, G,
-/// tau (the left side of eq 1 (eq:full-model) on the manifold), R and p at ws.q.
+/// tau (the left side of eq 1 (eq:full-model) on the manifold), R and p at ws.zd.q.
 template <class D1, class D2>
 Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                            HzdData& ws, double theta, double dtheta,
@@ -102,7 +102,7 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
   };
   Bu(ws.tmp_q);  // the free inputs only
   out.thrust = 0;
-  for (int r = 0; r < np; ++r) out.thrust += ws.bstar(r) * ws.tmp_q(pinned[r]);
+  for (int r = 0; r < np; ++r) out.thrust += ws.zd.bstar(r) * ws.tmp_q(pinned[r]);
   out.theta = theta;
   out.dtheta = dtheta;
   if (!(std::abs(out.alpha) > alpha_tol)) return Status::LostTransversality;
@@ -113,22 +113,22 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
   //   D q̈ + C(q, ν θ̇) ν θ̇ + G = θ̈ (D ν) + θ̇² (D ν' + C(q, ν) ν) + G.
   const double dth2 = dtheta * dtheta;
   for (int r = 0; r < nq; ++r) {
-    ws.ddq(r) = ws.nu(r) * out.ddtheta + ws.dnu(r) * dth2;
-    d.tau(r) = out.ddtheta * ws.Dnu(r) + dth2 * ws.bias(r) + d.G(r);
+    ws.zd.ddq(r) = ws.zd.nu(r) * out.ddtheta + ws.zd.dnu(r) * dth2;
+    d.tau(r) = out.ddtheta * ws.zd.Dnu(r) + dth2 * ws.zd.bias(r) + d.G(r);
   }
-  for (int k : m.p1) ws.ddq(k) = 0.0;
+  for (int k : m.p1) ws.zd.ddq(k) = 0.0;
   // Control inputs from the pinned rows of eq 1 (eq:full-model) (least squares is exact there: the residual
   // lies
   // in span(Bc) by construction of θ̈), then GRF from the p_1 rows.
   for (int j = 0; j < n; ++j) {
     double v = 0;
-    for (int r = 0; r < np; ++r) v += ws.Bc(r, j) * (d.tau(pinned[r]) - ws.tmp_q(pinned[r]));
+    for (int r = 0; r < np; ++r) v += ws.zd.Bc(r, j) * (d.tau(pinned[r]) - ws.tmp_q(pinned[r]));
     ws.w_o(j) = v;
   }
-  detail::choleskySolveInPlace(ws.BtB, ws.w_o);
+  detail::choleskySolveInPlace(ws.zd.BtB, ws.w_o);
   for (int j = 0; j < n; ++j) ws.u(g.control_inputs[j]) = ws.w_o(j);
   Bu(ws.tmp_q);
-  for (int c = 0; c < m.nc(); ++c) ws.F(c) = d.tau(m.p1[c]) - ws.tmp_q(m.p1[c]);
+  for (int c = 0; c < m.nc(); ++c) ws.zd.F(c) = d.tau(m.p1[c]) - ws.tmp_q(m.p1[c]);
   return Status::Ok;
 }
 
@@ -140,49 +140,49 @@ PRIMER_INLINE Eigen::VectorXd stateOnManifold(const Model& m, const VirtualConst
 
 namespace detail {
 PRIMER_INLINE Status manifoldProjection(const Model& m, const ControllerGains& g, HzdData& ws, ManifoldPoint& p) {
-  // A non-finite gait parameter (α, phase, θ±) or p_1 in ws.q: report it, not a singularity.
+  // A non-finite gait parameter (α, phase, θ±) or p_1 in ws.zd.q: report it, not a singularity.
   // (Sums: a NaN or Inf entry makes the sum non-finite; cheaper than testing every entry.)
-  if (!std::isfinite(ws.q.sum() + ws.nu.sum() + ws.dnu.sum())) return Status::NonFiniteInput;
+  if (!std::isfinite(ws.zd.q.sum() + ws.zd.nu.sum() + ws.zd.dnu.sum())) return Status::NonFiniteInput;
   Data<double>& d = ws.model;
   // One kinematics pass serves B and the three inverse dynamics (world_dynamics.hpp):
   // D ν (q̇ = 0, q̈ = ν), D ν' + C(q, ν) ν (q̇ = ν, q̈ = ν', no gravity, eq 11 (eq:beta1)) and G.
-  worldKinematics(m, d, ws.q);
+  worldKinematics(m, d, ws.zd.q);
   worldInputMatrix(m, d);
-  worldRestrictionTerms(m, d, ws.nu, ws.dnu, ws.Dnu, ws.bias, d.G);
-  if (!std::isfinite(ws.Dnu.sum() + ws.bias.sum() + d.G.sum() + d.B.sum()))
+  worldRestrictionTerms(m, d, ws.zd.nu, ws.zd.dnu, ws.zd.Dnu, ws.zd.bias, d.G);
+  if (!std::isfinite(ws.zd.Dnu.sum() + ws.zd.bias.sum() + d.G.sum() + d.B.sum()))
     return Status::NonFiniteInput;  // a model parameter
   const auto& pinned = d.pinned;
   const int np = int(pinned.size()), n = int(g.control_inputs.size());
   // B*: projection of e_qn onto the left null space of the control columns, normalised:
-  // B* ∝ e_qn − Bc (BcᵀBc)⁻¹ Bcᵀ e_qn (BcᵀBc factorised in place, ws.BtB holds its Cholesky factor).
+  // B* ∝ e_qn − Bc (BcᵀBc)⁻¹ Bcᵀ e_qn (BcᵀBc factorised in place, ws.zd.BtB holds its Cholesky factor).
   for (int j = 0; j < n; ++j)
-    for (int r = 0; r < np; ++r) ws.Bc(r, j) = d.B(pinned[r], g.control_inputs[j]);
+    for (int r = 0; r < np; ++r) ws.zd.Bc(r, j) = d.B(pinned[r], g.control_inputs[j]);
   for (int j = 0; j < n; ++j)
     for (int i = j; i < n; ++i) {
       double v = 0;
-      for (int r = 0; r < np; ++r) v += ws.Bc(r, i) * ws.Bc(r, j);
-      ws.BtB(i, j) = v;
+      for (int r = 0; r < np; ++r) v += ws.zd.Bc(r, i) * ws.zd.Bc(r, j);
+      ws.zd.BtB(i, j) = v;
     }
-  if (!detail::choleskyInPlace(ws.BtB)) return Status::SingularDecoupling;
-  for (int j = 0; j < n; ++j) ws.w_o(j) = ws.Bc(np - 1, j);  // Bcᵀ e_qn (q_n is the last pinned coordinate)
-  detail::choleskySolveInPlace(ws.BtB, ws.w_o);
+  if (!detail::choleskyInPlace(ws.zd.BtB)) return Status::SingularDecoupling;
+  for (int j = 0; j < n; ++j) ws.w_o(j) = ws.zd.Bc(np - 1, j);  // Bcᵀ e_qn (q_n is the last pinned coordinate)
+  detail::choleskySolveInPlace(ws.zd.BtB, ws.w_o);
   double nb2 = 0;
   for (int r = 0; r < np; ++r) {
     double v = r == np - 1 ? 1.0 : 0.0;
-    for (int j = 0; j < n; ++j) v -= ws.Bc(r, j) * ws.w_o(j);
-    ws.bstar(r) = v;
+    for (int j = 0; j < n; ++j) v -= ws.zd.Bc(r, j) * ws.w_o(j);
+    ws.zd.bstar(r) = v;
     nb2 += v * v;
   }
   const double nb = std::sqrt(nb2);
   if (!(nb > 1e-12)) return Status::SingularDecoupling;
-  ws.bstar /= nb;
+  ws.zd.bstar /= nb;
   // α = B* D ν (eq 5 (eq:transversality)), β_1 = B*(D ν' + C(q, ν) ν), β_2 = B* G (eq 11 (eq:beta1)), over the
   // pinned rows.
   p.alpha = p.beta1 = p.beta2 = 0;
   for (int r = 0; r < np; ++r) {
-    p.alpha += ws.bstar(r) * ws.Dnu(pinned[r]);
-    p.beta1 += ws.bstar(r) * ws.bias(pinned[r]);
-    p.beta2 += ws.bstar(r) * d.G(pinned[r]);
+    p.alpha += ws.zd.bstar(r) * ws.zd.Dnu(pinned[r]);
+    p.beta1 += ws.zd.bstar(r) * ws.zd.bias(pinned[r]);
+    p.beta2 += ws.zd.bstar(r) * d.G(pinned[r]);
   }
   return Status::Ok;
 }
@@ -191,11 +191,11 @@ PRIMER_INLINE Status manifoldProjection(const Model& m, const ControllerGains& g
 PRIMER_INLINE Eigen::VectorXd stateOnManifold(const Model& m, const VirtualConstraints& vc, double theta,
                                               double dtheta, const Eigen::VectorXd& sigma) {
   HzdData ws(m, vc.size());
-  ws.q.setZero();
+  ws.zd.q.setZero();
   const Eigen::VectorXd sg = sigma.size() ? sigma : Eigen::VectorXd::Zero(vc.size());
   manifoldState(m, vc, ws, theta, dtheta, sg);
   Eigen::VectorXd x(2 * m.nq);
-  x << ws.q, ws.dq;
+  x << ws.zd.q, ws.zd.dq;
   for (int k : m.p1) x(k) = 0.0;
   return x;
 }

@@ -96,7 +96,7 @@ PRIMER_INLINE ZeroDynamicsMap zeroDynamicsMap(const Model& m, const VirtualConst
   z.delta = imp.delta;
   z.sign = vc.phaseSpan() > 0 ? 1 : -1;
   HzdData ws(m, vc.size());
-  ws.q.setZero();
+  ws.zd.q.setZero();
   const Eigen::VectorXd uf = u_free.size() ? u_free : Eigen::VectorXd::Zero(m.nu());
   const Eigen::VectorXd sigma = Eigen::VectorXd::Zero(vc.size());
   // dζ/dθ = c1(θ) ζ + c0(θ).

@@ -1,14 +1,10 @@
 #pragma once
-// Tabulated restriction dynamics: what the primer's prediction needs from eqs 5, 10, 11 (eq:transversality,
-// eq:rest-dyn, eq:beta1) on nodes
-// along the phase s, each node linearised in the offset σ.
+// Tabulated restriction dynamics: what the primer's prediction needs from eqs 5, 10, 11
+// (eq:transversality, eq:rest-dyn, eq:beta1) on nodes along the phase s, each node linearised in
+// the offset σ.
 //
-// At a point (θ, θ̇) of Γ_σ, with u_f the free inputs (those not in control_inputs), everything is
-// affine in z = (θ̈, θ̇², 1, u_f) with coefficients that depend on q(θ, σ) only:
-//   α θ̈ = −β_1 θ̇² − β_2 + b_fᵀ u_f                                (eq 10 (eq:rest-dyn), b_f = B* B_f)
-//   u_c = S (θ̈ D ν + θ̇² (D ν' + C ν) + G − B_f u_f)_P              (S = (BcᵀBc)⁻¹ Bcᵀ, pinned rows P)
-//   F   = (θ̈ D ν + θ̇² (D ν' + C ν) + G − B_f u_f − B_c u_c)_{p_1}
-// A node at phase s_k holds these W numbers for the σ̄ it was computed at and their Jacobian ∂/∂σ
+// Node k holds the W coefficients of restriction_coefficients.hpp at phase s_k for the σ̄ it was
+// computed at, and their Jacobian ∂/∂σ
 // (forward differences: n_out more evaluations). A query at (θ, σ) linearises the four nodes around
 // θ to σ and interpolates them with the cubic Lagrange polynomial in s. Nodes are computed when
 // first needed and again when σ has moved past the node's tolerance (∞-norm) from their σ̄, so in
@@ -27,12 +23,13 @@
 #include <limits>
 #include <vector>
 
-#include "primer/hzd/zero_dynamics.hpp"
+#include "primer/hzd/restriction_coefficients.hpp"
 #include "primer/model/config.hpp"
 
 namespace primer {
 
-class ZeroDynamicsTable {
+/// Evaluates, as its base, the coefficients at a point; interpolates them along the phase.
+class ZeroDynamicsTable : public RestrictionCoefficients {
  public:
   /// phases: node positions s_k (strictly increasing, at least 4; uniformPhases or
   /// OrbitTable::tablePhases); max_tolerance: the widest ∞-norm distance in σ at which a node is
@@ -46,9 +43,6 @@ class ZeroDynamicsTable {
   PRIMER_INLINE static std::vector<double> uniformPhases(int count, double extension = 0.1);
 
   const std::vector<double>& phases() const { return s_; }
-  int size() const { return W_; }                  ///< W, the coefficients per node
-  int dynamicsSize() const { return 3 + nf_; }     ///< the leading α, β_1, β_2, b_f
-  int freeInput(int f) const { return free_[std::size_t(f)]; }  ///< index in u of free input f
   long nodeEvaluations() const { return evaluations_; }  ///< restriction-dynamics evaluations so far
   double tolerance(int k) const { return tol_[std::size_t(k)]; }  ///< node k's σ tolerance
 
@@ -68,9 +62,7 @@ class ZeroDynamicsTable {
       std::fill(tol_.begin(), tol_.end(), max_tol_ / 16);
       scale_.setZero();
       ++version_;
-      free_.clear();
-      for (int k = 0; k < m.nu(); ++k)
-        if (std::find(g.control_inputs.begin(), g.control_inputs.end(), k) == g.control_inputs.end()) free_.push_back(k);
+      setFreeInputs(m, g);
     }
     if (!(sigma_ == sigma)) {  // a new offset: every node is checked and linearised again
       sigma_ = sigma;
@@ -103,79 +95,6 @@ class ZeroDynamicsTable {
   const Eigen::VectorXd& thetaDerivative() const { return dth_; }
   const Eigen::MatrixXd& sigmaDerivative() const { return dsig_; }
 
-  /// θ̈ (eq 10 (eq:rest-dyn)) at θ̇ from coefficients w (coefficients() or evaluate()) and the free inputs of
-  /// u_free; alpha gets α.
-  template <class D>
-  double ddtheta(const Eigen::VectorXd& w, double dtheta, const Eigen::MatrixBase<D>& u_free, double& alpha) const {
-    double thrust = 0;
-    for (int f = 0; f < nf_; ++f) thrust += w(3 + f) * u_free(free_[std::size_t(f)]);
-    alpha = w(0);
-    return (-w(1) * dtheta * dtheta - w(2) + thrust) / alpha;
-  }
-
-  /// The manifold's inputs (u_free with the control inputs filled in) and GRF at (θ̈, θ̇) from
-  /// all size() coefficients w.
-  template <class D>
-  void inputsAndForces(const Eigen::VectorXd& w, const ControllerGains& g, double ddtheta, double dtheta,
-                       const Eigen::MatrixBase<D>& u_free, Eigen::VectorXd& u, Eigen::VectorXd& F) const {
-    const int rows = n_ + nc_;
-    const double z[3] = {ddtheta, dtheta * dtheta, 1.0};
-    u = u_free;
-    for (int r = 0; r < rows; ++r) {
-      double v = 0;
-      for (int c = 0; c < 3; ++c) v += w(3 + nf_ + c * rows + r) * z[c];
-      for (int f = 0; f < nf_; ++f) v += w(3 + nf_ + (3 + f) * rows + r) * u_free(free_[std::size_t(f)]);
-      if (r < n_) u(g.control_inputs[std::size_t(r)]) = v;
-      else F(r - n_) = v;
-    }
-  }
-
-  /// The W coefficients at (θ, σ) evaluated exactly (one restriction-dynamics evaluation) into out:
-  /// what a node stores, and the reference of the tests. Call begin() first (it sets the inputs).
-  template <class D, class Out>
-  Status evaluate(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, double theta,
-                  const Eigen::MatrixBase<D>& sigma, Out&& out) {
-    manifoldState(m, vc, ws_, theta, 0.0, sigma);
-    ManifoldPoint p;
-    const Status st = detail::manifoldProjection(m, g, ws_, p);
-    if (st != Status::Ok) return st;
-    const Data<double>& d = ws_.model;
-    const auto& pinned = d.pinned;
-    const int np = int(pinned.size()), rows = n_ + nc_;
-    // The affine pieces of the left side of eq 1 (eq:full-model): column c of z multiplies x_c (pinned rows)
-    // and
-    // its p_1 rows; θ̈ → D ν, θ̇² → D ν' + C ν, 1 → G, u_f → −B_f.
-    const auto column = [&](int c, int r) {
-      return c == 0 ? ws_.Dnu(r) : c == 1 ? ws_.bias(r) : c == 2 ? d.G(r) : -d.B(r, free_[std::size_t(c - 3)]);
-    };
-    out(0) = p.alpha;
-    out(1) = p.beta1;
-    out(2) = p.beta2;
-    for (int f = 0; f < nf_; ++f) {
-      double b = 0;
-      for (int r = 0; r < np; ++r) b -= ws_.bstar(r) * column(3 + f, pinned[r]);
-      out(3 + f) = b;
-    }
-    for (int c = 0; c < 3 + nf_; ++c) {
-      for (int r = 0; r < np; ++r) x_(r) = column(c, pinned[r]);
-      for (int k = 0; k < n_; ++k) {
-        double v = 0;
-        for (int r = 0; r < np; ++r) v += ws_.Bc(r, k) * x_(r);
-        ws_.w_o(k) = v;
-      }
-      detail::choleskySolveInPlace(ws_.BtB, ws_.w_o);  // u_c column: S x_c
-      const int base = 3 + nf_ + c * rows;
-      for (int k = 0; k < n_; ++k) out(base + k) = ws_.w_o(k);
-      for (int e = 0; e < nc_; ++e) {
-        const int r = m.p1[std::size_t(e)];
-        double v = column(c, r);
-        for (int k = 0; k < n_; ++k) v -= d.B(r, g.control_inputs[std::size_t(k)]) * ws_.w_o(k);
-        out(base + n_ + e) = v;
-      }
-    }
-    return Status::Ok;
-  }
-
  private:
   static constexpr double kFdStep = 1e-6;  ///< σ step of the nodes' Jacobians
   enum : char { kEmpty, kValid, kFailed };
@@ -194,18 +113,15 @@ class ZeroDynamicsTable {
 
   PRIMER_INLINE static double checksum(const VirtualConstraints& vc, const ControllerGains& g);
 
-  HzdData ws_;
-  int n_, nf_, nc_;
   std::vector<double> s_;  ///< node phases
-  int nodes_ = 0, W_ = 0;
+  int nodes_ = 0;
   double max_tol_, accuracy_;
   Eigen::MatrixXd val_, lin_, jac_, at_;  ///< node values, linearised to σ, ∂/∂σ (n columns a node), σ̄
-  Eigen::VectorXd w_, dth_, tmp_, pred_, sigma_, sig_fd_, x_;
+  Eigen::VectorXd w_, dth_, tmp_, pred_, sigma_, sig_fd_;
   Eigen::MatrixXd dsig_;     ///< ∂w/∂σ (differentiate)
   Stencil stencil_;          ///< of the last interpolate
   Eigen::VectorXd scale_;    ///< largest |value| of each coefficient over the nodes computed
   std::vector<double> tol_;  ///< σ tolerance of each node
-  std::vector<int> free_;
   std::vector<char> state_;
   std::vector<long> stamp_;  ///< version_ of each node's linearisation
   std::vector<double> den_;  ///< Lagrange denominators, 4 per interval
@@ -220,9 +136,7 @@ class ZeroDynamicsTable {
 
 PRIMER_INLINE ZeroDynamicsTable::ZeroDynamicsTable(const Model& m, int n_out, std::vector<double> phases,
                                                    double max_tolerance, double accuracy)
-    : ws_(m, n_out), n_(n_out), nf_(m.nu() - n_out), nc_(m.nc()), s_(std::move(phases)),
-      max_tol_(max_tolerance), accuracy_(accuracy) {
-  if (nf_ < 0) throw InputError("ZeroDynamicsTable: more outputs than inputs");
+    : RestrictionCoefficients(m, n_out), s_(std::move(phases)), max_tol_(max_tolerance), accuracy_(accuracy) {
   if (!(max_tolerance > 0 && std::isfinite(max_tolerance)))
     throw InputError("ZeroDynamicsTable: the tolerance must be finite and > 0");
   if (!(accuracy > 0 && std::isfinite(accuracy)))
@@ -232,7 +146,6 @@ PRIMER_INLINE ZeroDynamicsTable::ZeroDynamicsTable(const Model& m, int n_out, st
     if (!std::isfinite(s_[k]) || (k > 0 && !(s_[k] > s_[k - 1])))
       throw InputError("ZeroDynamicsTable: node phases must be finite and strictly increasing");
   nodes_ = int(s_.size());
-  W_ = 3 + nf_ + (3 + nf_) * (n_ + nc_);
   val_.resize(W_, nodes_);
   lin_.resize(W_, nodes_);
   jac_.resize(W_, n_ * nodes_);
@@ -246,8 +159,6 @@ PRIMER_INLINE ZeroDynamicsTable::ZeroDynamicsTable(const Model& m, int n_out, st
   tol_.assign(std::size_t(nodes_), max_tol_ / 16);
   sigma_.setConstant(n_, std::numeric_limits<double>::quiet_NaN());
   sig_fd_.resize(n_);
-  x_.resize(m.nq - m.nc());
-  free_.reserve(std::size_t(m.nu()));
   state_.assign(std::size_t(nodes_), kEmpty);
   stamp_.assign(std::size_t(nodes_), -1);
   // Cubic Lagrange on nodes i − 1 … i + 2 for the interval [s_i, s_i+1): 1/Π_b≠a (s_a − s_b).

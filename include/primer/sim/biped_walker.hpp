@@ -129,7 +129,7 @@ class BipedWalker {
     F_ = dyn_.F;
     v_ << x.head(nq), x.tail(nq), d_.ctrl.u, F_;
     c_.governor.constraints.evaluate(v_, truth_, values_, nullptr);
-    stats_.add(m, u_, F_, d_.ctrl.y);
+    stats_.add(m, u_, F_, d_.ctrl.outputs.y);
     if (contact_checks_) {
       const Status c = contactStatus(F_, truth_.friction);
       if (c != Status::Ok) fail(c, c == Status::LiftOff ? "the stance foot lifts off" : "the stance foot slips");
@@ -179,7 +179,7 @@ class BipedWalker {
   void fail(Status st, const std::string& what) {
     if (status_ != Status::Ok) return;
     status_ = st;
-    message_ = what + " at phase s = " + std::to_string(d_.ctrl.s) + ": " + toString(st);
+    message_ = what + " at phase s = " + std::to_string(d_.ctrl.outputs.s) + ": " + toString(st);
     if (st == Status::LiftOff || st == Status::Slip) fall_time_ = t_control_;
   }
 

@@ -142,7 +142,7 @@ inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true)
   HzdData ws(m, 2);
   manifoldState(m, gait.vc, ws, gait.vc.theta_plus, gait.dtheta_plus, Eigen::VectorXd::Zero(2));
   Eigen::VectorXd x0(2 * m.nq);
-  x0 << ws.q, ws.dq;
+  x0 << ws.zd.q, ws.zd.dq;
   walker.control(0.0, x0);
 
   Result res;
