@@ -18,6 +18,7 @@
 #include "primer/model/config.hpp"
 #include "primer/model/errors.hpp"
 #include "primer/model/kinematics.hpp"
+#include "primer/model/world_kinematics.hpp"
 
 namespace primer {
 
@@ -28,15 +29,15 @@ struct TouchdownBound {
   double height = 0;  ///< the swing foot's height at θ⁻ on the gait (σ = 0): the bound
 };
 
-/// The swing foot's height above the stance foot on Γ_σ at phase θ, its kinematics left in ws.model
-/// (for pointJacobian). `ws` is restriction-dynamics scratch (its q and dq are overwritten). No
+/// The swing foot's height above the stance foot on Γ_σ at phase θ, the body poses left in ws.model
+/// (for pointJacobian; by worldKinematics, the stance dynamics' kinematics). `ws` is restriction-dynamics scratch (its q and dq are overwritten). No
 /// allocation.
 template <class D1>
 double swingHeight(const Model& m, const VirtualConstraints& vc, const BodyPoint& swing, HzdData& ws, double theta,
                    const Eigen::MatrixBase<D1>& sigma) {
   for (int k : m.p1) ws.zd.q(k) = 0.0;
   manifoldState(m, vc, ws, theta, 1.0, sigma);
-  forwardKinematics(m, ws.model, ws.zd.q);
+  worldKinematics(m, ws.model, ws.zd.q);
   return pointPosition(ws.model, swing).z();
 }
 

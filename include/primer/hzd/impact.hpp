@@ -15,6 +15,7 @@
 #include "primer/model/cholesky.hpp"
 #include "primer/model/config.hpp"
 #include "primer/model/dynamics.hpp"
+#include "primer/model/world_dynamics.hpp"
 
 namespace primer {
 
@@ -159,7 +160,8 @@ PRIMER_INLINE ImpactImpulseData::ImpactImpulseData(const Model& m)
 PRIMER_INLINE Status impactImpulse(const Model& m, Data<double>& d, const BodyPoint& swing, const Eigen::VectorXd& q,
                                    const Eigen::VectorXd& dq_minus, ImpactImpulseData& w) {
   if (!q.allFinite() || !dq_minus.allFinite()) return Status::NonFiniteInput;
-  w.L = massMatrix(m, d, q);
+  worldKinematics(m, d, q);  // the stance dynamics' kinematics and mass matrix
+  w.L = worldMassMatrix(m, d);
   pointJacobian(m, d, swing, d.J);
   if (!detail::choleskyInPlace(w.L)) return Status::SingularMassMatrix;
   const int nc = m.nc();
