@@ -80,7 +80,8 @@ TEST_CASE("The shift deformation keeps relative degree and transversality", "[pr
       CHECK((a.zd.nu - b.zd.nu).norm() < 1e-14);
       CHECK(std::abs(p1.alpha) > 0.1 * std::abs(p0.alpha));  // eq 5 (eq:transversality) does not vanish
       // Relative degree 2: the decoupling matrix stays invertible on Γ_σ.
-      REQUIRE(ioLinearizingControl(m, s.vc, s.gains, ctrl, b.zd.q, b.zd.dq, Eigen::VectorXd::Zero(n), u_free) == Status::Ok);
+      REQUIRE(ioLinearizingControl(m, s.vc, s.gains, ctrl, b.zd.q, b.zd.dq, Eigen::VectorXd::Zero(n), u_free) ==
+              Status::Ok);
       CHECK(ctrl.io.LgLfh_lu.rcond() > 1e-6);
     }
   }
@@ -110,7 +111,8 @@ TEST_CASE("Extra condition: a rate-bounded primer keeps the outputs within the p
     };
     x = rk4Step(f, t, x, h);
     evaluateOutputs(s.vc, ws, x.head(m.nq), x.tail(m.nq));
-    if (t > 0.15) worst = std::max(worst, (ws.outputs.y - Eigen::VectorXd::Constant(2, rho * (t + h))).cwiseAbs().maxCoeff());
+    if (t > 0.15)
+      worst = std::max(worst, (ws.outputs.y - Eigen::VectorXd::Constant(2, rho * (t + h))).cwiseAbs().maxCoeff());
   }
   CHECK(worst <= 1.05 * kd / kp * rho);
   CHECK(worst >= 0.5 * kd / kp * rho);  // the bound is tight: the lag is real

@@ -37,7 +37,8 @@ struct Fixture {
   }
   double predictedMin(const Eigen::VectorXd& sigma) {
     PrimerData tmp(m, gait.vc, gov);
-    return detail::predictedMinimum(m, gait.vc, c.gains, gov, tmp, ctrl.outputs.theta, ctrl.outputs.dtheta, sigma, u_free);
+    return detail::predictedMinimum(m, gait.vc, c.gains, gov, tmp, ctrl.outputs.theta, ctrl.outputs.dtheta, sigma,
+                                    u_free);
   }
 };
 

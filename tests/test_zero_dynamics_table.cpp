@@ -214,11 +214,11 @@ TEST_CASE("Tabulated primer: the tangent-linear sensitivities are the derivative
         sp(j) += eps;
         sm(j) -= eps;
         REQUIRE(pd.table.begin(m, c.vc, c.gains, sp));
-        REQUIRE(detail::predictTabulated(m, c.vc, c.gains, c.governor, pd, d.ctrl.outputs.theta, d.ctrl.outputs.dtheta, sp, d.u_free,
-                                         Cp) > 0);
+        REQUIRE(detail::predictTabulated(m, c.vc, c.gains, c.governor, pd, d.ctrl.outputs.theta, d.ctrl.outputs.dtheta,
+                                         sp, d.u_free, Cp) > 0);
         REQUIRE(pd.table.begin(m, c.vc, c.gains, sm));
-        REQUIRE(detail::predictTabulated(m, c.vc, c.gains, c.governor, pd, d.ctrl.outputs.theta, d.ctrl.outputs.dtheta, sm, d.u_free,
-                                         Cm) > 0);
+        REQUIRE(detail::predictTabulated(m, c.vc, c.gains, c.governor, pd, d.ctrl.outputs.theta, d.ctrl.outputs.dtheta,
+                                         sm, d.u_free, Cm) > 0);
         for (int i = 0; i < nC; ++i) fd(i, j) = (Cp(kmin[std::size_t(i)], i) - Cm(kmin[std::size_t(i)], i)) / (2 * eps);
       }
       for (int i = 0; i < nC; ++i) {

@@ -29,16 +29,16 @@ inline primer::Status OptimFilter::slsqp() {
   const HzdData& ctrl = d_->ctrl;
   const Model& m = *c.model;
   // Nominal prediction and forward-difference sensitivities, as primerUpdate steps 1-2.
-  const int K = primer::predictConstraints(m, c.vc, c.gains, c.governor, pd_, ctrl.outputs.theta, ctrl.outputs.dtheta, pd.sigma,
-                                           d_->u_free, pd_.C0);
+  const int K = primer::predictConstraints(m, c.vc, c.gains, c.governor, pd_, ctrl.outputs.theta, ctrl.outputs.dtheta,
+                                           pd.sigma, d_->u_free, pd_.C0);
   if (K < 0) return pd.report.status = pd_.report.status;
   for (int i = 0; i < nC_; ++i) {
     int k = 0;
     pd_.cmin(i) = pd_.C0.col(i).head(K).minCoeff(&k);
     pd_.kmin[std::size_t(i)] = k;
   }
-  if (finiteDifferenceSensitivities(m, c.vc, c.gains, c.governor, pd_, ctrl.outputs.theta, ctrl.outputs.dtheta, pd.sigma, d_->u_free,
-                                    0, n_) < 0)
+  if (finiteDifferenceSensitivities(m, c.vc, c.gains, c.governor, pd_, ctrl.outputs.theta, ctrl.outputs.dtheta,
+                                    pd.sigma, d_->u_free, 0, n_) < 0)
     return pd.report.status = pd_.report.status;
   // The QP.
   const double step = P.max_rate * dt_;

@@ -52,10 +52,10 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
   const int first = all_columns ? 0 : pd.next_output;
   pd.step_rows = P.horizon_points;
   pd.impact_ahead = false;
-  const int K =
-      tabulated ? detail::predictTabulated(m, vc, g, gov, pd, ctrl.outputs.theta, ctrl.outputs.dtheta, pd.sigma, u_free, pd.C0, first,
-                                           columns)
-                : predictConstraints(m, vc, g, gov, pd, ctrl.outputs.theta, ctrl.outputs.dtheta, pd.sigma, u_free, pd.C0, -1, &pd.v0);
+  const int K = tabulated ? detail::predictTabulated(m, vc, g, gov, pd, ctrl.outputs.theta, ctrl.outputs.dtheta,
+                                                     pd.sigma, u_free, pd.C0, first, columns)
+                          : predictConstraints(m, vc, g, gov, pd, ctrl.outputs.theta, ctrl.outputs.dtheta, pd.sigma,
+                                               u_free, pd.C0, -1, &pd.v0);
   if (K < 0) return K;
   if (tabulated) pd.v0 = pd.path_v.col(0);
   pd.c0 = pd.C0.row(0).transpose();
@@ -75,8 +75,8 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
     detail::transientSensitivities(vc, gov, pd, transient_rows);
     return 0;
   }
-  if (finiteDifferenceSensitivities(m, vc, g, gov, pd, ctrl.outputs.theta, ctrl.outputs.dtheta, pd.sigma, u_free, first, columns,
-                                    needed) < 0)
+  if (finiteDifferenceSensitivities(m, vc, g, gov, pd, ctrl.outputs.theta, ctrl.outputs.dtheta, pd.sigma, u_free, first,
+                                    columns, needed) < 0)
     return -1;
   detail::transientSensitivities(vc, gov, pd, transient_rows);
   return 0;

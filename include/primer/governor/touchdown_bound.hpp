@@ -30,8 +30,8 @@ struct TouchdownBound {
 };
 
 /// The swing foot's height above the stance foot on Γ_σ at phase θ, the body poses left in ws.model
-/// (for pointJacobian; by worldKinematics, the stance dynamics' kinematics). `ws` is restriction-dynamics scratch (its q and dq are overwritten). No
-/// allocation.
+/// for pointJacobian (by worldKinematics, the stance dynamics' kinematics). `ws` is
+/// restriction-dynamics scratch (its q and dq are overwritten). No allocation.
 template <class D1>
 double swingHeight(const Model& m, const VirtualConstraints& vc, const BodyPoint& swing, HzdData& ws, double theta,
                    const Eigen::MatrixBase<D1>& sigma) {

@@ -2,8 +2,8 @@
 // The restriction dynamics at one point of Γ_σ as W numbers: with u_f the free inputs (those
 // not in control_inputs), everything is affine in z = (θ̈, θ̇², 1, u_f) with coefficients that
 // depend on q(θ, σ) only:
-//   α θ̈ = −β_1 θ̇² − β_2 + b_fᵀ u_f                                (eq 10 (eq:rest-dyn), b_f = B* B_f)
-//   u_c = S (θ̈ D ν + θ̇² (D ν' + C ν) + G − B_f u_f)_P              (S = (BcᵀBc)⁻¹ Bcᵀ, pinned rows P)
+//   α θ̈ = −β_1 θ̇² − β_2 + b_fᵀ u_f                       (eq 10 (eq:rest-dyn), b_f = B* B_f)
+//   u_c = S (θ̈ D ν + θ̇² (D ν' + C ν) + G − B_f u_f)_P     (S = (BcᵀBc)⁻¹ Bcᵀ, pinned rows P)
 //   F   = (θ̈ D ν + θ̇² (D ν' + C ν) + G − B_f u_f − B_c u_c)_{p_1}
 // ZeroDynamicsTable (zero_dynamics_table.hpp) stores them on nodes along the phase.
 #include <algorithm>
@@ -27,8 +27,8 @@ class RestrictionCoefficients {
   /// The free inputs: those of the model that g does not use to drive the outputs.
   PRIMER_INLINE void setFreeInputs(const Model& m, const ControllerGains& g);
 
-  /// θ̈ (eq 10 (eq:rest-dyn)) at θ̇ from coefficients w (evaluate(), or a table's interpolation) and the free inputs of
-  /// u_free; alpha gets α.
+  /// θ̈ (eq 10 (eq:rest-dyn)) at θ̇ from coefficients w (evaluate(), or a table's interpolation)
+  /// and the free inputs of u_free; alpha gets α.
   template <class D>
   double ddtheta(const Eigen::VectorXd& w, double dtheta, const Eigen::MatrixBase<D>& u_free, double& alpha) const {
     double thrust = 0;

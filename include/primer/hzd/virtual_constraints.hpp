@@ -98,7 +98,7 @@ struct HzdData {
 };
 
 namespace detail {
-/// Adds the post-impact transition c(s) and its s-derivatives to ws.outputs.r, ws.outputs.dr, ws.outputs.ddr at ws.outputs.s
+/// Adds the post-impact transition c(s) and its s-derivatives to ws.outputs' r, dr and ddr at its s
 /// while it is active: the reference the controller tracks is r + c.
 PRIMER_INLINE void addTransition(HzdData& ws);
 
@@ -182,7 +182,8 @@ Status ioLinearizingControl(const Model& m, const VirtualConstraints& vc, const 
   if (st != Status::Ok) return st;
   evaluateOutputs(vc, ws, q, dq);
   // Finite state and model but non-finite outputs: a gait parameter (α, phase, θ±) is not finite.
-  if (!ws.outputs.y.allFinite() || !ws.outputs.dy.allFinite() || !ws.outputs.ddr.allFinite()) return Status::NonFiniteInput;
+  if (!ws.outputs.y.allFinite() || !ws.outputs.dy.allFinite() || !ws.outputs.ddr.allFinite())
+    return Status::NonFiniteInput;
   const Data<double>& d = ws.model;
   // q̈ = qdd0 + qdd_u u: split into the control columns and the known (free) inputs. ws.u is
   // written only on success, so after a failure it still holds the last valid input.
@@ -196,7 +197,8 @@ Status ioLinearizingControl(const Model& m, const VirtualConstraints& vc, const 
   ws.io.Lf2h.noalias() = ws.outputs.Jy.lazyProduct(ws.tmp_q);
   ws.io.Lf2h -= ws.outputs.ddr * (ws.outputs.dtheta * ws.outputs.dtheta / (Dth * Dth));  // (d/dt ∂h/∂q) q̇
   const int n = vc.size();
-  for (int j = 0; j < n; ++j) ws.io.LgLfh.col(j).noalias() = ws.outputs.Jy.lazyProduct(d.qdd_u.col(g.control_inputs[j]));
+  for (int j = 0; j < n; ++j)
+    ws.io.LgLfh.col(j).noalias() = ws.outputs.Jy.lazyProduct(d.qdd_u.col(g.control_inputs[j]));
   ws.io.v.noalias() = -g.Kp.lazyProduct(ws.outputs.y);
   ws.tmp_o = ws.outputs.dy + omega;
   ws.io.v.noalias() -= g.Kd.lazyProduct(ws.tmp_o);
