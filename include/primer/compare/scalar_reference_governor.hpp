@@ -6,8 +6,8 @@
 //   v⁺ = v + κ (r − v),   κ ∈ [0, κ_max] the largest value for which the prediction on Γ_{v⁺} is
 //                          admissible, found by bisection,
 //
-// with v the manifold offset σ (eq 7 (eq:deformed-manifold)), r = 0 the target (the undeformed gait), and
-// "admissible"
+// with v the manifold offset σ (eq 7 (eq:deformed-manifold)), r = 0 the target (the undeformed
+// gait), and "admissible"
 // meaning every constraint of the stack, evaluated on the steady states along the internal-state
 // path predicted by the restriction dynamics (eq 10 (eq:rest-dyn)) over the governor's horizon, is ≥ margin
 // (predictConstraints, the primer's own prediction; transients ignored as in Section 4).

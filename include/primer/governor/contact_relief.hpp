@@ -4,8 +4,8 @@
 // low-friction patch near the end of a step), a thruster can supply the difference.
 //
 // At the measured state the stance dynamics are affine in the inputs (F = F0 + Λ u) and the
-// IO-linearising law (Section 3's control law, unnumbered) compensates a free input T through the
-// control inputs,
+// IO-linearising law (Section 3's control law, unnumbered) compensates a free input T through
+// the control inputs,
 //   ∂u_c/∂T = −(L_gL_fh)⁻¹ (∂h/∂q) ∂q̈/∂T,
 // so every constraint of the stack is affine in T to first order: c_i(T) = c_i + g_i (T − T₀).
 // The relief keeps each constraint T influences at or above its margin (friction: a fraction of

@@ -6,10 +6,10 @@
 // IO-linearising law (Section 3's control law, unnumbered) acts on ẏ + ω, so the closed-loop outputs obey
 //     ÿ = −K_p y − K_d (ẏ + ω).
 // For constant ω the unique equilibrium is y_ω = −K_p⁻¹ K_d ω with ẏ_ω = 0: the manifold is shifted,
-//     Γ_ω = {q_out = r(s) + σ, q̇_out = r' ṡ},  σ = −K_p⁻¹ K_d ω                           (eq 7
-//     (eq:deformed-manifold))
-// This is the self-consistent reading of eqs 7, 8 (eq:deformed-manifold, eq:ss_sol) (docs/theory.md): the true
-// output velocity
+//     Γ_ω = {q_out = r(s) + σ, q̇_out = r' ṡ},  σ = −K_p⁻¹ K_d ω
+//                                                            (eq 7 (eq:deformed-manifold))
+// This is the self-consistent reading of eqs 7, 8 (eq:deformed-manifold, eq:ss_sol)
+// (docs/theory.md): the true output velocity
 // settles at zero (otherwise y could not be constant); the paper's second row "ẏ_ω = −ω" holds
 // for the primed velocity z₂ = −(ẏ + ω). The locus of steady states is the
 // (n−1)-dimensional subspace {(σ, 0)} of (y, ẏ) space; in the paper's primed coordinates

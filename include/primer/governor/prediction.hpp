@@ -26,8 +26,8 @@ Status steadyStateConstraints(const Model& m, const VirtualConstraints& vc, cons
 }
 
 namespace detail {
-/// The θ in the bracket (a, b) where α (eq 5 (eq:transversality)) crosses zero on Γ_σ, given α(a) = fa and
-/// α(b) = fb
+/// The θ in the bracket (a, b) where α (eq 5 (eq:transversality)) crosses zero on Γ_σ, given
+/// α(a) = fa and α(b) = fb
 /// of opposite signs: Illinois regula falsi on α(θ), which depends on the configuration only.
 /// Fault path only (a few restriction-dynamics evaluations, no allocation).
 template <class D1, class D2>
@@ -99,8 +99,8 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
       return -1;
     }
     // α changed sign since the previous point: the prediction stepped over a zero of α (loss of
-    // transversality, eq 5 (eq:transversality)), where eq 10 (eq:rest-dyn) is singular. Report it at the θ
-    // where α crosses zero,
+    // transversality, eq 5 (eq:transversality)), where eq 10 (eq:rest-dyn) is singular. Report it
+    // at the θ where α crosses zero,
     // instead of predicting through the singularity.
     if (prev_alpha * mp.alpha < 0) {
       pd.report.status = Status::LostTransversality;

@@ -47,10 +47,11 @@ struct PrimerData {
   Eigen::MatrixXd dcds;        ///< ∂c_i/∂σ at those points (rows)
   Eigen::MatrixXd grad_v;      ///< ∂c/∂v at the current point
   Eigen::VectorXd c0, sig_tmp, rho, z, gz, phiz, tmp_n, unit, gain_col;
-  // Tabulated prediction (table_nodes > 0): each point's state, stencil, coefficients, v and
-  // tangents (rows 3j … 3j + 2: ∂θ, ∂θ̇, ∂θ̈ by σ_j), for the tangent-linear sensitivities.
+  // Tabulated prediction (table_nodes > 0): each point's state, stencil, coefficients, v, the
+  // manifold's ν and ν', and tangents (rows 3j … 3j + 2: ∂θ, ∂θ̇, ∂θ̈ by σ_j), for the
+  // tangent-linear sensitivities.
   std::vector<TabulatedPoint> path;
-  Eigen::MatrixXd path_w, path_v, path_tangent;
+  Eigen::MatrixXd path_w, path_v, path_nu, path_dnu, path_tangent;
   Eigen::VectorXd tan_a, tan_b, dv;  ///< ∂θ/∂σ, ∂θ̇/∂σ at the current point; ∂v/∂σ_j
   Eigen::RowVectorXd grad_row;       ///< a custom constraint's gradient
   ImpactImpulseData impact;          ///< the touchdown's friction (PrimerGovernor::impact)
@@ -107,6 +108,8 @@ PRIMER_INLINE PrimerData::PrimerData(const Model& m, const VirtualConstraints& v
   path.resize(std::size_t(points));
   path_w.resize(table.size(), points);
   path_v.resize(v.size(), points);
+  path_nu.resize(m.nq, points);
+  path_dnu.resize(m.nq, points);
   path_tangent.resize(3 * vc.size(), points);
 }
 

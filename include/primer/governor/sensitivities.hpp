@@ -71,7 +71,7 @@ int predictMinima(const Model& m, const VirtualConstraints& vc, const Controller
     needed = std::max(needed, kmin + 1);
   }
   if (tabulated) {
-    detail::tabulatedSensitivities(m, vc, g, gov, pd, K, pd.sigma, u_free, first, columns);
+    detail::tabulatedSensitivities(m, vc, g, gov, pd, K, u_free, first, columns);
     detail::transientSensitivities(vc, gov, pd, transient_rows);
     return 0;
   }

@@ -13,14 +13,14 @@ constexpr int kTableMiss = -2;
 
 namespace detail {
 /// predictConstraints on the zero-dynamics table (PrimerParams::table_nodes > 0): the same points
-/// and rules, the coefficients of eqs 10, 11 (eq:rest-dyn, eq:beta1) and of the inputs and GRF interpolated
-/// instead of
-/// evaluated (zero_dynamics_table.hpp). Along the way it propagates the path's tangents for the
-/// `columns` outputs from `first` on (cyclic), a_j = ∂θ/∂σ_j and b_j = ∂θ̇/∂σ_j, zero at the
-/// measured state, by differentiating its own recursion (eq 10 (eq:rest-dyn) differentiated; docs/theory.md):
+/// and rules, the coefficients of eqs 10, 11 (eq:rest-dyn, eq:beta1) and of the inputs and GRF
+/// interpolated instead of evaluated (zero_dynamics_table.hpp). Along the way it propagates the
+/// path's tangents for the `columns` outputs from `first` on (cyclic), a_j = ∂θ/∂σ_j and
+/// b_j = ∂θ̇/∂σ_j, zero at the measured state, by differentiating its own recursion (eq 10
+/// (eq:rest-dyn) differentiated; docs/theory.md):
 ///   ∂θ̈ = (−θ̈ ∂α − θ̇² ∂β_1 − ∂β_2 + ∂b_fᵀ u_f − 2 β_1 θ̇ b_j) / α,  ∂w = ∂w/∂σ_j + a_j ∂w/∂θ,
 ///   b_j ← b_j + h ∂θ̈,  a_j ← a_j + h b_j  (b_j scales with θ̇ at a phase reset),
-/// and keeps each point's coefficients, v and stencil for tabulatedSensitivities. Returns the
+/// and keeps each point's coefficients, v, ν, ν' and stencil for tabulatedSensitivities. Returns the
 /// number of points, −1 on a fault, or kTableMiss when the table cannot serve the prediction
 /// (θ outside it, a fault near θ, α changing sign or vanishing): the caller then predicts
 /// exactly, which reports any fault.
@@ -64,6 +64,8 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
     pt.stencil = T.stencil();
     pd.path_w.col(k) = w;
     pd.path_v.col(k) = pd.v;
+    pd.path_nu.col(k) = pd.hzd.zd.nu;
+    pd.path_dnu.col(k) = pd.hzd.zd.dnu;
     if (columns > 0) T.differentiate(pt.stencil, T.dynamicsSize(), first, columns);
     for (int r = 0; r < columns; ++r) {
       const int j = (first + r) % n;
@@ -93,15 +95,15 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
 }
 
 /// The sensitivities ∂c_i/∂σ_j of the tabulated prediction's minima, tangent-linear: at each point
-/// where a minimum lies (pd.rows_needed), ∂c = ∂c/∂v · ∂v with the path tangents of
-/// predictTabulated (same `first`, `columns`),
+/// where a minimum lies (pd.rows_needed), ∂c = ∂c/∂v · ∂v with the path tangents, ν and ν' that
+/// predictTabulated kept (same `first`, `columns`),
 ///   ∂q = ν a_j + ∂q/∂σ_j,  ∂q̇ = ν' θ̇ a_j + ν b_j (Γ_σ, eq 7 (eq:deformed-manifold)),  ∂u, ∂F from the affine
 ///   coefficients of eq 1 (eq:full-model)'s pinned and p_1 rows (zero_dynamics_table.hpp),
 /// ∂w = ∂w/∂σ_j + a_j ∂w/∂θ. This replaces the n_out perturbed predictions of the exact path.
-template <class D1, class D2>
+template <class D>
 void tabulatedSensitivities(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
-                            const PrimerGovernor& gov, PrimerData& pd, int K, const Eigen::MatrixBase<D1>& sigma,
-                            const Eigen::MatrixBase<D2>& u_free, int first, int columns) {
+                            const PrimerGovernor& gov, PrimerData& pd, int K, const Eigen::MatrixBase<D>& u_free,
+                            int first, int columns) {
   ZeroDynamicsTable& T = pd.table;
   const int n = vc.size(), nq = m.nq, nu = m.nu(), nf = T.dynamicsSize() - 3, rows = n + m.nc(),
             nC = gov.constraints.size(), base = T.dynamicsSize();
@@ -114,7 +116,7 @@ void tabulatedSensitivities(const Model& m, const VirtualConstraints& vc, const 
     const auto w = pd.path_w.col(k);
     pd.v = pd.path_v.col(k);
     T.differentiate(pt.stencil, T.size(), first, columns);
-    manifoldState(m, vc, pd.hzd, pt.theta, pt.dtheta, sigma);  // and ν, ν'
+    const auto nu_k = pd.path_nu.col(k), dnu_k = pd.path_dnu.col(k);  // ν, ν' of the point
     const double thd = pt.dtheta, z[3] = {pt.ddtheta, thd * thd, 1.0};
     for (int r = 0; r < columns; ++r) {
       const int j = (first + r) % n;
@@ -125,11 +127,11 @@ void tabulatedSensitivities(const Model& m, const VirtualConstraints& vc, const 
       pd.dv.setZero();
       for (int i = 0; i < n; ++i) {
         const int q = vc.outputs[std::size_t(i)];
-        pd.dv(q) = pd.hzd.zd.nu(q) * a + (i == j ? 1.0 : 0.0);
-        pd.dv(nq + q) = pd.hzd.zd.dnu(q) * thd * a + pd.hzd.zd.nu(q) * b;
+        pd.dv(q) = nu_k(q) * a + (i == j ? 1.0 : 0.0);
+        pd.dv(nq + q) = dnu_k(q) * thd * a + nu_k(q) * b;
       }
-      pd.dv(m.qn) = pd.hzd.zd.nu(m.qn) * a - vc.phase(vc.outputs[std::size_t(j)]) / cn;
-      pd.dv(nq + m.qn) = pd.hzd.zd.dnu(m.qn) * thd * a + pd.hzd.zd.nu(m.qn) * b;
+      pd.dv(m.qn) = nu_k(m.qn) * a - vc.phase(vc.outputs[std::size_t(j)]) / cn;
+      pd.dv(nq + m.qn) = dnu_k(m.qn) * thd * a + nu_k(m.qn) * b;
       const double dz[2] = {dddth, 2 * thd * b};
       for (int e = 0; e < rows; ++e) {
         double v = w(base + e) * dz[0] + w(base + rows + e) * dz[1];

@@ -2,8 +2,8 @@
 // Closed-loop planar biped as a hybrid system for HybridSimulator (integrate/hybrid_simulator.hpp).
 //
 //   state   x = [q; q̇] (size 2 nq) in stance, p_1 held fixed (its rows have q̈ = 0);
-//   flow    q̈ = qdd0 + qdd_u u (stance dynamics, eq 1 (eq:full-model) with p̈_1 = 0), u from the
-//   IO-linearising
+//   flow    q̈ = qdd0 + qdd_u u (stance dynamics, eq 1 (eq:full-model) with p̈_1 = 0),
+//           u from the IO-linearising
 //           controller (ioLinearizingControl, virtual_constraints.hpp) with the primer input ω,
 //           saturated at the model's limits;
 //   guard   swing-foot height above the ground, armed only past phase s > arm_phase and while the

@@ -66,9 +66,9 @@ class RestrictionCoefficients {
     const Data<double>& d = ws_.model;
     const auto& pinned = d.pinned;
     const int np = int(pinned.size()), rows = n_ + nc_;
-    // The affine pieces of the left side of eq 1 (eq:full-model): column c of z multiplies x_c (pinned rows)
-    // and
-    // its p_1 rows; θ̈ → D ν, θ̇² → D ν' + C ν, 1 → G, u_f → −B_f.
+    // The affine pieces of the left side of eq 1 (eq:full-model): column c of z multiplies x_c
+    // (pinned rows) and its p_1 rows;
+    // θ̈ → D ν, θ̇² → D ν' + C ν, 1 → G, u_f → −B_f.
     const auto column = [&](int c, int r) {
       return c == 0 ? ws_.zd.Dnu(r) : c == 1 ? ws_.zd.bias(r) : c == 2 ? d.G(r) : -d.B(r, free_[std::size_t(c - 3)]);
     };

@@ -149,8 +149,8 @@ void beginTransition(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
   ws.outputs.transition.end = ws.outputs.s + length;
 }
 
-/// The IO-linearising controller (Section 3's control law) with the primer ω entering as in eq 6
-/// (eq:output-dyn):
+/// The IO-linearising controller (Section 3's control law) with the primer ω entering as in
+/// eq 6 (eq:output-dyn):
 ///   u_c = (L_g L_f h)^{-1} (−L_f² h − K_p y − K_d (ẏ + ω)).
 /// (The paper prints −L_gL_fh(...); the inverse is meant.) Inputs of u not in control_inputs
 /// (thrusters in their window) are taken from u_free and treated as known. Result in ws.u.

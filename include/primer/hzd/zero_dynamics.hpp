@@ -61,14 +61,14 @@ namespace detail {
 /// The θ̇-independent part of the restriction dynamics at θ on Γ_σ (after manifoldState): one
 /// world-coordinates kinematics pass, B, and one three-fold inverse-dynamics pass for D ν,
 /// D ν' + C(q, ν) ν and G (no mass matrix), then the control columns Bc on the pinned rows, the
-/// Cholesky factor of BcᵀBc (ws.zd.BtB), B* (ws.zd.bstar) and α, β_1, β_2 into p (eqs 5, 11 (eq:transversality,
-/// eq:beta1)). Shared by
+/// Cholesky factor of BcᵀBc (ws.zd.BtB), B* (ws.zd.bstar) and α, β_1, β_2 into p (eqs 5, 11
+/// (eq:transversality, eq:beta1)). Shared by
 /// restrictionDynamics and the tabulated zero dynamics (zero_dynamics_table.hpp).
 PRIMER_INLINE Status manifoldProjection(const Model& m, const ControllerGains& g, HzdData& ws, ManifoldPoint& p);
 }  // namespace detail
 
-/// α, β_1, β_2 (eqs 5, 10, 11 (eq:transversality, eq:rest-dyn, eq:beta1)) and θ̈ at (θ, θ̇) on Γ_σ; also the
-/// manifold's control inputs
+/// α, β_1, β_2 (eqs 5, 10, 11 (eq:transversality, eq:rest-dyn, eq:beta1)) and θ̈ at (θ, θ̇) on
+/// Γ_σ; also the manifold's control inputs
 /// (ws.u, with the free inputs from u_free) and GRF (ws.zd.F). Returns LostTransversality when α
 /// vanishes (|α| below alpha_tol), SingularDecoupling when the control columns lose rank,
 /// NonFiniteInput for a NaN/Inf in (θ, θ̇), σ, u_free, the gait or the model (never NaN).
@@ -107,8 +107,8 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
   out.dtheta = dtheta;
   if (!(std::abs(out.alpha) > alpha_tol)) return Status::LostTransversality;
   out.ddtheta = (-out.beta1 * dtheta * dtheta - out.beta2 + out.thrust) / out.alpha;  // eq 10 (eq:rest-dyn)
-  // Manifold accelerations q̈ = ν θ̈ + ν' θ̇², and the left side of eq 1 (eq:full-model) at (q, ν θ̇, q̈)
-  // without a
+  // Manifold accelerations q̈ = ν θ̈ + ν' θ̇², and the left side of eq 1 (eq:full-model) at
+  // (q, ν θ̇, q̈) without a
   // second inverse dynamics: C(q, q̇) q̇ is quadratic in q̇, so
   //   D q̈ + C(q, ν θ̇) ν θ̇ + G = θ̈ (D ν) + θ̇² (D ν' + C(q, ν) ν) + G.
   const double dth2 = dtheta * dtheta;
@@ -117,8 +117,8 @@ Status restrictionDynamics(const Model& m, const VirtualConstraints& vc, const C
     d.tau(r) = out.ddtheta * ws.zd.Dnu(r) + dth2 * ws.zd.bias(r) + d.G(r);
   }
   for (int k : m.p1) ws.zd.ddq(k) = 0.0;
-  // Control inputs from the pinned rows of eq 1 (eq:full-model) (least squares is exact there: the residual
-  // lies
+  // Control inputs from the pinned rows of eq 1 (eq:full-model) (least squares is exact there:
+  // the residual lies
   // in span(Bc) by construction of θ̈), then GRF from the p_1 rows.
   for (int j = 0; j < n; ++j) {
     double v = 0;

@@ -2,8 +2,8 @@
 // Stance dynamics with the contact point held fixed (p̈_1 = 0), as affine functions of the input:
 //   q̈ = qdd0 + qdd_u u,   F = F0 + Lambda u,
 // where u = [u_act; u_thrust] and F is the ground reaction force on the robot at p_1 (world
-// frame, [x, z] planar or [x, y, z] spatial). From eq 1 (eq:full-model) with B_s of eq 9 (eq:ctrl-matrix): the
-// p_1 rows give F,
+// frame, [x, z] planar or [x, y, z] spatial). From eq 1 (eq:full-model) with B_s of eq 9
+// (eq:ctrl-matrix): the p_1 rows give F,
 // the other rows give q̈ with p̈_1 = 0. D, H and B come from the world-coordinates algorithms
 // (world_dynamics.hpp; one kinematics pass); after either call d.D, d.H, d.B, d.R and d.p are
 // valid. stanceAcceleration is the same at one given u (a simulator's flow).

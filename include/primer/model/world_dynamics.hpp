@@ -159,8 +159,8 @@ void worldRnea(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd, cons
 
 /// The three inverse dynamics of the restriction dynamics in one pass (after worldKinematics):
 ///   Dqd  = D(q) qd                                  (inverse dynamics at q̇ = 0, q̈ = qd, no gravity),
-///   bias = D(q) qdd + C(q, qd) qd without gravity   (eq 11 (eq:beta1)'s D ν' + C(q, ν) ν for qd = ν, qdd =
-///   ν'),
+///   bias = D(q) qdd + C(q, qd) qd without gravity   (eq 11 (eq:beta1)'s D ν' + C(q, ν) ν
+///                                                     for qd = ν, qdd = ν'),
 ///   G    = G(q).
 template <class S, class D1, class D2, class D3, class D4, class D5>
 void worldRestrictionTerms(const Model& m, Data<S>& d, const Eigen::MatrixBase<D1>& qd,
