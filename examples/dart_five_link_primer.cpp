@@ -1,4 +1,5 @@
-// dart_five_link_primer [--help] [--animate[=gif|mp4]] [--solver pgs|dantzig] [--time-step H] [OUT_DIR]: the five-link
+// dart_five_link_primer [--help] [--animate[=gif|mp4]] [--solver pgs|dantzig] [--time-step H] [--mu-floor MU]
+// [OUT_DIR]: the five-link
 // primer scenario (five_link_primer, sim/five_link_scenario.hpp) with DART as the plant
 // (dart/five_link_scenario.hpp): real contact, so the stance foot slides when the ground cannot
 // hold it. Unprimed and primed. Writes
@@ -10,6 +11,7 @@
 //   OUT/dart_five_link_primer_{unprimed,primed}.gif  with --animate (.mp4 with --animate=mp4): the runs in DART, animated
 // and prints one summary line. A controller fault (the tick refusing a state DART reached) ends a
 // run like a fall and counts as one.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -96,10 +98,11 @@ int main(int argc, char** argv) {
   // This example's own options first; the rest is the shared command line (example_cli.hpp).
   primer::DartOptions opt;
   std::string animated;  // the animation's extension (example_cli.hpp)
+  double mu_floor = 0;   // the governor plans with at most this μ (0: what the ground has)
   std::vector<char*> rest = {argv[0]};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if ((a == "--solver" || a == "--time-step") && i + 1 >= argc) {
+    if ((a == "--solver" || a == "--time-step" || a == "--mu-floor") && i + 1 >= argc) {
       std::cerr << "dart_five_link_primer: " << a << " needs a value (try --help)\n";
       return 2;
     }
@@ -117,6 +120,13 @@ int main(int argc, char** argv) {
         std::cerr << "dart_five_link_primer: --time-step must be a positive divisor of the 1 ms control period\n";
         return 2;
       }
+    } else if (a == "--mu-floor") {
+      char* end = nullptr;
+      mu_floor = std::strtod(argv[++i], &end);
+      if (*end || !(mu_floor > 0)) {
+        std::cerr << "dart_five_link_primer: --mu-floor must be a positive friction coefficient\n";
+        return 2;
+      }
     } else {
       rest.push_back(argv[i]);
     }
@@ -125,9 +135,12 @@ int main(int argc, char** argv) {
       int(rest.size()), rest.data(), "dart_five_link_primer",
       "RABBIT onto a low-friction patch in DART, unprimed and primed\n"
       "  --solver pgs|dantzig  DART's LCP solver (default pgs)\n"
-      "  --time-step H         DART's step in s, a divisor of 1 ms (default 2.5e-4)", &animated);
+      "  --time-step H         DART's step in s, a divisor of 1 ms (default 2.5e-4)\n"
+      "  --mu-floor MU         the governor plans with at most MU (the least friction the ground may have;\n"
+      "                        default: the ground's own mu, told at once)", &animated);
   try {
     primer::five_link_scenario::Config cfg;
+    if (mu_floor > 0) cfg.mu_told = [ground = cfg, mu_floor](double t) { return std::min(ground.friction(t), mu_floor); };
     cfg.primer = cfg.relief = false;
     const Result unprimed = primer::dart_five_link::run(cfg, opt);
     cfg.primer = cfg.relief = true;

@@ -93,3 +93,45 @@ TEST_CASE("ruleParams: the horizon is 0.3 of the step time, the VLIP's LIP step 
     CHECK(p.table_nodes == 4 * spec.degree);
   }
 }
+
+TEST_CASE("The rule's friction floor: the walkable mu is where the nominal primed walk stops holding") {
+  // walkableFriction bisects; just above its answer the nominal walk holds every constraint, just
+  // below it does not. The floor is the family's lowest patch mu where the robot walks there.
+  for (Robot r : {Robot::FiveLink, Robot::Vlip}) {
+    const Family f = Family::full(r);
+    double walkable = -1;
+    const double floor = ruleFrictionFloor(f, &walkable);
+    INFO(toString(r) << ": walkable mu " << walkable << ", floor " << floor);
+    REQUIRE(walkable > 0.05);
+    REQUIRE(walkable < f.mu_good);
+    CHECK(floor == (walkable <= f.mu_patch.lo ? f.mu_patch.lo : 0.0));
+    Case k;
+    k.robot = r;
+    k.t_end = f.t_end;
+    k.patch_start = 0;
+    k.patch_end = 1e9;
+    k.speed = 0.5 * (f.speed.lo + f.speed.hi);
+    k.lateral = 0.5 * (f.lateral.lo + f.lateral.hi);
+    const Method primed = methodNamed("primed", "test", governorMethods());
+    k.mu_patch = walkable;
+    const Outcome at = runCase(k, primed);
+    CHECK(at.fall == "none");
+    CHECK(at.violation_fraction == 0);
+    k.mu_patch = walkable - 0.02;
+    const Outcome below = runCase(k, primed);
+    CHECK((below.fall != "none" || below.violation_fraction > 0));
+  }
+  // The five-link walks on the family's lowest patch mu and plans for it; the VLIP does not.
+  CHECK(ruleFrictionFloor(Family::full(Robot::FiveLink)) == 0.15);
+  CHECK(ruleFrictionFloor(Family::full(Robot::Vlip)) == 0.0);
+  // The governor is told at most the floor (the optimisers, floored = false, the estimate alone).
+  Case c;
+  c.mu_good = 0.7;
+  c.mu_margin = 0.1;
+  c.mu_floor = 0.15;
+  CHECK(c.toldFriction(0.0) == Approx(0.15));
+  CHECK(c.toldFriction(0.0, false) == Approx(0.63));
+  c.mu_patch = 0.1;
+  c.patch_start = 0;
+  CHECK(c.toldFriction(0.0) == Approx(0.09));
+}

@@ -168,7 +168,9 @@ TEST_CASE("Five-link: kicked toward the knee bound, the prediction with the outp
   // deforms the gait earlier. Summed over the cases, the violations are shallower by a third or
   // more (examples/five_link_kicks.cpp runs the whole family; docs/primer.md). The touchdown bound
   // is off: it also limits how σ answers a kick, in both arms (with it the transient's
-  // violations are a fifth shallower, not a third).
+  // violations are a fifth shallower, not a third). So are the step bounds, which hold the knee
+  // bound over the whole step and leave the transient little to do (and without the touchdown
+  // bound they delay the first touchdown into a slip: test_touchdown_bound).
   double depth[2] = {0, 0};
   int violating[2] = {0, 0};
   for (int transient = 0; transient < 2; ++transient)
@@ -181,6 +183,7 @@ TEST_CASE("Five-link: kicked toward the knee bound, the prediction with the outp
         cfg.kick_velocity = v;
         cfg.params.output_transient = transient == 1;
         cfg.touchdown_bound = false;
+        cfg.step_bounds = false;
         const Result r = five_link_scenario::run(cfg);
         INFO("t_kick " << t_kick << ", v " << v << ", transient " << transient);
         CHECK(r.summary.falls == 0);

@@ -120,6 +120,9 @@ TEST_CASE("Five-link on the low-friction patch: the touchdown bound keeps the pl
       z = std::max(z, swingHeightAtEnd(m, g.vc, g.relabeling.swing, ws, smp.sigma, dz) - b.height);
     return z;
   };
+  // The bound alone (without the step bounds, which hold the swing knee straighter from the first
+  // step on, the walk without the bound slips at its first, delayed touchdown: s = 1.06).
+  cfg.step_bounds = false;
   cfg.touchdown_bound = false;
   const five_link_scenario::Result off = five_link_scenario::run(cfg);
   cfg.touchdown_bound = true;
@@ -131,4 +134,9 @@ TEST_CASE("Five-link on the low-friction patch: the touchdown bound keeps the pl
   CHECK(latest(on) < latest(off));
   CHECK(on.summary.falls == 0);
   CHECK(on.summary.violationFraction() <= 0.001);
+  cfg.step_bounds = true;  // the shipped governor
+  const five_link_scenario::Result both = five_link_scenario::run(cfg);
+  CHECK(highest(both) <= 1e-9);
+  CHECK(both.summary.falls == 0);
+  CHECK(both.summary.violationFraction() <= 0.001);
 }

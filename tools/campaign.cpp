@@ -55,6 +55,10 @@ Run options:
   --mu exact|nominal|estimate  what the governor is told of μ (default estimate)
   --mu-margin M                the governor is told (1 - M) x what it knows of μ (default 0.1,
                                the parameter rule's)
+  --mu-floor rule|none|MU      the governor plans with at most this μ, the least the ground may have
+                               (default rule: the family's lowest patch μ where the robot walks on
+                               it, else none; docs/primer.md, "The parameter rule")
+  --horizon-fraction F         the rule's horizon as this fraction of the step time (default 0.3)
   --out FILE                   JSON lines (default campaign.jsonl)
   --t-end T                    simulate T seconds per case instead of the family's
   --instructions               count only the governor's instructions: run under
@@ -324,7 +328,8 @@ int run(int argc, char** argv) {
   std::uint64_t seed = 1;
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   bool quick = false, methods_given = false, instructions = false;
-  double t_end = -1, mu_margin = -1;
+  double t_end = -1, mu_margin = -1, horizon_fraction = -1;
+  std::string mu_floor = "rule";
   std::vector<Requirement> reqs;
   std::string out = "campaign.jsonl", methods = "unprimed,primed,rg,nmpc,nmpc_soft,qp,oracle", mu = "estimate";
   bool dart = false;
@@ -377,6 +382,13 @@ int run(int argc, char** argv) {
     } else if (a == "--mu-margin") {
       mu_margin = std::stod(value());
       if (!(mu_margin >= 0 && mu_margin < 1)) throw std::invalid_argument("--mu-margin must be in [0, 1)");
+    } else if (a == "--mu-floor") {
+      mu_floor = value();
+      if (mu_floor != "rule" && mu_floor != "none" && !(std::strtod(mu_floor.c_str(), nullptr) > 0))
+        throw std::invalid_argument("--mu-floor: '" + mu_floor + "' is not rule, none or a positive μ");
+    } else if (a == "--horizon-fraction") {
+      horizon_fraction = std::stod(value());
+      if (!(horizon_fraction > 0)) throw std::invalid_argument("--horizon-fraction must be positive");
     } else if (a == "--t-end") {
       t_end = std::stod(value());
       if (!(t_end > 0)) throw std::invalid_argument("--t-end must be positive");
@@ -415,6 +427,14 @@ int run(int argc, char** argv) {
     f.mu_knowledge = mu == "exact" ? MuKnowledge::Exact : mu == "nominal" ? MuKnowledge::Nominal : MuKnowledge::Estimate;
     if (t_end > 0) f.t_end = t_end;
     if (mu_margin >= 0) f.mu_margin = mu_margin;
+    if (horizon_fraction > 0) f.rule.horizon_fraction = horizon_fraction;
+    double walkable = 0;
+    f.mu_floor = mu_floor == "none" ? 0.0 : mu_floor == "rule" ? ruleFrictionFloor(f, &walkable) : std::stod(mu_floor);
+    if (mu_floor == "rule")
+      std::fprintf(stderr, "primer_campaign: %s: the rule's friction floor %.4f (the lowest patch mu %.2f, the walkable "
+                   "mu %.4f; 0: none)\n", toString(r), f.mu_floor, f.mu_patch.lo, walkable);
+    else if (f.mu_floor > 0)
+      std::fprintf(stderr, "primer_campaign: %s: the governor plans with mu <= %.4f\n", toString(r), f.mu_floor);
     for (int i = shard_k - 1; i < f.cases; i += shard_n) {
       const Case c = drawCase(f, i);
       for (const Method& m : chosen)

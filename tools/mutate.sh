@@ -49,6 +49,10 @@ impact_friction_ignored|include/primer/governor/controller_builder.hpp|  if (o.i
 touchdown_at_theta_minus|include/primer/governor/impact_friction.hpp|  double th = near(start) ? start : vc.theta_minus;|  double th = vc.theta_minus; (void)start; return th;|test_impact_friction|[impact]
 impulse_velocity_error_dropped|include/primer/governor/impact_friction.hpp|    ws.zd.dq(k) += e(n + i);|    (void)0;|test_impact_friction|[impact]
 touchdown_bound_ignored|include/primer/governor/primer_update.hpp|  if (gov.touchdown.enabled)|  if (false)|test_touchdown_bound|[five_link]
+step_bounds_ignored|include/primer/governor/navigation.hpp|    repel(b.constraint, stepBoundValue(b, pd.constraint_values, pd.sigma), b.slope);|    (void)b;|test_step_bounds|[five_link]
+step_bound_at_step_start|include/primer/governor/step_bounds.hpp|      b.worst = std::min(b.worst, aq(k));|      if (p == 0) b.worst = aq(k);|test_step_bounds|[step_bounds]
+step_bound_offset_ignored|include/primer/governor/step_bounds.hpp|  return b.worst + values.offset(b.constraint) + b.slope.dot(sigma);|  return b.worst - values.offset(b.constraint) + b.slope.dot(sigma);|test_step_bounds|[step_bounds]
+friction_floor_ignored|include/primer/sim/campaign_family.hpp|    return floored && mu_floor > 0 ? std::min(told, mu_floor) : told;|    return told; (void)floored;|test_campaign|
 touchdown_phase_coordinate_dropped|include/primer/governor/touchdown_bound.hpp|    dz(i) = ws.model.J(2, k) - ws.model.J(2, m.qn) * vc.phase(k) / cn;|    dz(i) = ws.model.J(2, k); (void)cn;|test_touchdown_bound|[touchdown]
 py_no_nan_check|python/src/bindings.hpp|  if (!v.allFinite()) throw|  if (false) throw|primer_python|test_errors.py
 py_u_copied|python/src/bind_governor.cpp|[](const Controller& s) -> Eigen::Ref<const Eigen::VectorXd> { return s.d->u; }|[](const Controller& s) { return Eigen::VectorXd(s.d->u); }|primer_python|test_agreement.py

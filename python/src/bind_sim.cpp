@@ -267,6 +267,7 @@ void bindSim(py::module_& m) {
       .def_readwrite("primer", &FiveCfg::primer)
       .def_readwrite("window", &FiveCfg::window)
       .def_readwrite("relief", &FiveCfg::relief)
+      .def_readwrite("step_bounds", &FiveCfg::step_bounds)
       .def_readwrite("dtheta0_scale", &FiveCfg::dtheta0_scale)
       .def_readwrite("plant", &FiveCfg::plant)
       .def_readwrite("params", &FiveCfg::params)
@@ -330,6 +331,7 @@ void bindSim(py::module_& m) {
       .def_readwrite("t_end", &Family::t_end)
       .def_readwrite("mu_knowledge", &Family::mu_knowledge)
       .def_readwrite("mu_margin", &Family::mu_margin)
+      .def_readwrite("mu_floor", &Family::mu_floor, "the most friction the governor plans with (0: none)")
       .def("case", [](const Family& f, int i) {
         if (i < 0 || i >= f.cases) throw py::index_error("Family.case: index out of range");
         return campaign::drawCase(f, i);
@@ -350,7 +352,8 @@ void bindSim(py::module_& m) {
       .def_readonly("push", &Case::push)
       .def_readonly("mu_knowledge", &Case::mu_knowledge)
       .def_readonly("estimate_lag", &Case::estimate_lag)
-      .def_readonly("estimate_error", &Case::estimate_error);
+      .def_readonly("estimate_error", &Case::estimate_error)
+      .def_readonly("mu_floor", &Case::mu_floor);
   py::class_<campaign::Outcome>(m, "Outcome", "What one method did on one case.")
       .def_readonly("violation_fraction", &campaign::Outcome::violation_fraction)
       .def_readonly("max_violation", &campaign::Outcome::max_violation)
@@ -362,7 +365,18 @@ void bindSim(py::module_& m) {
       .def_readonly("tick_median_ns", &campaign::Outcome::tick_median_ns)
       .def_readonly("message", &campaign::Outcome::message)
       .def_readonly("plant", &campaign::Outcome::plant, "'pinned' or 'dart'")
-      .def_readonly("slide_mm", &campaign::Outcome::slide_mm, "the stance foot's total slide in DART (-1 on the pinned plant)");
+      .def_readonly("slide_mm", &campaign::Outcome::slide_mm, "the stance foot's total slide in DART (-1 on the pinned plant)")
+      .def_readonly("torque_mean", &campaign::Outcome::torque_mean, "mean |joint torque| applied (N m)")
+      .def_readonly("thrust_mean", &campaign::Outcome::thrust_mean, "mean |thrust| applied (N)");
+  m.def("rule_friction_floor",
+        [](const Family& f) {
+          double walkable = 0;
+          const py::object floor = returnReleased<double>([&] { return campaign::ruleFrictionFloor(f, &walkable); });
+          return py::make_tuple(floor, walkable);
+        },
+        py::arg("family"),
+        "The parameter rule's friction floor for the family and the walkable mu it rests on: (floor, walkable). "
+        "Set Family.mu_floor to the floor to run cases under the rule.");
   m.def("run_case",
         [](const Case& k, const std::string& name) {
           const campaign::Method me = method(name);

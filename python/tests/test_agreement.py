@@ -78,7 +78,7 @@ def five_link_controller(m, gait):
     torso = [len(m.actuators)]
     window = primer.ThrusterWindow(m, gait.vc, gains, gait.dtheta_plus, torso, 0.05, 0.4, 15.0)
     return primer.Controller(m, gait.vc, gains, limits, params, primer=True, window=window, relief_thrusters=torso,
-                             impact_friction=gait.relabeling, touchdown_bound=gait.relabeling)
+                             impact_friction=gait.relabeling, touchdown_bound=gait.relabeling, step_bounds=True)
 
 
 def impact_velocity_ratio(m, gait, gains):

@@ -32,6 +32,8 @@ def test_a_custom_constraint_walks_as_the_built_in_one(five_link):
     onto the low-friction patch, where the primer acts."""
     m, gait, x0 = five_link
     builtin, custom = options(), options()
+    for o in (builtin, custom):  # the step bounds take linear constraints only: the horizon's part is compared
+        o.step_bounds = False
     builtin.max_coordinates = [primer.CoordinateBound(k, 0.95, k + " flexion") for k in ("left_knee", "right_knee")]
     for k in ("left_knee", "right_knee"):
         custom.add_constraint(k + " flexion", knee_bound(m, k, 0.95))

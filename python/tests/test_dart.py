@@ -86,7 +86,7 @@ def test_campaign_case_in_dart_matches_the_tool(tmp_path):
         pytest.skip("PRIMER_EXAMPLES_DIR is not set (ctest sets it)")
     out = tmp_path / "c.jsonl"
     subprocess.run([os.path.join(d, "primer_campaign"), "--model", "five_link", "--plant", "dart", "--cases", "1",
-                    "--methods", "primed", "--jobs", "1", "--t-end", "2", "--out", str(out)],
+                    "--methods", "primed", "--jobs", "1", "--t-end", "2", "--mu-floor", "none", "--out", str(out)],
                    capture_output=True, check=True)
     rec = json.loads(out.read_text().splitlines()[0])
     family = primer.Family(primer.Robot.FiveLink, cases=500)  # the tool's family, its first case

@@ -109,7 +109,7 @@ def test_a_bound_changed_at_run_time_moves_sigma():
     x = primer.state_on_manifold(m, gait.vc, gait.vc.theta_plus + 0.2 * gait.vc.phase_span(), gait.dtheta_plus)
     q, dq = x[: m.nq], x[m.nq:]
 
-    def sigma_after(ctrl, ticks=60):
+    def sigma_after(ctrl, ticks=300):  # both deform at first (the step bound); the loose one stops sooner
         for _ in range(ticks):
             ctrl.tick(q, dq, 1e-3)
         return ctrl.sigma.copy()
@@ -141,6 +141,9 @@ def test_campaign_case_matches_the_tool(tmp_path):
                     "primed,rg", "--jobs", "1", "--out", str(out)], capture_output=True, check=True)
     lines = [json.loads(l) for l in out.read_text().splitlines()]
     family = primer.Family(primer.Robot.FiveLink, cases=500)  # the tool's family, its first cases
+    floor, walkable = primer.rule_friction_floor(family)  # the tool's default, --mu-floor rule
+    assert 0 < walkable <= floor == pytest.approx(0.15)
+    family.mu_floor = floor
     assert len(lines) == 4
     for rec in lines:
         k = family.case(rec["case"])
@@ -160,7 +163,8 @@ def test_the_optimisation_based_methods_match_the_tool(tmp_path):
         pytest.skip("PRIMER_EXAMPLES_DIR is not set (ctest sets it)")
     out = tmp_path / "c.jsonl"
     subprocess.run([os.path.join(d, "primer_campaign"), "--model", "five_link", "--cases", "1", "--t-end", "1.5",
-                    "--methods", "nmpc,qp", "--jobs", "1", "--out", str(out)], capture_output=True, check=True)
+                    "--methods", "nmpc,qp", "--jobs", "1", "--mu-floor", "none", "--out", str(out)], capture_output=True,
+                   check=True)
     lines = [json.loads(l) for l in out.read_text().splitlines()]
     assert sorted(r["method"] for r in lines) == ["nmpc", "qp"]
     family = primer.Family(primer.Robot.FiveLink, cases=500)

@@ -44,6 +44,7 @@ inline Result run(const five_link_scenario::Config& cfg, const DartOptions& opt 
   Result r;
   r.fall = walker.run(x0.head(m.nq), x0.tail(m.nq), cfg.t_end, [&](const DartSample& s) {
     r.stats.add(s.t, s.cmin, cfg.control_dt, s.saturated);
+    r.stats.input(s.u, int(m.actuators.size()));
     if (keep_samples) r.samples.push_back(s);
   });
   r.stats.finish();

@@ -37,6 +37,7 @@ struct ControllerOptions {
   double mu = 0.6;                    ///< friction cone |F_t| ≤ μ F_n; ≤ 0: no cone
   bool impact_friction = true;        ///< also the touchdown impulse in the cone (planar bipeds, with the cone)
   bool touchdown_bound = true;        ///< σ does not delay the touchdown past θ⁻ (planar bipeds)
+  bool step_bounds = true;            ///< the configuration bounds over the whole step (step_bounds.hpp)
   double min_normal_force = std::numeric_limits<double>::quiet_NaN();  ///< F_n ≥ this (N); NaN: 0.3 m g; ≤ 0: none
   double torque_fraction = 1.0;       ///< |u_k| ≤ this × the URDF effort of each joint motor
   bool thrust_limits = true;          ///< the thrusters' URDF bounds
@@ -137,6 +138,7 @@ PRIMER_INLINE PrimedController buildController(const Model& m, const Gait& g, co
   if (o.impact_friction && o.mu > 0 && m.stance == StanceKind::Planar) c.governor.impact = {true, g.relabeling.swing};
   if (o.touchdown_bound && m.stance == StanceKind::Planar)
     c.governor.touchdown = touchdownBound(m, g.vc, g.relabeling.swing);
+  if (o.step_bounds) c.governor.step_bounds = stepBounds(m, g.vc, c.governor.constraints);
   if (o.primer) c.relief.thrusters = detail::thrusterInputs(m, o.relief_thrusters, "relief_thrusters");
   c.window.orbit = OrbitTable::build(m, g.vc, gains, g.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
   return c;

@@ -9,7 +9,8 @@
 namespace primer {
 
 /// Step 3 of a tick: the navigation field pd.rho at pd.sigma, attraction to σ_r = 0 plus
-/// repulsion from each predicted boundary within the influence margin ζ (after predictTick).
+/// repulsion from each predicted boundary within the influence margin ζ (after predictTick), and
+/// from the step's configuration bounds (step_bounds.hpp).
 /// Sets pd.report.margin, .critical, .violations and .unreachable (a predicted violation of a
 /// constraint σ cannot influence); returns whether a violation is predicted (cmin_i < 0, or the
 /// touchdown's c_I < 0 when the horizon reaches the impact).
@@ -43,6 +44,8 @@ PRIMER_INLINE bool navigationField(const PrimerGovernor& gov, PrimerData& pd) {
   const int nC = gov.constraints.size();
   for (int i = 0; i < nC; ++i) repel(i, pd.cmin(i), pd.dcds.row(i));
   if (rep.impact_ahead) repel(nC, rep.impact_friction, pd.impact_dcds);
+  for (const StepBound& b : gov.step_bounds.bounds)
+    repel(b.constraint, stepBoundValue(b, pd.constraint_values, pd.sigma), b.slope);
   return violated;
 }
 

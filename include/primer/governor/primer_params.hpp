@@ -11,6 +11,7 @@
 #include "primer/governor/deformation.hpp"
 #include "primer/governor/impact_friction.hpp"
 #include "primer/governor/output_transient.hpp"
+#include "primer/governor/step_bounds.hpp"
 #include "primer/governor/touchdown_bound.hpp"
 #include "primer/hzd/virtual_constraints.hpp"
 #include "primer/model/config.hpp"
@@ -63,6 +64,7 @@ struct PrimerGovernor {
   Deformation deformation;
   ImpactFriction impact;  ///< the touchdown impulse in the cone at the stack's μ (off by default)
   TouchdownBound touchdown;  ///< σ does not delay the touchdown past θ⁻ (off by default)
+  StepBounds step_bounds;    ///< the configuration bounds over the whole step (off by default)
 
   PRIMER_INLINE PrimerGovernor(ConstraintStack c, const ControllerGains& g, PrimerParams p = {});
 

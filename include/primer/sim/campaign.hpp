@@ -33,6 +33,8 @@ struct Method {
   GovernorFactory factory;  ///< empty: the primer
   bool oracle = false;      ///< exact knowledge: witnesses feasibility, not compared
   bool independent = true;  ///< false: reuses the primer's prediction (reported, not a comparator)
+  bool friction_floor = true;  ///< plans with the case's friction floor (false: the optimisers,
+                               ///< which the floor makes fall: docs/robustness.md)
 };
 
 /// The methods that need no optimiser: the target gait unprimed, the primer, the scalar reference
@@ -68,6 +70,7 @@ struct Outcome {
   double wall_s = 0;
   std::string plant = "pinned";  ///< pinned (sim/) or dart (dart/campaign.hpp)
   double slide_mm = -1;          ///< the stance foot's total slide (DART only; -1: pinned)
+  double torque_mean = 0, thrust_mean = 0;  ///< mean |joint torque| (N m) and |thrust| (N) applied
 };
 
 /// The governor of a method wrapped with a timer that records each call (the primer's update
@@ -107,6 +110,8 @@ Outcome outcomeOf(const Summary& sum, const std::vector<double>& ns, double wall
   o.violation_fraction = sum.violationFraction();
   o.max_violation = sum.max_violation;
   o.saturated_fraction = sum.saturatedFraction();
+  o.torque_mean = sum.meanTorque();
+  o.thrust_mean = sum.meanThrust();
   o.samples = sum.samples;
   o.fall = fallKind(sum.status);
   o.fall_time = sum.status == Status::Ok ? -1 : sum.fall_time;
@@ -135,7 +140,9 @@ void applyCase(const Case& k, const Method& method, Config& cfg) {
     cfg.plant.inertia_error = k.inertia_error;
     cfg.plant.inertia_seed = k.inertia_seed;
     cfg.plant.sensor = k.sensor;
-    if (k.mu_knowledge != MuKnowledge::Exact || k.mu_margin != 0) cfg.mu_told = [k](double t) { return k.toldFriction(t); };
+    const bool floored = method.friction_floor && k.mu_floor > 0;
+    if (k.mu_knowledge != MuKnowledge::Exact || k.mu_margin != 0 || floored)
+      cfg.mu_told = [k, floored](double t) { return k.toldFriction(t, floored); };
   }
 }
 }  // namespace detail
@@ -152,7 +159,7 @@ inline five_link_scenario::Config fiveLinkConfig(const Case& k, const Method& me
   cfg.dtheta0_scale = k.dtheta0_scale;
   cfg.primer = method.primed;
   if (k.push.time >= 0) cfg.plant.push.point = detail::comInLink(m, k.push.link);
-  cfg.params = ruleParams(m, gait.vc, fl::makeController(m, gait, cfg).gains, gait.dtheta_plus, cfg.params);
+  cfg.params = ruleParams(m, gait.vc, fl::makeController(m, gait, cfg).gains, gait.dtheta_plus, cfg.params, k.rule);
   if (method.primed) {
     const PrimedController proto = fl::makeController(m, gait, cfg);
     cfg.governor_override = timedGovernor(method.factory ? method.factory(proto) : nullptr, ns);
@@ -179,13 +186,52 @@ inline Outcome runCase(const Case& k, const Method& method) {
   cfg.gait.lateral = k.lateral;
   if (k.push.time >= 0) cfg.plant.push.point = detail::comInLink(m, k.push.link);
   const VlipGait gait = designVlipGait(m, cfg.gait);
-  cfg.params = ruleParams(m, gait.vc, vs::makeController(m, gait, cfg, true).gains, gait.dtheta_plus, cfg.params);
+  cfg.params = ruleParams(m, gait.vc, vs::makeController(m, gait, cfg, true).gains, gait.dtheta_plus, cfg.params, k.rule);
   if (method.primed) {
     const PrimedController proto = vs::makeController(m, gait, cfg, true);
     cfg.governor_override = timedGovernor(method.factory ? method.factory(proto) : nullptr, ns);
   }
   const vs::Result r = vs::run(method.primed, cfg, false);
   return detail::outcomeOf(r.summary, *ns, wall());
+}
+
+/// The least μ on which robot r's primed walk, told μ exactly, runs the family's length with no
+/// violating sample and no fall, on the nominal case (exact plant and state, no push, the ground
+/// at μ throughout): bisection on [lo, f.mu_good], `iterations` runs.
+inline double walkableFriction(const Family& f, double lo = 0.05, int iterations = 7) {
+  Case k;
+  k.robot = f.robot;
+  k.t_end = f.t_end;
+  k.mu_good = f.mu_good;
+  k.patch_start = 0;
+  k.patch_end = 1e9;
+  k.speed = 0.5 * (f.speed.lo + f.speed.hi);
+  k.lateral = 0.5 * (f.lateral.lo + f.lateral.hi);
+  k.rule = f.rule;
+  const Method primed = methodNamed("primed", "walkableFriction", governorMethods());
+  const auto walks = [&](double mu) {
+    k.mu_patch = mu;
+    const Outcome o = runCase(k, primed);
+    return o.fall == "none" && o.violation_fraction == 0;
+  };
+  double hi = f.mu_good;
+  if (!walks(hi)) return hi;
+  for (int i = 0; i < iterations; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (walks(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+/// The parameter rule's friction floor for family f (docs/primer.md, "The parameter rule"): where
+/// the robot walks on the family's lowest patch μ (walkableFriction, returned in *walkable, is at
+/// most that), the governor plans for that μ throughout, so that no drop of the ground finds it
+/// deformed for more friction than the ground has; where it does not, a floor it cannot walk on
+/// would only end its walks sooner, and there is none (0).
+inline double ruleFrictionFloor(const Family& f, double* walkable = nullptr) {
+  const double w = walkableFriction(f);
+  if (walkable) *walkable = w;
+  return w <= f.mu_patch.lo ? f.mu_patch.lo : 0.0;
 }
 
 /// One JSON object (a line of the campaign's output) for case k run by method m.
@@ -201,17 +247,21 @@ inline std::string toJson(const Case& k, const Method& m, const Outcome& o) {
                 "\"mu_patch\":%.4f,\"patch_start\":%.4f,\"patch_end\":%.4f,\"speed\":%.4f,\"lateral\":%.4f,"
                 "\"dtheta0_scale\":%.4f,\"inertia_error\":%.3f,\"noise_q\":%.3g,\"noise_dq\":%.3g,\"delay\":%.3g,"
                 "\"push_time\":%.4f,\"push_impulse\":%.4f,\"push_x\":%.4f,\"push_y\":%.4f,\"push_z\":%.4f,"
-                "\"mu_knowledge\":\"%s\",\"estimate_lag\":%.4f,\"estimate_error\":%.4f,\"mu_margin\":%.3f,"
+                "\"mu_knowledge\":\"%s\",\"estimate_lag\":%.4f,\"estimate_error\":%.4f,\"mu_margin\":%.3f,\"mu_floor\":%.3f,"
                 "\"violation_fraction\":%.6f,\"max_violation\":%.6g,\"fall\":\"%s\",\"fall_time\":%.4f,\"steps\":%d,"
                 "\"saturated_fraction\":%.6f,\"samples\":%ld,\"tick_median_ns\":%.0f,\"tick_p99_ns\":%.0f,"
-                "\"wall_s\":%.3f,\"plant\":\"%s\",\"slide_mm\":%.3f,\"message\":\"%s\"}",
+                "\"wall_s\":%.3f,\"plant\":\"%s\",\"slide_mm\":%.3f,\"torque_mean\":%.3f,\"thrust_mean\":%.3f,"
+                "\"message\":\"%s\"}",
                 toString(k.robot), k.index, m.name.c_str(), m.oracle ? "true" : "false",
                 m.independent ? "true" : "false", k.mu_patch, k.patch_start, k.patch_end, k.speed, k.lateral,
                 k.dtheta0_scale, k.inertia_error, k.sensor.noise_q, k.sensor.noise_dq, k.sensor.delay, k.push.time,
                 k.push.impulse.norm(), k.push.impulse.x(), k.push.impulse.y(), k.push.impulse.z(),
-                toString(k.mu_knowledge), k.estimate_lag, k.estimate_error, k.mu_margin, o.violation_fraction, o.max_violation,
+                toString(k.mu_knowledge), k.estimate_lag, k.estimate_error, k.mu_margin,
+                m.friction_floor && !m.oracle ? k.mu_floor : 0.0,
+                o.violation_fraction, o.max_violation,
                 o.fall.c_str(), o.fall_time, o.steps, o.saturated_fraction, o.samples, o.tick_median_ns,
-                o.tick_p99_ns, o.wall_s, o.plant.c_str(), o.slide_mm, msg.substr(0, 400).c_str());
+                o.tick_p99_ns, o.wall_s, o.plant.c_str(), o.slide_mm, o.torque_mean, o.thrust_mean,
+                msg.substr(0, 400).c_str());
   return buf;
 }
 

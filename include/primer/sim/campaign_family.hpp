@@ -6,6 +6,7 @@
 // it has one gait), the plant's inertial parameters (perturbInertia; the controller keeps the
 // nominal model), sensor noise and delay, a push (an impulse at a random time and direction), and
 // what the governor is told of μ (MuKnowledge). campaign.hpp runs the cases.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -13,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "primer/governor/parameter_rule.hpp"
 #include "primer/sim/plant.hpp"
 
 namespace primer::campaign {
@@ -63,6 +65,10 @@ struct Family {
   /// The governor is told (1 − mu_margin) × what it knows of μ: the parameter rule's friction
   /// margin, the estimator's stated relative accuracy (docs/primer.md, "The parameter rule").
   double mu_margin = 0.1;
+  /// The least friction the ground may have without warning: the governor plans with no more
+  /// than this, whatever it is told (0: no floor; ruleFrictionFloor in campaign.hpp gives the rule's).
+  double mu_floor = 0;
+  ParameterRule rule;  ///< the governor's parameters from the gait (docs/primer.md, "The parameter rule")
 
   static Family defaults(Robot r) {
     Family f;
@@ -103,15 +109,18 @@ struct Case {
   SensorSpec sensor;
   Push push;
   MuKnowledge mu_knowledge = MuKnowledge::Exact;
-  double estimate_lag = 0, estimate_error = 0, mu_margin = 0;
+  double estimate_lag = 0, estimate_error = 0, mu_margin = 0, mu_floor = 0;
+  ParameterRule rule;
 
   double friction(double t) const { return t >= patch_start && t < patch_end ? mu_patch : mu_good; }
-  /// The μ the governor is told at time t under this case's knowledge, less the margin.
-  double toldFriction(double t) const {
+  /// The μ the governor is told at time t under this case's knowledge, less the margin, and at most
+  /// the floor when `floored`.
+  double toldFriction(double t, bool floored = true) const {
     const double known = mu_knowledge == MuKnowledge::Nominal ? mu_good
                          : mu_knowledge == MuKnowledge::Estimate ? (1 + estimate_error) * friction(t - estimate_lag)
                                                                  : friction(t);
-    return (1 - mu_margin) * known;
+    const double told = (1 - mu_margin) * known;
+    return floored && mu_floor > 0 ? std::min(told, mu_floor) : told;
   }
 };
 
@@ -158,6 +167,8 @@ inline Case drawCase(const Family& f, int index) {
   c.estimate_lag = f.estimate_lag.draw(rng);
   c.estimate_error = f.estimate_error.draw(rng);
   c.mu_margin = f.mu_margin;
+  c.mu_floor = f.mu_floor;
+  c.rule = f.rule;
   return c;
 }
 

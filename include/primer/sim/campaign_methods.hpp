@@ -18,13 +18,14 @@ inline std::vector<Method> allMethods() {
   std::vector<Method> m = governorMethods();
   const Method oracle = m.back();
   m.pop_back();
+  // The optimisers are told the estimate without the primer's friction floor, which makes them fall.
   m.push_back({"nmpc", true, [](const PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Nmpc, c); },
-               false, true});
+               false, true, false});
   m.push_back({"nmpc_soft", true,
                [soft](const PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::NmpcSoft, c, soft); },
-               false, false});
+               false, false, false});
   m.push_back({"qp", true, [](const PrimedController& c) { return OptimFilter::make(OptimFilter::Kind::Qp, c); },
-               false, false});
+               false, false, false});
   m.push_back(oracle);
   return m;
 }

@@ -52,6 +52,7 @@ struct Config {
   bool relief = true;          ///< primed: the torso thruster relieves the contact (contact_relief.hpp)
   bool impact_friction = true; ///< primed: the touchdown impulse in the cone (governor/impact_friction.hpp)
   bool touchdown_bound = true; ///< primed: σ does not delay the touchdown (governor/touchdown_bound.hpp)
+  bool step_bounds = true;     ///< primed: the knee bounds over the whole step (governor/step_bounds.hpp)
   double window_begin = 0.05, window_end = 0.4, window_gain = 15.0;
   double dtheta0_scale = 1.0;  ///< initial θ̇ as a multiple of the fixed point's θ̇⁺
   /// Optional: a kick, the velocity of one coordinate jumping by kick_velocity at kick_time (an
@@ -129,6 +130,7 @@ inline primer::ControllerOptions controllerOptions(const primer::Model& m, const
   o.window_gain = cfg.window_gain;
   o.impact_friction = cfg.impact_friction;
   o.touchdown_bound = cfg.touchdown_bound;
+  o.step_bounds = cfg.step_bounds;
   if (cfg.relief) o.relief_thrusters = {m.thrusters.front().name};
   return o;
 }
@@ -182,6 +184,7 @@ inline Result run(const Config& cfg = {}, bool keep_samples = true) {
   scenario::RecordedWalker<BipedWalker> sys{walker, [&](double t, const Eigen::VectorXd& x) {
     const Eigen::VectorXd& cv = walker.constraintValues();
     sum.add(t, cv.minCoeff(), cfg.control_dt, walker.saturated() > 0);
+    sum.input(walker.input(), int(m.actuators.size()));
     if (walker.grf()(m.nc() - 1) > 0) ++sum.positive_normal;
     sum.max_abs_sigma = std::max(sum.max_abs_sigma, walker.data().primer.sigma.cwiseAbs().maxCoeff());
     const double s = (gait.vc.phase.dot(x.head(m.nq)) - gait.vc.theta_plus) / gait.vc.phaseSpan();

@@ -26,8 +26,20 @@ struct ViolationStats {
   double max_violation = 0;      ///< largest −min_i c_i over the samples (0 if none)
   double longest_episode = 0;    ///< s, longest run of consecutive violating samples
   std::vector<double> episodes;  ///< s, length of every episode (the last one closed by finish())
+  double torque_sum = 0, thrust_sum = 0;  ///< Σ over the samples of the applied inputs' mean |u|
   double violationFraction() const { return samples ? double(violating) / samples : 1.0; }
   double saturatedFraction() const { return samples ? double(saturated) / samples : 0.0; }
+  /// Mean |joint torque| (N m) and mean |thrust| (N) over the samples of the inputs given to input().
+  double meanTorque() const { return input_samples_ ? torque_sum / double(input_samples_) : 0.0; }
+  double meanThrust() const { return input_samples_ ? thrust_sum / double(input_samples_) : 0.0; }
+
+  /// The applied input u of a sample: its first `actuators` entries joint torques, the rest thrusts.
+  void input(const Eigen::VectorXd& u, int actuators) {
+    const int nt = int(u.size()) - actuators;
+    if (actuators > 0) torque_sum += u.head(actuators).cwiseAbs().mean();
+    if (nt > 0) thrust_sum += u.tail(nt).cwiseAbs().mean();
+    ++input_samples_;
+  }
 
   /// The sample at time t of a run sampled every dt, whose smallest constraint value is cmin and
   /// whose input was clamped or not.
@@ -64,6 +76,7 @@ struct ViolationStats {
     start_ = -1;
   }
   double start_ = -1, end_ = 0;
+  long input_samples_ = 0;
 };
 
 /// Prints the falls of a pair of runs (summaries derived from ViolationStats, with the run's stop

@@ -151,6 +151,7 @@ inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true)
   Eigen::VectorXd r(2), dr(2), ddr(2);
   scenario::RecordedWalker<VlipWalker> sys{walker, [&](double t, const Eigen::VectorXd& x) {
     sum.add(t, walker.constraintValues().minCoeff(), cfg.control_dt, walker.saturated() > 0);
+    sum.input(walker.input(), int(m.actuators.size()));
     if (!keep_samples) return;
     const double s = (x(m.qn) - gait.vc.theta_plus) / gait.vc.phaseSpan();
     bezier(gait.vc.bezier_coeffs, s, r, dr, ddr);
