@@ -36,14 +36,11 @@ if(PRIMER_NLOPT_LIBRARY AND PRIMER_NLOPT_INCLUDE)
   endif()
   install(TARGETS primer_campaign)
   if(PRIMER_BUILD_TESTS)
-    # The quick family (20 cases per model, docs/robustness.md) against issue 16's targets: all of
-    # them on the VLIP; on the five-link all but primed_p90 <= 0.02, which it misses (the μ
-    # estimate's lag, docs/robustness.md "Where the primer loses").
+    # The quick family (20 cases per model, docs/robustness.md) against issue 16's targets, all of
+    # them on both models (the full VLIP family misses primed_better, docs/robustness.md).
     add_test(NAME campaign_quick_vlip COMMAND primer_campaign --quick --model vlip --targets
              --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_quick_vlip.jsonl)
-    add_test(NAME campaign_quick_five_link COMMAND primer_campaign --quick --model five_link
-             --require primed_median<=0.005 --require primed_falls<=unprimed_falls
-             --require primed_better>=0.95 --require rg_better>=0.8
+    add_test(NAME campaign_quick_five_link COMMAND primer_campaign --quick --model five_link --targets
              --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_quick_five_link.jsonl)
     if(PRIMER_WITH_DART)  # the quick five-link family in DART (docs/dart.md, "The campaign in DART")
       add_test(NAME campaign_quick_five_link_dart COMMAND primer_campaign --quick --model five_link --plant dart
