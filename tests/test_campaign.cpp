@@ -105,6 +105,8 @@ TEST_CASE("The rule's friction floor: the walkable mu is where the nominal prime
     REQUIRE(walkable > 0.05);
     REQUIRE(walkable < f.mu_good);
     CHECK(floor == (walkable <= f.mu_patch.lo ? f.mu_patch.lo : 0.0));
+    // The five-link walks on the family's lowest patch mu and plans for it; the VLIP does not.
+    CHECK(floor == (r == Robot::FiveLink ? 0.15 : 0.0));
     Case k;
     k.robot = r;
     k.t_end = f.t_end;
@@ -121,9 +123,6 @@ TEST_CASE("The rule's friction floor: the walkable mu is where the nominal prime
     const Outcome below = runCase(k, primed);
     CHECK((below.fall != "none" || below.violation_fraction > 0));
   }
-  // The five-link walks on the family's lowest patch mu and plans for it; the VLIP does not.
-  CHECK(ruleFrictionFloor(Family::full(Robot::FiveLink)) == 0.15);
-  CHECK(ruleFrictionFloor(Family::full(Robot::Vlip)) == 0.0);
   // The governor is told at most the floor (the optimisers, floored = false, the estimate alone).
   Case c;
   c.mu_good = 0.7;

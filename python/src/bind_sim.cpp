@@ -331,7 +331,9 @@ void bindSim(py::module_& m) {
       .def_readwrite("t_end", &Family::t_end)
       .def_readwrite("mu_knowledge", &Family::mu_knowledge)
       .def_readwrite("mu_margin", &Family::mu_margin)
-      .def_readwrite("mu_floor", &Family::mu_floor, "the most friction the governor plans with (0: none)")
+      .def_readwrite("mu_floor", &Family::mu_floor,
+                     "the least friction the ground may have: the governor plans with no more (0: none; "
+                     "rule_friction_floor gives the rule's)")
       .def("case", [](const Family& f, int i) {
         if (i < 0 || i >= f.cases) throw py::index_error("Family.case: index out of range");
         return campaign::drawCase(f, i);

@@ -195,7 +195,7 @@ inline Outcome runCase(const Case& k, const Method& method) {
   return detail::outcomeOf(r.summary, *ns, wall());
 }
 
-/// The least μ on which robot r's primed walk, told μ exactly, runs the family's length with no
+/// The least μ on which f.robot's primed walk, told μ exactly, runs the family's length with no
 /// violating sample and no fall, on the nominal case (exact plant and state, no push, the ground
 /// at μ throughout): bisection on [lo, f.mu_good], `iterations` runs.
 inline double walkableFriction(const Family& f, double lo = 0.05, int iterations = 7) {
