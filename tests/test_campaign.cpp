@@ -107,20 +107,11 @@ TEST_CASE("The rule's friction floor: the walkable mu is where the nominal prime
     CHECK(floor == (walkable <= f.mu_patch.lo ? f.mu_patch.lo : 0.0));
     // The five-link walks on the family's lowest patch mu and plans for it; the VLIP does not.
     CHECK(floor == (r == Robot::FiveLink ? 0.15 : 0.0));
-    Case k;
-    k.robot = r;
-    k.t_end = f.t_end;
-    k.patch_start = 0;
-    k.patch_end = 1e9;
-    k.speed = 0.5 * (f.speed.lo + f.speed.hi);
-    k.lateral = 0.5 * (f.lateral.lo + f.lateral.hi);
     const Method primed = methodNamed("primed", "test", governorMethods());
-    k.mu_patch = walkable;
-    const Outcome at = runCase(k, primed);
+    const Outcome at = runCase(nominalCase(f, walkable), primed);
     CHECK(at.fall == "none");
     CHECK(at.violation_fraction == 0);
-    k.mu_patch = walkable - 0.02;
-    const Outcome below = runCase(k, primed);
+    const Outcome below = runCase(nominalCase(f, walkable - 0.02), primed);
     CHECK((below.fall != "none" || below.violation_fraction > 0));
   }
   // The governor is told at most the floor (the optimisers, floored = false, the estimate alone).

@@ -3,6 +3,7 @@
 // they change in closed loop on a campaign case.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -98,9 +99,10 @@ TEST_CASE("Five-link campaign case 0: the step bounds keep the knee bound the ho
   REQUIRE(oracle.oracle);
   const auto ns = std::make_shared<std::vector<double>>();
   five_link_scenario::Config cfg = fiveLinkConfig(k, oracle, ns);
-  const int knee = 14;  // "right_knee flexion", the swing knee's bound
   auto kneeViolations = [&](const five_link_scenario::Result& r) {
-    REQUIRE(r.constraint_names[knee] == "right_knee flexion");
+    const auto& names = r.constraint_names;  // the swing knee's bound
+    const Eigen::Index knee = std::find(names.begin(), names.end(), "right_knee flexion") - names.begin();
+    REQUIRE(knee < Eigen::Index(names.size()));
     int count = 0;
     for (const auto& s : r.samples) count += s.c(knee) < -1e-6;
     return count;

@@ -127,6 +127,11 @@ Outcome outcomeOf(const Summary& sum, const std::vector<double>& ns, double wall
   return o;
 }
 
+/// The floor method m plans with on case k (0: none; the oracle is told the ground's μ).
+inline double plannedFloor(const Case& k, const Method& m) {
+  return m.friction_floor && !m.oracle ? k.mu_floor : 0.0;
+}
+
 /// The scenario Config parts a case sets, the same for both robots.
 template <class Config>
 void applyCase(const Case& k, const Method& method, Config& cfg) {
@@ -140,7 +145,7 @@ void applyCase(const Case& k, const Method& method, Config& cfg) {
     cfg.plant.inertia_error = k.inertia_error;
     cfg.plant.inertia_seed = k.inertia_seed;
     cfg.plant.sensor = k.sensor;
-    const bool floored = method.friction_floor && k.mu_floor > 0;
+    const bool floored = plannedFloor(k, method) > 0;
     if (k.mu_knowledge != MuKnowledge::Exact || k.mu_margin != 0 || floored)
       cfg.mu_told = [k, floored](double t) { return k.toldFriction(t, floored); };
   }
@@ -195,23 +200,28 @@ inline Outcome runCase(const Case& k, const Method& method) {
   return detail::outcomeOf(r.summary, *ns, wall());
 }
 
-/// The least μ on which f.robot's primed walk, told μ exactly, runs the family's length with no
-/// violating sample and no fall, on the nominal case (exact plant and state, no push, the ground
-/// at μ throughout): bisection on [lo, f.mu_good], `iterations` runs.
-inline double walkableFriction(const Family& f, double lo = 0.05, int iterations = 7) {
+/// The nominal case of family f on ground of friction mu throughout: the family's length and
+/// middle gait, exact plant and state, no push, μ told exactly.
+inline Case nominalCase(const Family& f, double mu) {
   Case k;
   k.robot = f.robot;
   k.t_end = f.t_end;
   k.mu_good = f.mu_good;
+  k.mu_patch = mu;
   k.patch_start = 0;
   k.patch_end = 1e9;
   k.speed = 0.5 * (f.speed.lo + f.speed.hi);
   k.lateral = 0.5 * (f.lateral.lo + f.lateral.hi);
   k.rule = f.rule;
+  return k;
+}
+
+/// The least μ on which f.robot's primed walk runs the nominal case (nominalCase) with no
+/// violating sample and no fall: bisection on [lo, f.mu_good], `iterations` runs.
+inline double walkableFriction(const Family& f, double lo = 0.05, int iterations = 7) {
   const Method primed = methodNamed("primed", "walkableFriction", governorMethods());
   const auto walks = [&](double mu) {
-    k.mu_patch = mu;
-    const Outcome o = runCase(k, primed);
+    const Outcome o = runCase(nominalCase(f, mu), primed);
     return o.fall == "none" && o.violation_fraction == 0;
   };
   double hi = f.mu_good;
@@ -257,7 +267,7 @@ inline std::string toJson(const Case& k, const Method& m, const Outcome& o) {
                 k.dtheta0_scale, k.inertia_error, k.sensor.noise_q, k.sensor.noise_dq, k.sensor.delay, k.push.time,
                 k.push.impulse.norm(), k.push.impulse.x(), k.push.impulse.y(), k.push.impulse.z(),
                 toString(k.mu_knowledge), k.estimate_lag, k.estimate_error, k.mu_margin,
-                m.friction_floor && !m.oracle ? k.mu_floor : 0.0,
+                detail::plannedFloor(k, m),
                 o.violation_fraction, o.max_violation,
                 o.fall.c_str(), o.fall_time, o.steps, o.saturated_fraction, o.samples, o.tick_median_ns,
                 o.tick_p99_ns, o.wall_s, o.plant.c_str(), o.slide_mm, o.torque_mean, o.thrust_mean,
