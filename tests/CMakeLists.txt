@@ -97,6 +97,7 @@ primer_add_test(test_controller_builder test_controller_builder.cpp)
 primer_add_test(test_impact_friction test_impact_friction.cpp)
 primer_add_test(test_touchdown_bound test_touchdown_bound.cpp)
 primer_add_test(test_step_bounds test_step_bounds.cpp)
+primer_add_test(test_contact_guard test_contact_guard.cpp)
 
 
 # The world-coordinates fast path of the control tick (model/world_dynamics.hpp) against the

@@ -47,6 +47,7 @@ struct ControllerOptions {
   double wn = 0;                      ///< output bandwidth (rad/s): Kp = wn², Kd = 2 wn; 0: the gait's gains
   // The governor.
   bool primer = true;                 ///< false: the gait's controller, unprimed
+  bool contact_guard = true;          ///< primed: the demand kept on the contact-force bounds (contact_guard.hpp)
   std::optional<PrimerParams> params; ///< default: the parameter rule for the gait (ruleParams)
   // Thrusters, by name.
   bool window = true;                 ///< the thruster window (hybrid invariance of the deformed manifold)
@@ -139,6 +140,7 @@ PRIMER_INLINE PrimedController buildController(const Model& m, const Gait& g, co
   if (o.touchdown_bound && m.stance == StanceKind::Planar)
     c.governor.touchdown = touchdownBound(m, g.vc, g.relabeling.swing);
   if (o.step_bounds) c.governor.step_bounds = stepBounds(m, g.vc, c.governor.constraints);
+  c.guard.enabled = o.contact_guard;
   if (o.primer) c.relief.thrusters = detail::thrusterInputs(m, o.relief_thrusters, "relief_thrusters");
   c.window.orbit = OrbitTable::build(m, g.vc, gains, g.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
   return c;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <functional>
 
+#include "primer/governor/contact_guard.hpp"
 #include "primer/governor/contact_relief.hpp"
 #include "primer/governor/primer_update.hpp"
 #include "primer/governor/thruster_window.hpp"
@@ -38,6 +39,9 @@ struct PrimedController {
   /// Thrusters that relieve the contact (contact_relief.hpp) against the governor's stack; empty:
   /// off.
   ContactRelief relief = {};
+  /// The demand at the measured state kept on the contact-force bounds (contact_guard.hpp), when
+  /// the primer is enabled.
+  ContactGuard guard = {};
 };
 
 /// Throws InputError (or ModelError for the gait) naming what does not fit: the virtual
@@ -58,6 +62,7 @@ struct PrimedControllerData {
   WindowState window = WindowState::Off;  ///< what the thruster window did in the last tick
   ReliefState relief = ReliefState::Off;  ///< what the contact relief did in the last tick
   ReliefData relief_data;
+  GuardState guard = GuardState::Off;  ///< what the contact guard did in the last tick
   Status status = Status::Ok;
 
   PRIMER_INLINE explicit PrimedControllerData(const PrimedController& c);
@@ -162,6 +167,7 @@ PRIMER_INLINE Status controlTick(const PrimedController& c, PrimedControllerData
       st = c.governor_override ? c.governor_override(c, d, q, dq, dt)
                                : primerUpdate(m, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
       if (isFault(st)) return d.status = st;
+      d.guard = contactGuard(m, c.governor.constraints, d.primer.constraint_values, c.guard, d.ctrl.model, d.ctrl.u);
     }
     d.u = d.ctrl.u;
     d.saturated = saturate(m, d.u);

@@ -1,0 +1,113 @@
+// The contact guard (governor/contact_guard.hpp): the demand onto the normal force's margin with
+// the least change, checked against the stance forces of a separate solve, which constraints it
+// guards, and what it changes in closed loop under sensor noise.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "hzd_fixtures.hpp"
+#include "primer/governor/contact_guard.hpp"
+#include "primer/sim/vlip_scenario.hpp"
+
+using namespace primer;
+
+namespace {
+/// The weighted norm the guard's change is least in: each input in its own range.
+double rangeNorm(const Model& m, const Eigen::VectorXd& du) {
+  double s = 0;
+  for (int j = 0; j < m.nu(); ++j) s += std::pow(du(j) / (inputUpper(m, j) - inputLower(m, j)), 2);
+  return std::sqrt(s);
+}
+}  // namespace
+
+TEST_CASE("contactGuard: the demand onto the normal force's margin, the least change in the inputs' ranges",
+          "[contact_guard]") {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (auto s : {test::fiveLink(rng), test::threeLink(rng), test::vlipSetup(rng)}) {
+    const Model& m = s.model;
+    INFO(m.source);
+    const double f_min = 20;
+    ConstraintStack cs(m);
+    cs.minNormalForce(f_min).actuatorLimits().minCoordinate(m.coordinate_names[0], 10.0);  // the last never holds
+    const ConstraintValues values = cs.defaults();
+    const int fn = cs.layout().nc - 1;  // the normal force in F
+    const ContactGuard guard;
+    for (int t = 0; t < 5; ++t) {
+      HzdData ws(m, s.vc.size());
+      manifoldState(m, s.vc, ws, s.vc.theta_plus + (0.2 + 0.15 * t) * s.vc.phaseSpan(),
+                    m.stance == StanceKind::Spatial ? -2.0 : 0.5, Eigen::VectorXd::Zero(s.vc.size()));
+      const Eigen::VectorXd q = ws.zd.q, dq = ws.zd.dq;
+      Data<double> d(m);
+      REQUIRE(stanceDynamics(m, d, q, dq) == Status::Ok);
+      // A demand whose normal force is 5 N, and inputs far beyond their limits: the guard moves
+      // u for the force alone (the limits are the saturation's), and the coordinate bound it
+      // cannot move is left alone.
+      Eigen::VectorXd u(m.nu());
+      for (int j = 0; j < m.nu(); ++j) u(j) = 3 * inputUpper(m, j) * normal(rng);
+      const Eigen::RowVectorXd g = d.Lambda.row(fn);
+      u -= (d.F0(fn) + g.dot(u) - 5.0) / g.squaredNorm() * g.transpose();
+      Eigen::VectorXd guarded = u;
+      REQUIRE(contactGuard(m, cs, values, guard, d, guarded) == GuardState::Acting);
+      // The normal force of the guarded demand from the forward dynamics' own solve.
+      Data<double> fwd(m);
+      REQUIRE(stanceAcceleration(m, fwd, q, dq, guarded) == Status::Ok);
+      CHECK(fwd.F(fn) == Approx(f_min * (1 + guard.margin)).epsilon(1e-9));
+      // Least change: every other demand with that force moves further, in the inputs' ranges.
+      const Eigen::VectorXd du = guarded - u;
+      for (int k = 0; k < 20; ++k) {
+        Eigen::VectorXd p(m.nu());
+        for (int j = 0; j < m.nu(); ++j) p(j) = 0.1 * normal(rng) * (inputUpper(m, j) - inputLower(m, j));
+        p -= g.dot(p) / g.squaredNorm() * g.transpose();  // keeps F_n
+        CHECK(rangeNorm(m, du + p) >= rangeNorm(m, du));
+      }
+      // A demand above the margin, and the guard switched off, leave u as it is.
+      const Eigen::VectorXd above = u + 2 * du;
+      Eigen::VectorXd again = above;
+      CHECK(contactGuard(m, cs, values, guard, d, again) == GuardState::Off);
+      CHECK(again == above);
+      again = u;
+      CHECK(contactGuard(m, cs, values, ContactGuard{false}, d, again) == GuardState::Off);
+      CHECK(again == u);
+    }
+  }
+}
+
+TEST_CASE("contactGuard: which constraints are contact-force bounds", "[contact_guard]") {
+  const Model m = vlip();
+  ConstraintStack cs(m);
+  cs.minNormalForce(20).frictionCone(0.7).actuatorLimits().thrustLimits().minCoordinate("pendulum", 0.1);
+  const ConstraintLayout& L = cs.layout();
+  cs.linear("tangential force", {{L.F(0), 1.0}}, 50.0).linear("mixed", {{L.F(0), 1.0}, {L.u(0), 1.0}}, 0.0);
+  int guarded = 0;
+  for (int i = 0; i < cs.size(); ++i) guarded += isContactForceBound(cs[i], L);
+  CHECK(guarded == 2);
+  CHECK(isContactForceBound(cs[cs.index("normal force")], L));
+  CHECK(isContactForceBound(cs[cs.index("tangential force")], L));
+  CHECK_FALSE(isContactForceBound(cs[cs.index("mixed")], L));
+}
+
+TEST_CASE("contactGuard: under sensor noise the VLIP keeps its normal force; without the guard it does not",
+          "[contact_guard][vlip]") {
+  // The shipped scenario on good ground throughout, with the campaign family's largest sensor
+  // noise: the IO-linearising law passes the velocity noise to the leg force (K_d ẏ), and for a
+  // tick the demand pulls F_n below its 20 N bound although the manifold keeps it far above.
+  vlip_scenario::Config cfg;
+  cfg.mu_patch = cfg.mu_good;
+  cfg.plant.sensor.noise_q = 1e-3;
+  cfg.plant.sensor.noise_dq = 0.02;
+  cfg.plant.sensor.delay = 2e-3;
+  auto normalForceViolations = [&](bool guard) {
+    cfg.contact_guard = guard;
+    const vlip_scenario::Result r = vlip_scenario::run(true, cfg);
+    REQUIRE(r.summary.status == Status::Ok);
+    int k = 0;
+    for (std::size_t i = 0; i < r.constraint_names.size(); ++i)
+      if (r.constraint_names[i] == "normal force") k = int(i);
+    int n = 0;
+    for (const auto& s : r.samples) n += s.c(k) < -1e-6;
+    return n;
+  };
+  CHECK(normalForceViolations(false) > 0);
+  CHECK(normalForceViolations(true) == 0);
+}
