@@ -95,8 +95,8 @@ class ConstraintStack {
             (*grad)(i, k.tangent) = k.sign;
           }
           break;
-        case Constraint::Kind::FrictionCircle: {
-          const double fx = v(k.tangent), fy = v(k.tangent + 1), ft = std::hypot(fx, fy);
+        case Constraint::Kind::FrictionCircle: {  // forces: no overflow for std::hypot to guard against
+          const double fx = v(k.tangent), fy = v(k.tangent + 1), ft = std::sqrt(fx * fx + fy * fy);
           c(i) = mu * v(k.normal) - ft;
           if (grad) {
             (*grad)(i, k.normal) = mu;
@@ -270,7 +270,7 @@ PRIMER_INLINE double ConstraintStack::derivativeWith(int i, const Eigen::VectorX
     case Constraint::Kind::Friction:
       return mu * dv(k.normal) + k.sign * dv(k.tangent);
     case Constraint::Kind::FrictionCircle: {
-      const double fx = v(k.tangent), fy = v(k.tangent + 1), ft = std::hypot(fx, fy);
+      const double fx = v(k.tangent), fy = v(k.tangent + 1), ft = std::sqrt(fx * fx + fy * fy);
       return mu * dv(k.normal) - (ft > 0 ? (fx * dv(k.tangent) + fy * dv(k.tangent + 1)) / ft : 0.0);
     }
     case Constraint::Kind::Custom:
