@@ -53,6 +53,9 @@ step_bounds_ignored|include/primer/governor/navigation.hpp|    repel(b.constrain
 step_bound_at_step_start|include/primer/governor/step_bounds.hpp|      b.worst = std::min(b.worst, aq(k));|      if (p == 0) b.worst = aq(k);|test_step_bounds|[step_bounds]
 step_bound_offset_ignored|include/primer/governor/step_bounds.hpp|  return b.worst + values.offset(b.constraint) + b.slope.dot(sigma);|  return b.worst - values.offset(b.constraint) + b.slope.dot(sigma);|test_step_bounds|[step_bounds]
 friction_floor_ignored|include/primer/sim/campaign_family.hpp|    return floored && mu_floor > 0 ? std::min(told, mu_floor) : told;|    return told; (void)floored;|test_campaign|
+contact_guard_skipped|include/primer/governor/primed_controller.hpp|      d.guard = contactGuard(m, c.governor.constraints, d.primer.constraint_values, c.guard, d.ctrl.model, d.ctrl.u);|      d.guard = GuardState::Off;|test_contact_guard|
+contact_guard_no_margin|include/primer/governor/contact_guard.hpp|    const double target = guard.margin * std::abs(b);|    const double target = 0;|test_contact_guard|
+contact_guard_unweighted|include/primer/governor/contact_guard.hpp|      const double r = inputUpper(m, j) - inputLower(m, j), g = grad(j);|      const double r = 1, g = grad(j);|test_contact_guard|[contact_guard]
 touchdown_phase_coordinate_dropped|include/primer/governor/touchdown_bound.hpp|    dz(i) = ws.model.J(2, k) - ws.model.J(2, m.qn) * vc.phase(k) / cn;|    dz(i) = ws.model.J(2, k); (void)cn;|test_touchdown_bound|[touchdown]
 py_no_nan_check|python/src/bindings.hpp|  if (!v.allFinite()) throw|  if (false) throw|primer_python|test_errors.py
 py_u_copied|python/src/bind_governor.cpp|[](const Controller& s) -> Eigen::Ref<const Eigen::VectorXd> { return s.d->u; }|[](const Controller& s) { return Eigen::VectorXd(s.d->u); }|primer_python|test_agreement.py

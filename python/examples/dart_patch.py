@@ -59,7 +59,7 @@ def main():
         ax = axes[0, col]
         ax.plot(w.t, np.minimum(w.ratio, 2.0), color="tab:blue", lw=0.8, label="|F_t| / F_n (DART)")
         ax.plot(w.t, w.mu, "k--", label="μ")
-        ax.set_title(f"{name}: slide {1000 * w.slide:.1f} mm" + ("" if w.fall == "none" else f", {w.fall}"), fontsize=10)
+        ax.set_title(f"{name}: slide {1000 * w.slide:.1f} mm" + ("" if w.fall == "none" else f",\n{w.fall}"), fontsize=10)
         ax.set_ylim(0, 1)
         axes[1, col].plot(w.t, w.slip_speed, color="tab:red", lw=0.8, label="stance foot slip speed")
         axes[2, col].plot(w.t, 1000 * w.slip, color="tab:purple", label="accumulated slide")

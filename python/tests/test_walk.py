@@ -53,6 +53,25 @@ def test_vlip_scenario_gives_the_example_summary(tmp_path):
     assert_summary(ref, cfg.run(primed=False).summary, cfg.run(primed=True).summary)
 
 
+def test_the_contact_guard_keeps_the_normal_force_under_sensor_noise():
+    """VlipScenario.contact_guard: on good ground with the campaign family's largest sensor noise
+    the law's demand breaks the 20 N normal-force bound in some ticks; with the guard in none."""
+    cfg = primer.VlipScenario()
+    cfg.mu_patch = cfg.mu_good
+    cfg.plant.sensor.noise_q = 1e-3
+    cfg.plant.sensor.noise_dq = 0.02
+    cfg.plant.sensor.delay = 2e-3
+
+    def violations(guard):
+        cfg.contact_guard = guard
+        r = cfg.run(primed=True).run
+        return int(np.sum(r.c[:, r.constraint_names.index("normal force")] < -1e-6))
+
+    assert violations(False) > 0
+    assert violations(True) == 0
+    assert primer.ControllerOptions().contact_guard
+
+
 def test_a_controller_built_in_python_walks_as_the_scenario():
     """primer.walk with the Python-built controller reproduces FiveLinkScenario's primed walk."""
     m = primer.five_link_biped()
