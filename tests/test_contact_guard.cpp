@@ -20,12 +20,33 @@ double rangeNorm(const Model& m, const Eigen::VectorXd& du) {
 }
 }  // namespace
 
+namespace {
+/// A stance state of setup s on its manifold at a fraction of the step.
+void manifoldPoint(const test::Setup& s, double fraction, Eigen::VectorXd& q, Eigen::VectorXd& dq) {
+  HzdData ws(s.model, s.vc.size());
+  manifoldState(s.model, s.vc, ws, s.vc.theta_plus + fraction * s.vc.phaseSpan(),
+                s.model.stance == StanceKind::Spatial ? -2.0 : 0.5, Eigen::VectorXd::Zero(s.vc.size()));
+  q = ws.zd.q;
+  dq = ws.zd.dq;
+}
+
+/// The contact force of demand u at (q, dq), from the forward dynamics' own solve.
+Eigen::VectorXd forceOf(const Model& m, const Eigen::VectorXd& q, const Eigen::VectorXd& dq, const Eigen::VectorXd& u) {
+  Data<double> fwd(m);
+  REQUIRE(stanceAcceleration(m, fwd, q, dq, u) == Status::Ok);
+  return fwd.F;
+}
+}  // namespace
+
 TEST_CASE("contactGuard: the demand onto the normal force's margin, the least change in the inputs' ranges",
           "[contact_guard]") {
   std::mt19937 rng(11);
   std::normal_distribution<double> normal(0.0, 1.0);
   for (auto s : {test::fiveLink(rng), test::threeLink(rng), test::vlipSetup(rng)}) {
-    const Model& m = s.model;
+    // Limits far beyond the demands, so that no input stops at one (below: the model's own).
+    Model& m = s.model;
+    for (auto& a : m.actuators) a.effort_limit *= 1e3;
+    for (auto& t : m.thrusters) t.max_thrust *= 1e3;
     INFO(m.source);
     const double f_min = 20;
     ConstraintStack cs(m);
@@ -33,26 +54,21 @@ TEST_CASE("contactGuard: the demand onto the normal force's margin, the least ch
     const ConstraintValues values = cs.defaults();
     const int fn = cs.layout().nc - 1;  // the normal force in F
     const ContactGuard guard;
+    GuardData law(m.nu());
     for (int t = 0; t < 5; ++t) {
-      HzdData ws(m, s.vc.size());
-      manifoldState(m, s.vc, ws, s.vc.theta_plus + (0.2 + 0.15 * t) * s.vc.phaseSpan(),
-                    m.stance == StanceKind::Spatial ? -2.0 : 0.5, Eigen::VectorXd::Zero(s.vc.size()));
-      const Eigen::VectorXd q = ws.zd.q, dq = ws.zd.dq;
+      Eigen::VectorXd q, dq;
+      manifoldPoint(s, 0.2 + 0.15 * t, q, dq);
       Data<double> d(m);
       REQUIRE(stanceDynamics(m, d, q, dq) == Status::Ok);
-      // A demand whose normal force is 5 N, and inputs far beyond their limits: the guard moves
-      // u for the force alone (the limits are the saturation's), and the coordinate bound it
-      // cannot move is left alone.
+      // A demand whose normal force is 5 N: the guard moves u for the force alone, and the
+      // coordinate bound it cannot move is left alone.
       Eigen::VectorXd u(m.nu());
-      for (int j = 0; j < m.nu(); ++j) u(j) = 3 * inputUpper(m, j) * normal(rng);
+      for (int j = 0; j < m.nu(); ++j) u(j) = 1e-3 * inputUpper(m, j) * normal(rng);
       const Eigen::RowVectorXd g = d.Lambda.row(fn);
       u -= (d.F0(fn) + g.dot(u) - 5.0) / g.squaredNorm() * g.transpose();
       Eigen::VectorXd guarded = u;
-      REQUIRE(contactGuard(m, cs, values, guard, d, guarded) == GuardState::Acting);
-      // The normal force of the guarded demand from the forward dynamics' own solve.
-      Data<double> fwd(m);
-      REQUIRE(stanceAcceleration(m, fwd, q, dq, guarded) == Status::Ok);
-      CHECK(fwd.F(fn) == Approx(f_min * (1 + guard.margin)).epsilon(1e-9));
+      REQUIRE(contactGuard(m, cs, values, guard, d, guarded, law) == GuardState::Acting);
+      CHECK(forceOf(m, q, dq, guarded)(fn) == Approx(f_min * (1 + guard.margin)).epsilon(1e-9));
       // Least change: every other demand with that force moves further, in the inputs' ranges.
       const Eigen::VectorXd du = guarded - u;
       for (int k = 0; k < 20; ++k) {
@@ -64,27 +80,85 @@ TEST_CASE("contactGuard: the demand onto the normal force's margin, the least ch
       // A demand above the margin, and the guard switched off, leave u as it is.
       const Eigen::VectorXd above = u + 2 * du;
       Eigen::VectorXd again = above;
-      CHECK(contactGuard(m, cs, values, guard, d, again) == GuardState::Off);
+      CHECK(contactGuard(m, cs, values, guard, d, again, law) == GuardState::Off);
       CHECK(again == above);
       again = u;
-      CHECK(contactGuard(m, cs, values, ContactGuard{false}, d, again) == GuardState::Off);
+      CHECK(contactGuard(m, cs, values, ContactGuard{false}, d, again, law) == GuardState::Off);
       CHECK(again == u);
     }
   }
 }
 
-TEST_CASE("contactGuard: which constraints are contact-force bounds", "[contact_guard]") {
+TEST_CASE("contactGuard: the demand into the friction cone narrowed by the margin, inputs within their limits",
+          "[contact_guard]") {
+  std::mt19937 rng(12);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (auto s : {test::fiveLink(rng), test::threeLink(rng), test::vlipSetup(rng)}) {
+    const Model& m = s.model;
+    INFO(m.source);
+    // The VLIP's leg is massless: its ground force lies along the leg whatever the inputs, so no
+    // input moves the friction ratio and only the normal force's bound can be held.
+    const bool ratio_fixed = m.stance == StanceKind::Spatial;
+    const double mu = 0.15, f_min = 5.0;
+    ConstraintStack cs(m);
+    cs.frictionCone(mu).minNormalForce(f_min);  // the pyramid's faces on a planar contact, the circle in 3D
+    const ConstraintValues values = cs.defaults();
+    const int nc = cs.layout().nc;
+    const ContactGuard guard;
+    GuardData law(m.nu());
+    int acted = 0, outside = 0;
+    for (int t = 0; t < 40; ++t) {
+      Eigen::VectorXd q, dq;
+      manifoldPoint(s, 0.1 + 0.02 * t, q, dq);
+      Data<double> d(m);
+      REQUIRE(stanceDynamics(m, d, q, dq) == Status::Ok);
+      // A demand inside the limits; random, so that many leave the cone.
+      Eigen::VectorXd u(m.nu());
+      for (int j = 0; j < m.nu(); ++j) u(j) = std::clamp(0.3 * inputUpper(m, j) * normal(rng), inputLower(m, j), inputUpper(m, j));
+      Eigen::VectorXd guarded = u;
+      const GuardState st = contactGuard(m, cs, values, guard, d, guarded, law);
+      for (int j = 0; j < m.nu(); ++j) {  // the guard never takes an input past its limits
+        CHECK(guarded(j) >= inputLower(m, j));
+        CHECK(guarded(j) <= inputUpper(m, j));
+      }
+      const Eigen::VectorXd F0 = forceOf(m, q, dq, u), F = forceOf(m, q, dq, guarded);
+      const double fn = F(nc - 1), ft = F.head(nc - 1).norm(), tol = 1e-7 * (1 + std::abs(fn));
+      outside += F0.head(nc - 1).norm() > (1 - guard.margin) * mu * F0(nc - 1) || F0(nc - 1) < f_min * (1 + guard.margin);
+      const bool cone = ft <= (1 - guard.margin) * mu * fn + tol, bound = fn >= f_min * (1 + guard.margin) - tol;
+      INFO("state " << int(st) << " F " << F.transpose());
+      switch (st) {
+        case GuardState::Off: CHECK(guarded == u); break;
+        case GuardState::Acting: CHECK((cone && bound)); ++acted; break;
+        case GuardState::BoundsOnly: CHECK(bound); break;
+        case GuardState::Infeasible: CHECK(guarded == u); break;
+      }
+      if (ratio_fixed) {
+        CHECK(st != GuardState::Acting);
+        if (F0(nc - 1) < f_min) CHECK(bound);  // the bound alone, where the cone cannot be met
+        if (F0(nc - 1) > 0 && fn > 0)
+          CHECK(ft / fn == Approx(F0.head(nc - 1).norm() / F0(nc - 1)).epsilon(1e-9));
+      }
+    }
+    INFO(outside << " demands outside, " << acted << " moved inside");
+    if (!ratio_fixed) {
+      CHECK(outside >= 10);
+      CHECK(acted >= outside * 3 / 4);  // the limits decide few of these
+    }
+  }
+}
+
+TEST_CASE("contactGuard: which constraints are on the contact force alone", "[contact_guard]") {
   const Model m = vlip();
   ConstraintStack cs(m);
   cs.minNormalForce(20).frictionCone(0.7).actuatorLimits().thrustLimits().minCoordinate("pendulum", 0.1);
   const ConstraintLayout& L = cs.layout();
   cs.linear("tangential force", {{L.F(0), 1.0}}, 50.0).linear("mixed", {{L.F(0), 1.0}, {L.u(0), 1.0}}, 0.0);
   int guarded = 0;
-  for (int i = 0; i < cs.size(); ++i) guarded += isContactForceBound(cs[i], L);
-  CHECK(guarded == 2);
-  CHECK(isContactForceBound(cs[cs.index("normal force")], L));
-  CHECK(isContactForceBound(cs[cs.index("tangential force")], L));
-  CHECK_FALSE(isContactForceBound(cs[cs.index("mixed")], L));
+  for (int i = 0; i < cs.size(); ++i) guarded += isContactForceConstraint(cs[i], L);
+  CHECK(guarded == 3);
+  for (const char* name : {"normal force", "tangential force", "friction cone"})
+    CHECK(isContactForceConstraint(cs[cs.index(name)], L));
+  CHECK_FALSE(isContactForceConstraint(cs[cs.index("mixed")], L));
 }
 
 TEST_CASE("contactGuard: under sensor noise the VLIP keeps its normal force; without the guard it does not",

@@ -53,6 +53,12 @@ step_bounds_ignored|include/primer/governor/navigation.hpp|    repel(b.constrain
 step_bound_at_step_start|include/primer/governor/step_bounds.hpp|      b.worst = std::min(b.worst, aq(k));|      if (p == 0) b.worst = aq(k);|test_step_bounds|[step_bounds]
 step_bound_offset_ignored|include/primer/governor/step_bounds.hpp|  return b.worst + values.offset(b.constraint) + b.slope.dot(sigma);|  return b.worst - values.offset(b.constraint) + b.slope.dot(sigma);|test_step_bounds|[step_bounds]
 friction_floor_ignored|include/primer/sim/campaign_family.hpp|    return floored && mu_floor > 0 ? std::min(told, mu_floor) : told;|    return told; (void)floored;|test_campaign|
+contact_guard_skipped|include/primer/governor/primed_controller.hpp|      d.guard = contactGuard(m, c.governor.constraints, d.primer.constraint_values, c.guard, d.ctrl.model, d.ctrl.u,|      d.guard = GuardState::Off; if (false) contactGuard(m, c.governor.constraints, d.primer.constraint_values, c.guard, d.ctrl.model, d.ctrl.u,|test_contact_guard|
+contact_guard_no_margin|include/primer/governor/contact_guard.hpp|      double c = b - margin * std::abs(b);|      double c = b;|test_contact_guard|
+contact_guard_face_gradient|include/primer/governor/contact_guard.hpp|      a(k.tangent - f0) += k.sign;|      a(k.tangent - f0) -= k.sign;|test_contact_guard|[contact_guard]
+contact_guard_unweighted|include/primer/governor/contact_guard.hpp|  const auto range2 = [&](int j) { return std::pow(inputUpper(m, j) - inputLower(m, j), 2); };|  const auto range2 = [&](int) { return 1.0; };|test_contact_guard|[contact_guard]
+contact_guard_no_bounds_fallback|include/primer/governor/contact_guard.hpp|  if (project(true)) {|  if (false) {|test_contact_guard|[contact_guard]
+friction_floor_ignored|include/primer/sim/campaign_family.hpp|    return floored && mu_floor > 0 ? std::min(told, mu_floor) : told;|    return told; (void)floored;|test_campaign|
 contact_guard_skipped|include/primer/governor/primed_controller.hpp|      d.guard = contactGuard(m, c.governor.constraints, d.primer.constraint_values, c.guard, d.ctrl.model, d.ctrl.u);|      d.guard = GuardState::Off;|test_contact_guard|
 contact_guard_no_margin|include/primer/governor/contact_guard.hpp|    const double target = guard.margin * std::abs(b);|    const double target = 0;|test_contact_guard|
 contact_guard_unweighted|include/primer/governor/contact_guard.hpp|      const double r = inputUpper(m, j) - inputLower(m, j), g = grad(j);|      const double r = 1, g = grad(j);|test_contact_guard|[contact_guard]

@@ -39,8 +39,8 @@ struct PrimedController {
   /// Thrusters that relieve the contact (contact_relief.hpp) against the governor's stack; empty:
   /// off.
   ContactRelief relief = {};
-  /// The demand at the measured state kept on the contact-force bounds (contact_guard.hpp), when
-  /// the primer is enabled.
+  /// The demand at the measured state kept in the friction cone and on the normal force's bound
+  /// (contact_guard.hpp), when the primer is enabled.
   ContactGuard guard = {};
 };
 
@@ -63,6 +63,7 @@ struct PrimedControllerData {
   ReliefState relief = ReliefState::Off;  ///< what the contact relief did in the last tick
   ReliefData relief_data;
   GuardState guard = GuardState::Off;  ///< what the contact guard did in the last tick
+  GuardData guard_data;
   Status status = Status::Ok;
 
   PRIMER_INLINE explicit PrimedControllerData(const PrimedController& c);
@@ -121,7 +122,8 @@ PRIMER_INLINE PrimedControllerData::PrimedControllerData(const PrimedController&
     : ctrl((validate(c), *c.model), c.vc.size()), thrust_ws(*c.model, c.vc.size()),
       primer(*c.model, c.vc, c.governor, tablePhases(c)), u_free(Eigen::VectorXd::Zero(c.model->nu())),
       omega(Eigen::VectorXd::Zero(c.vc.size())), u(Eigen::VectorXd::Zero(c.model->nu())),
-      relief_data(*c.model, c.vc.size(), c.governor.constraints.size()) {}
+      relief_data(*c.model, c.vc.size(), c.governor.constraints.size()),
+      guard_data(c.model->nu()) {}
 
 PRIMER_INLINE std::vector<double> PrimedControllerData::tablePhases(const PrimedController& c) {
   const int nodes = c.governor.params.table_nodes;
@@ -167,7 +169,8 @@ PRIMER_INLINE Status controlTick(const PrimedController& c, PrimedControllerData
       st = c.governor_override ? c.governor_override(c, d, q, dq, dt)
                                : primerUpdate(m, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
       if (isFault(st)) return d.status = st;
-      d.guard = contactGuard(m, c.governor.constraints, d.primer.constraint_values, c.guard, d.ctrl.model, d.ctrl.u);
+      d.guard = contactGuard(m, c.governor.constraints, d.primer.constraint_values, c.guard, d.ctrl.model, d.ctrl.u,
+                             d.guard_data);
     }
     d.u = d.ctrl.u;
     d.saturated = saturate(m, d.u);
