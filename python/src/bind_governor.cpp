@@ -166,7 +166,7 @@ void bindGovernor(py::module_& m) {
       .def_readwrite("step_bounds", &ControllerOptions::step_bounds,
                      "keep the configuration bounds over the whole step, not only the horizon (step_bounds.hpp)")
       .def_readwrite("contact_guard", &ControllerOptions::contact_guard,
-                     "keep the demand at the measured state on the contact-force bounds (contact_guard.hpp)")
+                     "keep the demand at the measured state in the friction cone and on the normal force's bound (contact_guard.hpp)")
       .def("add_constraint",
            [](ControllerOptions& o, const std::string& name, py::object function) {
              if (name.empty()) throw py::value_error("ControllerOptions.add_constraint: the constraint needs a name");
@@ -207,8 +207,8 @@ void bindGovernor(py::module_& m) {
            "impact_friction: the gait's Relabeling, to keep the touchdown impulse at its swing foot in the friction "
            "cone (None: off). touchdown_bound: the gait's Relabeling, so that sigma does not delay that foot's "
            "touchdown past theta- (None: off). step_bounds: keep the constraints' configuration bounds over the "
-           "whole step (governor/step_bounds.hpp). contact_guard: keep the demand at the measured state on the "
-           "contact-force bounds (governor/contact_guard.hpp). Raises ValueError or ModelError naming the part that does not fit the model.")
+           "whole step (governor/step_bounds.hpp). contact_guard: keep the demand at the measured state in the "
+           "friction cone and on the normal force's bound (governor/contact_guard.hpp). Raises ValueError or ModelError naming the part that does not fit the model.")
       .def(py::init([](std::shared_ptr<Model> mm, const Gait& g, const ControllerOptions& o) {
              if (!mm) throw py::value_error("Controller: model is None");
              PrimedController c = buildController(*mm, g, o);

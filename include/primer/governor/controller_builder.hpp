@@ -47,7 +47,7 @@ struct ControllerOptions {
   double wn = 0;                      ///< output bandwidth (rad/s): Kp = wn², Kd = 2 wn; 0: the gait's gains
   // The governor.
   bool primer = true;                 ///< false: the gait's controller, unprimed
-  bool contact_guard = true;          ///< primed: the demand kept on the contact-force bounds (contact_guard.hpp)
+  bool contact_guard = true;          ///< primed: the demand kept in the cone and on F_n's bound (contact_guard.hpp)
   std::optional<PrimerParams> params; ///< default: the parameter rule for the gait (ruleParams)
   // Thrusters, by name.
   bool window = true;                 ///< the thruster window (hybrid invariance of the deformed manifold)

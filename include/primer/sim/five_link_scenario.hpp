@@ -53,7 +53,7 @@ struct Config {
   bool impact_friction = true; ///< primed: the touchdown impulse in the cone (governor/impact_friction.hpp)
   bool touchdown_bound = true; ///< primed: σ does not delay the touchdown (governor/touchdown_bound.hpp)
   bool step_bounds = true;     ///< primed: the knee bounds over the whole step (governor/step_bounds.hpp)
-  bool contact_guard = true;   ///< primed: the demand kept on the normal force's bound (governor/contact_guard.hpp)
+  bool contact_guard = true;   ///< primed: the demand kept in the cone and on F_n's bound (governor/contact_guard.hpp)
   double window_begin = 0.05, window_end = 0.4, window_gain = 15.0;
   double dtheta0_scale = 1.0;  ///< initial θ̇ as a multiple of the fixed point's θ̇⁺
   /// Optional: a kick, the velocity of one coordinate jumping by kick_velocity at kick_time (an

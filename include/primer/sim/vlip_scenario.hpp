@@ -31,7 +31,7 @@ struct Config {
   double control_dt = 1e-3;    ///< 1 kHz control, RK4 at the same step
   double transition = 0.2;     ///< post-touchdown transition length in s (0: none)
   bool window = false;         ///< thruster window (off: docs/primer.md, "The VLIP under real limits")
-  bool contact_guard = true;   ///< primed: the demand kept on the normal force's bound (governor/contact_guard.hpp)
+  bool contact_guard = true;   ///< primed: the demand kept in the cone and on F_n's bound (governor/contact_guard.hpp)
   double window_begin = 0.05, window_end = 0.4, window_gain = 15.0;
   primer::VlipGaitSpec gait = targetGait();  ///< LIP target: z = 0.8 m, w = 0.06 m, 0.7 m/s, 0.4 s steps
   primer::PrimerParams params = defaultParams();
