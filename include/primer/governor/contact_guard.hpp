@@ -7,11 +7,12 @@
 //
 // At the measured state the contact force is affine in the inputs, F = F0 + Λ u, so a constraint
 // on F alone is a function of u whose gradient is Λᵀ ∂c/∂F (affine for a bound or a pyramid face,
-// convex for the circular cone). Where such a constraint is below its margin, the guard moves u
-// the least, each input measured in its own range (upper − lower), onto the margin: a closed
-// form per constraint (a few linearisations for the circular cone), no optimiser. Constraints on
-// u alone (the input limits) are the plant's saturation's business, and constraints on q, q̇ do
-// not move with u within a tick, so neither is guarded.
+// convex for the circular cone). Where the applied input is below such constraints' margins, the
+// guard moves it the least, each input measured in its own range (upper − lower) and within its
+// limits, onto all of them at once: a closed form per round of an active set, no optimiser
+// (docs/theory.md, "The contact guard"). Constraints on u alone (the input limits) are the
+// saturation's business, and constraints on q, q̇ do not move with u within a tick, so neither is
+// guarded.
 #include <algorithm>
 #include <cmath>
 
