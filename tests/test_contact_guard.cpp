@@ -132,6 +132,13 @@ TEST_CASE("contactGuard: the demand into the friction cone narrowed by the margi
         case GuardState::BoundsOnly: CHECK(bound); break;
         case GuardState::Infeasible: CHECK(guarded == u); break;
       }
+      // With the friction part off, the bounds alone: the cone is left as the law's demand had it.
+      ContactGuard bounds_only;
+      bounds_only.friction = false;
+      Eigen::VectorXd b = u;
+      const GuardState sb = contactGuard(m, cs, values, bounds_only, d, b, law);
+      if (F0(nc - 1) >= f_min * (1 + guard.margin)) CHECK(b == u);
+      else CHECK((sb == GuardState::Acting && forceOf(m, q, dq, b)(nc - 1) >= f_min * (1 + guard.margin) - tol));
       if (ratio_fixed) {
         CHECK(st != GuardState::Acting);
         if (F0(nc - 1) < f_min) CHECK(bound);  // the bound alone, where the cone cannot be met

@@ -29,6 +29,9 @@ struct ContactGuard {
   /// (the normal force's: 0.05 × 20 N = 1 N), friction within (1 − margin) μ F_n. The
   /// measurement's error in F0 and Λ stays inside it.
   double margin = 0.05;
+  /// Also the friction cone (false: the bounds on F alone). In DART it trades falls for slide
+  /// (docs/dart.md, "The campaign in DART").
+  bool friction = true;
 };
 
 /// What the guard did in a tick.
@@ -185,13 +188,13 @@ inline GuardState contactGuard(const Model& m, const ConstraintStack& cs, const 
     for (int j = 0; j < m.nu(); ++j)
       if (gd.v(j) != std::clamp(gd.law(j), inputLower(m, j), inputUpper(m, j))) u(j) = gd.v(j);
   };
-  if (project(false)) {
+  if (guard.friction && project(false)) {
     commit();
     return GuardState::Acting;
   }
   if (project(true)) {
     commit();
-    return GuardState::BoundsOnly;
+    return guard.friction ? GuardState::BoundsOnly : GuardState::Acting;
   }
   return GuardState::Infeasible;
 }
