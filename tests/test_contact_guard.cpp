@@ -69,13 +69,16 @@ TEST_CASE("contactGuard: the demand onto the normal force's margin, the least ch
       Eigen::VectorXd guarded = u;
       REQUIRE(contactGuard(m, cs, values, guard, d, guarded, law) == GuardState::Acting);
       CHECK(forceOf(m, q, dq, guarded)(fn) == Approx(f_min * (1 + guard.margin)).epsilon(1e-9));
-      // Least change: every other demand with that force moves further, in the inputs' ranges.
+      // Least change: every other demand with that force moves further, in the inputs' ranges
+      // (small steps both ways along random directions that keep F_n: the first-order test).
       const Eigen::VectorXd du = guarded - u;
       for (int k = 0; k < 20; ++k) {
         Eigen::VectorXd p(m.nu());
-        for (int j = 0; j < m.nu(); ++j) p(j) = 0.1 * normal(rng) * (inputUpper(m, j) - inputLower(m, j));
+        for (int j = 0; j < m.nu(); ++j) p(j) = normal(rng) * (inputUpper(m, j) - inputLower(m, j));
         p -= g.dot(p) / g.squaredNorm() * g.transpose();  // keeps F_n
+        p *= 1e-3 * rangeNorm(m, du) / rangeNorm(m, p);
         CHECK(rangeNorm(m, du + p) >= rangeNorm(m, du));
+        CHECK(rangeNorm(m, du - p) >= rangeNorm(m, du));
       }
       // A demand above the margin, and the guard switched off, leave u as it is.
       const Eigen::VectorXd above = u + 2 * du;

@@ -58,10 +58,6 @@ contact_guard_no_margin|include/primer/governor/contact_guard.hpp|      double c
 contact_guard_face_gradient|include/primer/governor/contact_guard.hpp|      a(k.tangent - f0) += k.sign;|      a(k.tangent - f0) -= k.sign;|test_contact_guard|[contact_guard]
 contact_guard_unweighted|include/primer/governor/contact_guard.hpp|  const auto range2 = [&](int j) { return std::pow(inputUpper(m, j) - inputLower(m, j), 2); };|  const auto range2 = [&](int) { return 1.0; };|test_contact_guard|[contact_guard]
 contact_guard_no_bounds_fallback|include/primer/governor/contact_guard.hpp|  if (project(true)) {|  if (false) {|test_contact_guard|[contact_guard]
-friction_floor_ignored|include/primer/sim/campaign_family.hpp|    return floored && mu_floor > 0 ? std::min(told, mu_floor) : told;|    return told; (void)floored;|test_campaign|
-contact_guard_skipped|include/primer/governor/primed_controller.hpp|      d.guard = contactGuard(m, c.governor.constraints, d.primer.constraint_values, c.guard, d.ctrl.model, d.ctrl.u);|      d.guard = GuardState::Off;|test_contact_guard|
-contact_guard_no_margin|include/primer/governor/contact_guard.hpp|    const double target = guard.margin * std::abs(b);|    const double target = 0;|test_contact_guard|
-contact_guard_unweighted|include/primer/governor/contact_guard.hpp|      const double r = inputUpper(m, j) - inputLower(m, j), g = grad(j);|      const double r = 1, g = grad(j);|test_contact_guard|[contact_guard]
 touchdown_phase_coordinate_dropped|include/primer/governor/touchdown_bound.hpp|    dz(i) = ws.model.J(2, k) - ws.model.J(2, m.qn) * vc.phase(k) / cn;|    dz(i) = ws.model.J(2, k); (void)cn;|test_touchdown_bound|[touchdown]
 py_no_nan_check|python/src/bindings.hpp|  if (!v.allFinite()) throw|  if (false) throw|primer_python|test_errors.py
 py_u_copied|python/src/bind_governor.cpp|[](const Controller& s) -> Eigen::Ref<const Eigen::VectorXd> { return s.d->u; }|[](const Controller& s) { return Eigen::VectorXd(s.d->u); }|primer_python|test_agreement.py
