@@ -1,28 +1,28 @@
 #pragma once
 // A governor hook (PrimedController::governor_override) that runs the primer's own primerUpdate
-// and counts what its zero-dynamics table did: for the scenario tests of the table.
+// and counts what its zero-dynamics tables did: for the scenario tests of the table.
 #include "primer/governor/primed_controller.hpp"
 
 namespace primer::test {
 
 struct TableUse {
-  long ticks = 0, tabulated = 0, evaluations = 0;  ///< evaluations: the table's rigid-body evaluations
-  long outside = 0, tabulated_outside = 0;  ///< ticks outside a post-impact transition (which the
-                                            ///< table cannot hold: those are predicted exactly)
+  long ticks = 0, tabulated = 0, evaluations = 0;  ///< evaluations: both tables' rigid-body evaluations
+  long transition = 0, tabulated_transition = 0;   ///< ticks during a post-impact transition
 
   /// The hook; it refers to this counter, which must outlive the run.
   PrimedController::GovernorOverride hook() {
     return [this](const PrimedController& c, PrimedControllerData& d, const Eigen::Ref<const Eigen::VectorXd>&,
                   const Eigen::Ref<const Eigen::VectorXd>&, double dt) {
-      const long e0 = d.primer.table.nodeEvaluations();
+      const auto count = [&] { return d.primer.table.nodeEvaluations() + d.primer.transition_table.nodeEvaluations(); };
+      const long e0 = count();
       const Status st = primerUpdate(*c.model, c.vc, c.gains, c.governor, d.primer, d.ctrl, d.u_free, dt);
       ++ticks;
       tabulated += d.primer.report.tabulated;
-      if (!d.ctrl.outputs.transition.active(d.ctrl.outputs.s)) {
-        ++outside;
-        tabulated_outside += d.primer.report.tabulated;
+      if (d.ctrl.outputs.transition.active(d.ctrl.outputs.s)) {
+        ++transition;
+        tabulated_transition += d.primer.report.tabulated;
       }
-      evaluations += d.primer.table.nodeEvaluations() - e0;
+      evaluations += count() - e0;
       return st;
     };
   }

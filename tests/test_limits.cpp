@@ -526,12 +526,9 @@ TEST_CASE("Input-aware acceleration: the bound follows the steady-state inputs' 
 
 TEST_CASE("Prediction: it runs on the manifold the controller tracks, through the post-impact transition",
           "[limits][prediction]") {
-  PrimerParams p = Vlip::params();
-  p.table_nodes = 20;  // the table cannot hold the transition: those ticks are predicted exactly
-  Vlip v(p);
+  Vlip v;
   PrimedController c = *v.c;
   c.window_enabled = false;
-  PrimedControllerData d(c);
   const int nq = v.m.nq;
   // Just after a touchdown the state is off the manifold by (e, ė); the walker starts the
   // transition c(s) from it (beginTransition) and the controller tracks r(s) + c(s) + σ.
@@ -539,18 +536,20 @@ TEST_CASE("Prediction: it runs on the manifold the controller tracks, through th
   const int th = v.m.coordinate("pendulum"), L = v.m.coordinate("leg");
   x(th) += 0.03;
   x(nq + L) -= 0.2;
-  beginTransition(c.vc, d.ctrl, x.head(nq), x.tail(nq), d.primer.sigma, 0.2);
-  REQUIRE(!isFault(controlTick(c, d, x.head(nq), x.tail(nq), 1e-3)));
-  CHECK_FALSE(d.primer.report.tabulated);
   // The prediction's first point is the steady state of that manifold at the measured phase: its
-  // outputs are the controller's reference r + c plus σ (here y = σ, so exactly the state's).
-  const Eigen::VectorXd& v0 = d.primer.v0;
-  CHECK(v0(th) == Approx(x(th)).margin(1e-9));
-  CHECK(v0(L) == Approx(x(L)).margin(1e-9));
-  // Once the transition is over the table serves the tick again.
-  const Eigen::VectorXd later = v.state(0.5);
-  REQUIRE(!isFault(controlTick(c, d, later.head(nq), later.tail(nq), 1e-3)));
-  CHECK(d.primer.report.tabulated);
+  // outputs are the controller's reference r + c plus σ (here y = σ, so exactly the state's),
+  // on the exact path and on the transition's table alike.
+  for (const int nodes : {0, 20}) {
+    INFO("table nodes " << nodes);
+    c.governor.params.table_nodes = nodes;
+    PrimedControllerData d(c);
+    beginTransition(c.vc, d.ctrl, x.head(nq), x.tail(nq), d.primer.sigma, 0.2);
+    REQUIRE(!isFault(controlTick(c, d, x.head(nq), x.tail(nq), 1e-3)));
+    CHECK(d.primer.report.tabulated == (nodes > 0));
+    const Eigen::VectorXd& v0 = d.primer.v0;
+    CHECK(v0(th) == Approx(x(th)).margin(1e-9));
+    CHECK(v0(L) == Approx(x(L)).margin(1e-9));
+  }
 }
 
 TEST_CASE("Prediction: with the impact's velocity ratio it continues into the next step", "[limits][prediction]") {

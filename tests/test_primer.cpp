@@ -368,9 +368,10 @@ TEST_CASE("VLIP scenario: the zero-dynamics table serves the ticks at a fraction
   REQUIRE(primed.summary.status == Status::Ok);
   CHECK(primed.summary.violationFraction() <= 0.01);
   REQUIRE(use.ticks > 2900);
-  INFO("tabulated " << use.tabulated_outside << " of " << use.outside << " ticks outside transitions, "
-                    << use.evaluationsPerTick() << " evaluations a tick");
-  CHECK(use.tabulated_outside >= 0.99 * use.outside);
-  CHECK(use.outside >= 0.5 * use.ticks);
+  INFO("tabulated " << use.tabulated << " of " << use.ticks << " ticks (" << use.tabulated_transition << " of "
+                    << use.transition << " during transitions), " << use.evaluationsPerTick() << " evaluations a tick");
+  CHECK(use.tabulated >= 0.99 * use.ticks);
+  CHECK(use.tabulated_transition >= 0.99 * use.transition);
+  CHECK(use.transition >= 0.1 * use.ticks);
   CHECK(use.evaluationsPerTick() < 3.0);  // the exact prediction: (1 + n_out) × horizon_points = 30
 }

@@ -135,6 +135,68 @@ TEST_CASE("Zero-dynamics table: interpolation error falls as h^4, linearisation 
   }
 }
 
+namespace {
+
+/// The tabulated and the finely integrated governor's tick against the exact one on the benchmark
+/// states of a model: the largest differences of the predicted minima and sensitivities.
+struct TickAgreement {
+  int ticks = 0, tabulated = 0, transition_points = 0;
+  double table_c = 0, table_g = 0, euler_c = 0, euler_g = 0;
+};
+
+/// With `transition`, each tick follows a touchdown: the state is moved off the manifold by an
+/// output error and rate and a 0.2 post-impact transition begun from it, so the prediction runs
+/// on r(s) + c(s) + σ until the transition ends (or the step does).
+TickAgreement tickAgreement(const std::string& name, bool transition) {
+  primer_bench::Setup s = primer_bench::makeSetup(name, 32);
+  PrimedController exact = s.c(), tab = s.c(), fine = s.c();
+  // At least 4 nodes per Bezier degree (the interpolated inputs depend on r''), as the scenarios.
+  tab.governor.params.table_nodes = std::max(40, 4 * int(tab.vc.bezier_coeffs.cols() - 1));
+  fine.governor.params.horizon_points = 37;  // a quarter of the time step
+  PrimedControllerData de(exact), dt(tab), df(fine);
+  const VirtualConstraints& vc = exact.vc;
+  TickAgreement a;
+  for (std::size_t k = 0; k < s.states.size(); ++k) {
+    const auto& st = primer_bench::prepare(s, exact, de, k);
+    primer_bench::prepare(s, tab, dt, k);
+    primer_bench::prepare(s, fine, df, k);
+    Eigen::VectorXd q = st.q, dq = st.dq;
+    if (transition) {
+      for (int i = 0; i < vc.size(); ++i) {
+        q(vc.outputs[std::size_t(i)]) += 0.01 * std::cos(1.0 + 2 * i + double(k));
+        dq(vc.outputs[std::size_t(i)]) += 0.1 * std::sin(2.0 + 3 * i + double(k));
+      }
+      for (PrimedControllerData* d : {&de, &dt, &df}) beginTransition(vc, d->ctrl, q, dq, d->primer.sigma, 0.2);
+    }
+    for (TabulatedPoint& p : dt.primer.path) p.transition = false;
+    const Status e = controlTick(exact, de, q, dq, s.control_dt);
+    REQUIRE(controlTick(tab, dt, q, dq, s.control_dt) == e);
+    const Status f = controlTick(fine, df, q, dq, s.control_dt);  // may decide otherwise
+    if (e != Status::Ok && e != Status::Infeasible) continue;
+    REQUIRE((f == Status::Ok || f == Status::Infeasible));
+    ++a.ticks;
+    a.tabulated += dt.primer.report.tabulated;
+    for (int p = 0; p < tab.governor.params.horizon_points; ++p) a.transition_points += dt.primer.path[std::size_t(p)].transition;
+    CHECK_FALSE(de.primer.report.tabulated);
+    CHECK(dt.primer.sigma.allFinite());
+    // Scales: the constraint values in their own units, the sensitivities per output.
+    const double cs = de.primer.cmin.cwiseAbs().maxCoeff() + 1.0, gs = de.primer.dcds.cwiseAbs().maxCoeff() + 1.0;
+    a.table_c = std::max(a.table_c, (dt.primer.cmin - de.primer.cmin).cwiseAbs().maxCoeff() / cs);
+    a.euler_c = std::max(a.euler_c, (df.primer.cmin - de.primer.cmin).cwiseAbs().maxCoeff() / cs);
+    a.table_g = std::max(a.table_g, (dt.primer.dcds - de.primer.dcds).cwiseAbs().maxCoeff() / gs);
+    a.euler_g = std::max(a.euler_g, (df.primer.dcds - de.primer.dcds).cwiseAbs().maxCoeff() / gs);
+  }
+  INFO("minima: table " << a.table_c << ", Euler " << a.euler_c << "; sensitivities: table " << a.table_g
+                        << ", Euler " << a.euler_g);
+  CHECK(a.ticks == int(s.states.size()));
+  CHECK(a.tabulated == a.ticks);
+  CHECK(a.table_c < 0.2 * a.euler_c);
+  CHECK(a.table_g < a.euler_g);
+  return a;
+}
+
+}  // namespace
+
 TEST_CASE("Tabulated primer: the table moves the prediction less than refining its time step does",
           "[table][primer]") {
   // The exact prediction is itself a semi-implicit Euler integration of eq 10 (eq:rest-dyn) with horizon_points
@@ -143,38 +205,19 @@ TEST_CASE("Tabulated primer: the table moves the prediction less than refining i
   // between 0 and a deformation, tracking errors, good and low-friction ground.
   for (const std::string& name : kModels) {
     INFO(name);
-    primer_bench::Setup s = primer_bench::makeSetup(name, 32);
-    PrimedController exact = s.c(), tab = s.c(), fine = s.c();
-    // At least 4 nodes per Bezier degree (the interpolated inputs depend on r''), as the scenarios.
-    tab.governor.params.table_nodes = std::max(40, 4 * int(tab.vc.bezier_coeffs.cols() - 1));
-    fine.governor.params.horizon_points = 37;  // a quarter of the time step
-    PrimedControllerData de(exact), dt(tab), df(fine);
-    int tabulated = 0;
-    double table_c = 0, table_g = 0, euler_c = 0, euler_g = 0;
-    for (std::size_t k = 0; k < s.states.size(); ++k) {
-      const auto& st = primer_bench::prepare(s, exact, de, k);
-      primer_bench::prepare(s, tab, dt, k);
-      primer_bench::prepare(s, fine, df, k);
-      const Status a = controlTick(exact, de, st.q, st.dq, s.control_dt);
-      REQUIRE(controlTick(tab, dt, st.q, st.dq, s.control_dt) == a);
-      const Status f = controlTick(fine, df, st.q, st.dq, s.control_dt);  // may decide otherwise
-      if (a != Status::Ok && a != Status::Infeasible) continue;
-      REQUIRE((f == Status::Ok || f == Status::Infeasible));
-      tabulated += dt.primer.report.tabulated;
-      CHECK_FALSE(de.primer.report.tabulated);
-      CHECK(dt.primer.sigma.allFinite());
-      // Scales: the constraint values in their own units, the sensitivities per output.
-      const double cs = de.primer.cmin.cwiseAbs().maxCoeff() + 1.0, gs = de.primer.dcds.cwiseAbs().maxCoeff() + 1.0;
-      table_c = std::max(table_c, (dt.primer.cmin - de.primer.cmin).cwiseAbs().maxCoeff() / cs);
-      euler_c = std::max(euler_c, (df.primer.cmin - de.primer.cmin).cwiseAbs().maxCoeff() / cs);
-      table_g = std::max(table_g, (dt.primer.dcds - de.primer.dcds).cwiseAbs().maxCoeff() / gs);
-      euler_g = std::max(euler_g, (df.primer.dcds - de.primer.dcds).cwiseAbs().maxCoeff() / gs);
-    }
-    INFO("minima: table " << table_c << ", Euler " << euler_c << "; sensitivities: table " << table_g << ", Euler "
-                          << euler_g);
-    CHECK(tabulated == int(s.states.size()));
-    CHECK(table_c < 0.2 * euler_c);
-    CHECK(table_g < euler_g);
+    CHECK(tickAgreement(name, false).transition_points == 0);
+  }
+}
+
+TEST_CASE("Tabulated primer: during a post-impact transition its own table predicts as closely",
+          "[table][primer]") {
+  // The same yardstick after a touchdown off the manifold: the controller tracks r(s) + c(s) + σ,
+  // the exact prediction runs on that manifold, the tabulated one on the transition's table
+  // (nodes on the cubic continued) until the transition ends and on Γ_σ's after it.
+  for (const std::string& name : kModels) {
+    INFO(name);
+    const TickAgreement a = tickAgreement(name, true);
+    CHECK(a.transition_points > a.ticks);  // most ticks' predictions start on the transition
   }
 }
 

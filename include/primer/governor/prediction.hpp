@@ -67,6 +67,14 @@ PRIMER_INLINE StepChange nextStep(const VirtualConstraints& vc, const PrimerPara
 /// A prediction crossed θ⁻ after point k at phase rate θ̇⁻ (for the touchdown's friction).
 PRIMER_INLINE void noteImpact(PrimerData& pd, int k, double dtheta_minus);
 
+/// The post-impact transition in pd.hzd (predictTick) belongs to the current step only: a
+/// prediction switches it off past a predicted impact, and this puts it back when it returns.
+struct RestoreTransition {
+  HzdData& ws;
+  double end;
+  ~RestoreTransition() { ws.outputs.transition.end = end; }
+};
+
 }  // namespace detail
 
 /// Propagates (θ, θ̇) along eq 10 (eq:rest-dyn) on Γ_σ from the measured internal state and stores every
@@ -82,12 +90,7 @@ int predictConstraints(const Model& m, const VirtualConstraints& vc, const Contr
   const int points = max_points < 0 ? P.horizon_points : std::min(max_points, P.horizon_points);
   const double h = predictionStep(P);
   const double dir = vc.phaseSpan() > 0 ? 1.0 : -1.0;
-  // The post-impact transition in pd.hzd (predictTick) belongs to this step only.
-  struct RestoreTransition {
-    HzdData& ws;
-    double end;
-    ~RestoreTransition() { ws.outputs.transition.end = end; }
-  } restore{pd.hzd, pd.hzd.outputs.transition.end};
+  detail::RestoreTransition restore{pd.hzd, pd.hzd.outputs.transition.end};
   ManifoldPoint mp;
   double prev_alpha = 0, prev_th = th;  // prev_alpha = 0: no previous point on this step
   int k = 0;

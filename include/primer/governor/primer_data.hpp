@@ -31,6 +31,7 @@ struct PrimerReport {
 /// One point of the tabulated prediction: the internal state and where it sits in the table.
 struct TabulatedPoint {
   double theta = 0, dtheta = 0, ddtheta = 0;
+  bool transition = false;  ///< on the transition's table (PrimerData::transition_table)
   ZeroDynamicsTable::Stencil stencil;
 };
 
@@ -69,6 +70,7 @@ struct PrimerData {
   double last_theta = 0;    ///< θ of the last tick (a step boundary invalidates dcds)
   std::vector<char> rows_needed;  ///< horizon points whose perturbed constraints the sensitivities use
   ZeroDynamicsTable table;        ///< tabulated zero dynamics (used when table_nodes > 0)
+  ZeroDynamicsTable transition_table;  ///< the same on the post-impact transition's manifold
   OutputTransient transient;      ///< e^{A t_k} at the prediction's points
   ConstraintValues constraint_values;  ///< μ and the bounds this tick (from the stack's defaults;
                                        ///< the caller may change them between ticks)
@@ -101,6 +103,7 @@ PRIMER_INLINE PrimerData::PrimerData(const Model& m, const VirtualConstraints& v
       table(m, vc.size(),
             table_phases.empty() ? ZeroDynamicsTable::uniformPhases(gov.params.table_nodes) : std::move(table_phases),
             gov.params.table_tolerance, gov.params.table_accuracy),
+      transition_table(m, vc.size(), table.phases(), gov.params.table_tolerance, gov.params.table_accuracy),
       transient(gov.deformation.Kp, gov.deformation.Kd,
                 predictionStep(gov.params), gov.params.horizon_points),
       constraint_values(gov.constraints.defaults()) {

@@ -91,21 +91,21 @@ PRIMER_INLINE Status impactSensitivity(const Model& m, const VirtualConstraints&
                                        PrimerData& pd, const HzdData& ctrl);
 }  // namespace detail
 
-/// Steps 1-2 of a tick: predictMinima on the zero-dynamics table when it is enabled
-/// (PrimerParams::table_nodes > 0) and can serve the tick, else (also during a post-impact
-/// transition) on the exact prediction from the start. Sets pd.report.tabulated; returns 0 or −1
-/// on a fault (in the report).
+/// Steps 1-2 of a tick: predictMinima on the zero-dynamics tables when they are enabled
+/// (PrimerParams::table_nodes > 0) and can serve the tick, else on the exact prediction from the
+/// start. Sets pd.report.tabulated; returns 0 or −1 on a fault (in the report).
 template <class D1>
 int predictTick(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, const PrimerGovernor& gov,
                 PrimerData& pd, const HzdData& ctrl, const Eigen::MatrixBase<D1>& u_free, bool all_columns,
                 int columns) {
-  // The controller tracks r(s) + c(s) + σ during a post-impact transition: so does the prediction.
-  // The table holds Γ_σ only, so those ticks are predicted exactly.
+  // The controller tracks r(s) + c(s) + σ during a post-impact transition: so does the prediction,
+  // on the transition's own table until the transition ends.
   detail::copyTransition(ctrl, pd.hzd);
   const bool transition = ctrl.outputs.transition.active(ctrl.outputs.s);
   if (!transition) pd.hzd.outputs.transition.end = -1;  // over: not to be applied again past an impact
   int pr = kTableMiss;
-  if (gov.params.table_nodes > 0 && !transition && pd.table.begin(m, vc, g, pd.sigma))
+  if (gov.params.table_nodes > 0 && pd.table.begin(m, vc, g, pd.sigma) &&
+      (!transition || pd.transition_table.begin(m, vc, g, pd.sigma, &ctrl.outputs.transition)))
     pr = predictMinima(m, vc, g, gov, pd, ctrl, u_free, true, all_columns, columns);
   pd.report.tabulated = pr != kTableMiss;
   if (!pd.report.tabulated) pr = predictMinima(m, vc, g, gov, pd, ctrl, u_free, false, all_columns, columns);

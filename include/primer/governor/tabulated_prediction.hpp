@@ -1,6 +1,7 @@
 #pragma once
-// The primer's prediction on the zero-dynamics table (PrimerParams::table_nodes > 0) and its
-// tangent-linear sensitivities (docs/theory.md, "Tabulated restriction dynamics").
+// The primer's prediction on the zero-dynamics tables (PrimerParams::table_nodes > 0: Γ_σ's, and
+// during a post-impact transition the transition's) and its tangent-linear sensitivities
+// (docs/theory.md, "Tabulated restriction dynamics").
 #include <algorithm>
 
 #include "primer/governor/prediction.hpp"
@@ -12,9 +13,10 @@ namespace primer {
 constexpr int kTableMiss = -2;
 
 namespace detail {
-/// predictConstraints on the zero-dynamics table (PrimerParams::table_nodes > 0): the same points
-/// and rules, the coefficients of eqs 10, 11 (eq:rest-dyn, eq:beta1) and of the inputs and GRF
-/// interpolated instead of evaluated (zero_dynamics_table.hpp). Along the way it propagates the
+/// predictConstraints on the zero-dynamics tables (PrimerParams::table_nodes > 0; before a
+/// post-impact transition's end the transition's): the same points and rules, the coefficients of
+/// eqs 10, 11 (eq:rest-dyn, eq:beta1) and of the inputs and GRF interpolated instead of
+/// evaluated (zero_dynamics_table.hpp). Along the way it propagates the
 /// path's tangents for the `columns` outputs from `first` on (cyclic), a_j = ∂θ/∂σ_j and
 /// b_j = ∂θ̇/∂σ_j, zero at the measured state, by differentiating its own recursion (eq 10
 /// (eq:rest-dyn) differentiated; docs/theory.md):
@@ -32,16 +34,19 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
   const PrimerParams& P = gov.params;
   const double h = predictionStep(P);
   const double dir = vc.phaseSpan() > 0 ? 1.0 : -1.0;
-  ZeroDynamicsTable& T = pd.table;
-  const int n = vc.size(), nf = T.dynamicsSize() - 3;
-  const Eigen::VectorXd& w = T.coefficients();
-  const Eigen::VectorXd& wt = T.thetaDerivative();
-  const Eigen::MatrixXd& ws = T.sigmaDerivative();
+  const int n = vc.size(), nf = pd.table.dynamicsSize() - 3;
+  RestoreTransition restore{pd.hzd, pd.hzd.outputs.transition.end};
   pd.tan_a.setZero();
   pd.tan_b.setZero();
   double alpha0 = 0;
   int k = 0;
   for (; k < P.horizon_points; ++k) {
+    // Before the transition's end its own table (begun by predictTick), after it Γ_σ's.
+    const bool transition = pd.hzd.outputs.transition.active((th - vc.theta_plus) / vc.phaseSpan());
+    ZeroDynamicsTable& T = transition ? pd.transition_table : pd.table;
+    const Eigen::VectorXd& w = T.coefficients();
+    const Eigen::VectorXd& wt = T.thetaDerivative();
+    const Eigen::MatrixXd& ws = T.sigmaDerivative();
     if (!T.interpolate(th, T.size())) return kTableMiss;
     double alpha = 0;
     const double ddth = T.ddtheta(w, thd, u_free, alpha);  // eq 10 (eq:rest-dyn)
@@ -61,6 +66,7 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
     pt.theta = th;
     pt.dtheta = thd;
     pt.ddtheta = ddth;
+    pt.transition = transition;
     pt.stencil = T.stencil();
     pd.path_w.col(k) = w;
     pd.path_v.col(k) = pd.v;
@@ -89,6 +95,7 @@ int predictTabulated(const Model& m, const VirtualConstraints& vc, const Control
     if (step == kNextStep) {
       pd.tan_b *= P.impact_velocity_ratio;
       if (pd.step_rows > k + 1) pd.step_rows = k + 1;
+      pd.hzd.outputs.transition.end = -1;
     }
   }
   return k;
@@ -104,15 +111,15 @@ template <class D>
 void tabulatedSensitivities(const Model& m, const VirtualConstraints& vc, const ControllerGains& g,
                             const PrimerGovernor& gov, PrimerData& pd, int K, const Eigen::MatrixBase<D>& u_free,
                             int first, int columns) {
-  ZeroDynamicsTable& T = pd.table;
-  const int n = vc.size(), nq = m.nq, nu = m.nu(), nf = T.dynamicsSize() - 3, rows = n + m.nc(),
-            nC = gov.constraints.size(), base = T.dynamicsSize();
-  const Eigen::VectorXd& wt = T.thetaDerivative();
-  const Eigen::MatrixXd& ws = T.sigmaDerivative();
+  const int n = vc.size(), nq = m.nq, nu = m.nu(), nf = pd.table.dynamicsSize() - 3, rows = n + m.nc(),
+            nC = gov.constraints.size(), base = pd.table.dynamicsSize();
   const double cn = vc.phase(m.qn);
   for (int k = 0; k < K; ++k) {
     if (!pd.rows_needed[std::size_t(k)]) continue;
     const TabulatedPoint& pt = pd.path[std::size_t(k)];
+    ZeroDynamicsTable& T = pt.transition ? pd.transition_table : pd.table;
+    const Eigen::VectorXd& wt = T.thetaDerivative();
+    const Eigen::MatrixXd& ws = T.sigmaDerivative();
     const auto w = pd.path_w.col(k);
     pd.v = pd.path_v.col(k);
     T.differentiate(pt.stencil, T.size(), first, columns);

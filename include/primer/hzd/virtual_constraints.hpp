@@ -46,7 +46,9 @@ struct ControllerGains {
 struct OutputTransition {
   Eigen::MatrixXd coeffs;  ///< n_out × 4 coefficients in (s − begin)
   double begin = 0, end = -1;
-  bool active(double s) const { return s < end; }
+  bool continued = false;  ///< the cubic on both sides of [begin, end] too: a smooth reference
+                           ///< for the nodes of the transition's table (zero_dynamics_table.hpp)
+  bool active(double s) const { return continued || s < end; }
 };
 
 /// The phase and the outputs at one state (evaluateOutputs; restrictionDynamics fills the phase
@@ -255,9 +257,10 @@ PRIMER_INLINE HzdData::HzdData(const Model& m, int n_out)
 
 namespace detail {
 PRIMER_INLINE void addTransition(HzdData& ws) {
-  if (!ws.outputs.transition.active(ws.outputs.s)) return;
-  const double x = std::max(0.0, ws.outputs.s - ws.outputs.transition.begin);
-  const auto& c = ws.outputs.transition.coeffs;
+  const OutputTransition& t = ws.outputs.transition;
+  if (!t.active(ws.outputs.s)) return;
+  const double x = t.continued ? ws.outputs.s - t.begin : std::max(0.0, ws.outputs.s - t.begin);
+  const auto& c = t.coeffs;
   ws.outputs.r += c.col(0) + x * (c.col(1) + x * (c.col(2) + x * c.col(3)));
   ws.outputs.dr += c.col(1) + x * (2 * c.col(2) + 3 * x * c.col(3));
   ws.outputs.ddr += 2 * c.col(2) + 6 * x * c.col(3);

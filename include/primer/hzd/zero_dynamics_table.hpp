@@ -46,18 +46,31 @@ class ZeroDynamicsTable : public RestrictionCoefficients {
   long nodeEvaluations() const { return evaluations_; }  ///< restriction-dynamics evaluations so far
   double tolerance(int k) const { return tol_[std::size_t(k)]; }  ///< node k's σ tolerance
 
-  /// Starts a prediction at offset σ for this model, gait and gains. The table forgets its nodes
-  /// when any of them differs from the last call (compared by address and a checksum of the gait).
-  /// Returns false when σ is not finite (the caller takes the exact path, which reports it).
+  /// Starts a prediction at offset σ for this model, gait and gains, on Γ_σ or, given a
+  /// post-impact transition, on the manifold of r(s) + c(s) + σ (its cubic continued past both
+  /// ends, so that the nodes around its end interpolate a smooth reference; the caller uses the
+  /// table only before the end). The table forgets its nodes when any of them differs from the
+  /// last call (compared by address, a checksum of the gait and the transition's coefficients).
+  /// Returns false when σ or the transition is not finite (the caller takes the exact path,
+  /// which reports it).
   template <class D>
-  bool begin(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, const Eigen::MatrixBase<D>& sigma) {
+  bool begin(const Model& m, const VirtualConstraints& vc, const ControllerGains& g, const Eigen::MatrixBase<D>& sigma,
+             const OutputTransition* transition = nullptr) {
     if (!detail::allFinite(sigma) || !detail::phaseFinite(vc)) return false;
+    if (transition && !(detail::allFinite(transition->coeffs) && std::isfinite(transition->begin))) return false;
     const double key = checksum(vc, g);
-    if (&m != m_ || &vc != vc_ || &g != g_ || !(key == key_)) {
+    OutputTransition& own = ws_.outputs.transition;
+    const bool same_transition = transition ? own.continued && own.begin == transition->begin &&
+                                                  own.coeffs == transition->coeffs
+                                            : !own.continued;
+    if (&m != m_ || &vc != vc_ || &g != g_ || !(key == key_) || !same_transition) {
       m_ = &m;
       vc_ = &vc;
       g_ = &g;
       key_ = key;
+      if (transition) own = *transition;  // same size: no allocation
+      own.continued = transition != nullptr;
+      own.end = -1;
       std::fill(state_.begin(), state_.end(), kEmpty);
       std::fill(tol_.begin(), tol_.end(), max_tol_ / 16);
       scale_.setZero();
