@@ -22,6 +22,9 @@ no_taper|include/primer/governor/rate_limits.hpp|return P.impact_taper > 0 ? P.m
 no_repulsion|include/primer/governor/navigation.hpp|if (ct < P.zeta) pd.rho +=|if (false) pd.rho +=|test_limits|[erg]
 flip_sensitivity_exact|include/primer/governor/sensitivities.hpp|pd.dcds(i, j) = (pd.C1(k, i) - pd.C0(k, i)) / h;|pd.dcds(i, j) = -(pd.C1(k, i) - pd.C0(k, i)) / h;|test_limits|[erg]
 flip_sensitivity_table|include/primer/governor/tabulated_prediction.hpp|pd.dcds(i, j) = gov.constraints.derivative(i, pd.v, pd.constraint_values, pd.dv, pd.grad_row);|pd.dcds(i, j) = -gov.constraints.derivative(i, pd.v, pd.constraint_values, pd.dv, pd.grad_row);|test_zero_dynamics_table|
+transition_table_ignored|include/primer/governor/tabulated_prediction.hpp|    const bool transition = pd.hzd.outputs.transition.active((th - vc.theta_plus) / vc.phaseSpan());|    const bool transition = false;|test_zero_dynamics_table|Tabulated primer: during*
+transition_not_continued|include/primer/hzd/virtual_constraints.hpp|const double x = t.continued ? ws.outputs.s - t.begin : std::max(0.0, ws.outputs.s - t.begin);|const double x = std::max(0.0, ws.outputs.s - t.begin);|test_zero_dynamics_table|Tabulated primer: during*
+transition_table_stale|include/primer/hzd/zero_dynamics_table.hpp| || !(key == key_) || !same_transition) {| || !(key == key_)) {|test_zero_dynamics_table|Tabulated primer: during*
 no_impact_prediction|include/primer/governor/prediction.hpp|if (!std::isfinite(P.impact_velocity_ratio)) return kEnd;|return kEnd;|test_limits|[prediction]
 no_transition_prediction|include/primer/governor/sensitivities.hpp|detail::copyTransition(ctrl, pd.hzd);|pd.hzd.outputs.transition.end = -1;|test_limits|[prediction]
 no_input_aware_accel|include/primer/governor/primer_update.hpp|rep.accel_bound = P.input_aware ?|rep.accel_bound = false ?|test_limits|[erg]
