@@ -135,6 +135,52 @@ TEST_CASE("Zero-dynamics table: interpolation error falls as h^4, linearisation 
   }
 }
 
+TEST_CASE("Zero-dynamics table: on a post-impact transition's manifold the interpolation error falls as h^4 too",
+          "[table]") {
+  // The transition's table holds r(s) + c(s) + σ with the cubic c continued past both ends of
+  // [begin, end], so its nodes on either side of begin interpolate a polynomial reference: over
+  // the transition, queries from begin on converge as on Γ_σ.
+  for (const std::string& name : kModels) {
+    INFO(name);
+    const primer_bench::Setup s = primer_bench::makeSetup(name, 2);
+    const PrimedController& c = s.c();
+    const Model& m = s.m();
+    const int n = c.vc.size();
+    Eigen::VectorXd sig = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < n; ++i) sig(i) = 0.02 * std::cos(1.0 + i);
+    OutputTransition tr;  // c(0) = e, c'(0) = ė, c = c' = 0 at L (beginTransition's cubic)
+    tr.coeffs.resize(n, 4);
+    const double L = 0.3;
+    for (int i = 0; i < n; ++i) {
+      const double e = 0.02 * std::cos(2.0 + i), de = 0.2 * std::sin(3.0 + i);
+      tr.coeffs.row(i) << e, de, (-3 * e - 2 * de * L) / (L * L), (2 * e + de * L) / (L * L * L);
+    }
+    tr.begin = 0.047;  // between nodes
+    tr.end = tr.begin + L;
+    // The scenarios' grid (at least 4 nodes per Bezier degree), a half and a quarter of it.
+    const int grid = std::max(40, 4 * int(c.vc.bezier_coeffs.cols() - 1));
+    double prev = 0;
+    for (int nodes : {grid / 4, grid / 2, grid}) {
+      ZeroDynamicsTable t(m, n, phases(s, nodes), 1.0), ref(m, n, phases(s, nodes), 1.0);
+      REQUIRE(t.begin(m, c.vc, c.gains, sig, &tr));
+      REQUIRE(ref.begin(m, c.vc, c.gains, sig, &tr));
+      const int count = 31;
+      Eigen::MatrixXd tab(t.size(), count), ex(t.size(), count);
+      for (int k = 0; k < count; ++k) {
+        const double th = c.vc.theta_plus + (tr.begin + (L - 1e-3) * k / (count - 1)) * c.vc.phaseSpan();
+        REQUIRE(t.interpolate(th, t.size()));
+        tab.col(k) = t.coefficients();
+        REQUIRE(ref.evaluate(m, c.vc, c.gains, th, sig, ex.col(k)) == Status::Ok);
+      }
+      const double e = relativeError(tab, ex);
+      INFO(nodes << " nodes per step: error " << e);
+      if (nodes == grid) CHECK(e < 1e-3);
+      if (prev > 0) CHECK(e < prev / 8);  // fourth order, as on Γ_σ
+      prev = e;
+    }
+  }
+}
+
 namespace {
 
 /// The tabulated and the finely integrated governor's tick against the exact one on the benchmark

@@ -60,10 +60,7 @@ class ZeroDynamicsTable : public RestrictionCoefficients {
     if (transition && !(detail::allFinite(transition->coeffs) && std::isfinite(transition->begin))) return false;
     const double key = checksum(vc, g);
     OutputTransition& own = ws_.outputs.transition;
-    const bool same_transition = transition ? own.continued && own.begin == transition->begin &&
-                                                  own.coeffs == transition->coeffs
-                                            : !own.continued;
-    if (&m != m_ || &vc != vc_ || &g != g_ || !(key == key_) || !same_transition) {
+    if (&m != m_ || &vc != vc_ || &g != g_ || !(key == key_) || !sameTransition(own, transition)) {
       m_ = &m;
       vc_ = &vc;
       g_ = &g;
@@ -125,6 +122,11 @@ class ZeroDynamicsTable : public RestrictionCoefficients {
   PRIMER_INLINE bool compute(int k);
 
   PRIMER_INLINE static double checksum(const VirtualConstraints& vc, const ControllerGains& g);
+
+  /// Whether the nodes, made on `own`, hold the transition `t` (none: Γ_σ).
+  static bool sameTransition(const OutputTransition& own, const OutputTransition* t) {
+    return t ? own.continued && own.begin == t->begin && own.coeffs == t->coeffs : !own.continued;
+  }
 
   std::vector<double> s_;  ///< node phases
   int nodes_ = 0;
