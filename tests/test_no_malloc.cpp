@@ -89,19 +89,33 @@ struct NoMalloc {
   }
 };
 
-void checkTicks(const std::string& name, int sensitivity_outputs = 0, int table_nodes = 0) {
+/// With `touchdown`, each tick follows a touchdown off the manifold: the state's outputs moved
+/// and a post-impact transition begun from it (beginTransition, also inside the guard).
+void checkTicks(const std::string& name, int sensitivity_outputs = 0, int table_nodes = 0, bool touchdown = false) {
   using namespace primer;
   INFO(name);
   const primer_bench::Setup s = primer_bench::makeSetup(name, 24);
   s.c().governor.params.sensitivity_outputs = sensitivity_outputs;
   s.c().governor.params.table_nodes = table_nodes;
   PrimedControllerData d(s.c());
-  int ok = 0, infeasible = 0;
+  const VirtualConstraints& vc = s.c().vc;
+  Eigen::VectorXd q = s.states[0].q, dq = s.states[0].dq;
+  const auto touch = [&](const primer_bench::TickState& t, std::size_t k) {  // no allocation
+    q = t.q;
+    dq = t.dq;
+    if (!touchdown) return;
+    for (int i = 0; i < vc.size(); ++i) {
+      q(vc.outputs[std::size_t(i)]) += 0.01 * std::cos(1.0 + 2 * i + double(k));
+      dq(vc.outputs[std::size_t(i)]) += 0.1 * std::sin(2.0 + 3 * i + double(k));
+    }
+    beginTransition(vc, d.ctrl, q, dq, d.primer.sigma, 0.2);
+  };
+  int ok = 0, infeasible = 0, tabulated = 0;
   // Warm-up outside the guard: nothing in the tick may rely on it, but a failure here is a
   // controller problem, not an allocation.
   for (std::size_t k = 0; k < s.states.size(); ++k) {
-    const auto& t = primer_bench::prepare(s, s.c(), d, k);
-    const Status st = controlTick(s.c(), d, t.q, t.dq, s.control_dt);
+    touch(primer_bench::prepare(s, s.c(), d, k), k);
+    const Status st = controlTick(s.c(), d, q, dq, s.control_dt);
     REQUIRE((st == Status::Ok || st == Status::Infeasible));
   }
   for (int rep = 0; rep < 3; ++rep)
@@ -113,8 +127,9 @@ void checkTicks(const std::string& name, int sensitivity_outputs = 0, int table_
       {
         NoMalloc guard;
         try {
-          st = controlTick(s.c(), d, t.q, t.dq, s.control_dt);
-          st = controlTick(s.c(), d, t.q, t.dq, s.control_dt);  // and with the updated σ
+          touch(t, k);
+          st = controlTick(s.c(), d, q, dq, s.control_dt);
+          st = controlTick(s.c(), d, q, dq, s.control_dt);  // and with the updated σ
         } catch (const EigenAssertion& e) {
           eigen_error = e.what();
         }
@@ -125,9 +140,11 @@ void checkTicks(const std::string& name, int sensitivity_outputs = 0, int table_
       REQUIRE(allocations == 0);
       ok += st == Status::Ok;
       infeasible += st == Status::Infeasible;
+      tabulated += d.primer.report.tabulated;
     }
   CHECK(ok + infeasible == 3 * int(s.states.size()));
   CHECK(ok > 0);
+  if (table_nodes > 0) CHECK(tabulated == ok + infeasible);  // the table served them, transitions too
 }
 
 }  // namespace
@@ -165,4 +182,12 @@ TEST_CASE("controlTick does not allocate: five-link biped, round-robin sensitivi
 TEST_CASE("controlTick does not allocate: VLIP, tabulated zero dynamics", "[no_malloc]") { checkTicks("vlip", 0, 40); }
 TEST_CASE("controlTick does not allocate: five-link biped, tabulated zero dynamics", "[no_malloc]") {
   checkTicks("five_link", 0, 40);
+}
+// After touchdowns: a new post-impact transition every tick, so the transition's table forgets
+// and re-makes its nodes inside the guard.
+TEST_CASE("controlTick does not allocate: VLIP, tabulated, after touchdowns", "[no_malloc]") {
+  checkTicks("vlip", 0, 64, true);
+}
+TEST_CASE("controlTick does not allocate: five-link biped, tabulated, after touchdowns", "[no_malloc]") {
+  checkTicks("five_link", 0, 40, true);
 }
