@@ -1,5 +1,5 @@
 // dart_five_link_primer [--help] [--animate[=gif|mp4]] [--solver pgs|dantzig] [--time-step H] [--mu-floor MU]
-// [OUT_DIR]: the five-link
+// [--no-step-bounds] [OUT_DIR]: the five-link
 // primer scenario (five_link_primer, sim/five_link_scenario.hpp) with DART as the plant
 // (dart/five_link_scenario.hpp): real contact, so the stance foot slides when the ground cannot
 // hold it. Unprimed and primed. Writes
@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
   primer::DartOptions opt;
   std::string animated;  // the animation's extension (example_cli.hpp)
   double mu_floor = 0;   // the governor plans with at most this μ (0: what the ground has)
+  bool step_bounds = true;
   std::vector<char*> rest = {argv[0]};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -127,6 +128,8 @@ int main(int argc, char** argv) {
         std::cerr << "dart_five_link_primer: --mu-floor must be a positive friction coefficient\n";
         return 2;
       }
+    } else if (a == "--no-step-bounds") {
+      step_bounds = false;
     } else {
       rest.push_back(argv[i]);
     }
@@ -137,9 +140,11 @@ int main(int argc, char** argv) {
       "  --solver pgs|dantzig  DART's LCP solver (default pgs)\n"
       "  --time-step H         DART's step in s, a divisor of 1 ms (default 2.5e-4)\n"
       "  --mu-floor MU         the governor plans with at most MU (the least friction the ground may have;\n"
-      "                        default: the ground's own mu, told at once)", &animated);
+      "                        default: the ground's own mu, told at once)\n"
+      "  --no-step-bounds      primed without the step's configuration bounds (docs/dart.md)", &animated);
   try {
     primer::five_link_scenario::Config cfg;
+    cfg.step_bounds = step_bounds;
     if (mu_floor > 0) cfg.mu_told = [ground = cfg, mu_floor](double t) { return std::min(ground.friction(t), mu_floor); };
     cfg.primer = cfg.relief = false;
     const Result unprimed = primer::dart_five_link::run(cfg, opt);
