@@ -132,6 +132,19 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
 endif()
 find_package(Threads REQUIRED)
 primer_add_test(test_threads test_threads.cpp LIBS Threads::Threads)
+# Under ASan (tools/test.sh --sanitize): the sanitizer still reports an overflow of an Eigen
+# matrix's storage, and, with DART linked, the Eigen allocator matches Debian's unsanitized DART
+# (tests/sanitizer_check.cpp). Its exit status is ignored: it passes only on ASan's report.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  add_executable(sanitizer_check sanitizer_check.cpp)
+  target_link_libraries(sanitizer_check PRIVATE Eigen3::Eigen primer_warnings)
+  set(expected "ERROR: AddressSanitizer: heap-buffer-overflow.*WRITE of size 8.*sanitizer_check.cpp")
+  if(PRIMER_WITH_DART)
+    set(expected "malloc_already_aligned=1 align=16 misaligned=0.*${expected}")
+  endif()
+  add_test(NAME sanitizer_check COMMAND sanitizer_check)
+  set_tests_properties(sanitizer_check PROPERTIES PASS_REGULAR_EXPRESSION "${expected}" TIMEOUT 60)
+endif()
 
 # The scalar reference governor (the benchmarks' comparator, compare/scalar_reference_governor.hpp).
 primer_add_test(test_scalar_rg test_scalar_rg.cpp)
