@@ -23,6 +23,7 @@ namespace primer_bench {
 namespace {
 
 using namespace primer;
+using namespace primer::compare;
 
 /// Optim_QPTuned's margin (σ units): the smallest of those tried (0.01, 0.02, 0.03, 0.035, 0.04,
 /// 0.045, 0.05, 0.06) at which the QP filter's scenario violation fractions reach the primer's in both

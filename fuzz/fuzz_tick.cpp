@@ -1,4 +1,4 @@
-// libFuzzer target: the control tick (governor/primed_controller.hpp's controlTick) on a shipped
+// libFuzzer target: the control tick (control/primed_controller.hpp's controlTick) on a shipped
 // model, tick after tick (tools/fuzz.sh). Built three times from this file, one model each:
 // fuzz_tick_five_link, fuzz_tick_three_link, fuzz_tick_vlip (PRIMER_FUZZ_TICK_MODEL, fuzz/CMakeLists.txt).
 //

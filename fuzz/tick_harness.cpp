@@ -12,7 +12,7 @@
 #include <sstream>
 #include <vector>
 
-#include "primer/governor/controller_builder.hpp"
+#include "primer/control/controller_builder.hpp"
 #include "primer/hzd/gait.hpp"
 #include "primer/hzd/vlip_gait.hpp"
 #include "primer/hzd/zero_dynamics.hpp"

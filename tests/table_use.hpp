@@ -1,7 +1,7 @@
 #pragma once
 // A governor hook (PrimedController::governor_override) that runs the primer's own primerUpdate
 // and counts what its zero-dynamics tables did: for the scenario tests of the table.
-#include "primer/governor/primed_controller.hpp"
+#include "primer/control/primed_controller.hpp"
 
 namespace primer::test {
 

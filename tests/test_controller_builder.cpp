@@ -1,9 +1,9 @@
-// The controller builder (governor/controller_builder.hpp): the controller its options describe,
+// The controller builder (control/controller_builder.hpp): the controller its options describe,
 // the impact velocity ratio against the impact map's δ, names that do not fit, and a controller
 // for a robot without a scenario that ticks.
 #include <catch2/catch.hpp>
 
-#include "primer/governor/controller_builder.hpp"
+#include "primer/control/controller_builder.hpp"
 #include "primer/hzd/impact_invariance.hpp"
 #include "primer/model/robots.hpp"
 

@@ -14,7 +14,7 @@
 #include "primer/hzd/gait.hpp"
 #include "primer/hzd/vlip_gait.hpp"
 #include "primer/hzd/closed_loop.hpp"
-#include "primer/governor/primed_controller.hpp"
+#include "primer/control/primed_controller.hpp"
 #include "primer/hzd/transversality.hpp"
 #include "primer/primer.hpp"
 #include "primer/integrate/hybrid_simulator.hpp"

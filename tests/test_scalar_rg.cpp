@@ -7,6 +7,7 @@
 #include "primer/sim/vlip_scenario.hpp"
 
 using namespace primer;
+using namespace primer::compare;
 
 namespace {
 
@@ -37,7 +38,7 @@ struct Fixture {
   }
   double predictedMin(const Eigen::VectorXd& sigma) {
     PrimerData tmp(m, gait.vc, gov);
-    return detail::predictedMinimum(m, gait.vc, c.gains, gov, tmp, ctrl.outputs.theta, ctrl.outputs.dtheta, sigma,
+    return compare::detail::predictedMinimum(m, gait.vc, c.gains, gov, tmp, ctrl.outputs.theta, ctrl.outputs.dtheta, sigma,
                                     u_free);
   }
 };

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "primer/governor/controller_builder.hpp"
+#include "primer/control/controller_builder.hpp"
 #include "primer/governor/step_bounds.hpp"
 #include "primer/hzd/gait.hpp"
 #include "primer/model/robots.hpp"

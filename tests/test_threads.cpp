@@ -16,7 +16,7 @@
 #include "primer/hzd/gait.hpp"
 #include "primer/hzd/vlip_gait.hpp"
 #include "primer/hzd/closed_loop.hpp"
-#include "primer/governor/primed_controller.hpp"
+#include "primer/control/primed_controller.hpp"
 #include "primer/hzd/transversality.hpp"
 #include "primer/primer.hpp"
 #include "primer/integrate/hybrid_simulator.hpp"
@@ -43,7 +43,7 @@ bool sameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 }
 
 /// Exact equality of two traces; on a mismatch, says where.
-std::string compare(const Trace& a, const Trace& b) {
+std::string traceDifference(const Trace& a, const Trace& b) {
   if (!a.error.empty() || !b.error.empty()) return "exception: " + a.error + b.error;
   if (a.status != b.status) return "status differs";
   if (a.steps != b.steps) return "step count differs";
@@ -170,20 +170,20 @@ TEST_CASE("Threads: two primed VLIP controllers on two threads sharing one Model
   REQUIRE(ref_good.steps >= 1);
   REQUIRE(ref_good.t.size() >= 490);
   // The two controllers really differ (the low friction deforms the gait more).
-  REQUIRE_FALSE(compare(ref_good, ref_slip).empty());
+  REQUIRE_FALSE(traceDifference(ref_good, ref_slip).empty());
 
   SECTION("two controllers, one model") {
     std::function<Trace()> a = [&] { return walkVlip(s, *good, T); };
     std::function<Trace()> b = [&] { return walkVlip(s, *slippery, T); };
     const auto [ra, rb] = onTwoThreads(a, b);
-    CHECK(compare(ra, ref_good) == "");
-    CHECK(compare(rb, ref_slip) == "");
+    CHECK(traceDifference(ra, ref_good) == "");
+    CHECK(traceDifference(rb, ref_slip) == "");
   }
   SECTION("one controller shared by both threads") {
     std::function<Trace()> a = [&] { return walkVlip(s, *good, T); };
     const auto [ra, rb] = onTwoThreads(a, a);
-    CHECK(compare(ra, ref_good) == "");
-    CHECK(compare(rb, ref_good) == "");
+    CHECK(traceDifference(ra, ref_good) == "");
+    CHECK(traceDifference(rb, ref_good) == "");
   }
 }
 
@@ -200,14 +200,14 @@ TEST_CASE("Threads: one shared PrimedController, the ground's μ changing differ
   const Trace ref_a = walkVlip(s, *c, T, ground(0.7, 0.15, 0.3)), ref_b = walkVlip(s, *c, T, ground(0.5, 0.3, 0.35));
   REQUIRE(ref_a.status == Status::Ok);
   REQUIRE(ref_b.status == Status::Ok);
-  REQUIRE_FALSE(compare(ref_a, ref_b).empty());
+  REQUIRE_FALSE(traceDifference(ref_a, ref_b).empty());
   // Each ground deforms the gait differently from the constant μ = 0.7 of the shared description.
-  REQUIRE_FALSE(compare(ref_a, walkVlip(s, *c, T)).empty());
+  REQUIRE_FALSE(traceDifference(ref_a, walkVlip(s, *c, T)).empty());
   std::function<Trace()> a = [&] { return walkVlip(s, *c, T, ground(0.7, 0.15, 0.3)); };
   std::function<Trace()> b = [&] { return walkVlip(s, *c, T, ground(0.5, 0.3, 0.35)); };
   const auto [ra, rb] = onTwoThreads(a, b);
-  CHECK(compare(ra, ref_a) == "");
-  CHECK(compare(rb, ref_b) == "");
+  CHECK(traceDifference(ra, ref_a) == "");
+  CHECK(traceDifference(rb, ref_b) == "");
 }
 
 TEST_CASE("Threads: controlTick on two threads with one shared PrimedController, own data", "[threads][tick]") {
@@ -241,8 +241,8 @@ TEST_CASE("Threads: controlTick on two threads with one shared PrimedController,
   const Trace ref = run();
   REQUIRE(ref.status == Status::Ok);
   const auto [ra, rb] = onTwoThreads(run, run);
-  CHECK(compare(ra, ref) == "");
-  CHECK(compare(rb, ref) == "");
+  CHECK(traceDifference(ra, ref) == "");
+  CHECK(traceDifference(rb, ref) == "");
 }
 
 TEST_CASE("Threads: two biped walkers on two threads sharing one Model and gait match the single-threaded runs",
@@ -259,15 +259,15 @@ TEST_CASE("Threads: two biped walkers on two threads sharing one Model and gait 
     std::function<Trace()> a = [&] { return walkBiped(m3, g3, 0.0, T); };
     std::function<Trace()> b = [&] { return walkBiped(m3, g3, 0.05, T); };
     const auto [ra, rb] = onTwoThreads(a, b);
-    CHECK(compare(ra, r3a) == "");
-    CHECK(compare(rb, r3b) == "");
+    CHECK(traceDifference(ra, r3a) == "");
+    CHECK(traceDifference(rb, r3b) == "");
   }
   SECTION("different models at once") {
     std::function<Trace()> a = [&] { return walkBiped(m3, g3, 0.0, T); };
     std::function<Trace()> b = [&] { return walkBiped(m5, g5, 0.02, T); };
     const auto [ra, rb] = onTwoThreads(a, b);
-    CHECK(compare(ra, r3a) == "");
-    CHECK(compare(rb, r5) == "");
+    CHECK(traceDifference(ra, r3a) == "");
+    CHECK(traceDifference(rb, r5) == "");
   }
 }
 
@@ -314,6 +314,6 @@ TEST_CASE("Threads: concurrent URDF and gait loads (urdfdom, TinyXML, console_br
   REQUIRE(ref.sigma[0](0) == 3);    // the bad visual is ignored: link shin on p_1 and its pitch
   REQUIRE(ref.sigma[0](1) == 1.0);  // the bad dynamics are rejected, naming the joint
   const auto [ra, rb] = onTwoThreads(load, load);
-  CHECK(compare(ra, ref) == "");
-  CHECK(compare(rb, ref) == "");
+  CHECK(traceDifference(ra, ref) == "");
+  CHECK(traceDifference(rb, ref) == "");
 }

@@ -31,9 +31,9 @@ no_input_aware_accel|include/primer/governor/primer_update.hpp|rep.accel_bound =
 no_saturation|include/primer/model/input_limits.hpp|const double v = std::clamp(u(k), inputLower(m, k), inputUpper(m, k));|const double v = u(k);|test_limits|[limits]
 no_circular_cone|include/primer/governor/constraints.hpp|if (layout_.nc < 3) return frictionPyramid(mu);|return frictionPyramid(mu);|test_limits|[cone]
 no_slip_check|include/primer/sim/contact.hpp|if (ft > mu * fn + kTolerance) return Status::Slip;|(void)ft; (void)mu;|test_limits|[contact]
-no_relief|include/primer/governor/contact_relief.hpp|    u_free(k) = T;
+no_relief|include/primer/filters/contact_relief.hpp|    u_free(k) = T;
     ctrl.u(k) = T;|    (void)T;|test_limits|[relief]
-no_dt_check|include/primer/governor/primed_controller.hpp|if (!(dt > 0)) return fault(Status::InvalidArgument, th);|(void)0;|test_limits|[tick]
+no_dt_check|include/primer/control/primed_controller.hpp|if (!(dt > 0)) return fault(Status::InvalidArgument, th);|(void)0;|test_limits|[tick]
 push_unconstrained|include/primer/sim/plant.hpp|  detail::choleskySolveInPlace(d.Lpp, rhs);|  rhs /= d.Lpp(0, 0) * d.Lpp(0, 0);|test_plant|[push]
 sensor_no_delay|include/primer/sim/plant.hpp|x_ = (1 - frac_) * a + frac_ * b;|x_ = x; (void)a; (void)b;|test_plant|[sensor]
 plant_ignored|include/primer/sim/biped_walker.hpp|: c_(c), plant_(plant ? plant : c.model), rl_(rl)|: c_(c), plant_(plant ? c.model : c.model), rl_(rl)|test_plant|[walker]
@@ -50,8 +50,8 @@ relabel_check_at_q_only|include/primer/hzd/relabel_check.hpp|  s = relabelMismat
 design_not_grounded|include/primer/design/stance_ik.hpp|    for (int j : free) q(j) -= z * d.J(2, j) / n2;|    (void)n2;|test_gait_design|[walk]
 design_friction_unbounded|include/primer/design/gait_candidate.hpp|      {"friction", "", r.max_friction_ratio, b.friction, true, 1},|      {"friction", "", 0.0, b.friction, true, 1},|test_gait_design|[walk]
 yaml_unknown_keys|include/primer/design/problem_file.hpp|      if (!allowed.count(k)) {|      if (false) {|test_gait_design|[yaml]
-builder_no_impact_ratio|include/primer/governor/controller_builder.hpp|    pp.impact_velocity_ratio = impactVelocityRatio(m, g.vc, g.gains, g.dtheta_plus);|    (void)0;|test_controller_builder|[builder]
-impact_friction_ignored|include/primer/governor/controller_builder.hpp|  if (o.impact_friction && o.mu > 0 && m.stance == StanceKind::Planar) c.governor.impact = {true, g.relabeling.swing};|  (void)0;|test_impact_friction|[five_link]
+builder_no_impact_ratio|include/primer/control/controller_builder.hpp|    pp.impact_velocity_ratio = impactVelocityRatio(m, g.vc, g.gains, g.dtheta_plus);|    (void)0;|test_controller_builder|[builder]
+impact_friction_ignored|include/primer/control/controller_builder.hpp|  if (o.impact_friction && o.mu > 0 && m.stance == StanceKind::Planar) c.governor.impact = {true, g.relabeling.swing};|  (void)0;|test_impact_friction|[five_link]
 touchdown_at_theta_minus|include/primer/governor/impact_friction.hpp|  double th = near(start) ? start : vc.theta_minus;|  double th = vc.theta_minus; (void)start; return th;|test_impact_friction|[impact]
 impulse_velocity_error_dropped|include/primer/governor/impact_friction.hpp|    ws.zd.dq(k) += e(n + i);|    (void)0;|test_impact_friction|[impact]
 touchdown_bound_ignored|include/primer/governor/primer_update.hpp|  if (gov.touchdown.enabled)|  if (false)|test_touchdown_bound|[five_link]
@@ -62,11 +62,11 @@ py_u_copied|python/src/bind_governor.cpp|[](const Controller& s) -> Eigen::Ref<c
 py_window_dropped|python/src/bind_governor.cpp|                                w.has_value()};|                                false};|primer_python|test_agreement.py
 py_callback_error_swallowed|python/src/callbacks.hpp|  if (std::exception_ptr e = std::exchange(pendingCallbackError(), nullptr)) std::rethrow_exception(e);|  pendingCallbackError() = nullptr;|primer_python|test_callbacks.py
 py_mu_function_ignored|python/src/walk_args.hpp|    if (schedule) return called(t);|    if (false) return called(t);|primer_python|test_callbacks.py
-definition_not_inline|include/primer/governor/controller_builder.hpp|PRIMER_INLINE std::vector<int> thrusterInputs(|std::vector<int> thrusterInputs(|primer_header_only_symbols primer_compiled|ctest:linkage
-compiled_definitions_dropped|include/primer/governor/controller_builder.hpp|#if PRIMER_DEFINITIONS|#if PRIMER_DEFINITIONS && !defined(PRIMER_SOURCE)|primer_header_only_symbols primer_compiled|ctest:linkage
-custom_constraints_dropped|include/primer/governor/controller_builder.hpp|    cs.add(k.name, k.function);|    (void)k;|test_controller_builder|[builder]
-tick_gives_up|include/primer/governor/primed_controller.hpp|      return d.status = Status::Held;|      return d.status = held;|test_faults|Faults: where the governor cannot predict*
-held_sigma_moved|include/primer/governor/primed_controller.hpp|      if (isFault(st)) held = st;  // σ is still the last tick's; its report says where|      if (isFault(st)) { held = st; d.primer.sigma *= 0.5; }|test_faults|Faults: where the governor cannot predict*
+definition_not_inline|include/primer/control/controller_builder.hpp|PRIMER_INLINE std::vector<int> thrusterInputs(|std::vector<int> thrusterInputs(|primer_header_only_symbols primer_compiled|ctest:linkage
+compiled_definitions_dropped|include/primer/control/controller_builder.hpp|#if PRIMER_DEFINITIONS|#if PRIMER_DEFINITIONS && !defined(PRIMER_SOURCE)|primer_header_only_symbols primer_compiled|ctest:linkage
+custom_constraints_dropped|include/primer/control/controller_builder.hpp|    cs.add(k.name, k.function);|    (void)k;|test_controller_builder|[builder]
+tick_gives_up|include/primer/control/primed_controller.hpp|      return d.status = Status::Held;|      return d.status = held;|test_faults|Faults: where the governor cannot predict*
+held_sigma_moved|include/primer/control/primed_controller.hpp|      if (isFault(st)) held = st;  // σ is still the last tick's; its report says where|      if (isFault(st)) { held = st; d.primer.sigma *= 0.5; }|test_faults|Faults: where the governor cannot predict*
 dead_thruster_thrusts|include/primer/sim/fault.hpp|  if (f.kind == Fault::Kind::ThrusterDead) u(f.input) = 0.0;|  if (f.kind == Fault::Kind::ThrusterDead) u(f.input) *= 1.0;|test_fault_injection|
 frozen_sensor_moves|include/primer/sim/fault.hpp|  else xm = before;|  else xm = 0.5 * (xm + before);|test_fault_injection|
 gave_up_unreported|include/primer/sim/control_loop.hpp|  if (!loop.faulting()) return {};|  if (true) return {};|test_fault_injection|

@@ -23,6 +23,7 @@
 #include "primer/hzd/gait_report.hpp"
 #include "primer/hzd/impact.hpp"
 #include "primer/hzd/impact_invariance.hpp"
+#include "primer/hzd/orbit_table.hpp"
 #include "primer/hzd/poincare.hpp"
 #include "primer/hzd/relabel_check.hpp"
 #include "primer/hzd/transversality.hpp"
@@ -32,13 +33,15 @@
 #include "primer/hzd/zero_dynamics_map.hpp"
 #include "primer/hzd/zero_dynamics_table.hpp"
 
-// The primer.
+// The primer: the σ update (governor/), the tick's filters on u (filters/), the control tick and
+// its builder (control/).
 #include "primer/governor/constraints.hpp"
-#include "primer/governor/controller_builder.hpp"
 #include "primer/governor/deformation.hpp"
-#include "primer/governor/primed_controller.hpp"
 #include "primer/governor/primer_update.hpp"
-#include "primer/governor/thruster_window.hpp"
+#include "primer/filters/contact_relief.hpp"
+#include "primer/filters/thruster_window.hpp"
+#include "primer/control/controller_builder.hpp"
+#include "primer/control/primed_controller.hpp"
 
 // Comparators (compare/optim_filters.hpp needs NLopt and is not included here).
 #include "primer/compare/scalar_reference_governor.hpp"

@@ -8,9 +8,9 @@
 #include <memory>
 #include <optional>
 
-#include "primer/governor/controller_builder.hpp"
+#include "primer/control/controller_builder.hpp"
 #include "primer/governor/parameter_rule.hpp"
-#include "primer/governor/primed_controller.hpp"
+#include "primer/control/primed_controller.hpp"
 
 namespace primer::python {
 
@@ -115,7 +115,8 @@ void bindGovernor(py::module_& m) {
   py::class_<ThrusterWindow>(m, "ThrusterWindow",
                              "Thrusters that drive (theta, dtheta) to the target orbit over a phase window.")
       .def(py::init(&window), py::arg("model"), py::arg("vc"), py::arg("gains"), py::arg("dtheta_plus"),
-           py::arg("thrusters"), py::arg("s_begin") = 0.05, py::arg("s_end") = 0.4, py::arg("gain") = 15.0)
+           py::arg("thrusters"), py::arg("s_begin") = ThrusterWindow::default_begin, py::arg("s_end") = ThrusterWindow::default_end,
+           py::arg("gain") = ThrusterWindow::default_gain)
       .def_readonly("s_begin", &ThrusterWindow::s_begin)
       .def_readonly("s_end", &ThrusterWindow::s_end)
       .def_readonly("gain", &ThrusterWindow::gain)

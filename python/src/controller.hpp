@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "primer/governor/primed_controller.hpp"
+#include "primer/control/primed_controller.hpp"
 
 namespace primer::python {
 

@@ -27,10 +27,9 @@
 #include <exception>
 #include <vector>
 
-namespace primer_bench {
+namespace primer::compare {
 
 inline primer::Status OptimFilter::nmpc() {
-  using namespace primer;
   const PrimedController& c = *c_;
   const PrimerParams& P = c.governor.params;
   PrimerData& pd = d_->primer;
@@ -51,7 +50,6 @@ inline primer::Status OptimFilter::nmpc() {
 }
 
 inline primer::Status OptimFilter::nmpcSoft() {
-  using namespace primer;
   const PrimerParams& P = c_->governor.params;
   PrimerData& pd = d_->primer;
   const int shaped = shapeTick();  // the scales ‖∂cmin_i/∂σ‖ and the ball
@@ -90,7 +88,6 @@ inline void OptimFilter::pieceBounds(double step) {
 }
 
 inline bool OptimFilter::predictSegments(const double* x, int k0, Eigen::MatrixXd& C) {
-  using namespace primer;
   const PrimedController& c = *c_;
   const PrimerParams& P = c.governor.params;
   const Model& m = *c.model;
@@ -204,4 +201,4 @@ inline void OptimFilter::nmpcConstraints(unsigned m, double* result, unsigned n,
     }
 }
 
-}  // namespace primer_bench
+}  // namespace primer::compare

@@ -27,10 +27,9 @@
 #include <exception>
 #include <limits>
 
-namespace primer_bench {
+namespace primer::compare {
 
 inline primer::Status OptimFilter::qp() {
-  using namespace primer;
   const PrimedController& c = *c_;
   const PrimerParams& P = c.governor.params;
   PrimerData& pd = d_->primer;
@@ -141,4 +140,4 @@ inline void OptimFilter::fbConstraints(unsigned m, double* result, unsigned n, c
   }
 }
 
-}  // namespace primer_bench
+}  // namespace primer::compare

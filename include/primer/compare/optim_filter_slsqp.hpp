@@ -19,10 +19,9 @@
 #include <algorithm>
 #include <cmath>
 
-namespace primer_bench {
+namespace primer::compare {
 
 inline primer::Status OptimFilter::slsqp() {
-  using namespace primer;
   const PrimedController& c = *c_;
   const PrimerParams& P = c.governor.params;
   PrimerData& pd = d_->primer;
@@ -79,4 +78,4 @@ inline void OptimFilter::qpConstraints(unsigned m, double* result, unsigned n, c
   }
 }
 
-}  // namespace primer_bench
+}  // namespace primer::compare

@@ -13,9 +13,9 @@
 #include <memory>
 #include <vector>
 
-#include "primer/governor/primed_controller.hpp"
+#include "primer/control/primed_controller.hpp"
 
-namespace primer_bench {
+namespace primer::compare {
 
 struct OptimParams {
   int max_eval = 40;        ///< SLSQP evaluations per tick
@@ -291,7 +291,7 @@ class OptimFilter {
   double dt_ = 1e-3;
 };
 
-}  // namespace primer_bench
+}  // namespace primer::compare
 
 #include "primer/compare/optim_filter_nmpc.hpp"
 #include "primer/compare/optim_filter_qp.hpp"

@@ -26,9 +26,9 @@
 // Allocation-free after construction (workspace: PrimerData).
 #include <cmath>
 
-#include "primer/governor/primed_controller.hpp"
+#include "primer/control/primed_controller.hpp"
 
-namespace primer {
+namespace primer::compare {
 
 struct ScalarRGParams {
   int bisection_steps = 10;  ///< bisection iterations on κ (resolution κ_max / 2^steps)
@@ -135,4 +135,4 @@ inline PrimedController::GovernorOverride scalarReferenceGovernor(ScalarRGParams
   };
 }
 
-}  // namespace primer
+}  // namespace primer::compare

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "primer/governor/parameter_rule.hpp"
-#include "primer/governor/primed_controller.hpp"
+#include "primer/control/primed_controller.hpp"
 #include "primer/hzd/gait.hpp"
 #include "primer/model/config.hpp"
 
@@ -52,8 +52,9 @@ struct ControllerOptions {
   bool window = false;                ///< the thruster window (hybrid invariance of the deformed manifold);
                                       ///< off: in DART it doubles the falls (docs/dart.md, "Ablation")
   std::optional<std::vector<std::string>> window_thrusters;  ///< default: every thruster
-  double window_begin = 0.05, window_end = 0.4, window_gain = 15.0;
-  std::vector<std::string> relief_thrusters;  ///< contact relief by thrust (governor/contact_relief.hpp); empty: off
+  double window_begin = ThrusterWindow::default_begin, window_end = ThrusterWindow::default_end;
+  double window_gain = ThrusterWindow::default_gain;
+  std::vector<std::string> relief_thrusters;  ///< contact relief by thrust (filters/contact_relief.hpp); empty: off
 };
 
 /// θ̇⁺/θ̇⁻ of the gait's zero dynamics at its fixed point (the zero dynamics do not depend on the

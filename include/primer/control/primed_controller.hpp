@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <functional>
 
-#include "primer/governor/contact_relief.hpp"
+#include "primer/filters/contact_relief.hpp"
 #include "primer/governor/primer_update.hpp"
-#include "primer/governor/thruster_window.hpp"
+#include "primer/filters/thruster_window.hpp"
 #include "primer/model/config.hpp"
 
 namespace primer {

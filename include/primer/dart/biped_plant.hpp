@@ -10,8 +10,6 @@
 // physical legs: while the model's swing link is the physical stance leg, a joint coordinate i
 // is sign[i] × the physical joint named perm[i] (the gait's relabelling, hzd/impact.hpp), and
 // p_1 and the pitch are those of that leg's foot. swapLegs() moves the stance to the other foot (a touchdown).
-#include <dart/collision/CollisionObject.hpp>
-#include <dart/collision/CollisionResult.hpp>
 #include <dart/dynamics/BodyNode.hpp>
 #include <dart/dynamics/DegreeOfFreedom.hpp>
 #include <dart/dynamics/PlanarJoint.hpp>
@@ -28,18 +26,6 @@
 #include "primer/model/model.hpp"
 
 namespace primer {
-
-/// The stance foot's contact after a DART step.
-struct DartContact {
-  bool touching = false;                            ///< the foot has a contact with the ground
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< ground force on the foot, world, N
-  Eigen::Vector3d slip_velocity = Eigen::Vector3d::Zero();  ///< the foot's material point at the contact, world, m/s
-  double normal() const { return force.z(); }
-  double tangential() const { return std::hypot(force.x(), force.y()); }
-  /// |F_t|/F_n, or +inf without a positive normal force.
-  double ratio() const { return normal() > 0 ? tangential() / normal() : HUGE_VAL; }
-  double slipSpeed() const { return std::hypot(slip_velocity.x(), slip_velocity.y()); }
-};
 
 class DartBipedPlant {
  public:
@@ -80,6 +66,8 @@ class DartBipedPlant {
   double time() const { return world_->getTime(); }
   /// 0 while the model's stance link is the physical stance leg, 1 after an odd number of swaps.
   int stanceLeg() const { return stance_; }
+  /// The controller's frame is the world's x–z plane, never mirrored (DartVlipPlant::parity).
+  int parity() const { return 1; }
 
   /// The ground's friction coefficient (and the feet's, so that the contact's is μ).
   void setFriction(double mu) {
@@ -247,26 +235,9 @@ class DartBipedPlant {
     f.shape = addFootSphere(*f.body, p, opt_.foot_radius);
     return f;
   }
-  void checkSize(const Eigen::VectorXd& x, const char* what) const {
-    if (x.size() != m_.nq)
-      throw InputError(std::string("DartBipedPlant: ") + what + " has size " + std::to_string(x.size()) +
-                       ", the model has nq = " + std::to_string(m_.nq));
-  }
+  void checkSize(const Eigen::VectorXd& x, const char* what) const { checkCoordinates(m_, x, "DartBipedPlant", what); }
   void readContacts() {
-    for (int i = 0; i < 2; ++i) contact_[i] = DartContact{};
-    const auto& result = world_->getLastCollisionResult();
-    for (std::size_t c = 0; c < result.getNumContacts(); ++c) {
-      const auto& k = result.getContact(c);
-      for (int i = 0; i < 2; ++i) {
-        const bool first = k.collisionObject1->getShapeFrame() == foot_[i].shape;
-        if (!first && k.collisionObject2->getShapeFrame() != foot_[i].shape) continue;
-        DartContact& fc = contact_[i];
-        fc.touching = true;
-        fc.force += first ? k.force : Eigen::Vector3d(-k.force);
-        const Eigen::Vector3d local = foot_[i].body->getWorldTransform().inverse() * k.point;
-        fc.slip_velocity = foot_[i].body->getLinearVelocity(local);
-      }
-    }
+    for (int i = 0; i < 2; ++i) contact_[i] = footContact(*world_, foot_[i].shape, *foot_[i].body);
   }
 
   const Model& m_;

@@ -12,16 +12,7 @@
 
 namespace primer::dart_five_link {
 
-struct Result {
-  std::vector<DartSample> samples;
-  std::vector<DartStep> steps;
-  scenario::ViolationStats stats;  ///< true constraints per control period (DART's contact force)
-  DartFall fall = DartFall::None;
-  double fall_time = 0;
-  double slide = 0;  ///< m, the stance foot's total slide
-  int touchdowns = 0;
-  std::string message;
-};
+using Result = DartWalkResult;
 
 inline Result run(const five_link_scenario::Config& cfg, const DartOptions& opt = {}, bool keep_samples = true) {
   const Model m = fiveLinkBiped();
@@ -36,27 +27,8 @@ inline Result run(const five_link_scenario::Config& cfg, const DartOptions& opt 
   DartBipedWalker walker(c, plant, [&](double t, ConstraintValues& v) { v.friction = cfg.friction(t); });
   if (cfg.mu_told) walker.told = [&](double t, ConstraintValues& v) { v.friction = cfg.mu_told(t); };
   if (cfg.forced_sigma) walker.before_tick = [&](double s, PrimedControllerData& d) { cfg.forced_sigma(s, d.primer.sigma); };
-  walker.control_dt = cfg.control_dt;
-  walker.transition = cfg.transition;
-  walker.setSensor(cfg.plant.sensor);
-  walker.setFault(cfg.plant.fault);
-  walker.push = cfg.plant.push;
   const Eigen::VectorXd x0 = stateOnManifold(m, gait.vc, gait.vc.theta_plus, cfg.dtheta0_scale * gait.dtheta_plus);
-  Result r;
-  r.fall = walker.run(x0.head(m.nq), x0.tail(m.nq), cfg.t_end, [&](const DartSample& s) {
-    r.stats.add(s.t, s.cmin, cfg.control_dt, s.saturated);
-    r.stats.input(s.u, int(m.actuators.size()));
-    if (keep_samples) r.samples.push_back(s);
-  });
-  r.stats.finish();
-  r.fall_time = walker.fallTime();
-  r.steps = walker.steps();
-  r.slide = walker.slide();
-  r.touchdowns = walker.touchdowns();
-  r.message = walker.message();
-  r.stats.held_ticks = walker.data().held_ticks;
-  r.stats.fault_ticks = walker.faultTicks();
-  return r;
+  return walkScenario(walker, cfg, x0, keep_samples);
 }
 
 }  // namespace primer::dart_five_link

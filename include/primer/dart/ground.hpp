@@ -6,6 +6,8 @@
 // the two shapes' coefficients by their minimum (so the ground's μ is the contact's) and applies
 // it per tangent direction (a pyramid whose faces are the x and y axes: in the x-z plane of a
 // planar robot it is the circular cone, as F_y = 0). Solver and detector: dart/options.hpp.
+#include <dart/collision/CollisionObject.hpp>
+#include <dart/collision/CollisionResult.hpp>
 #include <dart/collision/dart/DARTCollisionDetector.hpp>
 #include <dart/collision/fcl/FCLCollisionDetector.hpp>
 #include <dart/constraint/BoxedLcpConstraintSolver.hpp>
@@ -193,6 +195,43 @@ inline ::dart::dynamics::ShapeNode* addFootSphere(::dart::dynamics::BodyNode& bo
   shape->setRelativeTransform(tf);
   shape->getDynamicsAspect()->setRestitutionCoeff(0);
   return shape;
+}
+
+/// A foot's contact after a DART step.
+struct DartContact {
+  bool touching = false;                            ///< the foot has a contact with the ground
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< ground force on the foot, world, N
+  Eigen::Vector3d slip_velocity = Eigen::Vector3d::Zero();  ///< the foot's material point at the contact, world, m/s
+  double normal() const { return force.z(); }
+  double tangential() const { return std::hypot(force.x(), force.y()); }
+  /// |F_t|/F_n, or +inf without a positive normal force.
+  double ratio() const { return normal() > 0 ? tangential() / normal() : HUGE_VAL; }
+  double slipSpeed() const { return std::hypot(slip_velocity.x(), slip_velocity.y()); }
+};
+
+/// Throws InputError unless x has the model's nq entries (who: the plant, what: the argument).
+inline void checkCoordinates(const Model& m, const Eigen::VectorXd& x, const char* who, const char* what) {
+  if (x.size() != m.nq)
+    throw InputError(std::string(who) + ": " + what + " has size " + std::to_string(x.size()) + ", the model has nq = " +
+                     std::to_string(m.nq));
+}
+
+/// The contact of the foot sphere `shape` on `body` with the ground in the world's last collision
+/// result: the summed force on the foot, the slip velocity of the foot's material point there.
+inline DartContact footContact(const ::dart::simulation::World& world, const ::dart::dynamics::ShapeFrame* shape,
+                               const ::dart::dynamics::BodyNode& body) {
+  DartContact fc;
+  const auto& result = world.getLastCollisionResult();
+  for (std::size_t c = 0; c < result.getNumContacts(); ++c) {
+    const auto& k = result.getContact(c);
+    const bool first = k.collisionObject1->getShapeFrame() == shape;
+    if (!first && k.collisionObject2->getShapeFrame() != shape) continue;
+    fc.touching = true;
+    fc.force += first ? k.force : Eigen::Vector3d(-k.force);
+    const Eigen::Vector3d local = body.getWorldTransform().inverse() * k.point;
+    fc.slip_velocity = body.getLinearVelocity(local);
+  }
+  return fc;
 }
 
 }  // namespace primer

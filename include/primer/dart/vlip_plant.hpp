@@ -54,8 +54,6 @@
 // Two corrections of DART's contact, both per plant (reseatStanceFoot, alignFriction): a loaded
 // stance foot that DART's solver lets drift out of the ground by less than 1 µm is put back,
 // and each foot's friction pyramid is turned to its leg's horizontal direction.
-#include <dart/collision/CollisionObject.hpp>
-#include <dart/collision/CollisionResult.hpp>
 #include <dart/dynamics/BodyNode.hpp>
 #include <dart/dynamics/DegreeOfFreedom.hpp>
 #include <dart/dynamics/FreeJoint.hpp>
@@ -68,7 +66,6 @@
 #include <cmath>
 #include <string>
 
-#include "primer/dart/biped_plant.hpp"
 #include "primer/dart/ground.hpp"
 #include "primer/hzd/bezier.hpp"
 #include "primer/hzd/impact.hpp"
@@ -88,6 +85,8 @@ struct DartVlipOptions {
   double servo_frequency = 100;     ///< rad/s, the swing servo's natural frequency ω
   double servo_damping = 1;         ///< its damping ratio ζ
   double clearance = 0.04;          ///< m, the swing foot's bump at mid-step
+  double fall_height = 0.3;         ///< m: the body's centre below this height is a fall (the leg's
+                                    ///< lower limit in the URDF: below it the template's leg could not hold it)
 };
 
 /// InputError naming the field of o that cannot build the plant.
@@ -102,6 +101,7 @@ inline void validate(const DartVlipOptions& o) {
   need(o.servo_frequency > 0 && std::isfinite(o.servo_frequency), "servo_frequency must be positive and finite");
   need(o.servo_damping > 0 && std::isfinite(o.servo_damping), "servo_damping must be positive and finite");
   need(o.clearance >= 0 && std::isfinite(o.clearance), "clearance must be finite and not negative");
+  need(std::isfinite(o.fall_height), "fall_height must be finite");
 }
 
 class DartVlipPlant {
@@ -527,26 +527,9 @@ class DartVlipPlant {
   /// M x: the frame's vector in the world (and back: M is its own inverse).
   Eigen::Vector3d mirror(const Eigen::Vector3d& x) const { return Eigen::Vector3d(x.x(), parity_ * x.y(), x.z()); }
   Eigen::Vector3d toWorld(const Eigen::Vector3d& x_frame) const { return origin_ + mirror(x_frame); }
-  void checkSize(const Eigen::VectorXd& x, const char* what) const {
-    if (x.size() != m_.nq)
-      throw InputError(std::string("DartVlipPlant: ") + what + " has size " + std::to_string(x.size()) +
-                       ", the model has nq = " + std::to_string(m_.nq));
-  }
+  void checkSize(const Eigen::VectorXd& x, const char* what) const { checkCoordinates(m_, x, "DartVlipPlant", what); }
   void readContacts() {
-    for (int i = 0; i < 2; ++i) contact_[i] = DartContact{};
-    const auto& result = world_->getLastCollisionResult();
-    for (std::size_t c = 0; c < result.getNumContacts(); ++c) {
-      const auto& k = result.getContact(c);
-      for (int i = 0; i < 2; ++i) {
-        const bool first = k.collisionObject1->getShapeFrame() == leg_[i].shape;
-        if (!first && k.collisionObject2->getShapeFrame() != leg_[i].shape) continue;
-        DartContact& fc = contact_[i];
-        fc.touching = true;
-        fc.force += first ? k.force : Eigen::Vector3d(-k.force);
-        const Eigen::Vector3d local = leg_[i].foot->getWorldTransform().inverse() * k.point;
-        fc.slip_velocity = leg_[i].foot->getLinearVelocity(local);
-      }
-    }
+    for (int i = 0; i < 2; ++i) contact_[i] = footContact(*world_, leg_[i].shape, *leg_[i].foot);
   }
 
   const Model& m_;

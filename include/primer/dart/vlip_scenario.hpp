@@ -17,16 +17,7 @@
 
 namespace primer::dart_vlip {
 
-struct Result {
-  std::vector<DartSample> samples;
-  std::vector<DartStep> steps;
-  scenario::ViolationStats stats;  ///< true constraints per control period (DART's contact force)
-  DartFall fall = DartFall::None;
-  double fall_time = 0;
-  double slide = 0;  ///< m, the stance foot's total slide
-  int touchdowns = 0;
-  std::string message;
-};
+using Result = DartWalkResult;
 
 /// The scenario cfg in DART, primed or not, with DART's settings opt and the legs vo.
 inline Result run(const vlip_scenario::Config& cfg, bool primed, const DartOptions& opt = {},
@@ -49,27 +40,8 @@ inline Result run(const vlip_scenario::Config& cfg, bool primed, const DartOptio
   };
   DartVlipWalker walker(c, plant, world([&](double t) { return cfg.friction(t); }));
   if (cfg.mu_told) walker.told = world(cfg.mu_told);
-  walker.control_dt = cfg.control_dt;
-  walker.transition = cfg.transition;
-  walker.setSensor(cfg.plant.sensor);
-  walker.setFault(cfg.plant.fault);
-  walker.push = cfg.plant.push;
   const Eigen::VectorXd x0 = stateOnManifold(m, gait.vc, gait.vc.theta_plus, gait.dtheta_plus);
-  Result r;
-  r.fall = walker.run(x0.head(m.nq), x0.tail(m.nq), cfg.t_end, [&](const DartSample& s) {
-    r.stats.add(s.t, s.cmin, cfg.control_dt, s.saturated);
-    r.stats.input(s.u, int(m.actuators.size()));
-    if (keep_samples) r.samples.push_back(s);
-  });
-  r.stats.finish();
-  r.stats.held_ticks = walker.data().held_ticks;
-  r.stats.fault_ticks = walker.faultTicks();
-  r.fall_time = walker.fallTime();
-  r.steps = walker.steps();
-  r.slide = walker.slide();
-  r.touchdowns = walker.touchdowns();
-  r.message = walker.message();
-  return r;
+  return walkScenario(walker, cfg, x0, keep_samples);
 }
 
 }  // namespace primer::dart_vlip

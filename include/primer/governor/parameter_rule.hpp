@@ -8,7 +8,7 @@
 #include <algorithm>
 
 #include "primer/governor/primer_params.hpp"
-#include "primer/governor/thruster_window.hpp"
+#include "primer/hzd/orbit_table.hpp"
 #include "primer/model/config.hpp"
 
 namespace primer {

@@ -75,7 +75,7 @@ inline std::vector<Method> governorMethods() {
   return {
       {"unprimed", false, {}, false, true},
       {"primed", true, {}, false, true},
-      {"rg", true, [](const PrimedController&) { return scalarReferenceGovernor(); }, false, true},
+      {"rg", true, [](const PrimedController&) { return compare::scalarReferenceGovernor(); }, false, true},
       {"oracle", true, {}, true, true},
   };
 }

@@ -12,8 +12,8 @@ namespace primer::campaign {
 
 /// Every method, in the campaign's order.
 inline std::vector<Method> allMethods() {
-  using primer_bench::OptimFilter;
-  primer_bench::OptimParams soft;
+  using compare::OptimFilter;
+  compare::OptimParams soft;
   soft.segments = 3;
   std::vector<Method> m = governorMethods();
   const Method oracle = m.back();

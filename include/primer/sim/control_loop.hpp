@@ -11,7 +11,7 @@
 #include <string>
 #include <utility>
 
-#include "primer/governor/primed_controller.hpp"
+#include "primer/control/primed_controller.hpp"
 #include "primer/sim/fault.hpp"
 #include "primer/sim/plant.hpp"
 

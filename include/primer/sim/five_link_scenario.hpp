@@ -18,7 +18,7 @@
 // a scenario the target visibly fails. And why the contact relief: deformations σ of this gait
 // cannot bring the steady-state |F_x|/F_n at the end of the step below ~0.33 (~0.2 only by moving
 // the impact much earlier), so the governor alone slips at the first impact on the patch; the
-// torso thruster supplies the tangential force the ground cannot (governor/contact_relief.hpp).
+// torso thruster supplies the tangential force the ground cannot (filters/contact_relief.hpp).
 // Post-impact transition: 0.35 in s (0.2 leaves large post-impact GRF spikes on this robot).
 #include <algorithm>
 #include <cmath>
@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "primer/governor/controller_builder.hpp"
+#include "primer/control/controller_builder.hpp"
 #include "primer/hzd/gait.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/sim/biped_walker.hpp"
@@ -53,7 +53,6 @@ struct Config {
   bool impact_friction = true; ///< primed: the touchdown impulse in the cone (governor/impact_friction.hpp)
   bool touchdown_bound = true; ///< primed: σ does not delay the touchdown (governor/touchdown_bound.hpp)
   bool step_bounds = true;     ///< primed: the knee bounds over the whole step (governor/step_bounds.hpp)
-  double window_begin = 0.05, window_end = 0.4, window_gain = 15.0;
   double dtheta0_scale = 1.0;  ///< initial θ̇ as a multiple of the fixed point's θ̇⁺
   /// Optional: a kick, the velocity of one coordinate jumping by kick_velocity at kick_time (an
   /// impulse on that coordinate alone; the stance foot stays pinned); kick_time < 0: none.
@@ -125,9 +124,6 @@ inline primer::ControllerOptions controllerOptions(const primer::Model& m, const
   o.primer = cfg.primer && !cfg.forced_sigma;
   o.params = cfg.params;
   o.window = cfg.window;
-  o.window_begin = cfg.window_begin;
-  o.window_end = cfg.window_end;
-  o.window_gain = cfg.window_gain;
   o.impact_friction = cfg.impact_friction;
   o.touchdown_bound = cfg.touchdown_bound;
   o.step_bounds = cfg.step_bounds;
@@ -208,17 +204,8 @@ inline Result run(const Config& cfg = {}, bool keep_samples = true) {
   std::vector<scenario::StateEvent> events;
   if (cfg.kick_time >= 0)
     events.push_back({cfg.kick_time, [&](Eigen::VectorXd& x) { x(m.nq + m.coordinate(cfg.kick_coordinate)) += cfg.kick_velocity; }});
-  Data<double> dp(plant);
-  if (cfg.plant.push.time >= 0)
-    events.push_back({cfg.plant.push.time, [&](Eigen::VectorXd& x) { applyPush(plant, dp, cfg.plant.push, x); }});
-  const SimResult sr = scenario::simulateWithEvents(sys, x0, cfg.t_end, cfg.control_dt, std::move(events));
-  const WalkEnd end = walkEnd(sr.status, walker.fallTime(), sr.message, walker.loop());
-  sum.finish(end.status, end.time);
-  sum.held_ticks = walker.data().held_ticks;
-  sum.fault_ticks = walker.loop().faults().ticks;
-  sum.gave_up = end.gave_up;
-  sum.status = end.status;
-  sum.message = end.message;
+  const SimResult sr = scenario::simulateScenario(sys, x0, cfg, plant, std::move(events));
+  scenario::finishSummary(sum, sr, walker);
   sum.t_final = sr.t;
   sum.steps = int(walker.steps().size());
   res.steps = walker.steps();

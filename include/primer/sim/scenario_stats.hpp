@@ -12,6 +12,8 @@
 
 #include "primer/integrate/hybrid_simulator.hpp"
 #include "primer/model/status.hpp"
+#include "primer/sim/control_loop.hpp"
+#include "primer/sim/plant.hpp"
 
 namespace primer::scenario {
 
@@ -148,6 +150,30 @@ primer::SimResult simulateWithEvents(Sys& sys, Eigen::VectorXd x0, double t_end,
     e.apply(x0);
   }
   return primer::simulate(sys, x0, t, t_end, dt);
+}
+
+/// A scenario's walk: simulateWithEvents from x0 for cfg.t_end at cfg.control_dt, with cfg's
+/// push on the plant model `plant` after the other events.
+template <class Sys, class Config>
+primer::SimResult simulateScenario(Sys& sys, const Eigen::VectorXd& x0, const Config& cfg, const primer::Model& plant,
+                                   std::vector<StateEvent> events = {}) {
+  primer::Data<double> dp(plant);
+  if (cfg.plant.push.time >= 0)
+    events.push_back({cfg.plant.push.time, [&](Eigen::VectorXd& x) { primer::applyPush(plant, dp, cfg.plant.push, x); }});
+  return simulateWithEvents(sys, x0, cfg.t_end, cfg.control_dt, std::move(events));
+}
+
+/// The end of a scenario's summary: how the walk ended (walkEnd: a fall, or the controller's
+/// fault that lasted to the end), the controller's held and fault ticks.
+template <class Summary, class Walker>
+void finishSummary(Summary& sum, const primer::SimResult& sr, const Walker& walker) {
+  const primer::WalkEnd end = primer::walkEnd(sr.status, walker.fallTime(), sr.message, walker.loop());
+  sum.finish(end.status, end.time);
+  sum.held_ticks = walker.data().held_ticks;
+  sum.fault_ticks = walker.loop().faults().ticks;
+  sum.gave_up = end.gave_up;
+  sum.status = end.status;
+  sum.message = end.message;
 }
 
 }  // namespace primer::scenario

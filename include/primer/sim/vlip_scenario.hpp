@@ -31,7 +31,6 @@ struct Config {
   double control_dt = 1e-3;    ///< 1 kHz control, RK4 at the same step
   double transition = 0.2;     ///< post-touchdown transition length in s (0: none)
   bool window = false;         ///< thruster window (off: docs/primer.md, "The VLIP under real limits")
-  double window_begin = 0.05, window_end = 0.4, window_gain = 15.0;
   primer::VlipGaitSpec gait = targetGait();  ///< LIP target: z = 0.8 m, w = 0.06 m, 0.7 m/s, 0.4 s steps
   primer::PrimerParams params = defaultParams();
 
@@ -112,9 +111,6 @@ inline primer::PrimedController makeController(const primer::Model& m, const pri
   g.control_inputs = {0, 1};  // leg force drives L, the pitch thruster drives θ
   PrimedController c{&m, gait.vc, g, PrimerGovernor(paperConstraints(m, cfg), g, cfg.params), ThrusterWindow{}, primed, cfg.window};
   c.window.thrusters = {2};  // the yaw thruster restores the orbit's φ̇ in the window
-  c.window.s_begin = cfg.window_begin;
-  c.window.s_end = cfg.window_end;
-  c.window.gain = cfg.window_gain;
   c.window.orbit = OrbitTable::build(m, gait.vc, g, gait.dtheta_plus, Eigen::VectorXd::Zero(m.nu()));
   c.governor_override = cfg.governor_override;
   return c;
@@ -162,18 +158,8 @@ inline Result run(bool primed, const Config& cfg = {}, bool keep_samples = true)
                            walker.parity(), cfg.friction(t), r(0),
                            r(1), walker.data().primer.report.recovering, walker.data().primer.report});
   }, {}, {}};
-  std::vector<scenario::StateEvent> events;
-  Data<double> dp(plant);
-  if (cfg.plant.push.time >= 0)
-    events.push_back({cfg.plant.push.time, [&](Eigen::VectorXd& x) { applyPush(plant, dp, cfg.plant.push, x); }});
-  const SimResult sr = scenario::simulateWithEvents(sys, x0, cfg.t_end, cfg.control_dt, std::move(events));
-  const WalkEnd end = walkEnd(sr.status, walker.fallTime(), sr.message, walker.loop());
-  sum.finish(end.status, end.time);
-  sum.fault_ticks = walker.loop().faults().ticks;
-  sum.gave_up = end.gave_up;
-  sum.held_ticks = walker.data().held_ticks;
-  sum.status = end.status;
-  sum.message = end.message;
+  const SimResult sr = scenario::simulateScenario(sys, x0, cfg, plant);
+  scenario::finishSummary(sum, sr, walker);
   sum.steps = walker.steps();
   return res;
 }
