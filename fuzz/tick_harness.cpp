@@ -142,17 +142,6 @@ std::string text(const Eigen::VectorXd& x) {
   return o.str();
 }
 
-/// A documented property the library does not keep yet (the σ box): printed once per kind on
-/// stderr, not fatal unless PRIMER_TICK_STRICT is set.
-void note(const std::string& msg) {
-  static std::vector<std::string> seen;
-  const std::string kind = msg.substr(msg.find(": ") + 2, msg.find(" [") - msg.find(": ") - 2);
-  for (const auto& k : seen)
-    if (k == kind) return;
-  seen.push_back(kind);
-  std::fprintf(stderr, "tick harness, not fatal: %s\n", msg.c_str());
-}
-
 bool knownStatus(Status s) {
   switch (s) {
     case Status::Ok:
@@ -297,7 +286,6 @@ std::string runTickInput(TickModel model, const std::uint8_t* data, std::size_t 
   const int n = c.vc.size();
   HzdData ws(m, n);  // the harness's own scratch for the states' bases
   const bool trace = std::getenv("PRIMER_TICK_TRACE") != nullptr;  // one line per tick on stderr
-  const bool strict = std::getenv("PRIMER_TICK_STRICT") != nullptr;
   Eigen::VectorXd q(m.nq), dq(m.nq), sigma_base(n), u_before(m.nu()), sigma_before(n);
 
   for (int tick = 0; tick < kMaxTicks && !in.done(); ++tick) {
@@ -375,13 +363,9 @@ std::string runTickInput(TickModel model, const std::uint8_t* data, std::size_t 
         return fail("a non-fault status with u not finite or outside the input limits");
       }
     if (d.primer.sigma.size() != n || !d.primer.sigma.allFinite()) return fail("a non-fault status with sigma not finite");
-    // PrimerParams::max_offset boxes σ, but primerUpdate projects σ onto the touchdown bound after
-    // the box's clamp, and the projection may leave it (docs/reliability.md): reported, not fatal.
-    if (d.primer.sigma.cwiseAbs().maxCoeff() > max_offset) {
+    if (d.primer.sigma.cwiseAbs().maxCoeff() > max_offset) {  // PrimerParams::max_offset boxes σ
       why << " |sigma| = " << d.primer.sigma.cwiseAbs().maxCoeff();
-      const std::string msg = fail("sigma outside the box +-max_offset");
-      if (strict) return msg;
-      note(msg);
+      return fail("sigma outside the box +-max_offset");
     }
     if (d.saturated < 0 || d.saturated > m.nu() || d.saturated_ticks != saturated_ticks_before + (d.saturated > 0))
       return fail("the saturation counters do not count this tick");

@@ -20,9 +20,8 @@
 //   - on a fault (isFault) d.u and σ keep their values bit for bit, and the saturation and held
 //     counters do not move;
 //   - on Ok, Infeasible, Unreachable and Held d.u is finite and inside the URDF limits
-//     (inputLower/inputUpper), σ is finite, the counters count the tick, and Held leaves σ as it was.
-// σ inside ±PrimerParams::max_offset is checked too but only reported (once per run on stderr):
-// the library does not keep it (docs/reliability.md); PRIMER_TICK_STRICT=1 makes it fatal.
+//     (inputLower/inputUpper), σ is finite and inside ±PrimerParams::max_offset, the counters
+//     count the tick, and Held leaves σ as it was.
 // PRIMER_TICK_TRACE=1 prints every tick's status, u and σ.
 #include <cstddef>
 #include <cstdint>

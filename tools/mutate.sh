@@ -19,6 +19,7 @@ read -r -d '' MUTATIONS <<'EOF' || true
 no_output_transient|include/primer/governor/sensitivities.hpp|  detail::predictTransient(vc, gov, pd, ctrl, transient_rows);|  pd.T.setZero();|test_limits|[transient]
 no_transient_sensitivity|include/primer/governor/transient_prediction.hpp|pd.dcds.row(i) -= pd.phiz.head(n).transpose();|(void)n;|test_limits|[transient]
 no_taper|include/primer/governor/rate_limits.hpp|return P.impact_taper > 0 ? P.max_rate * std::clamp((1.0 - s_now) / P.impact_taper, 0.0, 1.0) : P.max_rate;|(void)s_now; return P.max_rate;|test_limits|[erg]
+touchdown_leaves_box|include/primer/governor/primer_update.hpp|pd.sigma = pd.sigma.cwiseMin(P.max_offset).cwiseMax(-P.max_offset);  // back into the box|(void)0;|test_tick_corpus|[tick]
 no_repulsion|include/primer/governor/navigation.hpp|if (ct < P.zeta) pd.rho +=|if (false) pd.rho +=|test_limits|[erg]
 flip_sensitivity_exact|include/primer/governor/sensitivities.hpp|pd.dcds(i, j) = (pd.C1(k, i) - pd.C0(k, i)) / h;|pd.dcds(i, j) = -(pd.C1(k, i) - pd.C0(k, i)) / h;|test_limits|[erg]
 flip_sensitivity_table|include/primer/governor/tabulated_prediction.hpp|pd.dcds(i, j) = gov.constraints.derivative(i, pd.v, pd.constraint_values, pd.dv, pd.grad_row);|pd.dcds(i, j) = -gov.constraints.derivative(i, pd.v, pd.constraint_values, pd.dv, pd.grad_row);|test_zero_dynamics_table|

@@ -104,8 +104,12 @@ Status primerUpdate(const Model& m, const VirtualConstraints& vc, const Controll
   }
   pd.sigma = pd.sigma.cwiseMax(-P.max_offset).cwiseMin(P.max_offset);
   // 5. The touchdown by θ⁻: σ back onto the offsets that do not delay it (touchdown_bound.hpp).
-  if (gov.touchdown.enabled)
-    rep.touchdown_bound = projectTouchdown(m, vc, gov.touchdown, pd.hzd, pd.sigma, pd.touchdown_dz);
+  //    The box stays the hard bound: where the projection's steps along ∂z/∂σ leave it (far from
+  //    the orbit), σ is clamped back, and the touchdown bound holds only as far as the box allows.
+  if (gov.touchdown.enabled && projectTouchdown(m, vc, gov.touchdown, pd.hzd, pd.sigma, pd.touchdown_dz)) {
+    rep.touchdown_bound = true;
+    pd.sigma = pd.sigma.cwiseMin(P.max_offset).cwiseMax(-P.max_offset);  // back into the box
+  }
   rep.status = rep.unreachable >= 0 ? Status::Unreachable : conflict || stalled ? Status::Infeasible : Status::Ok;
   pd.dcds_valid = true;
   return rep.status;
