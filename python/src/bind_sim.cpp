@@ -159,14 +159,7 @@ Walk walkBiped(const Controller& ctl, const Relabeling& rl, const Eigen::VectorX
              walker.data().primer.report.recovering, x.head(m.nq), x.tail(m.nq), sg, walker.input(), walker.demand(),
              walker.grf(), cv);
   }, {}, {}};
-  const SimResult sr = scenario::simulateWithEvents(sys, x0, t_end, control_dt, {});
-  const WalkEnd end = walkEnd(sr.status, walker.fallTime(), sr.message, walker.loop());
-  stats.finish(end.status, end.time);
-  stats.held_ticks = walker.data().held_ticks;
-  stats.fault_ticks = walker.loop().faults().ticks;
-  stats.gave_up = end.gave_up;
-  stats.status = end.status;
-  stats.message = end.message;
+  scenario::finishSummary(stats, scenario::simulateWithEvents(sys, x0, t_end, control_dt, {}), walker);
   return {rows.finish(m, outputNames(m, vc), constraintNames(walker.constraintStack())),
           summaryOf(stats, int(walker.steps().size()), max_sigma), walker.steps()};
 }

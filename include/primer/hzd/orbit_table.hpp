@@ -13,7 +13,7 @@
 namespace primer {
 
 /// θ̇*(θ) of the undeformed orbit, tabulated on a uniform θ grid from θ⁺ to θ⁻.
-/// Built from ξ = θ̇²/2, which obeys the linear ODE dξ/dθ = −(2β_1/α) ξ − β_2/α along eq 9.
+/// Built from ξ = θ̇²/2, which obeys the linear ODE dξ/dθ = −(2β_1/α) ξ − β_2/α along eq 10 (eq:rest-dyn).
 struct OrbitTable {
   double theta0 = 0, step = 1;
   std::vector<double> xi;  ///< θ̇²/2 at the grid points
