@@ -48,8 +48,9 @@ set_tests_properties(consumer_export PROPERTIES TIMEOUT 600)
 
 # Physics tests of the model layer, and the comparison with KDL (an independent implementation).
 primer_add_test(test_dynamics test_dynamics.cpp)
-# Closed-chain legs, the point-foot stance and vectored thrusters (data: tests/data/rod_biped.urdf).
-primer_add_test(test_loops test_loops.cpp)
+# Closed-chain legs, the point-foot stance and vectored thrusters (data: tests/data/rod_biped.urdf);
+# the template embedding of the Harpy-class biped and the task-space law on it (test_embedding).
+primer_add_test(test_loops test_loops.cpp test_embedding.cpp)
 # The public Harpy URDF as published, when given (it is not copied here: docs/models.md).
 set(PRIMER_HARPY_PUBLIC_URDF "" CACHE FILEPATH "the public Harpy URDF (sesteban951/harpy, models/urdf/harpy.urdf), for test_public_harpy")
 if(PRIMER_HARPY_PUBLIC_URDF)

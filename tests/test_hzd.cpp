@@ -94,4 +94,11 @@ TEST_CASE("The decoupling matrix' condition estimate: Eigen's rcond(), exact for
   Eigen::MatrixXd S(2, 2);
   S << 1, 2, 2, 4;  // rank 1
   CHECK(rcondEstimate(S, Eigen::PartialPivLU<Eigen::MatrixXd>(S), ws) == 0.0);
+  // Two equal rows of a 4 x 4 give an exact zero pivot; Eigen's estimate can stay positive there.
+  RcondWorkspace ws4(4);
+  Eigen::MatrixXd T(4, 4);
+  T << 2, -1, 3, 0.5, 1, 4, -2, 1, 1, 4, -2, 1, 0.3, 2, 1, -1;
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu4(T);
+  REQUIRE(lu4.matrixLU()(3, 3) == 0.0);
+  CHECK(rcondEstimate(T, lu4, ws4) == 0.0);
 }

@@ -26,6 +26,8 @@
 #include "primer/hzd/orbit_table.hpp"
 #include "primer/hzd/poincare.hpp"
 #include "primer/hzd/relabel_check.hpp"
+#include "primer/hzd/task_space_law.hpp"
+#include "primer/hzd/template_embedding.hpp"
 #include "primer/hzd/transversality.hpp"
 #include "primer/hzd/virtual_constraints.hpp"
 #include "primer/hzd/vlip_gait.hpp"

@@ -40,6 +40,10 @@ PRIMER_INLINE double rcondEstimate(const Eigen::MatrixXd& A, const Eigen::Partia
     matrix_norm = c == 0 ? col : std::max(matrix_norm, col);
   }
   if (matrix_norm == 0) return 0;
+  // An exact zero pivot: singular. Eigen's estimator does not see it (its solves' inf and NaN
+  // fall through its comparisons and it can return a positive estimate); this returns 0.
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!(std::abs(lu.matrixLU()(i, i)) > 0) || !std::isfinite(lu.matrixLU()(i, i))) return 0;
   if (n == 1) return 1;
   if (n == 2) {
     const double inf_norm = std::max(std::abs(A(0, 0)) + std::abs(A(0, 1)), std::abs(A(1, 0)) + std::abs(A(1, 1)));
@@ -79,6 +83,7 @@ PRIMER_INLINE double rcondEstimate(const Eigen::MatrixXd& A, const Eigen::Partia
   v = lu.solve(t);
   const double alternate_lower_bound = (2 * v.lpNorm<1>()) / (3 * double(n));
   const double inverse_norm = std::max(lower_bound, alternate_lower_bound);
+  if (!std::isfinite(inverse_norm)) return 0;
   return inverse_norm == 0 ? 0 : (1 / inverse_norm) / matrix_norm;
 }
 

@@ -86,10 +86,10 @@ Vec3<S> pointVelocity(const Data<S>& d, const BodyPoint& pt) {
   return d.R[pt.body] * (v.template tail<3>() + v.template head<3>().cross(c));
 }
 
-/// J̇(q, qd) qd of a body point in world coordinates: its acceleration when q̈ = 0, no gravity.
+/// The bodies' velocities and velocity-product accelerations (the spatial accelerations when
+/// q̈ = 0, without gravity) into d.v and d.a; after forwardKinematics(q).
 template <class S, class Derived>
-Vec3<S> pointAccelerationBias(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& qd,
-                              const BodyPoint& pt) {
+void biasAccelerations(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& qd) {
   forwardVelocities(m, d, qd);
   for (std::size_t i = 0; i < m.bodies.size(); ++i) {
     const Body& b = m.bodies[i];
@@ -97,6 +97,11 @@ Vec3<S> pointAccelerationBias(const Model& m, Data<S>& d, const Eigen::MatrixBas
     const Vec6<S> c = crossMotion<S>(d.v[i], vJ);
     d.a[i] = b.parent < 0 ? c : Vec6<S>(d.X[i] * d.a[b.parent] + c);
   }
+}
+
+/// J̇q̇ of a body point in world coordinates from d.v and d.a (after biasAccelerations).
+template <class S>
+Vec3<S> pointBias(const Data<S>& d, const BodyPoint& pt) {
   const Vec6<S>& v = d.v[pt.body];
   const Vec6<S>& a = d.a[pt.body];
   const Vec3<S> x = pt.point.cast<S>();
@@ -106,6 +111,23 @@ Vec3<S> pointAccelerationBias(const Model& m, Data<S>& d, const Eigen::MatrixBas
   return d.R[pt.body] * acc;
 }
 
+/// J̇(q, qd) qd of a body point in world coordinates: its acceleration when q̈ = 0, no gravity.
+template <class S, class Derived>
+Vec3<S> pointAccelerationBias(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& qd,
+                              const BodyPoint& pt) {
+  biasAccelerations(m, d, qd);
+  return pointBias(d, pt);
+}
+
+/// World-frame 3 x nq rotational Jacobian of a body, ω = J q̇ (after forwardKinematics).
+template <class S, class Derived>
+void angularJacobian(const Model& m, const Data<S>& d, int body, const Eigen::MatrixBase<Derived>& J_out) {
+  auto& J = const_cast<Eigen::MatrixBase<Derived>&>(J_out);
+  J.setZero();
+  for (int i = body; i >= 0; i = m.bodies[i].parent)
+    J.col(m.bodies[i].joint.q_index) = d.R[i] * m.bodies[i].S.template head<3>().template cast<S>();
+}
+
 /// Centre of mass in world coordinates (after forwardKinematics).
 template <class S>
 Vec3<S> centerOfMass(const Model& m, const Data<S>& d) {
@@ -113,6 +135,40 @@ Vec3<S> centerOfMass(const Model& m, const Data<S>& d) {
   for (std::size_t i = 0; i < m.bodies.size(); ++i)
     c += m.bodies[i].mass * (d.R[i] * m.bodies[i].com.cast<S>() + d.p[i]);
   return c / S(m.totalMass());
+}
+
+/// The centre of mass's 3 x nq Jacobian into J (after forwardKinematics), one pass from the
+/// leaves: column k is the mass-weighted velocity of the bodies joint k carries,
+/// (axis' linear part) m_sub + ω_k × (m_sub c_sub − m_sub p_k), divided by the total mass.
+template <class S, class Derived>
+void comJacobian(const Model& m, Data<S>& d, const Eigen::MatrixBase<Derived>& J_out) {
+  auto& J = const_cast<Eigen::MatrixBase<Derived>&>(J_out);
+  J.setZero();
+  const std::size_t nb = m.bodies.size();
+  // d.f as scratch: per body, [m_sub c_sub (world); m_sub] of the subtree it roots.
+  for (std::size_t i = 0; i < nb; ++i) {
+    const Body& b = m.bodies[i];
+    d.f[i].template head<3>() = b.mass * (d.R[i] * b.com.cast<S>() + d.p[i]);
+    d.f[i](3) = S(b.mass);
+  }
+  for (std::size_t i = nb; i-- > 0;) {
+    const Body& b = m.bodies[i];
+    if (b.parent >= 0) d.f[std::size_t(b.parent)].template head<4>() += d.f[i].template head<4>();
+    const Vec3<S> w = d.R[i] * b.S.template head<3>().template cast<S>();
+    const Vec3<S> v = d.R[i] * b.S.template tail<3>().template cast<S>();
+    const Vec3<S> mc = d.f[i].template head<3>();
+    J.col(b.joint.q_index) += v * d.f[i](3) + w.cross(mc - d.f[i](3) * d.p[i]);
+  }
+  J /= S(m.totalMass());
+}
+
+/// J̇q̇ of the centre of mass (after biasAccelerations).
+template <class S>
+Vec3<S> comBias(const Model& m, const Data<S>& d) {
+  Vec3<S> a = Vec3<S>::Zero();
+  for (std::size_t i = 0; i < m.bodies.size(); ++i)
+    a += m.bodies[i].mass * pointBias(d, BodyPoint{int(i), m.bodies[i].com});
+  return a / S(m.totalMass());
 }
 
 }  // namespace primer

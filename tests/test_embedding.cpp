@@ -1,0 +1,204 @@
+// The template embedding of the Harpy-class biped (hzd/template_embedding.hpp) and the task-space
+// law on it (hzd/task_space_law.hpp): the outputs against their defining geometry, their Jacobian
+// and J̇q̇ against central differences of h along a curve, and the closed loop on the pinned,
+// closed-chain stance against the closed-form solution of ÿ + K_d ẏ + K_p y = 0.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "primer/hzd/task_space_law.hpp"
+#include "primer/integrate/rk4.hpp"
+#include "primer/model/robots.hpp"
+#include "random_states.hpp"
+
+using namespace primer;
+
+namespace {
+
+TemplateEmbedding harpyEmbedding(const Model& m) {
+  return makeTemplateEmbedding(m, "torso", {{"right_foot", Eigen::Vector3d(0, 0, -0.027)}},
+                               {"left_thruster_pitch", "right_thruster_pitch"});
+}
+
+Eigen::VectorXd outputsAt(const Model& m, const TemplateEmbedding& e, Data<double>& d, EmbeddingData& ed,
+                          const Eigen::VectorXd& q) {
+  evaluateEmbedding(m, e, d, ed, q, Eigen::VectorXd::Zero(m.nq));
+  Eigen::VectorXd h(e.size() + 1);
+  h << ed.h, ed.phi;
+  return h;
+}
+
+/// A closed state of Harpy in its walking range: the stance leg near straight, the swing foot
+/// lifted, thrusters tilted forward, the torso near upright.
+void walkingState(const Model& m, std::mt19937& rng, Eigen::VectorXd& q, Eigen::VectorXd& qd) {
+  q = Eigen::Map<const Eigen::VectorXd>(m.closed_configuration.data(), m.nq);
+  auto set = [&](const char* name, double lo, double hi) { q(m.coordinate(name)) = test::uniform(rng, lo, hi); };
+  set("stance_pitch", -0.15, 0.15);
+  set("stance_roll", -0.1, 0.1);
+  set("stance_yaw", -0.3, 0.3);
+  set("left_hip_pitch", -0.3, 0.3);
+  set("left_knee", 0.1, 0.4);
+  set("right_hip_pitch", -0.4, 0.4);
+  set("right_knee", 0.3, 0.8);
+  set("left_thruster_pitch", 0.3, 0.7);
+  set("right_thruster_pitch", 0.3, 0.7);
+  q = closeLoops(m, q);
+  qd = test::randomVector(m.nq, rng, 1.0);
+  for (int k : m.p1) qd(k) = 0;
+  Data<double> d(m);
+  projectOntoLoops(m, d, q, qd);
+}
+
+}  // namespace
+
+TEST_CASE("Template embedding: the VLIP's coordinates of the centre of mass, the torso's angles, the swing foot",
+          "[embedding]") {
+  const Model m = harpy();
+  const TemplateEmbedding e = harpyEmbedding(m);
+  REQUIRE(e.size() == m.nu());  // 10 outputs for 8 motors and 2 thrusts
+  Data<double> d(m);
+  EmbeddingData ed(m, e);
+  std::mt19937 rng(7);
+  for (int k = 0; k < 20; ++k) {
+    Eigen::VectorXd q, qd;
+    walkingState(m, rng, q, qd);
+    evaluateEmbedding(m, e, d, ed, q, qd);
+    // c − p rebuilt from (φ, θ, L), the centre of mass summed body by body.
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    double mass = 0;
+    for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+      c += m.bodies[i].mass * (d.R[i] * m.bodies[i].com + d.p[i]);
+      mass += m.bodies[i].mass;
+    }
+    const Eigen::Vector3d r = c / mass - pointPosition(d, m.contact);
+    const double th = ed.h(0), L = ed.h(1);
+    CHECK((L * Eigen::Vector3d(std::sin(th) * std::cos(ed.phi), std::sin(th) * std::sin(ed.phi), std::cos(th)) - r)
+              .norm() < 1e-12);
+    // The torso's rotation rebuilt from its Z-Y-X angles.
+    const Eigen::Matrix3d R = d.R[std::size_t(m.frame("torso").body)] * m.frame("torso").in_body.R;
+    const Eigen::Matrix3d Rzyx = (Eigen::AngleAxisd(ed.h(4), Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(ed.h(3), Eigen::Vector3d::UnitY()) *
+                                  Eigen::AngleAxisd(ed.h(2), Eigen::Vector3d::UnitX()))
+                                     .toRotationMatrix();
+    CHECK((Rzyx - R).norm() < 1e-12);
+    CHECK((ed.h.segment<3>(5) - pointPosition(d, m.point("right_foot", {0, 0, -0.027}))).norm() < 1e-14);
+    CHECK(ed.h(8) == q(m.coordinate("left_thruster_pitch")));
+  }
+}
+
+TEST_CASE("Template embedding: J and J̇q̇ are the first and second derivatives of h, by central differences",
+          "[embedding]") {
+  // Along the curve q(t) = q + t q̇ + t² q̈ / 2: dh/dt = J q̇ and d²h/dt² = J q̈ + J̇q̇ at t = 0, for
+  // every output and the phase φ.
+  const Model m = harpy();
+  const TemplateEmbedding e = harpyEmbedding(m);
+  Data<double> d(m);
+  EmbeddingData ed(m, e);
+  std::mt19937 rng(11);
+  const double eps = 1e-4;
+  for (int k = 0; k < 20; ++k) {
+    Eigen::VectorXd q, qd;
+    walkingState(m, rng, q, qd);
+    const Eigen::VectorXd qdd = test::randomVector(m.nq, rng, 3.0);
+    auto at = [&](double t) { return outputsAt(m, e, d, ed, q + t * qd + 0.5 * t * t * qdd); };
+    const Eigen::VectorXd hp = at(eps), h0 = at(0), hm = at(-eps);
+    const Eigen::VectorXd rate = (at(eps / 100) - at(-eps / 100)) / (2 * eps / 100),
+                          second = (hp - 2 * h0 + hm) / (eps * eps);
+    evaluateEmbedding(m, e, d, ed, q, qd);
+    Eigen::VectorXd rate_a(e.size() + 1), second_a(e.size() + 1);
+    rate_a << ed.dh, ed.dphi;
+    second_a << ed.J * qdd + ed.bias, ed.Jphi.dot(qdd) + ed.phi_bias;
+    INFO("state " << k);
+    CHECK((rate - rate_a).cwiseAbs().maxCoeff() < 1e-8 * std::max(1.0, rate_a.cwiseAbs().maxCoeff()));
+    CHECK((second - second_a).cwiseAbs().maxCoeff() < 1e-4 * std::max(1.0, second_a.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST_CASE("Task-space law on the closed-chain stance: the outputs obey ÿ + K_d ẏ + K_p y = 0", "[embedding]") {
+  // The pinned Harpy (loops held by the stance dynamics, the law evaluated at every RK4 stage),
+  // 0.3 s from an output error, against the critically damped closed form of each row,
+  // y(t) = (y0 + (ẏ0 + ω y0) t) e^(−ω t). The reference depends on the phase (θ_d and the swing
+  // foot's x move with φ), so the chain rule through φ is in the loop too. Inputs are not
+  // saturated here: this checks the law, not the walker.
+  const Model m = harpy();
+  const TemplateEmbedding e = harpyEmbedding(m);
+  const int n = e.size();
+  TaskLawData w(m, e);
+  std::mt19937 rng(3);
+  Eigen::VectorXd q, qd;
+  walkingState(m, rng, q, qd);
+  qd *= 0.2;
+  for (int k : m.p1) qd(k) = 0;
+  projectOntoLoops(m, w.model, q, qd);
+  const double om = 20;
+  const Eigen::MatrixXd Kp = om * om * Eigen::MatrixXd::Identity(n, n), Kd = 2 * om * Eigen::MatrixXd::Identity(n, n);
+  // y_d(φ) = h(q0) − offset + slope (φ − φ0) + curvature (φ − φ0)²: the error starts at `offset`.
+  evaluateEmbedding(m, e, w.model, w.outputs, q, qd);
+  const double phi0 = w.outputs.phi;
+  const Eigen::VectorXd offset = test::randomVector(n, rng, 0.02);
+  Eigen::VectorXd slope = Eigen::VectorXd::Zero(n), curvature = Eigen::VectorXd::Zero(n);
+  slope(0) = 0.3;
+  slope(5) = -0.2;
+  curvature(0) = 0.5;
+  const Eigen::VectorXd base = w.outputs.h - offset;
+  OutputReference ref(n);
+  auto reference = [&](double phi) {
+    const double s = phi - phi0;
+    ref.yd = base + slope * s + curvature * s * s;
+    ref.dyd = slope + 2 * curvature * s;
+    ref.ddyd = 2 * curvature;
+  };
+  Eigen::VectorXd u(m.nu());
+  auto flow = [&](double, const Eigen::VectorXd& x) {
+    evaluateEmbedding(m, e, w.model, w.outputs, x.head(m.nq), x.tail(m.nq));
+    reference(w.outputs.phi);
+    REQUIRE(taskSpaceControl(m, e, w, ref, Kp, Kd, x.head(m.nq), x.tail(m.nq), u) == Status::Ok);
+    REQUIRE(stanceAcceleration(m, w.model, x.head(m.nq), x.tail(m.nq), u) == Status::Ok);
+    Eigen::VectorXd dx(2 * m.nq);
+    dx << x.tail(m.nq), w.model.qdd;
+    return dx;
+  };
+  Eigen::VectorXd x(2 * m.nq);
+  x << q, qd;
+  flow(0, x);
+  const Eigen::VectorXd y0 = w.y, dy0 = w.dy;
+  REQUIRE(y0.isApprox(offset, 1e-12));
+  const double h = 1e-3;
+  double worst = 0;
+  for (int k = 1; k <= 300; ++k) {
+    x = rk4Step(flow, 0.0, x, h);
+    flow(0, x);  // y and ẏ at the new state
+    const double t = k * h;
+    const Eigen::VectorXd expected = (y0 + (dy0 + om * y0) * t) * std::exp(-om * t);
+    worst = std::max(worst, (w.y - expected).cwiseAbs().maxCoeff());
+  }
+  CHECK(worst < 1e-7);  // against errors of 2e-2 (RK4's error at h = 1 ms and ω = 20 is ~1e-9)
+  CHECK(w.y.cwiseAbs().maxCoeff() < 0.02 * 0.2);  // converged: 0.3 s is six time constants
+}
+
+TEST_CASE("Task-space law: sizes and a rank-deficient decoupling are statuses, u untouched", "[embedding]") {
+  const Model m = harpy();
+  const TemplateEmbedding e = harpyEmbedding(m);
+  TaskLawData w(m, e);
+  const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(m.closed_configuration.data(), m.nq);
+  const Eigen::VectorXd qd = Eigen::VectorXd::Zero(m.nq);
+  const int n = e.size();
+  const Eigen::MatrixXd K = Eigen::MatrixXd::Identity(n, n);
+  OutputReference ref(n);
+  Eigen::VectorXd u = Eigen::VectorXd::Constant(m.nu(), 7.0);
+  CHECK(taskSpaceControl(m, e, w, ref, K, K, q, qd, u, 1.0) == Status::SingularDecoupling);
+  CHECK(taskSpaceControl(m, e, w, ref, Eigen::MatrixXd::Identity(n - 1, n - 1), K, q, qd, u) == Status::InvalidArgument);
+  Eigen::VectorXd bad = q;
+  bad(0) = std::nan("");
+  CHECK(taskSpaceControl(m, e, w, ref, K, K, bad, qd, u) == Status::NonFiniteInput);
+  CHECK((u.array() == 7.0).all());
+  // Two rows that are one output: the decoupling matrix loses rank.
+  const TemplateEmbedding twice = makeTemplateEmbedding(m, "torso", {{"right_foot", Eigen::Vector3d(0, 0, -0.027)}},
+                                                        {"left_thruster_pitch", "left_thruster_pitch"});
+  TaskLawData w2(m, twice);
+  CHECK(taskSpaceControl(m, twice, w2, ref, K, K, q, qd, u) == Status::SingularDecoupling);
+  CHECK((u.array() == 7.0).all());
+  CHECK_THROWS_WITH(makeTemplateEmbedding(m, "torsoo", {}, {}), Catch::Matchers::Contains("torsoo"));
+  CHECK_THROWS_WITH(makeTemplateEmbedding(fiveLinkBiped(), "torso", {}, {}), Catch::Matchers::Contains("spatial"));
+}
