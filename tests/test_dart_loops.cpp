@@ -64,7 +64,7 @@ void eulerRates(double psi, double th, double dpsi, double dth, double dphi, dou
 
 }  // namespace
 
-TEST_CASE("DART loops: mass matrix, energies and the constrained point-foot stance agree with DART's", "[dart][loops]") {
+TEST_CASE("DART loops: mass matrix, energies, the constrained point-foot stance and the CoM's and bodies' Jacobians agree with DART's", "[dart][loops]") {
   std::mt19937 rng(21);
   int states = 0;
   for (const Robot& r : robots()) {
@@ -136,6 +136,23 @@ TEST_CASE("DART loops: mass matrix, energies and the constrained point-foot stan
         const double nn = rr.norm(), er = rr.dot(rv) / nn;
         CHECK(std::abs(rr.dot(ra) / nn + (rv.squaredNorm() - er * er) / nn) < 1e-10 * scale);
         CHECK(std::abs(nn - l.distance) < 1e-12);
+      }
+      // The centre of mass's and every body's angular Jacobian and J̇q̇ (the template embedding's
+      // terms) against DART's velocities and accelerations.
+      forwardKinematics(m, d, q);
+      biasAccelerations(m, d, qd);
+      Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, m.nq);
+      comJacobian(m, d, J);
+      CHECK((skel->getCOM() - centerOfMass(m, d)).norm() < 1e-12);
+      CHECK((skel->getCOMLinearVelocity() - J * qd).norm() < 1e-12 * test::scaleOf(qd));
+      CHECK((skel->getCOMLinearAcceleration() - J * d.qdd - comBias(m, d)).norm() < 1e-10 * scale);
+      for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+        const auto* b = skel->getBodyNode(m.bodies[i].name);
+        if (!b) continue;  // a virtual body of the stance (p_1, the stance rotations)
+        angularJacobian(m, d, int(i), J);
+        const Eigen::Vector3d dw = d.R[i] * d.a[i].head<3>();
+        CHECK((b->getAngularVelocity() - J * qd).norm() < 1e-12 * test::scaleOf(qd));
+        CHECK((b->getAngularAcceleration() - J * d.qdd - dw).norm() < 1e-10 * scale);
       }
     }
   }

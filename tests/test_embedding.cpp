@@ -8,6 +8,7 @@
 #include <random>
 
 #include "primer/hzd/task_space_law.hpp"
+#include "primer/hzd/thrust_map.hpp"
 #include "primer/integrate/rk4.hpp"
 #include "primer/model/robots.hpp"
 #include "random_states.hpp"
@@ -201,4 +202,62 @@ TEST_CASE("Task-space law: sizes and a rank-deficient decoupling are statuses, u
   CHECK((u.array() == 7.0).all());
   CHECK_THROWS_WITH(makeTemplateEmbedding(m, "torsoo", {}, {}), Catch::Matchers::Contains("torsoo"));
   CHECK_THROWS_WITH(makeTemplateEmbedding(fiveLinkBiped(), "torso", {}, {}), Catch::Matchers::Contains("spatial"));
+}
+
+TEST_CASE("Thrust map: the thrusters' force at the map's angles, by the model's kinematics; what it cannot make",
+          "[embedding]") {
+  const Model m = harpy();
+  const ThrustMap map = makeThrustMap(m, "torso");
+  REQUIRE(map.thrusters.size() == 2);
+  CHECK(std::abs(std::abs(map.axis.y()) - 1) < 1e-12);  // both pitch about the torso's y axis
+  const double tmax = m.thrusters[0].max_thrust;
+  Data<double> d(m);
+  ThrustSplit split(2);
+  std::mt19937 rng(5);
+  // The sum of the thrusters' forces with their links turned to the map's angles, world frame.
+  auto made = [&](Eigen::VectorXd q) {
+    for (std::size_t k = 0; k < 2; ++k) q(map.thrusters[k].joint) = split.angle(int(k));
+    forwardKinematics(m, d, q);
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < 2; ++k) {
+      const Thruster& th = m.thrusters[std::size_t(map.thrusters[k].thruster)];
+      f += split.thrust(int(k)) * (d.R[std::size_t(th.at.body)] * th.direction);
+    }
+    return f;
+  };
+  for (int k = 0; k < 50; ++k) {
+    Eigen::VectorXd q, qd;
+    walkingState(m, rng, q, qd);
+    forwardKinematics(m, d, q);
+    const Eigen::Matrix3d R = d.R[std::size_t(map.torso)] * map.torso_in_body;
+    const Eigen::Vector3d x = R.col(0), y = R.col(1), z = R.col(2);
+    // In the torso's x-z plane, upward, within 2 x max: made exactly, nothing left.
+    const double fx = test::uniform(rng, -40, 40), fz = test::uniform(rng, 5, 60);
+    REQUIRE(splitThrust(m, map, R, fx * x + fz * z, split) == Status::Ok);
+    CHECK(!split.clamped);
+    CHECK((made(q) - (fx * x + fz * z)).norm() < 1e-12);
+    CHECK(split.unproduced.norm() < 1e-12);
+    CHECK(split.thrust(0) == Approx(std::hypot(fx, fz) / 2));
+    // A sideways part is what a pitch-vectored pair cannot make.
+    const double fy = test::uniform(rng, -20, 20);
+    REQUIRE(splitThrust(m, map, R, fx * x + fy * y + fz * z, split) == Status::Ok);
+    CHECK((made(q) - (fx * x + fz * z)).norm() < 1e-12);
+    CHECK((split.unproduced - fy * y).norm() < 1e-12);
+    // Downward (fans push one way): the angles stop at their range, the thrust at its bound.
+    REQUIRE(splitThrust(m, map, R, 30 * x - 10 * z, split) == Status::Ok);
+    CHECK(split.clamped);
+    CHECK((made(q) - split.produced).norm() < 1e-12);
+    CHECK(split.produced.dot(z) >= -1e-12);
+    for (int j = 0; j < 2; ++j) CHECK(std::abs(std::abs(split.angle(j)) - M_PI / 2) < 1e-12);
+    REQUIRE(splitThrust(m, map, R, 300 * z, split) == Status::Ok);
+    CHECK(split.clamped);
+    CHECK(split.thrust(0) == tmax);
+    CHECK((split.unproduced - (300 - 2 * tmax) * z).norm() < 1e-9);
+  }
+  ThrustSplit wrong(3);
+  CHECK(splitThrust(m, map, Eigen::Matrix3d::Identity(), Eigen::Vector3d::UnitZ(), wrong) == Status::InvalidArgument);
+  CHECK(splitThrust(m, map, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(NAN), split) ==
+        Status::NonFiniteInput);
+  // The VLIP's thrusters sit on its body, moved by the prismatic leg: not vectored.
+  CHECK_THROWS_WITH(makeThrustMap(vlip(), "body"), Catch::Matchers::Contains("thruster_pitch"));
 }

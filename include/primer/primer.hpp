@@ -27,6 +27,7 @@
 #include "primer/hzd/poincare.hpp"
 #include "primer/hzd/relabel_check.hpp"
 #include "primer/hzd/task_space_law.hpp"
+#include "primer/hzd/thrust_map.hpp"
 #include "primer/hzd/template_embedding.hpp"
 #include "primer/hzd/transversality.hpp"
 #include "primer/hzd/virtual_constraints.hpp"
