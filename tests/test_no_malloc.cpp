@@ -30,6 +30,8 @@ struct EigenAssertion : std::logic_error {
 #include <atomic>
 
 #include "controller_setups.hpp"
+#include "primer/hzd/task_space_law.hpp"
+#include "primer/hzd/thrust_map.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/model/stance.hpp"
 
@@ -206,6 +208,35 @@ TEST_CASE("The stance dynamics with loop closures do not allocate: Harpy", "[no_
     NoMalloc guard;
     a = stanceDynamics(m, d, q, qd);
     b = stanceAcceleration(m, d, q, qd, u);
+    allocations = g_allocations;
+  }
+  CHECK(a == Status::Ok);
+  CHECK(b == Status::Ok);
+  CHECK(allocations == 0);
+}
+
+TEST_CASE("The template embedding, the task-space law and the thrust map do not allocate: Harpy", "[no_malloc]") {
+  using namespace primer;
+  const Model m = harpy();
+  const TemplateEmbedding e = makeTemplateEmbedding(m, "torso", {{"right_foot", Eigen::Vector3d(0, 0, -0.027)}},
+                                                    {"left_thruster_pitch", "right_thruster_pitch"});
+  const ThrustMap map = makeThrustMap(m, "torso");
+  TaskLawData w(m, e);
+  ThrustSplit split(2);
+  OutputReference ref(e.size());
+  const Eigen::MatrixXd Kp = 400 * Eigen::MatrixXd::Identity(e.size(), e.size()), Kd = 40 * Kp / 400;
+  Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(m.closed_configuration.data(), m.nq);
+  q(m.coordinate("left_thruster_pitch")) = q(m.coordinate("right_thruster_pitch")) = 0.4;
+  const Eigen::VectorXd qd = Eigen::VectorXd::LinSpaced(m.nq, -0.5, 0.5);
+  Eigen::VectorXd u(m.nu());
+  const Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d F(10, 3, 20);
+  Status a = Status::Ok, b = Status::Ok;
+  long allocations = 0;
+  {
+    NoMalloc guard;
+    a = taskSpaceControl(m, e, w, ref, Kp, Kd, q, qd, u);
+    b = splitThrust(m, map, R, F, split);
     allocations = g_allocations;
   }
   CHECK(a == Status::Ok);
