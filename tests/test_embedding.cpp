@@ -248,6 +248,7 @@ TEST_CASE("Thrust map: the thrusters' force at the map's angles, by the model's 
     CHECK(split.clamped);
     CHECK((made(q) - split.produced).norm() < 1e-12);
     CHECK(split.produced.dot(z) >= -1e-12);
+    CHECK(split.thrust(0) == Approx(15));  // 30 N forward shared, the downward 10 N left over
     for (int j = 0; j < 2; ++j) CHECK(std::abs(std::abs(split.angle(j)) - M_PI / 2) < 1e-12);
     REQUIRE(splitThrust(m, map, R, 300 * z, split) == Status::Ok);
     CHECK(split.clamped);

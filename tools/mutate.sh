@@ -84,6 +84,13 @@ loop_force_reversed|include/primer/model/stance.hpp|  a.noalias() += w.Y.lazyPro
 mirror_spin_kept|include/primer/hzd/impact.hpp|    const Eigen::Vector3d w = -(M * w2), p = M * p2, v = M * v2;|    const Eigen::Vector3d w = M * w2, p = M * p2, v = M * v2;|test_loops|[harpy]
 loop_joints_warned|include/primer/model/urdf_import.hpp|    for (const LoopClosure& l : m.loops)  // a dependent coordinate: its closure moves it|    for (const LoopClosure& l : std::vector<LoopClosure>{})|test_loops|[loops]
 transmission_ignored|include/primer/model/urdf_loader.hpp|  transmissionActuation(p.robot, p.infinite);|  (void)0;|test_urdf_import|[import]
+com_subtree_mass_dropped|include/primer/model/kinematics.hpp|    J.col(b.joint.q_index) += v * d.f[i](3) + w.cross(mc - d.f[i](3) * d.p[i]);|    J.col(b.joint.q_index) += v + w.cross(mc - d.f[i](3) * d.p[i]);|test_loops|[embedding]
+com_bias_dropped|include/primer/model/kinematics.hpp|  return a / S(m.totalMass());|  (void)a; return Vec3<S>::Zero();|test_loops|[embedding]
+theta_curvature_dropped|include/primer/hzd/template_embedding.hpp|  ed.bias(0) = gth * br + z * rho_quad / L2 - 2 * dth * dL / L;|  ed.bias(0) = gth * br - 2 * dth * dL / L;|test_loops|[embedding]
+euler_rate_coupling_dropped|include/primer/hzd/template_embedding.hpp|    ed.bias.segment<3>(row) = Einv * (dw - Edot_eta);|    ed.bias.segment<3>(row) = Einv * dw;|test_loops|[embedding]
+phase_chain_dropped|include/primer/hzd/task_space_law.hpp|  w.b = o.bias - ref.dyd * o.phi_bias - ref.ddyd * (o.dphi * o.dphi);|  w.b = o.bias - ref.dyd * o.phi_bias;|test_loops|[embedding]
+thrust_not_projected|include/primer/hzd/thrust_map.hpp|    const double want = Fp.dot(dir) / n, lower|    const double want = Fp.norm() / n, lower|test_loops|[embedding]
+zero_pivot_missed|include/primer/model/condition_number.hpp|    if (!(std::abs(lu.matrixLU()(i, i)) > 0)|    if (false && !(std::abs(lu.matrixLU()(i, i)) > 0)|test_hzd|[rcond]
 EOF
 
 # Multi-line replacements are written with a literal newline inside the field; join them back.
