@@ -2,7 +2,7 @@
 # include only headers of its own layer or of the layers before it, and only headers that exist.
 #   cmake -DPRIMER_INCLUDE_DIR=<repo>/include -P cmake/check_layers.cmake
 # Fails with one line per offending include: the file, the line and the layer it reaches.
-set(layers model integrate hzd design governor filters control compare sim dart)
+set(layers model integrate hzd design governor filters control compare sim dart viewer)
 if(NOT PRIMER_INCLUDE_DIR)
   message(FATAL_ERROR "check_layers.cmake: pass -DPRIMER_INCLUDE_DIR=<repo>/include")
 endif()
