@@ -6,7 +6,8 @@
 // friction cone (the arrow turns red when it leaves the cone), the thrust of each thruster, and a
 // bar for each component of the primer's offset σ. Planar robots are drawn in the x-z plane, the
 // VLIP in a 3D view.
-//   animation::Recorder rec(model, figure);  rec.add(...) every tick;  animation::write(...)
+// With --animate=html the runs go to one 3D viewer instead (primer/viewer/html_viewer.hpp).
+//   animation::Recorder rec(model, figure);  rec.add(...) every tick;  animation::writeRuns(...)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,116 +18,23 @@
 #include <utility>
 #include <vector>
 
-#include "primer/model/kinematics.hpp"
-#include "primer/model/model.hpp"
+#include "primer/viewer/html_viewer.hpp"
+#include "primer/viewer/recording.hpp"
 
 namespace animation {
 
-using Point = std::pair<std::string, Eigen::Vector3d>;  ///< a point in a URDF link's frame
-using Polyline = std::vector<Point>;
-
-/// How to draw a robot: polylines through points of its links. In the controller's stance
-/// coordinates the stance leg is always the same links (the gait relabels the coordinates at each
-/// impact), so the colours follow the legs' roles, not their names.
-struct Figure {
-  std::vector<Polyline> stance, swing, body;
-  bool spatial = false;  ///< 3D view (the VLIP), else the x-z plane
-};
-
-/// The shipped robots (the link frames of models/*.urdf).
-inline Figure fiveLinkFigure() {
-  const Eigen::Vector3d o = Eigen::Vector3d::Zero(), foot(0, 0, -0.4);
-  return {{{{"left_tibia", foot}, {"left_tibia", o}, {"left_femur", o}}},
-          {{{"left_femur", o}, {"right_tibia", o}, {"right_tibia", foot}}},
-          {{{"torso", o}, {"torso", {0, 0, 0.63}}}}};
-}
-inline Figure threeLinkFigure() {
-  const Eigen::Vector3d o = Eigen::Vector3d::Zero(), foot(0, 0, -1);
-  return {{{{"left_leg", foot}, {"left_leg", o}}}, {{{"right_leg", o}, {"right_leg", foot}}},
-          {{{"torso", o}, {"torso", {0, 0, 0.5}}}}};
-}
-/// The VLIP: its leg from the foot to the mass, the mass as a short bar along the pitch axis.
-inline Figure vlipFigure() {
-  const Eigen::Vector3d o = Eigen::Vector3d::Zero();
-  Figure f{{{{"foot", o}, {"body", o}}}, {}, {{{"body", {-0.06, 0, 0}}, {"body", {0.06, 0, 0}}}}};
-  f.spatial = true;
-  return f;
-}
-
-/// One frame, in world coordinates.
-struct Frame {
-  double t = 0, mu = 0;  ///< μ NaN: no friction model (no cone drawn)
-  bool patch = false;    ///< μ under the stance foot differs from the good ground's
-  std::vector<std::vector<Eigen::Vector3d>> stance, swing, body;
-  Eigen::Vector3d foot = Eigen::Vector3d::Zero(), grf = Eigen::Vector3d::Zero();
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> thrusts;  ///< (point, force N)
-  Eigen::VectorXd sigma;
-};
-
-/// Keeps a frame every 1/fps seconds of the run.
-class Recorder {
- public:
-  Recorder(const primer::Model& m, Figure figure, double fps = 20) : m_(m), fig_(std::move(figure)), d_(m), dt_(1 / fps) {}
-
-  /// The state q in stance coordinates (p_1: the stance foot's world position), the GRF F (world
-  /// [x, z] or [x, y, z]), the applied inputs u, μ under the foot and σ. foot_world: where the
-  /// stance foot is in the world when q does not say it (the VLIP's stance frame); mirror_y: the
-  /// stance frame's y axis points against the world's (the VLIP's mirrored steps).
-  void add(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& F, const Eigen::VectorXd& u, double mu,
-           bool patch, const Eigen::VectorXd& sigma, const Eigen::Vector3d* foot_world = nullptr,
-           bool mirror_y = false) {
-    if (!frames_.empty() && t < next_) return;
-    next_ = t + dt_ - 1e-9;
-    primer::forwardKinematics(m_, d_, q);
-    const Eigen::Vector3d flip(1, mirror_y ? -1 : 1, 1);
-    const Eigen::Vector3d offset =
-        foot_world ? Eigen::Vector3d(*foot_world - flip.cwiseProduct(primer::pointPosition(d_, m_.contact)))
-                   : Eigen::Vector3d::Zero();
-    auto world = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return offset + flip.cwiseProduct(p); };
-    auto lines = [&](const std::vector<Polyline>& ps) {
-      std::vector<std::vector<Eigen::Vector3d>> out;
-      for (const Polyline& pl : ps) {
-        out.emplace_back();
-        for (const auto& [link, p] : pl) out.back().push_back(world(primer::pointPosition(d_, m_.point(link, p))));
-      }
-      return out;
-    };
-    Frame f;
-    f.t = t;
-    f.mu = mu;
-    f.patch = patch;
-    f.stance = lines(fig_.stance);
-    f.swing = lines(fig_.swing);
-    f.body = lines(fig_.body);
-    f.foot = world(primer::pointPosition(d_, m_.contact));
-    f.grf = F.size() == 2 ? Eigen::Vector3d(F(0), 0, F(1)) : flip.cwiseProduct(Eigen::Vector3d(F.head<3>()));
-    const int na = int(m_.actuators.size());
-    for (std::size_t k = 0; k < m_.thrusters.size(); ++k) {
-      const primer::Thruster& th = m_.thrusters[k];
-      const Eigen::Vector3d dir = d_.R[std::size_t(th.at.body)] * th.direction;
-      f.thrusts.emplace_back(world(primer::pointPosition(d_, th.at)), flip.cwiseProduct(dir * u(na + int(k))));
-    }
-    f.sigma = sigma;
-    frames_.push_back(std::move(f));
-  }
-  const std::vector<Frame>& frames() const { return frames_; }
-  bool spatial() const { return fig_.spatial; }
-
- private:
-  const primer::Model& m_;
-  Figure fig_;
-  primer::Data<double> d_;
-  double dt_, next_ = 0;
-  std::vector<Frame> frames_;
-};
-
-struct Style {
-  std::string title;
-  double weight = 1;        ///< N: the GRF arrow is 0.5 m long at the robot's weight
-  double max_thrust = 1;    ///< N: a thrust arrow is 0.3 m long at the largest thrust
-  double sigma_range = 0.2; ///< the σ bars' axis (output units)
-  std::vector<std::string> sigma_names;
-};
+// The recording moved to the library (primer/viewer/recording.hpp), where the Python module and
+// the HTML viewer use it too; the examples keep their names.
+using primer::viewer::Figure;
+using primer::viewer::fiveLinkFigure;
+using primer::viewer::Frame;
+using primer::viewer::Point;
+using primer::viewer::Polyline;
+using primer::viewer::Recorder;
+using primer::viewer::Run;
+using primer::viewer::Style;
+using primer::viewer::threeLinkFigure;
+using primer::viewer::vlipFigure;
 
 namespace detail {
 
@@ -140,28 +48,18 @@ inline void line(std::ostream& o, const std::vector<Eigen::Vector3d>& pts, bool 
   o << "e\n";
 }
 
-/// The x intervals of ground the feet stood on while μ was the patch's (one per contiguous run).
-inline std::vector<std::pair<double, double>> patchIntervals(const std::vector<Frame>& fs) {
-  std::vector<std::pair<double, double>> out;
-  bool in = false;
-  for (const Frame& f : fs) {
-    if (f.patch && !in) out.push_back({f.foot.x() - 0.1, f.foot.x() + 0.1});
-    if (f.patch) out.back().second = std::max(out.back().second, f.foot.x() + 0.3);
-    in = f.patch;
-  }
-  if (in) out.back().second = 1e9;  // still on the patch at the end: it goes on ahead
-  return out;
-}
+using primer::viewer::patchIntervals;
 
 }  // namespace detail
 
 /// Writes the frames as an animation with gnuplot (script beside it, `.gp`): a GIF, or for a
 /// `.mp4` path PNG frames (in `<name>_frames/`, removed after) that ffmpeg encodes. Returns false,
 /// with a warning on stderr, when gnuplot or ffmpeg is missing or fails.
-inline bool write(const std::filesystem::path& path, const Recorder& rec, const Style& st) {
-  const std::vector<Frame>& fs = rec.frames();
+inline bool write(const std::filesystem::path& path, const Run& run) {
+  const std::vector<Frame>& fs = run.frames;
+  const Style& st = run.style;
   if (fs.empty()) return false;
-  const bool sp = rec.spatial(), mp4 = path.extension() == ".mp4";
+  const bool sp = run.spatial, mp4 = path.extension() == ".mp4";
   const std::string size = sp ? "720,540" : "800,420";
   std::filesystem::path script = path, frame_dir = path;
   script.replace_extension(".gp");
@@ -323,6 +221,27 @@ inline bool write(const std::filesystem::path& path, const Recorder& rec, const 
   std::error_code ec;
   if (ok) std::filesystem::remove_all(frame_dir, ec);
   return ok;
+}
+
+inline bool write(const std::filesystem::path& path, const Recorder& rec, const Style& st) { return write(path, rec.run(st)); }
+
+/// An example's runs written in the format of --animate (example_cli.hpp): for ".gif" and ".mp4"
+/// one file per run, OUT/<base>_<name><ext> (OUT/<base><ext> for a run without a name); for
+/// ".html" one viewer, OUT/<base>.html, with the runs side by side. Prints "animation: <path>"
+/// for each file written (python/tests/test_animation.py and test_viewer.py read those lines).
+inline void writeRuns(const std::filesystem::path& out, const std::string& base, const std::string& ext,
+                      const std::vector<std::pair<std::string, Run>>& runs) {
+  if (ext == ".html") {
+    std::vector<Run> all;
+    for (const auto& r : runs) all.push_back(r.second);
+    const std::filesystem::path html = out / (base + ext);
+    if (primer::viewer::writeHtml(html, all, base)) std::printf("animation: %s\n", html.string().c_str());
+    return;
+  }
+  for (const auto& [name, run] : runs) {
+    const std::filesystem::path file = out / (base + (name.empty() ? "" : "_" + name) + ext);
+    if (write(file, run)) std::printf("animation: %s\n", file.string().c_str());
+  }
 }
 
 }  // namespace animation

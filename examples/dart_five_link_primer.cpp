@@ -1,4 +1,4 @@
-// dart_five_link_primer [--help] [--animate[=gif|mp4]] [DART's flags (dart/options.hpp)] [--mu-floor MU]
+// dart_five_link_primer [--help] [--animate[=gif|mp4|html]] [DART's flags (dart/options.hpp)] [--mu-floor MU]
 // [--mu-preview] [--no-step-bounds] [OUT_DIR]: the five-link
 // primer scenario (five_link_primer, sim/five_link_scenario.hpp) with DART as the plant
 // (dart/five_link_scenario.hpp): real contact, so the stance foot slides when the ground cannot
@@ -9,6 +9,7 @@
 //   OUT/dart_five_link_primer.png                    unprimed | primed: |F_t|/F_n of DART's contact
 //                                                    force against μ(t), slide, slip speed, σ
 //   OUT/dart_five_link_primer_{unprimed,primed}.gif  with --animate (.mp4 with --animate=mp4): the runs in DART, animated
+//   OUT/dart_five_link_primer.html  with --animate=html: both runs side by side in a 3D viewer
 // and prints one summary line. A controller fault (the tick refusing a state DART reached) ends a
 // run like a fall and counts as one.
 #include <algorithm>
@@ -77,7 +78,7 @@ void plot(const fs::path& out, const std::string& solver, double t_end, const st
 
 /// A run in DART animated (animation.hpp): the state mapped to the stance coordinates,
 /// DART's contact force.
-void animate(const fs::path& gif, const Result& r, const primer::five_link_scenario::Config& cfg, const char* name,
+animation::Run animate(const Result& r, const primer::five_link_scenario::Config& cfg, const char* name,
              const std::vector<std::string>& outputs) {
   const primer::Model m = primer::fiveLinkBiped();
   animation::Recorder rec(m, animation::fiveLinkFigure());
@@ -89,7 +90,7 @@ void animate(const fs::path& gif, const Result& r, const primer::five_link_scena
   st.max_thrust = m.thrusters.front().max_thrust;
   st.sigma_range = 0.2;
   st.sigma_names = outputs;
-  if (animation::write(gif, rec, st)) std::printf("animation: %s\n", gif.string().c_str());
+  return rec.run(st);
 }
 
 }  // namespace
@@ -168,8 +169,9 @@ int main(int argc, char** argv) {
     plot(out, primer::toString(opt.solver), cfg.t_end, outputs);
     if (!animated.empty()) {
       cfg.primer = false;
-      animate(out / ("dart_five_link_primer_unprimed" + animated), unprimed, cfg, "unprimed", outputs);
-      animate(out / ("dart_five_link_primer_primed" + animated), primed, cfg, "primed", outputs);
+      animation::writeRuns(out, "dart_five_link_primer", animated,
+                           {{"unprimed", animate(unprimed, cfg, "unprimed", outputs)},
+                            {"primed", animate(primed, cfg, "primed", outputs)}});
     }
     for (const Result* r : {&unprimed, &primed})
       std::printf("%s: %d touchdowns, slide %.1f mm, %s%s\n", r == &primed ? "primed" : "unprimed", r->touchdowns,

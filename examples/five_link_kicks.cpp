@@ -1,4 +1,4 @@
-// five_link_kicks [--help] [--animate[=gif|mp4]] [OUT_DIR]: the primed five-link biped (five_link_scenario.hpp, good
+// five_link_kicks [--help] [--animate[=gif|mp4|html]] [OUT_DIR]: the primed five-link biped (five_link_scenario.hpp, good
 // ground, μ = 0.7) kicked in mid-swing: at each kick time t_k in [1.30, 1.50] s the swing knee's
 // velocity jumps by v ∈ {1, 2, 3} rad/s toward flexion, toward the knee bound (0.95 rad). The
 // same cases run with the governor's state-constraint prediction carrying the output transient
@@ -7,6 +7,7 @@
 //                             the violation fraction, falls
 //   OUT/five_link_kicks.png   the knee's smallest margin against t_kick, both predictions
 //   OUT/five_link_kicks_{steady,transient}.gif   with --animate (.mp4 with --animate=mp4): the 3 rad/s kick at 1.40 s, animated
+//   OUT/five_link_kicks.html  with --animate=html: the same two runs side by side in a 3D viewer
 // and prints one final line: for each prediction, the cases that violate the knee bound, the
 // summed depth of those violations, the deepest one and the falls.
 #include <algorithm>
@@ -15,6 +16,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "animation.hpp"
 #include "example_cli.hpp"
@@ -30,9 +34,8 @@ struct Tally {
   double depth = 0, worst = 0;
 };
 
-/// One kicked run animated (animation.hpp).
-void animate(const fs::path& out, const std::string& extension, const primer::five_link_scenario::Result& r,
-             bool transient) {
+/// One kicked run, recorded for its animation (animation.hpp).
+animation::Run animate(const primer::five_link_scenario::Result& r, bool transient) {
   const primer::Model m = primer::fiveLinkBiped();
   animation::Recorder rec(m, animation::fiveLinkFigure());
   for (const auto& s : r.samples) rec.add(s.t, s.q, s.F, s.u, s.mu, false, s.sigma);
@@ -42,8 +45,7 @@ void animate(const fs::path& out, const std::string& extension, const primer::fi
   st.max_thrust = m.thrusters.front().max_thrust;
   st.sigma_range = 0.3;
   st.sigma_names = r.output_names;
-  const fs::path gif = out / (std::string("five_link_kicks_") + (transient ? "transient" : "steady") + extension);
-  if (animation::write(gif, rec, st)) std::printf("animation: %s\n", gif.string().c_str());
+  return rec.run(st);
 }
 
 }  // namespace
@@ -57,6 +59,7 @@ int main(int argc, char** argv) {
     const fs::path csv = out / "five_link_kicks.csv";
     primer::CsvLog log(csv.string(), {"t_kick", "v", "transient", "knee_margin", "violation_fraction", "falls"});
     Tally tally[2];
+    std::vector<std::pair<std::string, animation::Run>> animations;
     for (int transient = 0; transient < 2; ++transient)
       for (int k = 0; k <= 20; ++k)
         for (double v : {1.0, 2.0, 3.0}) {  // 4 rad/s slips the stance foot at once
@@ -67,7 +70,8 @@ int main(int argc, char** argv) {
           cfg.kick_velocity = v;
           cfg.params.output_transient = transient == 1;
           const primer::five_link_scenario::Result r = primer::five_link_scenario::run(cfg);
-          if (!animated.empty() && k == 10 && v == 3.0) animate(out, animated, r, transient == 1);
+          if (!animated.empty() && k == 10 && v == 3.0)
+            animations.emplace_back(transient ? "transient" : "steady", animate(r, transient == 1));
           const double c = primer::five_link_scenario::smallestConstraint(r, "knee", cfg.kick_time);
           Tally& t = tally[transient];
           ++t.cases;
@@ -80,7 +84,8 @@ int main(int argc, char** argv) {
           log.row(cfg.kick_time, v, double(transient), c, r.summary.violationFraction(), double(r.summary.falls));
         }
     log.close();
-    std::cout << "wrote " << csv.string() << "\n";
+    std::cout << "wrote " << csv.string() << "\n" << std::flush;
+    animation::writeRuns(out, "five_link_kicks", animated, animations);
 
     const fs::path png = out / "five_link_kicks.png";
     if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {

@@ -1,4 +1,4 @@
-// five_link_primer [--help] [--animate[=gif|mp4]] [OUT_DIR]: the primer on the full five-link biped (five_link_scenario.hpp).
+// five_link_primer [--help] [--animate[=gif|mp4|html]] [OUT_DIR]: the primer on the full five-link biped (five_link_scenario.hpp).
 // The shipped HZD gait, designed for good friction, walks onto a low-friction patch (μ 0.7 →
 // 0.3 at t = 1 s) under a knee-flexion bound, a minimum normal force, torque and thrust limits;
 // run unprimed (the same controller, primer off) and primed. Writes
@@ -10,6 +10,7 @@
 //   OUT/five_link_primer_constraints.png  every constraint by kind, in its units with its bounds
 //                                         (each figure: unprimed and primed side by side, same scales)
 //   OUT/five_link_primer_{unprimed,primed}.gif        with --animate (.mp4 with --animate=mp4): the runs, animated
+//   OUT/five_link_primer.html                     with --animate=html: both runs side by side in a 3D viewer
 // and prints one final line with the violation statistics.
 #include <cstdio>
 #include <filesystem>
@@ -108,8 +109,8 @@ void plot(const fs::path& out, const Result& primed, const primer::five_link_sce
                      U, P, rows, cfg.t_end);
 }
 
-/// The run, animated (animation.hpp).
-void animate(const fs::path& gif, const Result& r, const primer::five_link_scenario::Config& cfg, const char* name,
+/// The run, recorded for its animation (animation.hpp).
+animation::Run animate(const Result& r, const primer::five_link_scenario::Config& cfg, const char* name,
              double sigma_range) {
   const primer::Model m = primer::fiveLinkBiped();
   animation::Recorder rec(m, animation::fiveLinkFigure());
@@ -120,7 +121,7 @@ void animate(const fs::path& gif, const Result& r, const primer::five_link_scena
   st.max_thrust = m.thrusters.front().max_thrust;
   st.sigma_range = sigma_range;
   st.sigma_names = r.output_names;
-  if (animation::write(gif, rec, st)) std::printf("animation: %s\n", gif.string().c_str());
+  return rec.run(st);
 }
 
 }  // namespace
@@ -155,8 +156,9 @@ int main(int argc, char** argv) {
     }
     if (!animated.empty()) {
       const double range = 1.25 * std::max({0.04, unprimed.summary.max_abs_sigma, primed.summary.max_abs_sigma});
-      animate(out / ("five_link_primer_unprimed" + animated), unprimed, cfg, "unprimed", range);
-      animate(out / ("five_link_primer_primed" + animated), primed, cfg, "primed", range);
+      animation::writeRuns(out, "five_link_primer", animated,
+                           {{"unprimed", animate(unprimed, cfg, "unprimed", range)},
+                            {"primed", animate(primed, cfg, "primed", range)}});
     }
     primer::scenario::printSummary("five_link_primer", unprimed.summary, primed.summary);
     return 0;

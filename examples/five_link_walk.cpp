@@ -1,4 +1,4 @@
-// five_link_walk [--help] [--animate[=gif|mp4]] [OUT_DIR]: the RABBIT-like five-link biped walks 20 steps on its shipped HZD
+// five_link_walk [--help] [--animate[=gif|mp4|html]] [OUT_DIR]: the RABBIT-like five-link biped walks 20 steps on its shipped HZD
 // gait (models/five_link_gait.txt) under the IO-linearising controller; writes
 // OUT_DIR/five_link_*.csv and, with gnuplot, joint, phase-portrait and stick-figure plots.
 #include "example_cli.hpp"

@@ -1,4 +1,4 @@
-// three_link_walk [--help] [--animate[=gif|mp4]] [OUT_DIR]: the Grizzle-Abba-Plestan three-link biped walks 20 steps on its
+// three_link_walk [--help] [--animate[=gif|mp4|html]] [OUT_DIR]: the Grizzle-Abba-Plestan three-link biped walks 20 steps on its
 // shipped HZD gait (models/three_link_gait.txt) under the IO-linearising controller; writes
 // OUT_DIR/three_link_*.csv and, with gnuplot, joint, phase-portrait and stick-figure plots.
 #include "example_cli.hpp"

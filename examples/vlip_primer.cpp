@@ -1,4 +1,4 @@
-// vlip_primer [--help] [--animate[=gif|mp4]] [OUT_DIR]: the paper's simulation. The 3D VLIP with thrusters walks (RK4,
+// vlip_primer [--help] [--animate[=gif|mp4|html]] [OUT_DIR]: the paper's simulation. The 3D VLIP with thrusters walks (RK4,
 // 1 kHz control, inputs saturated at the URDF limits) on a target gait that meets a low-friction
 // patch; run unprimed and primed. Writes OUT/vlip_primer_{unprimed,primed}.csv (full precision;
 // forces in the stance frame, whose y axis is mirrored at every touchdown) and three plots
@@ -8,6 +8,7 @@
 //   vlip_primer_constraints.png  every constraint by kind, in its units with its bounds
 //                                (each figure: unprimed and primed side by side, same scales)
 //   vlip_primer_{unprimed,primed}.gif   with --animate (.mp4 with --animate=mp4): the runs in a 3D view, animated
+//   vlip_primer.html                    with --animate=html: both runs side by side in a 3D viewer
 // and prints one summary line (docs/primer.md).
 #include <cstdio>
 #include <filesystem>
@@ -86,7 +87,7 @@ void plot(const fs::path& out, const primer::vlip_scenario::Result& primed, cons
 }
 
 /// The run in a 3D view, animated (animation.hpp); forces and thrusts mirrored into the world.
-void animate(const fs::path& gif, const primer::vlip_scenario::Result& r, const primer::vlip_scenario::Config& cfg,
+animation::Run animate(const primer::vlip_scenario::Result& r, const primer::vlip_scenario::Config& cfg,
              const char* name, double sigma_range) {
   const primer::Model m = primer::vlip();
   animation::Recorder rec(m, animation::vlipFigure());
@@ -98,7 +99,7 @@ void animate(const fs::path& gif, const primer::vlip_scenario::Result& r, const 
   st.max_thrust = m.thrusters.front().max_thrust;
   st.sigma_range = sigma_range;
   st.sigma_names = {"theta", "L"};
-  if (animation::write(gif, rec, st)) std::printf("animation: %s\n", gif.string().c_str());
+  return rec.run(st);
 }
 
 }  // namespace
@@ -120,8 +121,9 @@ int main(int argc, char** argv) {
       double range = 0.04;
       for (const auto* r : {&unprimed, &primed})
         for (const auto& s : r->samples) range = std::max(range, 1.25 * s.sigma.cwiseAbs().maxCoeff());
-      animate(out / ("vlip_primer_unprimed" + animated), unprimed, cfg, "unprimed", range);
-      animate(out / ("vlip_primer_primed" + animated), primed, cfg, "primed", range);
+      animation::writeRuns(out, "vlip_primer", animated,
+                           {{"unprimed", animate(unprimed, cfg, "unprimed", range)},
+                            {"primed", animate(primed, cfg, "primed", range)}});
     }
     primer::scenario::printSummary("vlip_primer", unprimed.summary, primed.summary);
     return 0;

@@ -5,7 +5,7 @@
 //   OUT/<name>_steps.csv   one row per impact: period, step length, impulse, friction ratio
 //   OUT/<name>_stick.csv   segment end points of the robot at 10 instants of one step
 //   OUT/<name>_joints.png, <name>_phase.png, <name>_stick.png
-//   OUT/<name>_walk.gif    with animate ".gif" (".mp4": .mp4): the walk, animated (animation.hpp)
+//   OUT/<name>_walk.gif    with animate ".gif" (".mp4": .mp4; ".html": a 3D viewer): the walk, animated (animation.hpp)
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -155,8 +155,8 @@ inline int walk(const std::string& name, const primer::Model& m, const std::stri
     animation::Style st;
     st.title = name + " walk, HZD gait";
     st.weight = m.totalMass() * -m.gravity.z();
-    const auto gif = out / (name + "_walk" + animate);
-    if (animation::write(gif, rec, st)) std::cout << "animation: " << gif.string() << "\n";
+    std::cout.flush();  // writeRuns prints with printf
+    animation::writeRuns(out, name + "_walk", animate, {{"", rec.run(st)}});
   }
   return 0;
 }
