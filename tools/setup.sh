@@ -11,12 +11,15 @@ export PRIMER_ROOT
 # library, NLopt (gait design and the optimization-based comparators), yaml-cpp (gait design
 # problem files, include/primer/design/) and DART (the independent
 # plant with real contact, include/primer/dart/; dart/dart.hpp needs ikfast, which libdart-dev
-# does not pull in), the Python module with its tests and plots (python/) and ffmpeg (the examples'
-# --animate=mp4).
+# does not pull in), the Python module with its tests and plots (python/), ffmpeg (the examples'
+# --animate=mp4), three.js (libjs-three: the 3D viewer of --animate=html and primer.write_viewer
+# inlines it into the HTML file it writes; nothing is vendored) and Chromium (its headless test,
+# python/tests/test_viewer.py, loads that file with software WebGL and reads a screenshot).
 PRIMER_PACKAGES=(cmake g++ libeigen3-dev liburdfdom-dev catch2 liborocos-kdl-dev gnuplot-nox ffmpeg
                  libbenchmark-dev libnlopt-cxx-dev libyaml-cpp-dev
                  libdart-dev libdart-utils-urdf-dev libdart-external-ikfast-dev
-                 python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib)
+                 python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
+                 libjs-three chromium)
 
 primer_log() { printf '[primer] %s\n' "$*" >&2; }
 

@@ -1,12 +1,16 @@
 // primer.sim: the walkers and scenarios as whole runs returning the logged signals as arrays (one
 // row per control tick), the plant's departures from the controller, and the robustness
-// campaign's cases. Runs release the GIL, so Python threads can run several at once.
+// campaign's cases. Runs release the GIL, so Python threads can run several at once. write_viewer
+// draws finished walks in the 3D HTML viewer (primer/viewer/html_viewer.hpp).
 #include <exception>
+#include <fstream>
 
 #include "bindings.hpp"
 #include "campaign_method.hpp"
 #include "controller.hpp"
 #include "walk_args.hpp"
+#include "primer/viewer/html_viewer.hpp"
+#include "primer/viewer/recording.hpp"
 
 namespace primer::python {
 
@@ -162,6 +166,34 @@ Walk walkBiped(const Controller& ctl, const Relabeling& rl, const Eigen::VectorX
   scenario::finishSummary(stats, scenario::simulateWithEvents(sys, x0, t_end, control_dt, {}), walker);
   return {rows.finish(m, outputNames(m, vc), constraintNames(walker.constraintStack())),
           summaryOf(stats, int(walker.steps().size()), max_sigma), walker.steps()};
+}
+
+/// A finished walk's rows as the viewer's frames (recording.hpp). walk: a Walk (its run is read)
+/// or a DartWalk, read by attribute (t, q, u, sigma, mu, and F or DART's force); a μ other than
+/// the first row's is the patch.
+viewer::Run viewerRun(const Model& m, const viewer::Figure& fig, const py::handle& walk, const std::string& name,
+                      double fps) {
+  const py::object r = py::hasattr(walk, "run") ? walk.attr("run") : py::reinterpret_borrow<py::object>(walk);
+  const auto t = r.attr("t").cast<Eigen::VectorXd>(), mu = r.attr("mu").cast<Eigen::VectorXd>();
+  const auto q = r.attr("q").cast<Eigen::MatrixXd>(), u = r.attr("u").cast<Eigen::MatrixXd>();
+  const auto sigma = r.attr("sigma").cast<Eigen::MatrixXd>();
+  const auto F = (py::hasattr(r, "F") ? r.attr("F") : r.attr("force")).cast<Eigen::MatrixXd>();
+  const Eigen::Index n = t.size();
+  if (q.rows() != n || u.rows() != n || sigma.rows() != n || F.rows() != n || mu.size() != n || q.cols() != m.nq ||
+      u.cols() != m.nu() || F.cols() < 2)
+    throw py::value_error("write_viewer: run '" + name + "' does not match the model (q, u, F: one row per t; " +
+                          std::to_string(m.nq) + " coordinates, " + std::to_string(m.nu()) + " inputs)");
+  viewer::Recorder rec(m, fig, fps);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector2d Fi = F.cols() == 3 ? Eigen::Vector2d(F(i, 0), F(i, 2)) : Eigen::Vector2d(F(i, 0), F(i, 1));
+    rec.add(t(i), q.row(i).transpose(), Fi, u.row(i).transpose(), mu(i), mu(i) != mu(0), sigma.row(i).transpose());
+  }
+  viewer::Style st;
+  st.title = name;
+  st.weight = m.totalMass() * -m.gravity.z();
+  for (const Thruster& th : m.thrusters) st.max_thrust = std::max(st.max_thrust, th.max_thrust);
+  if (py::hasattr(r, "output_names")) st.sigma_names = r.attr("output_names").cast<std::vector<std::string>>();
+  return rec.run(st);
 }
 
 template <class T>
@@ -328,6 +360,41 @@ void bindSim(py::module_& m) {
         "Walks a planar biped under the controller from x0 = [q; dq] (pinned stance foot, rigid impacts, inputs "
         "saturated; a lift-off or slip ends the walk). patches: (start, end, mu) intervals of other friction; or mu "
         "a function mu(t). An exception raised by mu(t) or a custom constraint ends in the caller, after the walk.");
+
+  m.def("write_viewer",
+        [](const std::string& path, const Model& model, const py::list& runs, const std::string& title,
+           const py::object& figure, double fps) {
+          if (model.stance != StanceKind::Planar)
+            throw py::value_error("write_viewer: planar bipeds only (a spatial walk does not log where its stance "
+                                  "foot is in the world)");
+          if (runs.empty()) throw py::value_error("write_viewer: no runs");
+          if (!(fps > 0)) throw py::value_error("write_viewer: fps must be > 0");
+          viewer::Figure fig = viewer::figureFor(model);
+          if (!figure.is_none()) {
+            const py::dict d = figure.cast<py::dict>();
+            for (auto [key, lines] : {std::pair{"stance", &fig.stance}, {"swing", &fig.swing}, {"body", &fig.body}})
+              *lines = d.contains(key) ? d[key].cast<std::vector<viewer::Polyline>>() : std::vector<viewer::Polyline>{};
+          }
+          std::vector<viewer::Run> all;
+          for (const py::handle item : runs) {
+            const py::tuple nw = item.cast<py::tuple>();
+            if (nw.size() != 2) throw py::value_error("write_viewer: runs are (name, walk) pairs");
+            all.push_back(viewerRun(model, fig, nw[1], nw[0].cast<std::string>(), fps));
+          }
+          const std::string js = viewer::threeJsPath();
+          if (!std::ifstream(js))
+            throw std::runtime_error("write_viewer: three.js not found at " + js +
+                                     " (install the Debian package libjs-three, or set PRIMER_THREE_JS)");
+          if (!viewer::writeHtml(path, all, title.empty() ? path : title, js))
+            throw std::runtime_error("write_viewer: cannot write " + path);
+        },
+        py::arg("path"), py::arg("model"), py::arg("runs"), py::arg("title") = "", py::arg("figure") = py::none(),
+        py::arg("fps") = 20.0,
+        "Writes finished walks of a planar biped as one self-contained HTML file, a 3D viewer with the runs side by "
+        "side (three.js from Debian's libjs-three inlined; docs/python.md). runs: (name, walk) pairs, each walk a "
+        "Walk (primer.walk, FiveLinkScenario.run) or a DartWalk; a mu other than the walk's first is the patch. "
+        "figure: {'stance': [[(link, (x, y, z)), ...], ...], 'swing': ..., 'body': ...}, points in URDF link "
+        "frames ('' is the stance contact); default: the shipped five- and three-link figures, else the link tree.");
 
   using campaign::Case;
   using campaign::Family;
