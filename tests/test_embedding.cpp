@@ -8,19 +8,22 @@
 #include <random>
 
 #include "primer/hzd/task_space_law.hpp"
+#include "primer/hzd/template_gait.hpp"
 #include "primer/hzd/thrust_map.hpp"
 #include "primer/integrate/rk4.hpp"
 #include "primer/model/robots.hpp"
+#include "primer/sim/template_walker.hpp"
 #include "random_states.hpp"
 
 using namespace primer;
 
 namespace {
 
-TemplateEmbedding harpyEmbedding(const Model& m) {
-  return makeTemplateEmbedding(m, "torso", {{"right_foot", Eigen::Vector3d(0, 0, -0.027)}},
-                               {"left_thruster_pitch", "right_thruster_pitch"});
+EmbeddingOptions harpyOptions() {
+  return {"torso", true, {{"right_foot", Eigen::Vector3d(0, 0, -0.027)}}, {"left_thruster_pitch", "right_thruster_pitch"}};
 }
+
+TemplateEmbedding harpyEmbedding(const Model& m) { return makeTemplateEmbedding(m, harpyOptions()); }
 
 Eigen::VectorXd outputsAt(const Model& m, const TemplateEmbedding& e, Data<double>& d, EmbeddingData& ed,
                           const Eigen::VectorXd& q) {
@@ -152,9 +155,9 @@ TEST_CASE("Task-space law on the closed-chain stance: the outputs obey ÿ + K_d 
   };
   Eigen::VectorXd u(m.nu());
   auto flow = [&](double, const Eigen::VectorXd& x) {
-    evaluateEmbedding(m, e, w.model, w.outputs, x.head(m.nq), x.tail(m.nq));
+    REQUIRE(taskSpaceOutputs(m, e, w, x.head(m.nq), x.tail(m.nq)) == Status::Ok);
     reference(w.outputs.phi);
-    REQUIRE(taskSpaceControl(m, e, w, ref, Kp, Kd, x.head(m.nq), x.tail(m.nq), u) == Status::Ok);
+    REQUIRE(taskSpaceInput(e, w, ref, Kp, Kd, x.tail(m.nq), u) == Status::Ok);
     REQUIRE(stanceAcceleration(m, w.model, x.head(m.nq), x.tail(m.nq), u) == Status::Ok);
     Eigen::VectorXd dx(2 * m.nq);
     dx << x.tail(m.nq), w.model.qdd;
@@ -195,13 +198,15 @@ TEST_CASE("Task-space law: sizes and a rank-deficient decoupling are statuses, u
   CHECK(taskSpaceControl(m, e, w, ref, K, K, bad, qd, u) == Status::NonFiniteInput);
   CHECK((u.array() == 7.0).all());
   // Two rows that are one output: the decoupling matrix loses rank.
-  const TemplateEmbedding twice = makeTemplateEmbedding(m, "torso", {{"right_foot", Eigen::Vector3d(0, 0, -0.027)}},
-                                                        {"left_thruster_pitch", "left_thruster_pitch"});
+  EmbeddingOptions o = harpyOptions();
+  o.joints = {"left_thruster_pitch", "left_thruster_pitch"};
+  const TemplateEmbedding twice = makeTemplateEmbedding(m, o);
   TaskLawData w2(m, twice);
   CHECK(taskSpaceControl(m, twice, w2, ref, K, K, q, qd, u) == Status::SingularDecoupling);
   CHECK((u.array() == 7.0).all());
-  CHECK_THROWS_WITH(makeTemplateEmbedding(m, "torsoo", {}, {}), Catch::Matchers::Contains("torsoo"));
-  CHECK_THROWS_WITH(makeTemplateEmbedding(fiveLinkBiped(), "torso", {}, {}), Catch::Matchers::Contains("spatial"));
+  CHECK_THROWS_WITH(makeTemplateEmbedding(m, EmbeddingOptions{"torsoo", true, {}, {}}), Catch::Matchers::Contains("torsoo"));
+  CHECK_THROWS_WITH(makeTemplateEmbedding(fiveLinkBiped(), EmbeddingOptions{"torso", true, {}, {}}),
+                    Catch::Matchers::Contains("spatial"));
 }
 
 TEST_CASE("Thrust map: the thrusters' force at the map's angles, by the model's kinematics; what it cannot make",
@@ -261,4 +266,151 @@ TEST_CASE("Thrust map: the thrusters' force at the map's angles, by the model's 
         Status::NonFiniteInput);
   // The VLIP's thrusters sit on its body, moved by the prismatic leg: not vectored.
   CHECK_THROWS_WITH(makeThrustMap(vlip(), "body"), Catch::Matchers::Contains("thruster_pitch"));
+}
+
+namespace {
+
+/// Harpy's walk through the template: the torso's yaw left free (docs/harpy.md, "The embedding").
+struct HarpyWalk {
+  Model m = harpy();
+  TemplateEmbedding e;
+  TemplateGait g;
+  Relabeling rl;
+  Eigen::VectorXd q, qd;
+  HarpyWalk() {
+    EmbeddingOptions o = harpyOptions();
+    o.torso_yaw = false;
+    e = makeTemplateEmbedding(m, o);
+    TemplateGaitSpec spec;
+    spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};  // height, lateral, speed, step time, Bezier degree
+    g = designTemplateGait(vlip(), m, spec);
+    std::vector<std::pair<std::string, std::string>> swaps;
+    for (const char* j : {"hip_roll", "hip_pitch", "knee", "tarsus", "thruster_pitch"})
+      swaps.push_back({std::string("left_") + j, std::string("right_") + j});
+    rl = Relabeling::make(m, swaps, {"left_hip_roll", "right_hip_roll"}, "right_foot", {0, 0, -0.027});
+    Eigen::VectorXd guess = Eigen::Map<const Eigen::VectorXd>(m.closed_configuration.data(), m.nq);
+    guess(m.coordinate("left_knee")) = guess(m.coordinate("right_knee")) = 0.3;
+    templateInitialState(m, e, g, guess, q, qd);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("Template gait: the first state is the linear inverted pendulum's, in reduced gravity", "[embedding]") {
+  // The LIP at height z in gravity (1 − κ) g, mirrored onto the left stance: at t = −T/2 the
+  // centre of mass is at (−v/ω sinh(ωT/2), −w cosh(ωT/2), z) from the foot, moving at
+  // (v cosh(ωT/2), w ω sinh(ωT/2), 0) (Kajita's closed form); the swing foot rests where the last
+  // stance foot was; the loops are closed and the torso level.
+  const HarpyWalk h;
+  const VlipGaitSpec& v = h.g.spec.vlip;
+  const double om = std::sqrt((1 - h.g.spec.thrust_share) * 9.81 / v.height), a = om * v.duration / 2;
+  Data<double> d(h.m);
+  EmbeddingData ed(h.m, h.e);
+  evaluateEmbedding(h.m, h.e, d, ed, h.q, h.qd);
+  CHECK((ed.r - Eigen::Vector3d(-v.speed / om * std::sinh(a), -v.lateral * std::cosh(a), v.height)).norm() < 2e-3);
+  CHECK((ed.dr - Eigen::Vector3d(v.speed * std::cosh(a), v.lateral * om * std::sinh(a), 0)).norm() < 2e-2);
+  CHECK(h.g.foothold.x() == Approx(2 * v.speed / om * std::sinh(a)));
+  CHECK(h.g.foothold.y() == Approx(-2 * v.lateral * std::cosh(a)));
+  forwardKinematics(h.m, d, h.q);
+  forwardVelocities(h.m, d, h.qd);
+  CHECK((pointPosition(d, h.rl.swing) - Eigen::Vector3d(-h.g.foothold.x(), h.g.foothold.y(), 0)).norm() < 1e-10);
+  CHECK(pointVelocity(d, h.rl.swing).norm() < 1e-10);
+  loopResidual(h.m, d);
+  CHECK(d.loop.phi.cwiseAbs().maxCoeff() < 1e-10);
+  CHECK(std::abs(ed.h(2)) < 1e-10);  // roll
+  CHECK(std::abs(ed.h(3)) < 1e-10);  // pitch
+  CHECK(std::abs(templatePhase(h.g, ed.phi)) < 1e-10);
+  CHECK(ed.dphi == Approx(h.g.dphi_plus));
+}
+
+TEST_CASE("Template gait: the references' φ-derivatives, and the post-impact transition's start and end",
+          "[embedding]") {
+  const HarpyWalk h;
+  Data<double> d(h.m);
+  EmbeddingData ed(h.m, h.e);
+  evaluateEmbedding(h.m, h.e, d, ed, h.q, h.qd);
+  const int n = h.e.size();
+  OutputReference ref(n), rp(n), rm(n);
+  const Eigen::Vector3d foot = Eigen::Vector3d::Zero(), start(-h.g.foothold.x(), h.g.foothold.y(), 0);
+  OutputTransition tr;
+  tr.coeffs = Eigen::MatrixXd::Zero(n, 4);
+  std::mt19937 rng(9);
+  const Eigen::VectorXd y = test::randomVector(n, rng, 0.02), dy = test::randomVector(n, rng, 0.2);
+  beginTemplateTransition(h.g, ed, y, dy, 0.35, tr);
+  REQUIRE(tr.end > tr.begin);
+  const double phi0 = ed.phi, eps = 1e-5;
+  const OutputTransition* none = nullptr;
+  for (const OutputTransition* t : {none, static_cast<const OutputTransition*>(&tr)}) {
+    for (double s : {0.02, 0.3, 0.6, 0.95, 1.05}) {
+      EmbeddingData at = ed;
+      auto eval = [&](double phi, OutputReference& out) {
+        at.phi = phi;
+        templateReference(h.g, h.e, at, foot, start, out, t);
+      };
+      const double phi = phi0 - s * h.g.vlip.vc.phaseSpan();
+      eval(phi, ref);
+      eval(phi + eps, rp);
+      eval(phi - eps, rm);
+      INFO("s = " << s << (t ? " with the transition" : ""));
+      CHECK((ref.dyd - (rp.yd - rm.yd) / (2 * eps)).cwiseAbs().maxCoeff() < 1e-6);
+      CHECK((ref.ddyd - (rp.dyd - rm.dyd) / (2 * eps)).cwiseAbs().maxCoeff() < 1e-4);
+    }
+  }
+  // At the step's start the transition cancels the error: y = 0 and ẏ = 0 against it.
+  templateReference(h.g, h.e, ed, foot, start, ref);
+  rp = ref;
+  templateReference(h.g, h.e, ed, foot, start, rp, &tr);
+  CHECK((rp.yd - ref.yd - y).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(((rp.dyd - ref.dyd) * ed.dphi - dy).cwiseAbs().maxCoeff() < 1e-12);
+  // And is gone (with its slope) at its end.
+  EmbeddingData late = ed;
+  late.phi = phi0 - (tr.end + 1e-9) * h.g.vlip.vc.phaseSpan();
+  templateReference(h.g, h.e, late, foot, start, ref);
+  templateReference(h.g, h.e, late, foot, start, rp, &tr);
+  CHECK((rp.yd - ref.yd).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+TEST_CASE("Template walker: a walk that slips or gives up says so, with the kind and the time", "[embedding]") {
+  // On the pinned plant at μ 0.7 the walk asks the ground for more than the cone within the first
+  // step (docs/harpy.md, "First walks"): a slip, reported with its time and the ratio it reached.
+  HarpyWalk h;
+  TemplateWalkConfig cfg;
+  const TemplateWalkResult slip = walkTemplate(h.m, h.e, h.g, h.rl, cfg, h.q, h.qd);
+  CHECK(slip.fell());
+  CHECK(slip.status == Status::Slip);
+  CHECK(slip.t < cfg.t_end);
+  CHECK(slip.max_friction_ratio >= cfg.mu);
+  CHECK(slip.max_output_error < 0.01);  // the law held the outputs until then
+  // A state the law cannot use ends the walk at once, as a fall of that kind.
+  Eigen::VectorXd bad = h.q;
+  bad(3) = std::nan("");
+  const TemplateWalkResult fault = walkTemplate(h.m, h.e, h.g, h.rl, cfg, bad, h.qd);
+  CHECK(fault.status == Status::NonFiniteInput);
+  CHECK(fault.t == 0);
+  CHECK(fault.steps == 0);
+}
+
+TEST_CASE("Task-space law with a spare input: the outputs' law holds, u is the nearest to u₀ in the inputs' scale",
+          "[embedding]") {
+  // Harpy with the torso's yaw left free: 9 outputs, 10 inputs. A u = v − b exactly, and u − u₀
+  // has no part in A's null space in the scaled inputs (S⁻¹(u − u₀) ⟂ null(A S)).
+  const HarpyWalk h;
+  TaskLawData w(h.m, h.e);
+  REQUIRE(h.e.size() == h.m.nu() - 1);
+  w.u_nominal.tail(2).setConstant(7.0);
+  const int n = h.e.size();
+  const Eigen::MatrixXd Kp = 400 * Eigen::MatrixXd::Identity(n, n), Kd = 40 * Eigen::MatrixXd::Identity(n, n);
+  OutputReference ref(n);
+  Eigen::VectorXd u(h.m.nu());
+  REQUIRE(taskSpaceOutputs(h.m, h.e, w, h.q, h.qd) == Status::Ok);
+  std::mt19937 rng(4);
+  ref.yd = w.outputs.h + test::randomVector(n, rng, 0.01);
+  REQUIRE(taskSpaceInput(h.e, w, ref, Kp, Kd, h.qd, u) == Status::Ok);
+  REQUIRE(stanceAcceleration(h.m, w.model, h.q, h.qd, u) == Status::Ok);
+  const Eigen::VectorXd yddot = w.Jy * w.model.qdd + (w.b - w.Jy * w.model.qdd0);  // J_y q̈ + J̇_y q̇
+  CHECK((yddot + Kd * w.dy + Kp * w.y).cwiseAbs().maxCoeff() < 1e-8 * std::max(1.0, yddot.cwiseAbs().maxCoeff()));
+  const Eigen::MatrixXd N = Eigen::FullPivLU<Eigen::MatrixXd>(w.A * w.scale.asDiagonal()).kernel();
+  REQUIRE(N.cols() == 1);
+  const Eigen::VectorXd z = (u - w.u_nominal).cwiseQuotient(w.scale);
+  CHECK(std::abs(N.col(0).normalized().dot(z)) < 1e-9 * std::max(1.0, z.norm()));
 }

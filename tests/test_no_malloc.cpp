@@ -218,8 +218,9 @@ TEST_CASE("The stance dynamics with loop closures do not allocate: Harpy", "[no_
 TEST_CASE("The template embedding, the task-space law and the thrust map do not allocate: Harpy", "[no_malloc]") {
   using namespace primer;
   const Model m = harpy();
-  const TemplateEmbedding e = makeTemplateEmbedding(m, "torso", {{"right_foot", Eigen::Vector3d(0, 0, -0.027)}},
-                                                    {"left_thruster_pitch", "right_thruster_pitch"});
+  const TemplateEmbedding e = makeTemplateEmbedding(
+      m, EmbeddingOptions{"torso", true, {{"right_foot", Eigen::Vector3d(0, 0, -0.027)}},
+                          {"left_thruster_pitch", "right_thruster_pitch"}});
   const ThrustMap map = makeThrustMap(m, "torso");
   TaskLawData w(m, e);
   ThrustSplit split(2);

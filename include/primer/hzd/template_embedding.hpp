@@ -20,24 +20,33 @@ namespace primer {
 
 struct TemplateEmbedding {
   int torso = -1;                   ///< body whose orientation is held; -1: none
+  bool torso_yaw = true;            ///< its yaw too (else roll and pitch only)
   Eigen::Matrix3d torso_in_body = Eigen::Matrix3d::Identity();  ///< the torso link's axes in that body
   std::vector<BodyPoint> points;    ///< points whose world position is held
   std::vector<int> joints;          ///< coordinates held
   std::vector<std::string> names;   ///< one per output row
 
-  /// Rows: θ, L, then roll, pitch, yaw of the torso, then x, y, z of each point, then the joints.
+  /// Rows: θ, L, then roll, pitch (and yaw) of the torso, then x, y, z of each point, then the
+  /// joints.
   int size() const { return int(names.size()); }
+  int torsoRows() const { return torso < 0 ? 0 : torso_yaw ? 3 : 2; }
 };
 
-/// The embedding of a model's template: its torso link (empty: no orientation rows), points
-/// (link, point in the link's frame) and joints by name; ModelError naming what is unknown.
-PRIMER_INLINE TemplateEmbedding makeTemplateEmbedding(
-    const Model& m, const std::string& torso, const std::vector<std::pair<std::string, Eigen::Vector3d>>& points,
-    const std::vector<std::string>& joints);
+/// What the embedding holds beside the template's θ and L.
+struct EmbeddingOptions {
+  std::string torso;      ///< the link whose orientation is held; empty: none
+  bool torso_yaw = true;  ///< hold its yaw too
+  std::vector<std::pair<std::string, Eigen::Vector3d>> points;  ///< (link, point in its frame)
+  std::vector<std::string> joints;                              ///< joints by name
+};
+
+/// The embedding of a model's template; ModelError naming what is unknown.
+PRIMER_INLINE TemplateEmbedding makeTemplateEmbedding(const Model& m, const EmbeddingOptions& o);
 
 /// The embedding's values at one state (evaluateEmbedding), sized once.
 struct EmbeddingData {
   double phi = 0, dphi = 0, phi_bias = 0;  ///< φ, φ̇ and the J̇q̇ of φ̈ = Jphi q̈ + phi_bias
+  Eigen::Vector3d r = Eigen::Vector3d::Zero(), dr = Eigen::Vector3d::Zero();  ///< c − p and its rate
   Eigen::RowVectorXd Jphi;                 ///< ∂φ/∂q
   Eigen::VectorXd h, dh, bias;             ///< outputs, their rates and J̇q̇ (size n)
   Eigen::MatrixXd J;                       ///< ∂h/∂q (n × nq)
@@ -54,24 +63,24 @@ PRIMER_INLINE void evaluateEmbedding(const Model& m, const TemplateEmbedding& e,
 
 #if PRIMER_DEFINITIONS
 
-PRIMER_INLINE TemplateEmbedding makeTemplateEmbedding(
-    const Model& m, const std::string& torso, const std::vector<std::pair<std::string, Eigen::Vector3d>>& points,
-    const std::vector<std::string>& joints) {
+PRIMER_INLINE TemplateEmbedding makeTemplateEmbedding(const Model& m, const EmbeddingOptions& o) {
   if (m.stance != StanceKind::Spatial)
     throw ModelError(m.source + ": the template embedding is for spatial bipeds (StanceKind::Spatial)");
   TemplateEmbedding e;
   e.names = {"template_theta", "template_length"};
-  if (!torso.empty()) {
-    const Frame& f = m.frame(torso);
+  if (!o.torso.empty()) {
+    const Frame& f = m.frame(o.torso);
     e.torso = f.body;
     e.torso_in_body = f.in_body.R;
-    for (const char* a : {"_roll", "_pitch", "_yaw"}) e.names.push_back(torso + a);
+    e.torso_yaw = o.torso_yaw;
+    for (const char* a : {"_roll", "_pitch", "_yaw"})
+      if (o.torso_yaw || std::string(a) != "_yaw") e.names.push_back(o.torso + a);
   }
-  for (const auto& [link, p] : points) {
+  for (const auto& [link, p] : o.points) {
     e.points.push_back(m.point(link, p));
     for (const char* a : {"_x", "_y", "_z"}) e.names.push_back(link + a);
   }
-  for (const std::string& j : joints) {
+  for (const std::string& j : o.joints) {
     e.joints.push_back(m.coordinate(j));
     e.names.push_back(j);
   }
@@ -91,8 +100,9 @@ PRIMER_INLINE void evaluateEmbedding(const Model& m, const TemplateEmbedding& e,
   ed.Jc = ed.Jw;
   pointJacobian(m, d, m.contact, ed.Jw);
   ed.Jc -= ed.Jw;
-  const Eigen::Vector3d r = centerOfMass(m, d) - pointPosition(d, m.contact);
-  const Eigen::Vector3d dr = ed.Jc * qd;
+  ed.r = centerOfMass(m, d) - pointPosition(d, m.contact);
+  ed.dr = ed.Jc * qd;
+  const Eigen::Vector3d &r = ed.r, &dr = ed.dr;
   const Eigen::Vector3d br = comBias(m, d) - pointBias(d, m.contact);
   // Spherical coordinates of r: φ = atan2(y, x), θ = atan2(ρ, z), L = |r|, ρ = hypot(x, y); each
   // second derivative is (gradient) r̈ + (the part quadratic in ṙ), the latter added to the bias.
@@ -131,10 +141,12 @@ PRIMER_INLINE void evaluateEmbedding(const Model& m, const TemplateEmbedding& e,
     const Eigen::Vector3d Edot_eta = Eigen::Vector3d(-ss * ct * dps - cs * st * dth_, cs * ct * dps - ss * st * dth_,
                                                      -ct * dth_) * dph +
                                      Eigen::Vector3d(-cs * dps, -ss * dps, 0) * dth_;
-    ed.h.segment<3>(row) = Eigen::Vector3d(ph, th, ps);
-    ed.J.middleRows<3>(row).noalias() = Einv * ed.Jw;
-    ed.bias.segment<3>(row) = Einv * (dw - Edot_eta);
-    row += 3;
+    const int k = e.torsoRows();
+    const Eigen::Vector3d eta(ph, th, ps), bias = Einv * (dw - Edot_eta);
+    ed.h.segment(row, k) = eta.head(k);
+    ed.J.middleRows(row, k).noalias() = Einv.topRows(k) * ed.Jw;
+    ed.bias.segment(row, k) = bias.head(k);
+    row += k;
   }
   for (const BodyPoint& pt : e.points) {
     pointJacobian(m, d, pt, ed.Jw);
