@@ -12,6 +12,13 @@ endif()
 add_executable(vlip_primer vlip_primer.cpp)
 target_link_libraries(vlip_primer PRIVATE primer::compiled primer_warnings)
 
+# harpy_template_walk: the Harpy-class biped through the VLIP template, the numbers of docs/harpy.md.
+add_executable(harpy_template_walk harpy_template_walk.cpp)
+target_link_libraries(harpy_template_walk PRIVATE primer::compiled primer_warnings)
+if(PRIMER_BUILD_TESTS)
+  add_test(NAME example_harpy_template_walk COMMAND harpy_template_walk)
+endif()
+
 # three_link_walk / five_link_walk [OUT_DIR]: 20 steps on the shipped HZD gaits, CSV + PNG.
 foreach(ex three_link_walk five_link_walk)
   add_executable(${ex} ${ex}.cpp)

@@ -371,8 +371,8 @@ TEST_CASE("Template gait: the references' φ-derivatives, and the post-impact tr
 }
 
 TEST_CASE("Template walker: a walk that slips or gives up says so, with the kind and the time", "[embedding]") {
-  // On the pinned plant at μ 0.7 the walk asks the ground for more than the cone within the first
-  // step (docs/harpy.md, "First walks"): a slip, reported with its time and the ratio it reached.
+  // On the pinned plant at μ 0.7 the walk asks the ground for more than the cone within its first
+  // steps (docs/harpy.md, "First walks"): a slip, reported with its time and the ratio it reached.
   HarpyWalk h;
   TemplateWalkConfig cfg;
   const TemplateWalkResult slip = walkTemplate(h.m, h.e, h.g, h.rl, cfg, h.q, h.qd);
@@ -380,7 +380,7 @@ TEST_CASE("Template walker: a walk that slips or gives up says so, with the kind
   CHECK(slip.status == Status::Slip);
   CHECK(slip.t < cfg.t_end);
   CHECK(slip.max_friction_ratio >= cfg.mu);
-  CHECK(slip.max_output_error < 0.01);  // the law held the outputs until then
+  CHECK(slip.max_output_error < 0.05);  // the law held the outputs until then
   // A state the law cannot use ends the walk at once, as a fall of that kind.
   Eigen::VectorXd bad = h.q;
   bad(3) = std::nan("");
@@ -390,27 +390,44 @@ TEST_CASE("Template walker: a walk that slips or gives up says so, with the kind
   CHECK(fault.steps == 0);
 }
 
-TEST_CASE("Task-space law with a spare input: the outputs' law holds, u is the nearest to u₀ in the inputs' scale",
-          "[embedding]") {
-  // Harpy with the torso's yaw left free: 9 outputs, 10 inputs. A u = v − b exactly, and u − u₀
-  // has no part in A's null space in the scaled inputs (S⁻¹(u − u₀) ⟂ null(A S)).
-  const HarpyWalk h;
-  TaskLawData w(h.m, h.e);
-  REQUIRE(h.e.size() == h.m.nu() - 1);
-  w.u_nominal.tail(2).setConstant(7.0);
+namespace {
+
+/// u of the law for a 1 cm output offset on HarpyWalk's first state, and the output law's residual
+/// ÿ + K_d ẏ + K_p y (zero when the law holds), with u's stance dynamics applied.
+double lawResidual(const HarpyWalk& h, TaskLawData& w, Eigen::VectorXd& u) {
   const int n = h.e.size();
   const Eigen::MatrixXd Kp = 400 * Eigen::MatrixXd::Identity(n, n), Kd = 40 * Eigen::MatrixXd::Identity(n, n);
   OutputReference ref(n);
-  Eigen::VectorXd u(h.m.nu());
   REQUIRE(taskSpaceOutputs(h.m, h.e, w, h.q, h.qd) == Status::Ok);
   std::mt19937 rng(4);
   ref.yd = w.outputs.h + test::randomVector(n, rng, 0.01);
   REQUIRE(taskSpaceInput(h.e, w, ref, Kp, Kd, h.qd, u) == Status::Ok);
   REQUIRE(stanceAcceleration(h.m, w.model, h.q, h.qd, u) == Status::Ok);
   const Eigen::VectorXd yddot = w.Jy * w.model.qdd + (w.b - w.Jy * w.model.qdd0);  // J_y q̈ + J̇_y q̇
-  CHECK((yddot + Kd * w.dy + Kp * w.y).cwiseAbs().maxCoeff() < 1e-8 * std::max(1.0, yddot.cwiseAbs().maxCoeff()));
+  return (yddot + Kd * w.dy + Kp * w.y).cwiseAbs().maxCoeff() / std::max(1.0, yddot.cwiseAbs().maxCoeff());
+}
+
+}  // namespace
+
+TEST_CASE("Task-space law with a spare input: the outputs' law holds, u nearest u₀, or meeting an input row",
+          "[embedding]") {
+  // Harpy with the torso's yaw left free: 9 outputs, 10 inputs. A u = v − b exactly, and u − u₀
+  // has no part in A's null space in the scaled inputs (S⁻¹(u − u₀) ⟂ null(A S)); with the
+  // thrusters' sum as an input row, that sum is met exactly instead.
+  const HarpyWalk h;
+  REQUIRE(h.e.size() == h.m.nu() - 1);
+  Eigen::VectorXd u(h.m.nu());
+  TaskLawData w(h.m, h.e);
+  w.u_nominal.tail(2).setConstant(7.0);
+  CHECK(lawResidual(h, w, u) < 1e-8);
   const Eigen::MatrixXd N = Eigen::FullPivLU<Eigen::MatrixXd>(w.A * w.scale.asDiagonal()).kernel();
   REQUIRE(N.cols() == 1);
   const Eigen::VectorXd z = (u - w.u_nominal).cwiseQuotient(w.scale);
   CHECK(std::abs(N.col(0).normalized().dot(z)) < 1e-9 * std::max(1.0, z.norm()));
+
+  TaskLawData row(h.m, h.e, 1);
+  row.input_rows(0, 8) = row.input_rows(0, 9) = 1;  // the two thrusts
+  row.input_values(0) = 17.0;
+  CHECK(lawResidual(h, row, u) < 1e-8);
+  CHECK(u(8) + u(9) == Approx(17.0).epsilon(1e-12));
 }

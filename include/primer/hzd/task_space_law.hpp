@@ -9,7 +9,8 @@
 //   u = u₀ + S Âᵀ (Â Âᵀ)⁻¹ (v − b − A u₀),  Â = A S,
 // which for as many outputs as inputs is u = A⁻¹ (v − b) whatever u₀ (a task-space law without an
 // optimiser: the spare inputs, such as a thrust shared by two fans, hold u₀ where the outputs
-// leave them free). Below min_rcond (Â Âᵀ's) the law returns SingularDecoupling and leaves u alone.
+// leave them free). Rows the input itself must meet, E u = e (the thrusters' sum), join A's (with
+// no drift). Below min_rcond (Â Âᵀ's) the law returns SingularDecoupling and leaves u alone.
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
@@ -41,8 +42,11 @@ struct TaskLawData {
   double rcond = 0;        ///< Â Âᵀ's reciprocal condition number (1-norm estimate)
   Eigen::VectorXd b, v, r; ///< drift, the commanded ÿ and the multipliers (n)
   Eigen::VectorXd du;      ///< Âᵀ r (nu)
+  Eigen::MatrixXd input_rows;    ///< E: rows the input itself must meet, E u = e (k × nu)
+  Eigen::VectorXd input_values;  ///< e (k)
 
-  PRIMER_INLINE TaskLawData(const Model& m, const TemplateEmbedding& e);
+  /// `input_rows`: how many rows of E u = e the law keeps beside the outputs (set E and e after).
+  PRIMER_INLINE TaskLawData(const Model& m, const TemplateEmbedding& e, int input_rows = 0);
 };
 
 /// The law's first half: the stance dynamics and the outputs at (q, q̇) into w (w.outputs.phi is
@@ -69,7 +73,7 @@ PRIMER_INLINE Status taskSpaceControl(const Model& m, const TemplateEmbedding& e
 
 #if PRIMER_DEFINITIONS
 
-PRIMER_INLINE TaskLawData::TaskLawData(const Model& m, const TemplateEmbedding& e)
+PRIMER_INLINE TaskLawData::TaskLawData(const Model& m, const TemplateEmbedding& e, int k)
     : model(m),
       outputs(m, e),
       y(e.size()),
@@ -78,14 +82,16 @@ PRIMER_INLINE TaskLawData::TaskLawData(const Model& m, const TemplateEmbedding& 
       A(e.size(), m.nu()),
       scale(m.nu()),
       u_nominal(Eigen::VectorXd::Zero(m.nu())),
-      As(e.size(), m.nu()),
-      M(e.size(), e.size()),
-      M_lu(e.size()),
-      rcond_ws(e.size()),
+      As(e.size() + k, m.nu()),
+      M(e.size() + k, e.size() + k),
+      M_lu(e.size() + k),
+      rcond_ws(e.size() + k),
       b(e.size()),
-      v(e.size()),
-      r(e.size()),
-      du(m.nu()) {
+      v(e.size() + k),
+      r(e.size() + k),
+      du(m.nu()),
+      input_rows(Eigen::MatrixXd::Zero(k, m.nu())),
+      input_values(Eigen::VectorXd::Zero(k)) {
   for (int k = 0; k < m.nu(); ++k) {
     const double s = std::max(std::abs(inputLower(m, k)), std::abs(inputUpper(m, k)));
     scale(k) = std::isfinite(s) && s > 0 ? s : 1.0;  // an unbounded input in its own units
@@ -121,15 +127,19 @@ PRIMER_INLINE Status taskSpaceInput(const TemplateEmbedding& e, TaskLawData& w, 
   w.b = o.bias - ref.dyd * o.phi_bias - ref.ddyd * (o.dphi * o.dphi);
   w.b.noalias() += w.Jy * w.model.qdd0;
   w.A.noalias() = w.Jy * w.model.qdd_u;
-  w.As.noalias() = w.A * w.scale.asDiagonal();
+  const Eigen::Index k = w.input_rows.rows();
+  w.As.topRows(n).noalias() = w.A * w.scale.asDiagonal();
+  w.As.bottomRows(k).noalias() = w.input_rows * w.scale.asDiagonal();
   w.M.noalias() = w.As * w.As.transpose();
   w.M_lu.compute(w.M);
   w.rcond = rcondEstimate(w.M, w.M_lu, w.rcond_ws);
   if (!(w.rcond >= min_rcond)) return Status::SingularDecoupling;
-  w.v.noalias() = -Kp * w.y;
-  w.v.noalias() -= Kd * w.dy;
-  w.v -= w.b;
-  w.v.noalias() -= w.A * w.u_nominal;
+  w.v.head(n).noalias() = -Kp * w.y;
+  w.v.head(n).noalias() -= Kd * w.dy;
+  w.v.head(n) -= w.b;
+  w.v.head(n).noalias() -= w.A * w.u_nominal;
+  w.v.tail(k) = w.input_values;
+  w.v.tail(k).noalias() -= w.input_rows * w.u_nominal;
   if (!w.v.allFinite()) return Status::NonFiniteInput;
   w.r = w.M_lu.solve(w.v);
   w.du.noalias() = w.As.transpose() * w.r;

@@ -2,7 +2,8 @@
 // A spatial biped walking on its pinned foot through its template (template_gait.hpp): the
 // task-space law (task_space_law.hpp) at every control period, its input held over the period and
 // saturated at the model's limits, the stance flow by RK4 with the loop closures projected after
-// each step (projectOntoLoops), and a rigid impact with the mirrored relabelling (impact.hpp) when
+// each step (projectOntoLoops), the thrusters' sum held at the template's κ m g when an input is
+// spare, and a rigid impact with the mirrored relabelling (impact.hpp) when
 // the swing foot reaches the ground after mid-step. The walk ends in a fall on a lift-off or a slip
 // of the stance foot (its GRF against μ and the circular cone), an impact the ground cannot give
 // (a pulling or sliding impulse), a law that gives up (its Status) or a state that leaves its
@@ -51,10 +52,17 @@ PRIMER_INLINE TemplateWalkResult walkTemplate(const Model& m, const TemplateEmbe
                                               const Relabeling& rl, const TemplateWalkConfig& cfg,
                                               Eigen::VectorXd q, Eigen::VectorXd qd) {
   const int n = e.size(), nq = m.nq, nu = m.nu();
-  TaskLawData w(m, e);
-  // u₀: the thrusters share the weight the template leaves them (κ m g), the motors idle.
-  const double thrust = g.spec.thrust_share * m.totalMass() * -m.gravity.z() / double(m.thrusters.size());
-  for (std::size_t k = 0; k < m.thrusters.size(); ++k) w.u_nominal(int(m.actuators.size() + k)) = thrust;
+  // The thrusters carry the weight the template leaves them, κ m g in all (a row of the law when an
+  // input is spare, else the nominal input), shared equally; the motors idle at u₀.
+  const bool spare = e.size() < nu;
+  TaskLawData w(m, e, spare ? 1 : 0);
+  const double weight = g.spec.thrust_share * m.totalMass() * -m.gravity.z();
+  for (std::size_t k = 0; k < m.thrusters.size(); ++k) {
+    const int i = int(m.actuators.size() + k);
+    w.u_nominal(i) = weight / double(m.thrusters.size());
+    if (spare) w.input_rows(0, i) = 1;
+  }
+  if (spare) w.input_values(0) = weight;
   OutputReference ref(n);
   OutputTransition tr;
   tr.coeffs = Eigen::MatrixXd::Zero(n, 4);
