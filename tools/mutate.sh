@@ -91,6 +91,8 @@ euler_rate_coupling_dropped|include/primer/hzd/template_embedding.hpp|    const 
 phase_chain_dropped|include/primer/hzd/task_space_law.hpp|  w.b = o.bias - ref.dyd * o.phi_bias - ref.ddyd * (o.dphi * o.dphi);|  w.b = o.bias - ref.dyd * o.phi_bias;|test_loops|[embedding]
 thrust_not_projected|include/primer/hzd/thrust_map.hpp|    const double want = Fp.dot(dir) / n, lower|    const double want = Fp.norm() / n, lower|test_loops|[embedding]
 zero_pivot_missed|include/primer/model/condition_number.hpp|    if (!(std::abs(lu.matrixLU()(i, i)) > 0)|    if (false && !(std::abs(lu.matrixLU()(i, i)) > 0)|test_hzd|[rcond]
+input_row_ignored|include/primer/hzd/task_space_law.hpp|  w.v.tail(k) = w.input_values;|  w.v.tail(k).setZero();|test_loops|[embedding]
+transition_slope_reversed|include/primer/hzd/template_gait.hpp|    t.coeffs(i, 1) = e1;|    t.coeffs(i, 1) = -e1;|test_loops|[embedding]
 EOF
 
 # Multi-line replacements are written with a literal newline inside the field; join them back.
