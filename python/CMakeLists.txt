@@ -2,7 +2,8 @@
 # primer/__init__.py, assembled in <build>/python/primer (the build tree's package, which the tests
 # and examples import) and installed into Python's site-packages (PRIMER_PYTHON_INSTALL_DIR).
 pybind11_add_module(primer_python MODULE NO_EXTRAS  # NO_EXTRAS: no LTO, whose serial link doubles the build
-  src/module.cpp src/bind_model.cpp src/bind_hzd.cpp src/bind_governor.cpp src/bind_sim.cpp)
+  src/module.cpp src/bind_model.cpp src/bind_hzd.cpp src/bind_governor.cpp src/bind_sim.cpp
+  src/bind_template.cpp)
 target_link_libraries(primer_python PRIVATE primer primer_warnings)
 if(PRIMER_WITH_DESIGN)  # primer.design_gait and friends (src/bind_design.cpp)
   target_sources(primer_python PRIVATE src/bind_design.cpp)

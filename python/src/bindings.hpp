@@ -47,6 +47,7 @@ void bindModel(py::module_& m);
 void bindHzd(py::module_& m);
 void bindGovernor(py::module_& m);
 void bindSim(py::module_& m);
+void bindTemplate(py::module_& m);  // the full spatial biped through its template (docs/harpy.md)
 void bindDesign(py::module_& m);  // with the design component only (PRIMER_PYTHON_WITH_DESIGN)
 void bindDart(py::module_& m);    // with the DART component only (PRIMER_PYTHON_WITH_DART)
 

@@ -46,6 +46,7 @@ PYBIND11_MODULE(_primer, m) {
   primer::python::bindHzd(m);
   primer::python::bindGovernor(m);
   primer::python::bindSim(m);
+  primer::python::bindTemplate(m);
 #ifdef PRIMER_PYTHON_WITH_DESIGN
   primer::python::bindDesign(m);
   m.attr("has_design") = true;

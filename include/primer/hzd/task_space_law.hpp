@@ -36,11 +36,11 @@ struct TaskLawData {
   Eigen::MatrixXd Jy, A;   ///< J_y (n × nq) and the decoupling matrix (n × nu)
   Eigen::VectorXd scale;   ///< S: each input's limit (effort, thrust), nu
   Eigen::VectorXd u_nominal;  ///< u₀ (nu, zero unless set)
-  Eigen::MatrixXd As, M;   ///< Â = A S and Â Âᵀ (n × n)
+  Eigen::MatrixXd As, M;   ///< Â = [A; E] S ((n + k) × nu) and Â Âᵀ
   Eigen::PartialPivLU<Eigen::MatrixXd> M_lu;
   RcondWorkspace rcond_ws;
   double rcond = 0;        ///< Â Âᵀ's reciprocal condition number (1-norm estimate)
-  Eigen::VectorXd b, v, r; ///< drift, the commanded ÿ and the multipliers (n)
+  Eigen::VectorXd b, v, r; ///< drift (n), then the right-hand side and the multipliers (n + k)
   Eigen::VectorXd du;      ///< Âᵀ r (nu)
   Eigen::MatrixXd input_rows;    ///< E: rows the input itself must meet, E u = e (k × nu)
   Eigen::VectorXd input_values;  ///< e (k)

@@ -1,0 +1,94 @@
+// primer's full spatial biped through its template (docs/harpy.md): the embedding, the template's
+// gait on the full robot, its first state, the relabelling of a spatial biped and the walk on the
+// pinned foot.
+#include "bindings.hpp"
+
+#include "primer/sim/template_walker.hpp"
+
+namespace primer::python {
+
+void bindTemplate(py::module_& m) {
+  py::class_<TemplateEmbedding>(m, "TemplateEmbedding",
+                                "Outputs of a full spatial biped that hold its VLIP template's theta and L, the torso's "
+                                "angles, points and joints (hzd/template_embedding.hpp).")
+      .def_readonly("names", &TemplateEmbedding::names)
+      .def_readonly("torso_yaw", &TemplateEmbedding::torso_yaw)
+      .def("__len__", &TemplateEmbedding::size);
+  m.def(
+      "template_embedding",
+      [](const Model& model, const std::string& torso, bool torso_yaw,
+         const std::vector<std::pair<std::string, Eigen::Vector3d>>& points, const std::vector<std::string>& joints) {
+        return makeTemplateEmbedding(model, EmbeddingOptions{torso, torso_yaw, points, joints});
+      },
+      py::arg("model"), py::arg("torso"), py::arg("torso_yaw") = true,
+      py::arg("points") = std::vector<std::pair<std::string, Eigen::Vector3d>>{},
+      py::arg("joints") = std::vector<std::string>{},
+      "The embedding: points as (link, xyz in the link's frame); ModelError naming an unknown link or joint.");
+
+  py::class_<TemplateGaitSpec>(m, "TemplateGaitSpec", "The template's walk on the full robot (hzd/template_gait.hpp).")
+      .def(py::init<>())
+      .def_readwrite("vlip", &TemplateGaitSpec::vlip, "the VLIP's LIP walk (VlipGaitSpec)")
+      .def_readwrite("clearance", &TemplateGaitSpec::clearance, "the swing foot's height at mid-step, m")
+      .def_readwrite("thruster_pitch", &TemplateGaitSpec::thruster_pitch, "the thrusters' pitch reference, rad")
+      .def_readwrite("thrust_share", &TemplateGaitSpec::thrust_share, "kappa: the weight's share the thrusters carry");
+  py::class_<TemplateGait>(m, "TemplateGait")
+      .def_readonly("spec", &TemplateGait::spec)
+      .def_readonly("vlip", &TemplateGait::vlip)
+      .def_property_readonly("foothold", [](const TemplateGait& g) { return Eigen::Vector3d(g.foothold); })
+      .def_readonly("dphi_plus", &TemplateGait::dphi_plus);
+  m.def("design_template_gait", &designTemplateGait, py::arg("vlip"), py::arg("full"),
+        py::arg("spec") = TemplateGaitSpec{}, "The template's gait for the full robot, from the VLIP model vlip().");
+  m.def(
+      "template_initial_state",
+      [](const Model& model, const TemplateEmbedding& e, const TemplateGait& g, const Eigen::VectorXd& guess) {
+        checkVector(guess, model.nq, "template_initial_state", "guess", "model.nq");
+        Eigen::VectorXd q, qd;
+        templateInitialState(model, e, g, guess, q, qd);
+        return py::make_tuple(q, qd);
+      },
+      py::arg("model"), py::arg("embedding"), py::arg("gait"), py::arg("guess"),
+      "(q, qd) at a step's start on the gait's manifold, by Newton's method from guess.");
+
+  m.def("make_relabeling", &Relabeling::make, py::arg("model"), py::arg("swaps"), py::arg("negated"),
+        py::arg("swing_link"), py::arg("swing_point"),
+        "The relabelling from joint-name pairs that swap, joints that change sign and the swing foot's point "
+        "(for a spatial biped the world is mirrored y -> -y; ModelError when it is not an involution).");
+
+  py::class_<TemplateWalkConfig>(m, "TemplateWalkConfig")
+      .def(py::init<>())
+      .def_readwrite("t_end", &TemplateWalkConfig::t_end)
+      .def_readwrite("control_dt", &TemplateWalkConfig::control_dt)
+      .def_readwrite("mu", &TemplateWalkConfig::mu)
+      .def_readwrite("omega", &TemplateWalkConfig::omega, "the outputs' bandwidth, rad/s")
+      .def_readwrite("transition", &TemplateWalkConfig::transition, "the post-impact transition's length in s");
+  py::class_<TemplateWalkResult>(m, "TemplateWalkResult",
+                                 "How a walk through the template ended: status Ok at t_end, else the kind of fall.")
+      .def_readonly("steps", &TemplateWalkResult::steps)
+      .def_readonly("t", &TemplateWalkResult::t)
+      .def_readonly("status", &TemplateWalkResult::status)
+      .def_property_readonly("fell", &TemplateWalkResult::fell)
+      .def_property_readonly("ended", [](const TemplateWalkResult& r) { return std::string(toString(r.status)); })
+      .def_readonly("max_output_error", &TemplateWalkResult::max_output_error)
+      .def_readonly("max_friction_ratio", &TemplateWalkResult::max_friction_ratio)
+      .def_readonly("min_normal_force", &TemplateWalkResult::min_normal_force)
+      .def_readonly("saturated_fraction", &TemplateWalkResult::saturated_fraction)
+      .def_readonly("step_times", &TemplateWalkResult::step_times)
+      .def("__repr__", [](const TemplateWalkResult& r) {
+        return "TemplateWalkResult(steps=" + std::to_string(r.steps) + ", t=" + std::to_string(r.t) + ", ended='" +
+               (r.fell() ? toString(r.status) : "t_end") + "')";
+      });
+  m.def(
+      "walk_template",
+      [](const Model& model, const TemplateEmbedding& e, const TemplateGait& g, const Relabeling& rl,
+         const TemplateWalkConfig& cfg, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+        checkVector(q, model.nq, "walk_template", "q", "model.nq");
+        checkVector(qd, model.nq, "walk_template", "qd", "model.nq");
+        if (int(rl.perm.size()) != model.nq) throw py::value_error("walk_template: the relabelling is for another model");
+        py::gil_scoped_release release;
+        return walkTemplate(model, e, g, rl, cfg, q, qd);
+      },
+      py::arg("model"), py::arg("embedding"), py::arg("gait"), py::arg("relabeling"), py::arg("config"), py::arg("q"),
+      py::arg("qd"), "Walks the pinned-foot plant through the template from (q, qd) (sim/template_walker.hpp).");
+}
+
+}  // namespace primer::python

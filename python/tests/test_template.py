@@ -1,0 +1,61 @@
+"""The Harpy-class biped through the VLIP template from Python (docs/harpy.md): the embedding, the
+template's gait and its first state, the spatial relabelling, and a walk that reports how it ended."""
+import math
+
+import numpy as np
+import pytest
+
+import primer
+
+SOLE = [0.0, 0.0, -0.027]
+
+
+def harpy_walk(torso_yaw=False):
+    m = primer.harpy()
+    e = primer.template_embedding(m, "torso", torso_yaw, [("right_foot", SOLE)],
+                                  ["left_thruster_pitch", "right_thruster_pitch"])
+    spec = primer.TemplateGaitSpec()
+    spec.vlip.height, spec.vlip.lateral, spec.vlip.speed, spec.vlip.duration, spec.vlip.degree = 0.5, 0.05, 0.25, 0.35, 10
+    g = primer.design_template_gait(primer.vlip(), m, spec)
+    guess = np.array(m.closed_configuration)
+    for j in ("left_knee", "right_knee"):
+        guess[m.coordinate(j)] = 0.3
+    q, qd = primer.template_initial_state(m, e, g, guess)
+    joints = ("hip_roll", "hip_pitch", "knee", "tarsus", "thruster_pitch")
+    rl = primer.make_relabeling(m, [("left_" + j, "right_" + j) for j in joints], ["left_hip_roll", "right_hip_roll"],
+                                "right_foot", SOLE)
+    return m, e, g, rl, q, qd
+
+
+def test_embedding_rows_and_first_state():
+    m, e, g, rl, q, qd = harpy_walk()
+    assert len(e) == m.nu - 1  # the torso's yaw left free: one spare input
+    assert e.names[:4] == ["template_theta", "template_length", "torso_roll", "torso_pitch"]
+    # The orbit's foothold: the LIP's step length ahead, 2 w cosh(omega T / 2) to the right.
+    om = math.sqrt(0.7 * 9.81 / 0.5)
+    assert g.foothold[0] == pytest.approx(2 * 0.25 / om * math.sinh(om * 0.35 / 2))
+    assert g.foothold[1] == pytest.approx(-2 * 0.05 * math.cosh(om * 0.35 / 2))
+    assert np.all(np.isfinite(q)) and np.all(np.isfinite(qd))
+    assert q[m.coordinate("p1_z")] == pytest.approx(0, abs=1e-12)
+
+
+def test_walk_reports_how_it_ended():
+    m, e, g, rl, q, qd = harpy_walk()
+    cfg = primer.TemplateWalkConfig()
+    r = primer.walk_template(m, e, g, rl, cfg, q, qd)
+    assert r.fell and r.status == primer.Status.Slip
+    assert "slip" in r.ended and r.t < cfg.t_end
+    assert r.max_friction_ratio >= cfg.mu
+    assert len(r.step_times) == r.steps
+    bad = q.copy()
+    bad[3] = float("nan")
+    with pytest.raises(ValueError, match="NaN"):  # a state with a NaN is a bad argument in Python
+        primer.walk_template(m, e, g, rl, cfg, bad, qd)
+
+
+def test_bad_arguments_name_the_problem():
+    m, e, g, rl, q, qd = harpy_walk()
+    with pytest.raises(primer.ModelError, match="torsoo"):
+        primer.template_embedding(m, "torsoo")
+    with pytest.raises(ValueError, match="q"):
+        primer.walk_template(m, e, g, rl, primer.TemplateWalkConfig(), q[:-1], qd)
