@@ -14,6 +14,10 @@
 //     stanceDynamics on 64 stance states, 10 passes counted (MODEL: five_link, its tick's states;
 //     harpy and harpy_tree, bench/spatial_states.hpp: the Harpy-class biped with and without its
 //     loop closures); prints the calls counted.
+//   valgrind --tool=callgrind --instr-atstart=no primer_instructions template harpy
+//     the Harpy-class biped's law through the VLIP template (docs/harpy.md): taskSpaceOutputs,
+//     templateReference and taskSpaceInput with the thrusters' sum as an input row, on the first
+//     state of the walk and 63 nearby closed states, 10 passes counted; prints the calls counted.
 //
 // Run natively it prints the wall time as well (and callgrind's macros do nothing).
 #include <chrono>
@@ -21,6 +25,8 @@
 #include <iostream>
 
 #include "controller_setups.hpp"
+#include "primer/hzd/template_gait.hpp"
+#include "primer/model/robots.hpp"
 #include "spatial_states.hpp"
 
 #if __has_include(<valgrind/callgrind.h>)
@@ -108,15 +114,70 @@ void stance(const std::string& name) {
   std::cout << name << " calls " << calls << " ns_per_call " << 1e9 * wall / double(calls) << "\n";
 }
 
+void templateLaw() {
+  using namespace primer;
+  const Model m = harpy();
+  const TemplateEmbedding e = makeTemplateEmbedding(
+      m, EmbeddingOptions{"torso", false, {{"right_foot", Eigen::Vector3d(0, 0, -0.027)}},
+                          {"left_thruster_pitch", "right_thruster_pitch"}});
+  TemplateGaitSpec spec;
+  spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};  // harpy_template_walk's gait
+  const TemplateGait g = designTemplateGait(vlip(), m, spec);
+  Eigen::VectorXd guess = Eigen::Map<const Eigen::VectorXd>(m.closed_configuration.data(), m.nq), q0, qd0;
+  guess(m.coordinate("left_knee")) = guess(m.coordinate("right_knee")) = 0.3;
+  templateInitialState(m, e, g, guess, q0, qd0);
+  std::vector<SpatialState> states;
+  Data<double> d(m);
+  for (int k = 0; k < 64; ++k) {  // deterministic nearby states, the loops closed
+    Eigen::VectorXd q = q0, qd = qd0;
+    for (int i = 0; i < m.nq; ++i) {
+      q(i) += 0.01 * std::sin(1.7 * k + 0.9 * i);
+      qd(i) += 0.1 * std::cos(1.3 * k + 0.7 * i);
+    }
+    for (int i : m.p1) q(i) = qd(i) = 0;
+    q = closeLoops(m, q);
+    projectOntoLoops(m, d, q, qd);
+    states.emplace_back(q, qd);
+  }
+  TaskLawData w(m, e, 1);
+  const int n = e.size();
+  for (std::size_t k = 0; k < m.thrusters.size(); ++k) w.input_rows(0, int(m.actuators.size() + k)) = 1;
+  w.input_values(0) = 0.3 * m.totalMass() * 9.81;
+  OutputReference ref(n);
+  const Eigen::MatrixXd Kp = 400 * Eigen::MatrixXd::Identity(n, n), Kd = 40 * Eigen::MatrixXd::Identity(n, n);
+  Eigen::VectorXd u(m.nu());
+  const Eigen::Vector3d foot = Eigen::Vector3d::Zero(), start(-g.foothold.x(), g.foothold.y(), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  CALLGRIND_START_INSTRUMENTATION;
+  for (int p = 0; p < 10; ++p)
+    for (const SpatialState& x : states) {
+      Status st = taskSpaceOutputs(m, e, w, x.first, x.second);
+      if (st == Status::Ok) {
+        templateReference(g, e, w.outputs, foot, start, ref);
+        st = taskSpaceInput(e, w, ref, Kp, Kd, x.second, u);
+      }
+      if (st != Status::Ok) fail(std::string("template law failed: ") + toString(st));
+    }
+  CALLGRIND_STOP_INSTRUMENTATION;
+  const double wall = since(t0);
+  const long calls = 10 * long(states.size());
+  std::cout << "harpy_template calls " << calls << " ns_per_call " << 1e9 * wall / double(calls) << "\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string usage = "usage: primer_instructions tick MODEL [PASSES] | closed-loop MODEL "
-                            "(MODEL: vlip, three_link, five_link) | stance MODEL (five_link, harpy, harpy_tree)";
+                            "(MODEL: vlip, three_link, five_link) | stance MODEL (five_link, harpy, harpy_tree) | "
+                            "template harpy";
   if (argc < 3) fail(usage);
   const std::string what = argv[1], name = argv[2];
   if (what == "stance" && argc == 3 && (name == "five_link" || name == "harpy" || name == "harpy_tree")) {
     stance(name);
+    return 0;
+  }
+  if (what == "template" && argc == 3 && name == "harpy") {
+    templateLaw();
     return 0;
   }
   if (name != "vlip" && name != "three_link" && name != "five_link") fail("unknown model '" + name + "'; " + usage);

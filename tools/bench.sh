@@ -96,6 +96,10 @@ if [ "$instructions" -eq 1 ]; then
     read -r _ _ calls _ <<<"$out"
     echo "| $m | $calls | $((ir / calls)) |"
   done
+  primer_log "callgrind: the law through the template, harpy"
+  count "template.harpy" template harpy
+  read -r _ _ calls _ <<<"$out"
+  echo "| harpy through the VLIP template (outputs, reference, law; docs/harpy.md) | $calls | $((ir / calls)) |"
   exit 0
 fi
 
