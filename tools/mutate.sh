@@ -24,7 +24,7 @@ no_repulsion|include/primer/governor/navigation.hpp|if (ct < P.zeta) pd.rho +=|i
 flip_sensitivity_exact|include/primer/governor/sensitivities.hpp|pd.dcds(i, j) = (pd.C1(k, i) - pd.C0(k, i)) / h;|pd.dcds(i, j) = -(pd.C1(k, i) - pd.C0(k, i)) / h;|test_limits|[erg]
 flip_sensitivity_table|include/primer/governor/tabulated_prediction.hpp|pd.dcds(i, j) = gov.constraints.derivative(i, pd.v, pd.constraint_values, pd.dv, pd.grad_row);|pd.dcds(i, j) = -gov.constraints.derivative(i, pd.v, pd.constraint_values, pd.dv, pd.grad_row);|test_zero_dynamics_table|
 transition_table_ignored|include/primer/governor/tabulated_prediction.hpp|    const bool transition = pd.hzd.outputs.transition.active((th - vc.theta_plus) / vc.phaseSpan());|    const bool transition = false;|test_zero_dynamics_table|Tabulated primer: during*
-transition_not_continued|include/primer/hzd/virtual_constraints.hpp|const double x = t.continued ? ws.outputs.s - t.begin : std::max(0.0, ws.outputs.s - t.begin);|const double x = std::max(0.0, ws.outputs.s - t.begin);|test_zero_dynamics_table|Zero-dynamics table: on a post-impact transition*
+transition_not_continued|include/primer/hzd/virtual_constraints.hpp|    const double x = continued ? s - begin : std::max(0.0, s - begin);|    const double x = std::max(0.0, s - begin);|test_zero_dynamics_table|Zero-dynamics table: on a post-impact transition*
 transition_table_stale|include/primer/hzd/zero_dynamics_table.hpp|return t ? own.continued && own.begin == t->begin && own.coeffs == t->coeffs : !own.continued;|return t ? own.continued : !own.continued;|test_zero_dynamics_table|Tabulated primer: during*
 no_impact_prediction|include/primer/governor/prediction.hpp|if (!std::isfinite(P.impact_velocity_ratio)) return kEnd;|return kEnd;|test_limits|[prediction]
 no_transition_prediction|include/primer/governor/sensitivities.hpp|detail::copyTransition(ctrl, pd.hzd);|pd.hzd.outputs.transition.end = -1;|test_limits|[prediction]
@@ -55,7 +55,7 @@ builder_no_impact_ratio|include/primer/control/controller_builder.hpp|    pp.imp
 impact_friction_ignored|include/primer/control/controller_builder.hpp|  if (o.impact_friction && o.mu > 0 && m.stance == StanceKind::Planar) c.governor.impact = {true, g.relabeling.swing};|  (void)0;|test_impact_friction|[five_link]
 touchdown_at_theta_minus|include/primer/governor/impact_friction.hpp|  double th = near(start) ? start : vc.theta_minus;|  double th = vc.theta_minus; (void)start; return th;|test_impact_friction|[impact]
 impulse_velocity_error_dropped|include/primer/governor/impact_friction.hpp|    ws.zd.dq(k) += e(n + i);|    (void)0;|test_impact_friction|[impact]
-touchdown_bound_ignored|include/primer/governor/primer_update.hpp|  if (gov.touchdown.enabled)|  if (false)|test_touchdown_bound|[five_link]
+touchdown_bound_ignored|include/primer/governor/primer_update.hpp|  if (gov.touchdown.enabled && projectTouchdown(|  if (false && projectTouchdown(|test_touchdown_bound|[five_link]
 friction_floor_ignored|include/primer/sim/campaign_family.hpp|    return floored && mu_floor > 0 ? std::min(told, mu_floor) : told;|    return told; (void)floored;|test_campaign|
 touchdown_phase_coordinate_dropped|include/primer/governor/touchdown_bound.hpp|    dz(i) = ws.model.J(2, k) - ws.model.J(2, m.qn) * vc.phase(k) / cn;|    dz(i) = ws.model.J(2, k); (void)cn;|test_touchdown_bound|[touchdown]
 py_no_nan_check|python/src/bindings.hpp|  if (!v.allFinite()) throw|  if (false) throw|primer_python|test_errors.py
@@ -87,12 +87,12 @@ transmission_ignored|include/primer/model/urdf_loader.hpp|  transmissionActuatio
 com_subtree_mass_dropped|include/primer/model/kinematics.hpp|    J.col(b.joint.q_index) += v * d.f[i](3) + w.cross(mc - d.f[i](3) * d.p[i]);|    J.col(b.joint.q_index) += v + w.cross(mc - d.f[i](3) * d.p[i]);|test_loops|[embedding]
 com_bias_dropped|include/primer/model/kinematics.hpp|  return a / S(m.totalMass());|  (void)a; return Vec3<S>::Zero();|test_loops|[embedding]
 theta_curvature_dropped|include/primer/hzd/template_embedding.hpp|  ed.bias(0) = gth * br + z * rho_quad / L2 - 2 * dth * dL / L;|  ed.bias(0) = gth * br + 0 * z * rho_quad / L2 - 2 * dth * dL / L;|test_loops|[embedding]
-euler_rate_coupling_dropped|include/primer/hzd/template_embedding.hpp|    const Eigen::Vector3d eta(ph, th, ps), bias = Einv * (dw - Edot_eta);|    const Eigen::Vector3d eta(ph, th, ps), bias = Einv * (dw - 0 * Edot_eta);|test_loops|[embedding]
+euler_rate_coupling_dropped|include/primer/hzd/template_embedding.hpp|    const Eigen::Vector3d bias = Einv * (dw - Edot_eta);|    const Eigen::Vector3d bias = Einv * (dw - 0 * Edot_eta);|test_loops|[embedding]
 phase_chain_dropped|include/primer/hzd/task_space_law.hpp|  w.b = o.bias - ref.dyd * o.phi_bias - ref.ddyd * (o.dphi * o.dphi);|  w.b = o.bias - ref.dyd * o.phi_bias;|test_loops|[embedding]
 thrust_not_projected|include/primer/hzd/thrust_map.hpp|    const double want = Fp.dot(dir) / n, lower|    const double want = Fp.norm() / n, lower|test_loops|[embedding]
 zero_pivot_missed|include/primer/model/condition_number.hpp|    if (!(std::abs(lu.matrixLU()(i, i)) > 0)|    if (false && !(std::abs(lu.matrixLU()(i, i)) > 0)|test_hzd|[rcond]
 input_row_ignored|include/primer/hzd/task_space_law.hpp|  w.v.tail(k) = w.input_values;|  w.v.tail(k).setZero();|test_loops|[embedding]
-transition_slope_reversed|include/primer/hzd/template_gait.hpp|    t.coeffs(i, 1) = e1;|    t.coeffs(i, 1) = -e1;|test_loops|[embedding]
+transition_slope_reversed|include/primer/hzd/virtual_constraints.hpp|      coeffs(i, 1) = de_ds(i);|      coeffs(i, 1) = -de_ds(i);|test_loops|[embedding]
 EOF
 
 # Multi-line replacements are written with a literal newline inside the field; join them back.

@@ -227,22 +227,16 @@ PRIMER_INLINE void relabel(const Model& m, Data<double>& d, const Relabeling& rl
       q_new(m.p1[k]) = p(k);
       dq_new(m.p1[k]) = v(k);
     }
-    // R = Rz(ψ) Ry(θ) Rx(φ); ω = ψ̇ z + θ̇ Rz y + φ̇ Rz Ry x.
-    const double psi = std::atan2(R(1, 0), R(0, 0)), th = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-    const double phi = std::atan2(R(2, 1), R(2, 2));
+    // The stance rotations are the Z-Y-X angles of R = Rz(yaw) Ry(pitch) Rx(roll), their rates
+    // E⁻¹ ω.
+    const Eigen::Vector3d angles = zyxAngles(R), rates = zyxRateMatrix(angles).partialPivLu().solve(w);
     const int iy = m.coordinate("stance_yaw"), ir = m.coordinate("stance_roll");
-    q_new(iy) = psi;
-    q_new(m.qn) = th;
-    q_new(ir) = phi;
-    Eigen::Matrix3d E;
-    E.col(0) = Eigen::Vector3d::UnitZ();
-    E.col(1) = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitY();
-    E.col(2) = (Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(th, Eigen::Vector3d::UnitY())) *
-               Eigen::Vector3d::UnitX();
-    const Eigen::Vector3d rates = E.partialPivLu().solve(w);
-    dq_new(iy) = rates(0);
+    q_new(ir) = angles(0);
+    q_new(m.qn) = angles(1);
+    q_new(iy) = angles(2);
+    dq_new(ir) = rates(0);
     dq_new(m.qn) = rates(1);
-    dq_new(ir) = rates(2);
+    dq_new(iy) = rates(2);
     return;
   }
   q_new(m.p1[0]) = p2.x();

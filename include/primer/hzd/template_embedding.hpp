@@ -96,9 +96,8 @@ PRIMER_INLINE void evaluateEmbedding(const Model& m, const TemplateEmbedding& e,
   forwardKinematics(m, d, q);
   biasAccelerations(m, d, qd);
   // r = c − p, its rate and its J̇q̇.
-  comJacobian(m, d, ed.Jw);  // Jw as scratch for the foot's Jacobian next
-  ed.Jc = ed.Jw;
-  pointJacobian(m, d, m.contact, ed.Jw);
+  comJacobian(m, d, ed.Jc);
+  pointJacobian(m, d, m.contact, ed.Jw);  // Jw as scratch: the foot's Jacobian
   ed.Jc -= ed.Jw;
   ed.r = centerOfMass(m, d) - pointPosition(d, m.contact);
   ed.dr = ed.Jc * qd;
@@ -127,13 +126,9 @@ PRIMER_INLINE void evaluateEmbedding(const Model& m, const TemplateEmbedding& e,
   if (e.torso >= 0) {
     // R = Rz(ψ) Ry(ϑ) Rx(ϕ); ω = E η̇ with E = [Rz Ry e_x, Rz e_y, e_z] for η = (ϕ, ϑ, ψ), so
     // η̈ = E⁻¹ (ω̇ − Ė η̇) and ω̇ = J_ω q̈ + (ω̇ at q̈ = 0).
-    const Eigen::Matrix3d R = d.R[std::size_t(e.torso)] * e.torso_in_body;
-    const double th = std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), ps = std::atan2(R(1, 0), R(0, 0)),
-                 ph = std::atan2(R(2, 1), R(2, 2));
-    const double cs = std::cos(ps), ss = std::sin(ps), ct = std::cos(th), st = std::sin(th);
-    Eigen::Matrix3d E;
-    E << cs * ct, -ss, 0, ss * ct, cs, 0, -st, 0, 1;
-    const Eigen::Matrix3d Einv = E.inverse();
+    const Eigen::Vector3d eta = zyxAngles(d.R[std::size_t(e.torso)] * e.torso_in_body);
+    const double ct = std::cos(eta(1)), st = std::sin(eta(1)), cs = std::cos(eta(2)), ss = std::sin(eta(2));
+    const Eigen::Matrix3d Einv = zyxRateMatrix(eta).inverse();
     angularJacobian(m, d, e.torso, ed.Jw);
     const Eigen::Vector3d w = ed.Jw * qd, eta_d = Einv * w;
     const Eigen::Vector3d dw = d.R[std::size_t(e.torso)] * d.a[std::size_t(e.torso)].head<3>();
@@ -142,7 +137,7 @@ PRIMER_INLINE void evaluateEmbedding(const Model& m, const TemplateEmbedding& e,
                                                      -ct * dth_) * dph +
                                      Eigen::Vector3d(-cs * dps, -ss * dps, 0) * dth_;
     const int k = e.torsoRows();
-    const Eigen::Vector3d eta(ph, th, ps), bias = Einv * (dw - Edot_eta);
+    const Eigen::Vector3d bias = Einv * (dw - Edot_eta);
     ed.h.segment(row, k) = eta.head(k);
     ed.J.middleRows(row, k).noalias() = Einv.topRows(k) * ed.Jw;
     ed.bias.segment(row, k) = bias.head(k);

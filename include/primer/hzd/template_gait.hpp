@@ -115,13 +115,8 @@ PRIMER_INLINE void templateReference(const TemplateGait& g, const TemplateEmbedd
     row += 3 * int(e.points.size());
   }
   for (std::size_t j = 0; j < e.joints.size(); ++j) ref.yd(row + int(j)) = g.spec.thruster_pitch;
-  if (transition && transition->active(s) && transition->coeffs.rows() == ref.yd.size()) {
-    const double x = std::max(0.0, s - transition->begin);
-    const auto& c = transition->coeffs;
-    ref.yd += c.col(0) + x * (c.col(1) + x * (c.col(2) + x * c.col(3)));
-    ref.dyd += (c.col(1) + x * (2 * c.col(2) + 3 * x * c.col(3))) * ds;
-    ref.ddyd += (2 * c.col(2) + 6 * x * c.col(3)) * (ds * ds);
-  }
+  if (transition && transition->active(s) && transition->coeffs.rows() == ref.yd.size())
+    transition->add(s, ref.yd, ref.dyd, ref.ddyd, ds);
 }
 
 PRIMER_INLINE void beginTemplateTransition(const TemplateGait& g, const EmbeddingData& ed, const Eigen::VectorXd& y,
@@ -129,16 +124,7 @@ PRIMER_INLINE void beginTemplateTransition(const TemplateGait& g, const Embeddin
   t.end = -1;
   const double sd = -ed.dphi / g.vlip.vc.phaseSpan();  // ds/dt
   if (!(length > 0) || !(std::abs(sd) > 1e-9) || t.coeffs.rows() != y.size() || t.coeffs.cols() != 4) return;
-  const double L = length;
-  t.begin = templatePhase(g, ed.phi);
-  t.end = t.begin + L;
-  for (int i = 0; i < int(y.size()); ++i) {
-    const double e0 = y(i), e1 = dy(i) / sd;  // the error and its slope in s
-    t.coeffs(i, 0) = e0;
-    t.coeffs(i, 1) = e1;
-    t.coeffs(i, 2) = (-3 * e0 - 2 * e1 * L) / (L * L);
-    t.coeffs(i, 3) = (2 * e0 + e1 * L) / (L * L * L);
-  }
+  t.start(templatePhase(g, ed.phi), length, y, dy / sd);  // the error and its slope in s
 }
 
 PRIMER_INLINE void templateInitialState(const Model& m, const TemplateEmbedding& held, const TemplateGait& g,

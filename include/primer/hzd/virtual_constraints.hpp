@@ -49,6 +49,31 @@ struct OutputTransition {
   bool continued = false;  ///< the cubic on both sides of [begin, end] too: a smooth reference
                            ///< for the nodes of the transition's table (zero_dynamics_table.hpp)
   bool active(double s) const { return continued || s < end; }
+
+  /// Starts at s0 with c = e and dc/ds = de_ds, c = c' = 0 at s0 + length (coeffs sized n_out × 4).
+  template <class E, class DE>
+  void start(double s0, double length, const Eigen::MatrixBase<E>& e, const Eigen::MatrixBase<DE>& de_ds) {
+    const double L = length;
+    for (Eigen::Index i = 0; i < e.size(); ++i) {
+      coeffs(i, 0) = e(i);
+      coeffs(i, 1) = de_ds(i);
+      coeffs(i, 2) = (-3 * e(i) - 2 * de_ds(i) * L) / (L * L);
+      coeffs(i, 3) = (2 * e(i) + de_ds(i) * L) / (L * L * L);
+    }
+    begin = s0;
+    end = s0 + length;
+  }
+
+  /// Adds c(s), c'(s) ds and c''(s) ds² to r, dr, ddr (ds: d s / d(the reference's variable)).
+  template <class R, class DR, class DDR>
+  void add(double s, Eigen::MatrixBase<R>& r, Eigen::MatrixBase<DR>& dr, Eigen::MatrixBase<DDR>& ddr,
+           double ds = 1) const {
+    const double x = continued ? s - begin : std::max(0.0, s - begin);
+    const auto& c = coeffs;
+    r += c.col(0) + x * (c.col(1) + x * (c.col(2) + x * c.col(3)));
+    dr += (c.col(1) + x * (2 * c.col(2) + 3 * x * c.col(3))) * ds;
+    ddr += (2 * c.col(2) + 6 * x * c.col(3)) * (ds * ds);
+  }
 };
 
 /// The phase and the outputs at one state (evaluateOutputs; restrictionDynamics fills the phase
@@ -138,17 +163,8 @@ void beginTransition(const VirtualConstraints& vc, HzdData& ws, const Eigen::Mat
   evaluateOutputs(vc, ws, q, dq);
   const double sd = ws.outputs.dtheta / vc.phaseSpan();  // ds/dt
   if (!(length > 0) || !(std::abs(sd) > 1e-9)) return;
-  const double L = length;
-  for (int i = 0; i < vc.size(); ++i) {
-    const double e = ws.outputs.y(i) - sigma(i), de = ws.outputs.dy(i) / sd;  // error and its s-derivative
-    // Cubic with c(0) = e, c'(0) = de, c(L) = 0, c'(L) = 0.
-    ws.outputs.transition.coeffs(i, 0) = e;
-    ws.outputs.transition.coeffs(i, 1) = de;
-    ws.outputs.transition.coeffs(i, 2) = (-3 * e - 2 * de * L) / (L * L);
-    ws.outputs.transition.coeffs(i, 3) = (2 * e + de * L) / (L * L * L);
-  }
-  ws.outputs.transition.begin = ws.outputs.s;
-  ws.outputs.transition.end = ws.outputs.s + length;
+  // The error and its s-derivative.
+  ws.outputs.transition.start(ws.outputs.s, length, ws.outputs.y - sigma, ws.outputs.dy / sd);
 }
 
 /// The IO-linearising controller (Section 3's control law) with the primer ω entering as in
@@ -258,12 +274,7 @@ PRIMER_INLINE HzdData::HzdData(const Model& m, int n_out)
 namespace detail {
 PRIMER_INLINE void addTransition(HzdData& ws) {
   const OutputTransition& t = ws.outputs.transition;
-  if (!t.active(ws.outputs.s)) return;
-  const double x = t.continued ? ws.outputs.s - t.begin : std::max(0.0, ws.outputs.s - t.begin);
-  const auto& c = t.coeffs;
-  ws.outputs.r += c.col(0) + x * (c.col(1) + x * (c.col(2) + x * c.col(3)));
-  ws.outputs.dr += c.col(1) + x * (2 * c.col(2) + 3 * x * c.col(3));
-  ws.outputs.ddr += 2 * c.col(2) + 6 * x * c.col(3);
+  if (t.active(ws.outputs.s)) t.add(ws.outputs.s, ws.outputs.r, ws.outputs.dr, ws.outputs.ddr);
 }
 
 PRIMER_INLINE void copyTransition(const HzdData& from, HzdData& to) { to.outputs.transition = from.outputs.transition; }

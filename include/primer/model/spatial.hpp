@@ -2,6 +2,9 @@
 // Minimal spatial (6D) algebra in Featherstone's convention: motion vectors are [angular; linear],
 // force vectors are [moment; force], all expressed in a body frame. Templated on Scalar so that
 // the same code runs with double and Eigen::AutoDiffScalar.
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/Dense>
 
 #include "primer/model/config.hpp"
@@ -94,5 +97,20 @@ PRIMER_INLINE Eigen::Matrix<double, 6, 6> spatialInertia(double m, const Eigen::
 }
 
 #endif  // PRIMER_DEFINITIONS
+
+/// Z-Y-X angles (roll φ, pitch θ, yaw ψ) of R = Rz(ψ) Ry(θ) Rx(φ).
+inline Eigen::Vector3d zyxAngles(const Eigen::Matrix3d& R) {
+  return Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+                         std::atan2(R(1, 0), R(0, 0)));
+}
+
+/// E with ω = E (φ̇, θ̇, ψ̇) for the world-frame angular velocity of R = Rz(ψ) Ry(θ) Rx(φ):
+/// ω = ψ̇ e_z + θ̇ Rz e_y + φ̇ Rz Ry e_x, so E = [Rz Ry e_x, Rz e_y, e_z].
+inline Eigen::Matrix3d zyxRateMatrix(const Eigen::Vector3d& angles) {
+  const double ct = std::cos(angles(1)), st = std::sin(angles(1)), cs = std::cos(angles(2)), ss = std::sin(angles(2));
+  Eigen::Matrix3d E;
+  E << cs * ct, -ss, 0, ss * ct, cs, 0, -st, 0, 1;
+  return E;
+}
 
 }  // namespace primer
