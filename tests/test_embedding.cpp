@@ -9,6 +9,7 @@
 
 #include "primer/hzd/task_space_law.hpp"
 #include "primer/hzd/template_gait.hpp"
+#include "primer/hzd/template_thrust.hpp"
 #include "primer/hzd/thrust_map.hpp"
 #include "primer/integrate/rk4.hpp"
 #include "primer/model/robots.hpp"
@@ -370,11 +371,82 @@ TEST_CASE("Template gait: the references' φ-derivatives, and the post-impact tr
   CHECK((rp.yd - ref.yd).cwiseAbs().maxCoeff() < 1e-12);
 }
 
-TEST_CASE("Template walker: a walk that slips or gives up says so, with the kind and the time", "[embedding]") {
-  // On the pinned plant at μ 0.7 the walk asks the ground for more than the cone within its first
-  // steps (docs/harpy.md, "First walks"): a slip, reported with its time and the ratio it reached.
+TEST_CASE("Template gait: the orbit's velocity at a heading is the LIP's at the time it has that heading",
+          "[embedding]") {
+  // Kajita's closed form, mirrored: c − p = (v/ω sinh ωt, −w cosh ωt, z), ċ = (v cosh ωt, −w ω sinh ωt, 0).
+  const HarpyWalk h;
+  const VlipGaitSpec& v = h.g.spec.vlip;
+  const double om = std::sqrt((1 - h.g.spec.thrust_share) * 9.81 / v.height);
+  CHECK(h.g.lip_omega == Approx(om));
+  for (double t = -v.duration / 2; t <= v.duration / 2 + 1e-12; t += v.duration / 16) {
+    const double phi = std::atan2(-v.lateral * std::cosh(om * t), v.speed / om * std::sinh(om * t));
+    INFO("t = " << t);
+    CHECK((templateVelocity(h.g, phi) -
+           Eigen::Vector3d(v.speed * std::cosh(om * t), -v.lateral * om * std::sinh(om * t), 0))
+              .norm() < 1e-9);
+  }
+  // Beyond the step's headings the velocity stays the step's end's.
+  const double a = om * v.duration / 2;
+  const double late = std::atan2(-v.lateral * std::cosh(2 * a), v.speed / om * std::sinh(2 * a));
+  CHECK((templateVelocity(h.g, late) - Eigen::Vector3d(v.speed * std::cosh(a), -v.lateral * om * std::sinh(a), 0))
+            .norm() < 1e-9);
+}
+
+TEST_CASE("Template thrust: κ m g up on the orbit, m k_v times the velocity error across; the split makes it",
+          "[embedding]") {
+  const HarpyWalk h;
+  const ThrustMap map = makeThrustMap(h.m, "torso");
+  Data<double> d(h.m);
+  EmbeddingData ed(h.m, h.e);
+  ThrustSplit split(2);
+  Eigen::Vector3d F;
+  const double mg = h.m.totalMass() * 9.81, kappa = h.g.spec.thrust_share;
+  // The first state is on the orbit (its velocity to the Bezier fit's 2 cm/s): the force is κ m g
+  // up, a few newtons at most across.
+  evaluateEmbedding(h.m, h.e, d, ed, h.q, h.qd);
+  REQUIRE(templateThrust(h.m, h.g, map, d, ed, 5, F, split) == Status::Ok);
+  CHECK(F.z() == Approx(kappa * mg));
+  CHECK(F.head<2>().norm() < h.m.totalMass() * 5 * 0.02);
+  // 10 % faster everywhere: m k_v times a tenth of ċ more against it; the level torso's pair makes
+  // all of it but the sideways part, its angles tilted to F's direction in their plane.
+  const Eigen::Vector3d F0 = F, dc = ed.dr;
+  const Eigen::VectorXd qd = 1.1 * h.qd;
+  evaluateEmbedding(h.m, h.e, d, ed, h.q, qd);
+  REQUIRE(templateThrust(h.m, h.g, map, d, ed, 5, F, split) == Status::Ok);
+  CHECK((F - F0 + h.m.totalMass() * 5 * 0.1 * Eigen::Vector3d(dc.x(), dc.y(), 0)).norm() < 1e-9);
+  const Eigen::Matrix3d R = d.R[std::size_t(map.torso)] * map.torso_in_body;
+  const Eigen::Vector3d side = R.col(1), Ft = R.transpose() * F;
+  CHECK((split.unproduced - split.unproduced.dot(side) * side).norm() < 1e-9);
+  CHECK(split.thrust.sum() == Approx(std::hypot(Ft.x(), Ft.z())));
+  CHECK(std::abs(split.angle(0)) == Approx(std::atan2(std::abs(Ft.x()), Ft.z())));
+  CHECK(split.angle(1) == Approx(split.angle(0)));
+  // Gain 0: straight up.
+  REQUIRE(templateThrust(h.m, h.g, map, d, ed, 0, F, split) == Status::Ok);
+  CHECK((F - Eigen::Vector3d(0, 0, kappa * mg)).norm() < 1e-9);
+}
+
+TEST_CASE("Template walker: the speed loop walks on the pinned foot at mu 0.5; without it the walk slips, and says so",
+          "[embedding]") {
   HarpyWalk h;
   TemplateWalkConfig cfg;
+  cfg.mu = 0.5;
+  cfg.t_end = 3;
+  const TemplateWalkResult r = walkTemplate(h.m, h.e, h.g, h.rl, cfg, h.q, h.qd);
+  INFO(toString(r.status) << " at " << r.t);
+  CHECK(!r.fell());
+  CHECK(r.t == Approx(cfg.t_end));
+  CHECK(r.steps >= 8);  // about 0.3 s a step
+  CHECK(int(r.step_times.size()) == r.steps);
+  CHECK(r.max_friction_ratio < cfg.mu);
+  CHECK(r.min_normal_force > 0);
+  // The steps settle: the last two last as long within 5 ms (a walk that speeds up shortens them).
+  REQUIRE(r.steps >= 3);
+  const std::size_t k = r.step_times.size() - 1;
+  CHECK(std::abs((r.step_times[k] - r.step_times[k - 1]) - (r.step_times[k - 1] - r.step_times[k - 2])) < 5e-3);
+  // Without the speed loop the full robot's zero dynamics leave the template's orbit: the steps
+  // shorten and the friction demand grows until the foot slips (docs/harpy.md).
+  cfg.speed_share = 0;
+  cfg.mu = 0.7;
   const TemplateWalkResult slip = walkTemplate(h.m, h.e, h.g, h.rl, cfg, h.q, h.qd);
   CHECK(slip.fell());
   CHECK(slip.status == Status::Slip);

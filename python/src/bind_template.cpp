@@ -60,7 +60,9 @@ void bindTemplate(py::module_& m) {
       .def_readwrite("control_dt", &TemplateWalkConfig::control_dt)
       .def_readwrite("mu", &TemplateWalkConfig::mu)
       .def_readwrite("omega", &TemplateWalkConfig::omega, "the outputs' bandwidth, rad/s")
-      .def_readwrite("transition", &TemplateWalkConfig::transition, "the post-impact transition's length in s");
+      .def_readwrite("transition", &TemplateWalkConfig::transition, "the post-impact transition's length in s")
+      .def_readwrite("speed_share", &TemplateWalkConfig::speed_share,
+                     "the thrusters' speed loop's gain as a share of omega (0: thrust straight up, no speed loop)");
   py::class_<TemplateWalkResult>(m, "TemplateWalkResult",
                                  "How a walk through the template ended: status Ok at t_end, else the kind of fall.")
       .def_readonly("steps", &TemplateWalkResult::steps)

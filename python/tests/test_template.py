@@ -39,9 +39,20 @@ def test_embedding_rows_and_first_state():
     assert q[m.coordinate("p1_z")] == pytest.approx(0, abs=1e-12)
 
 
+def test_walk_with_the_speed_loop_reaches_its_end():
+    m, e, g, rl, q, qd = harpy_walk()
+    cfg = primer.TemplateWalkConfig()
+    cfg.mu, cfg.t_end = 0.5, 2.0
+    r = primer.walk_template(m, e, g, rl, cfg, q, qd)
+    assert not r.fell, r.ended
+    assert r.steps >= 5 and len(r.step_times) == r.steps
+    assert r.max_friction_ratio < cfg.mu
+
+
 def test_walk_reports_how_it_ended():
     m, e, g, rl, q, qd = harpy_walk()
     cfg = primer.TemplateWalkConfig()
+    cfg.speed_share = 0  # without the thrusters' speed loop the walk slips within its first steps
     r = primer.walk_template(m, e, g, rl, cfg, q, qd)
     assert r.fell and r.status == primer.Status.Slip
     assert "slip" in r.ended and r.t < cfg.t_end

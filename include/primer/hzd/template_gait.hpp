@@ -5,8 +5,12 @@
 // stance (the VLIP's mass passes left of its foot, the full robot's centre of mass right of its
 // left foot: φ = −φ_VLIP); the torso is held level, heading along x; the swing foot is carried from
 // where it left the ground to the template's next foothold, lifted to `clearance` and crossing the
-// ground at s = 1 moving down; the thrusters' pitch is held. The references repeat every step in
+// ground at s = 1 moving down; the thrusters' pitch at spec.thruster_pitch (the speed loop,
+// template_thrust.hpp, turns it). The references repeat every step in
 // the mirrored stance coordinates the relabelling (impact.hpp) keeps.
+#include <algorithm>
+#include <cmath>
+
 #include "primer/hzd/template_embedding.hpp"
 #include "primer/hzd/virtual_constraints.hpp"
 #include "primer/hzd/vlip_gait.hpp"
@@ -28,6 +32,7 @@ struct TemplateGait {
   VlipGait vlip;               ///< θ(s), L(s) in the VLIP's normalised phase
   Eigen::Vector3d foothold;    ///< the next stance foot from this one on the orbit: (step length, −2 w cosh(ωT/2), 0)
   double dphi_plus = 0;        ///< φ̇ at the start of a step (the full robot's sign)
+  double lip_omega = 0;        ///< the LIP's rate √((1 − κ) g / z), 1/s
 };
 
 /// The template's gait for the full robot `full` (its gravity), from the VLIP model `vlip` (vlip()).
@@ -37,6 +42,11 @@ PRIMER_INLINE TemplateGait designTemplateGait(const Model& vlip, const Model& fu
 inline double templatePhase(const TemplateGait& g, double phi) {
   return (-phi - g.vlip.vc.theta_plus) / g.vlip.vc.phaseSpan();
 }
+
+/// The template orbit's centre-of-mass velocity (world, the full robot's left stance) where its
+/// heading is φ: the LIP's (v cosh ωt, −w ω sinh ωt, 0) at the time t its centre of mass is at
+/// heading φ, tan φ = −(w ω / v) coth ωt. Outside the step's headings t is held at ±T/2.
+PRIMER_INLINE Eigen::Vector3d templateVelocity(const TemplateGait& g, double phi);
 
 /// The references of embedding e's rows (θ, L, torso, swing foot, thruster pitches: the order of
 /// makeTemplateEmbedding with a torso, one point and the joints) at the phase ed holds, for a step
@@ -71,7 +81,18 @@ PRIMER_INLINE TemplateGait designTemplateGait(const Model& vlip, const Model& fu
   const double om = std::sqrt(-v.gravity.z() / spec.vlip.height);
   g.foothold = Eigen::Vector3d(g.vlip.step_length, -2 * spec.vlip.lateral * std::cosh(om * spec.vlip.duration / 2), 0);
   g.dphi_plus = -g.vlip.dtheta_plus;
+  g.lip_omega = om;
   return g;
+}
+
+PRIMER_INLINE Eigen::Vector3d templateVelocity(const TemplateGait& g, double phi) {
+  // On the LIP (x, y) = (v/ω sinh ωt, w cosh ωt) at the VLIP's heading −φ: coth ωt = v tan(−φ) / (w ω),
+  // so tanh ωt = (w ω / v) cot(−φ).
+  const VlipGaitSpec& sp = g.spec.vlip;
+  const double om = g.lip_omega, half = std::tanh(om * sp.duration / 2);
+  const double a = std::clamp(sp.lateral * om / sp.speed * std::cos(phi) / -std::sin(phi), -half, half);
+  const double ot = std::atanh(a);
+  return Eigen::Vector3d(sp.speed * std::cosh(ot), -sp.lateral * om * std::sinh(ot), 0);
 }
 
 PRIMER_INLINE void templateReference(const TemplateGait& g, const TemplateEmbedding& e, const EmbeddingData& ed,

@@ -2,13 +2,16 @@
 // A spatial biped walking on its pinned foot through its template (template_gait.hpp): the
 // task-space law (task_space_law.hpp) at every control period, its input held over the period and
 // saturated at the model's limits, the stance flow by RK4 with the loop closures projected after
-// each step (projectOntoLoops), the thrusters' sum held at the template's κ m g when an input is
-// spare, and a rigid impact with the mirrored relabelling (impact.hpp) when
-// the swing foot reaches the ground after mid-step. The walk ends in a fall on a lift-off or a slip
+// each step (projectOntoLoops), and a rigid impact with the mirrored relabelling (impact.hpp) when
+// the swing foot reaches the ground after mid-step. When an input is spare (the torso's yaw left
+// free) the thrusters run the template's speed loop (template_thrust.hpp): their pitch references
+// and the row that holds their thrusts' sum come from the split of κ m g ẑ plus the force that
+// pulls the centre of mass's velocity to the template orbit's. The walk ends in a fall on a lift-off or a slip
 // of the stance foot (its GRF against μ and the circular cone), an impact the ground cannot give
 // (a pulling or sliding impulse), a law that gives up (its Status) or a state that leaves its
 // finite range; the result says which and when. The plant is the controller's model (the pinned
 // plant is the model's own check; DART judges the contact).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -16,6 +19,7 @@
 #include "primer/hzd/impact.hpp"
 #include "primer/hzd/task_space_law.hpp"
 #include "primer/hzd/template_gait.hpp"
+#include "primer/hzd/template_thrust.hpp"
 #include "primer/integrate/rk4.hpp"
 #include "primer/model/input_limits.hpp"
 
@@ -27,6 +31,9 @@ struct TemplateWalkConfig {
   double mu = 0.7;           ///< the ground's friction coefficient
   double omega = 20;         ///< the outputs' bandwidth: K_p = ω² I, K_d = 2 ω I (critically damped)
   double transition = 0.35;  ///< the post-impact transition's length in s (0: none)
+  double speed_share = 0.25; ///< the speed loop's gain k_v = speed_share ω (template_thrust.hpp): a
+                             ///< quarter of the outputs' bandwidth, so that the thrusters' pitch (an
+                             ///< output at ω) follows it; 0: thrust straight up, no speed loop
 };
 
 struct TemplateWalkResult {
@@ -52,8 +59,9 @@ PRIMER_INLINE TemplateWalkResult walkTemplate(const Model& m, const TemplateEmbe
                                               const Relabeling& rl, const TemplateWalkConfig& cfg,
                                               Eigen::VectorXd q, Eigen::VectorXd qd) {
   const int n = e.size(), nq = m.nq, nu = m.nu();
-  // The thrusters carry the weight the template leaves them, κ m g in all (a row of the law when an
-  // input is spare, else the nominal input), shared equally; the motors idle at u₀.
+  // The thrusters carry the weight the template leaves them, κ m g in all, shared equally (the
+  // nominal input; the motors idle at u₀). With a spare input their sum is a row of the law, set
+  // with their pitch references by the speed loop.
   const bool spare = e.size() < nu;
   TaskLawData w(m, e, spare ? 1 : 0);
   const double weight = g.spec.thrust_share * m.totalMass() * -m.gravity.z();
@@ -62,7 +70,22 @@ PRIMER_INLINE TemplateWalkResult walkTemplate(const Model& m, const TemplateEmbe
     w.u_nominal(i) = weight / double(m.thrusters.size());
     if (spare) w.input_rows(0, i) = 1;
   }
-  if (spare) w.input_values(0) = weight;
+  ThrustMap map;
+  std::vector<int> pitch_rows;  // the embedding's row of each vectored thruster's pitch
+  if (spare) {
+    if (e.torso < 0) throw ModelError(m.source + ": walkTemplate's speed loop needs the torso in the embedding");
+    map = makeThrustMap(m, m.bodies[std::size_t(e.torso)].name);
+    const int first = 2 + e.torsoRows() + 3 * int(e.points.size());
+    for (const VectoredThruster& v : map.thrusters) {
+      const auto it = std::find(e.joints.begin(), e.joints.end(), v.joint);
+      if (it == e.joints.end())
+        throw ModelError(m.source + ": walkTemplate's speed loop turns thruster '" + m.thrusters[std::size_t(v.thruster)].name +
+                         "', whose pitch joint the embedding must hold (EmbeddingOptions::joints)");
+      pitch_rows.push_back(first + int(it - e.joints.begin()));
+    }
+  }
+  ThrustSplit split(int(map.thrusters.size()));
+  Eigen::Vector3d thrust_force;
   OutputReference ref(n);
   OutputTransition tr;
   tr.coeffs = Eigen::MatrixXd::Zero(n, 4);
@@ -91,8 +114,16 @@ PRIMER_INLINE TemplateWalkResult walkTemplate(const Model& m, const TemplateEmbe
     Status st = taskSpaceOutputs(m, e, w, q, qd);
     if (st == Status::Ok) {
       templateReference(g, e, w.outputs, foot, swing_start, ref, &tr);
-      st = taskSpaceInput(e, w, ref, Kp, Kd, qd, u);
+      if (spare) st = templateThrust(m, g, map, w.model, w.outputs, cfg.speed_share * cfg.omega, thrust_force, split);
     }
+    if (st == Status::Ok && spare) {
+      for (std::size_t k = 0; k < pitch_rows.size(); ++k) {
+        ref.yd(pitch_rows[k]) = split.angle(int(k));
+        ref.dyd(pitch_rows[k]) = ref.ddyd(pitch_rows[k]) = 0;
+      }
+      w.input_values(0) = split.thrust.sum();
+    }
+    if (st == Status::Ok) st = taskSpaceInput(e, w, ref, Kp, Kd, qd, u);
     if (st != Status::Ok) return end(st);
     res.max_output_error = std::max(res.max_output_error, w.y.cwiseAbs().maxCoeff());
     bool sat = false;
