@@ -1,8 +1,11 @@
-// harpy_template_walk [--help]: the Harpy-class biped on its pinned foot through the VLIP template
-// (docs/harpy.md): the decoupling matrix with the torso's yaw held and left free, then the first
-// walks (how many steps, how and when each ended). Prints the numbers docs/harpy.md quotes.
+// harpy_template_walk [--help] [--family [--seed N] [--seconds S]]: the Harpy-class biped on its
+// pinned foot through the VLIP template (docs/harpy.md): the decoupling matrix with the torso's yaw
+// held and left free, the walks with and without the thrusters' loops (how many steps, how and
+// when each ended) and the walking orbit's Poincaré map; --family: the loops' paired ablation on
+// random gaits. Prints the numbers docs/harpy.md quotes.
 #include <cstdio>
 #include <cstring>
+#include <algorithm>
 #include <random>
 #include <map>
 #include <string>
@@ -10,6 +13,7 @@
 #include "primer/hzd/task_space_law.hpp"
 #include "primer/hzd/template_gait.hpp"
 #include "primer/model/robots.hpp"
+#include "primer/sim/template_poincare.hpp"
 #include "primer/sim/template_walker.hpp"
 
 using namespace primer;
@@ -53,38 +57,90 @@ void decoupling(const Model& m, bool yaw, double pitch) {
               100 * std::abs(svd.matrixU()(row, last)), e.names[std::size_t(row)].c_str());
 }
 
-}  // namespace
+/// The thrusters' loops a walk runs (TemplateWalkConfig's shares; 0: off).
+struct Loops {
+  const char* name;
+  double speed, heading;
+};
+const Loops kBoth{"speed + heading", 0.25, 0.25}, kSpeed{"speed only", 0.25, 0}, kNone{"no loops", 0, 0};
 
-/// The walk from the gait's first state (the free yaw's embedding unless `yaw`).
-TemplateWalkResult walk(const Model& m, const Relabeling& rl, const TemplateGait& g, bool yaw, double mu,
-                        double speed_share) {
-  const TemplateEmbedding e = embedding(m, yaw);
-  Eigen::VectorXd guess = Eigen::Map<const Eigen::VectorXd>(m.closed_configuration.data(), m.nq), q, qd;
-  guess(m.coordinate("left_knee")) = guess(m.coordinate("right_knee")) = 0.3;
-  templateInitialState(m, e, g, guess, q, qd);
+TemplateWalkConfig config(const Loops& l, double mu) {
   TemplateWalkConfig cfg;
   cfg.mu = mu;
-  cfg.speed_share = speed_share;
+  cfg.speed_share = l.speed;
+  cfg.heading_share = l.heading;
   cfg.t_end = 6;
+  return cfg;
+}
+
+/// The gait's first state for the embedding with (yaw) or without the torso's yaw.
+void firstState(const Model& m, const TemplateEmbedding& e, const TemplateGait& g, Eigen::VectorXd& q,
+                Eigen::VectorXd& qd) {
+  Eigen::VectorXd guess = Eigen::Map<const Eigen::VectorXd>(m.closed_configuration.data(), m.nq);
+  guess(m.coordinate("left_knee")) = guess(m.coordinate("right_knee")) = 0.3;
+  templateInitialState(m, e, g, guess, q, qd);
+}
+
+TemplateWalkResult walk(const Model& m, const Relabeling& rl, const TemplateGait& g, bool yaw,
+                        const TemplateWalkConfig& cfg) {
+  const TemplateEmbedding e = embedding(m, yaw);
+  Eigen::VectorXd q, qd;
+  firstState(m, e, g, q, qd);
   return walkTemplate(m, e, g, rl, cfg, q, qd);
 }
 
+/// The walk's Poincaré map (template_poincare.hpp): its fixed point from the state after 12 steps,
+/// the step time there and the largest eigenvalues' moduli of its Jacobian.
+void poincare(const Model& m, const Relabeling& rl, const TemplateGait& g, const Loops& l) {
+  const TemplateEmbedding e = embedding(m, false);
+  TemplateWalkConfig cfg = config(l, 1e9);
+  cfg.t_end = 1e9;
+  Eigen::VectorXd q, qd;
+  firstState(m, e, g, q, qd);
+  TemplateWalker walker(m, e, g, rl, cfg);
+  TemplateWalkResult res;
+  double t = 0;
+  for (int k = 0; k < 12; ++k)
+    if (walker.step(q, qd, t, res) != Status::Ok) {
+      std::printf("poincare  %-15s the walk fell (%s at %.3f s)\n", l.name, toString(res.status), t);
+      return;
+    }
+  TemplatePoincare P(m, e, g, rl, cfg);
+  Eigen::VectorXd z = P.fromState(q, qd), next;
+  Eigen::MatrixXd J;
+  double period = 0;
+  const Status st = P.fixedPoint(z, 4);
+  if (st != Status::Ok || P.map(z, next, &period) != Status::Ok || P.jacobian(z, J) != Status::Ok) {
+    std::printf("poincare  %-15s no fixed point (%s, residual %.2g)\n", l.name, toString(st), P.residual);
+    return;
+  }
+  const Eigen::VectorXcd ev = eigenvaluesOf(J);
+  std::vector<double> mod;
+  for (Eigen::Index k = 0; k < ev.size(); ++k) mod.push_back(std::abs(ev(k)));
+  std::sort(mod.rbegin(), mod.rend());
+  std::printf("poincare  %-15s fixed point (residual %.1e), step time %.4f s, largest |eigenvalues| %.3f %.3f %.3f "
+              "(%d of them): %s\n",
+              l.name, P.residual, period, mod[0], mod[1], mod[2], int(mod.size()), mod[0] < 1 ? "stable" : "unstable");
+}
+
 /// Random gaits (height, lateral distance, speed, step time, thrust share drawn from the ranges
-/// printed) at μ 0.6, with and without the speed loop: the falls of each by kind.
-void family(const Model& m, const Model& v, const Relabeling& rl, unsigned seed, int count) {
+/// printed) at μ 0.6, with each set of the thrusters' loops: the falls of each by kind.
+void family(const Model& m, const Model& v, const Relabeling& rl, unsigned seed, int count, double seconds) {
   std::printf("family  seed %u, %d gaits: height [0.45, 0.52] m, lateral [0.03, 0.08] m, speed [0.1, 0.4] m/s, "
-              "step time [0.28, 0.42] s, thrust share [0.25, 0.4]; mu 0.6, 6 s\n", seed, count);
-  for (const double share : {TemplateWalkConfig().speed_share, 0.0}) {
+              "step time [0.28, 0.42] s, thrust share [0.25, 0.4]; mu 0.6, %g s\n", seed, count, seconds);
+  for (const Loops& l : {kBoth, kSpeed, kNone}) {
     std::map<std::string, int> falls;
     int fell = 0;
     double worst_ratio = 0;
-    std::mt19937 rng(seed);  // the same gaits for both
+    std::mt19937 rng(seed);  // the same gaits for each
     for (int k = 0; k < count; ++k) {
       auto pick = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
       TemplateGaitSpec spec;
       spec.vlip = {pick(0.45, 0.52), pick(0.03, 0.08), pick(0.1, 0.4), pick(0.28, 0.42), 10};
       spec.thrust_share = pick(0.25, 0.4);
-      const TemplateWalkResult r = walk(m, rl, designTemplateGait(v, m, spec), false, 0.6, share);
+      TemplateWalkConfig cfg = config(l, 0.6);
+      cfg.t_end = seconds;
+      const TemplateWalkResult r = walk(m, rl, designTemplateGait(v, m, spec), false, cfg);
       if (r.fell()) {
         ++fell;
         ++falls[toString(r.status)];
@@ -92,28 +148,40 @@ void family(const Model& m, const Model& v, const Relabeling& rl, unsigned seed,
         worst_ratio = std::max(worst_ratio, r.max_friction_ratio);
       }
     }
-    std::printf("family  %-15s falls %d of %d", share > 0 ? "speed loop" : "no speed loop", fell, count);
+    std::printf("family  %-15s falls %2d of %d", l.name, fell, count);
     for (const auto& [kind, n] : falls) std::printf("; %s %d", kind.c_str(), n);
     std::printf("; the walks' max friction ratio %.3f\n", worst_ratio);
   }
 }
 
+}  // namespace
+
 int main(int argc, char** argv) {
   if (argc > 1 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) {
-    std::printf("harpy_template_walk [--family [--seed N]]: Harpy through the VLIP template on the pinned foot\n"
-                "(docs/harpy.md); --family walks 40 random gaits with and without the speed loop\n");
+    std::printf("harpy_template_walk [--family [--seed N] [--seconds S]]: Harpy through the VLIP template on the\n"
+                "pinned foot (docs/harpy.md); --family walks 40 random gaits for S s (6) with each set of the\n"
+                "thrusters' loops\n");
     return 0;
   }
+  // --family [--seed N] [--seconds S]
   const bool family_run = argc > 1 && !std::strcmp(argv[1], "--family");
-  const bool seeded = family_run && argc == 4 && !std::strcmp(argv[2], "--seed") &&
-                      std::strspn(argv[3], "0123456789") == std::strlen(argv[3]) && *argv[3];
-  if (argc > 1 && !(family_run && (argc == 2 || seeded))) {
-    std::fprintf(stderr, "harpy_template_walk: unknown arguments; usage: harpy_template_walk [--family [--seed N]]\n");
+  unsigned seed = 1;
+  double seconds = 6;
+  bool ok = argc == 1 || family_run;
+  for (int i = 2; ok && i < argc; i += 2) {
+    const bool number = i + 1 < argc && *argv[i + 1] && std::strspn(argv[i + 1], "0123456789.") == std::strlen(argv[i + 1]);
+    if (number && !std::strcmp(argv[i], "--seed")) seed = unsigned(std::stoul(argv[i + 1]));
+    else if (number && !std::strcmp(argv[i], "--seconds") && std::stod(argv[i + 1]) > 0) seconds = std::stod(argv[i + 1]);
+    else ok = false;
+  }
+  if (!ok) {
+    std::fprintf(stderr, "harpy_template_walk: unknown arguments; usage: harpy_template_walk [--family [--seed N] "
+                         "[--seconds S]]\n");
     return 2;
   }
   const Model m = harpy(), v = vlip();
   if (family_run) {
-    family(m, v, relabeling(m), seeded ? unsigned(std::stoul(argv[3])) : 1u, 40);
+    family(m, v, relabeling(m), seed, 40, seconds);
     return 0;
   }
   for (const bool yaw : {true, false})
@@ -125,14 +193,14 @@ int main(int argc, char** argv) {
   const TemplateGait g = designTemplateGait(v, m, spec);
   struct Case {
     const char* name;
+    Loops loops;
     bool yaw;
-    double mu, speed_share;
+    double mu;
   };
-  const double loop = TemplateWalkConfig().speed_share;
-  for (const Case& c : {Case{"yaw free, mu 0.7", false, 0.7, loop}, Case{"yaw free, mu 0.5", false, 0.5, loop},
-                        Case{"no speed loop, mu 0.7", false, 0.7, 0}, Case{"no speed loop, mu inf", false, 1e9, 0},
-                        Case{"yaw held, mu 0.7", true, 0.7, loop}}) {
-    const TemplateWalkResult r = walk(m, rl, g, c.yaw, c.mu, c.speed_share);
+  for (const Case& c : {Case{"loops, mu 0.7", kBoth, false, 0.7}, Case{"loops, mu 0.5", kBoth, false, 0.5},
+                        Case{"speed loop only, mu 0.7", kSpeed, false, 0.7}, Case{"no loops, mu 0.7", kNone, false, 0.7},
+                        Case{"no loops, mu inf", kNone, false, 1e9}, Case{"yaw held, mu 0.7", kBoth, true, 0.7}}) {
+    const TemplateWalkResult r = walk(m, rl, g, c.yaw, config(c.loops, c.mu));
     std::string steps;
     const std::size_t ns = r.step_times.size();
     for (std::size_t k = 0; k < ns; ++k)
@@ -141,10 +209,12 @@ int main(int argc, char** argv) {
         std::snprintf(one, sizeof one, " %.3f", r.step_times[k] - (k ? r.step_times[k - 1] : 0.0));
         steps += (k > 4 && k + 1 == ns ? " ..." : "") + std::string(one);
       }
-    std::printf("walk  %-22s steps %2d, %s at t = %.3f s; max |y| %.4f, max friction ratio %.3f, min normal force "
-                "%.1f N, inputs at a limit in %.0f %% of periods; step times%s s\n",
+    std::printf("walk  %-24s steps %2d, %s at t = %.3f s; max |y| %.4f, max friction ratio %.3f (the template's %.3f, "
+                "the gap up to %.3f), min normal force %.1f N, inputs at a limit in %.0f %% of periods; step times%s s\n",
                 c.name, r.steps, r.fell() ? toString(r.status) : "t_end reached", r.t, r.max_output_error,
-                r.max_friction_ratio, r.min_normal_force, 100 * r.saturated_fraction, steps.c_str());
+                r.max_friction_ratio, r.max_template_friction_ratio, r.max_friction_ratio_gap, r.min_normal_force,
+                100 * r.saturated_fraction, steps.c_str());
   }
+  for (const Loops& l : {kBoth, kSpeed}) poincare(m, rl, g, l);
   return 0;
 }

@@ -13,6 +13,7 @@
 #include "primer/hzd/thrust_map.hpp"
 #include "primer/integrate/rk4.hpp"
 #include "primer/model/robots.hpp"
+#include "primer/sim/template_poincare.hpp"
 #include "primer/sim/template_walker.hpp"
 #include "random_states.hpp"
 
@@ -400,11 +401,12 @@ TEST_CASE("Template thrust: κ m g up on the orbit, m k_v times the velocity err
   EmbeddingData ed(h.m, h.e);
   ThrustSplit split(2);
   Eigen::Vector3d F;
+  double M = 0;
   const double mg = h.m.totalMass() * 9.81, kappa = h.g.spec.thrust_share;
   // The first state is on the orbit (its velocity to the Bezier fit's 2 cm/s): the force is κ m g
   // up, a few newtons at most across.
   evaluateEmbedding(h.m, h.e, d, ed, h.q, h.qd);
-  REQUIRE(templateThrust(h.m, h.g, map, d, ed, 5, F, split) == Status::Ok);
+  REQUIRE(templateThrust(h.m, h.g, map, d, ed, 5, 5, F, M, split) == Status::Ok);
   CHECK(F.z() == Approx(kappa * mg));
   CHECK(F.head<2>().norm() < h.m.totalMass() * 5 * 0.02);
   // 10 % faster everywhere: m k_v times a tenth of ċ more against it; the level torso's pair makes
@@ -412,7 +414,7 @@ TEST_CASE("Template thrust: κ m g up on the orbit, m k_v times the velocity err
   const Eigen::Vector3d F0 = F, dc = ed.dr;
   const Eigen::VectorXd qd = 1.1 * h.qd;
   evaluateEmbedding(h.m, h.e, d, ed, h.q, qd);
-  REQUIRE(templateThrust(h.m, h.g, map, d, ed, 5, F, split) == Status::Ok);
+  REQUIRE(templateThrust(h.m, h.g, map, d, ed, 5, 5, F, M, split) == Status::Ok);
   CHECK((F - F0 + h.m.totalMass() * 5 * 0.1 * Eigen::Vector3d(dc.x(), dc.y(), 0)).norm() < 1e-9);
   const Eigen::Matrix3d R = d.R[std::size_t(map.torso)] * map.torso_in_body;
   const Eigen::Vector3d side = R.col(1), Ft = R.transpose() * F;
@@ -420,9 +422,44 @@ TEST_CASE("Template thrust: κ m g up on the orbit, m k_v times the velocity err
   CHECK(split.thrust.sum() == Approx(std::hypot(Ft.x(), Ft.z())));
   CHECK(std::abs(split.angle(0)) == Approx(std::atan2(std::abs(Ft.x()), Ft.z())));
   CHECK(split.angle(1) == Approx(split.angle(0)));
-  // Gain 0: straight up.
-  REQUIRE(templateThrust(h.m, h.g, map, d, ed, 0, F, split) == Status::Ok);
+  // Gain 0: straight up, no moment.
+  REQUIRE(templateThrust(h.m, h.g, map, d, ed, 0, 0, F, M, split) == Status::Ok);
   CHECK((F - Eigen::Vector3d(0, 0, kappa * mg)).norm() < 1e-9);
+  CHECK(M == 0);
+  // Turned 0.1 rad left and still: M = −I_ψ k² ψ, made by opposite pitches; I_ψ is the mass
+  // matrix's stance-yaw entry (the whole robot turning about the vertical through the foot).
+  Eigen::VectorXd q = h.q;
+  q(h.m.coordinate("stance_yaw")) += 0.1;
+  evaluateEmbedding(h.m, h.e, d, ed, q, Eigen::VectorXd::Zero(h.m.nq));
+  massMatrix(h.m, d, q);
+  const double I = d.D(h.m.coordinate("stance_yaw"), h.m.coordinate("stance_yaw"));
+  CHECK(yawInertia(h.m, d, pointPosition(d, h.m.contact)) == Approx(I).epsilon(1e-12));
+  REQUIRE(templateThrust(h.m, h.g, map, d, ed, 5, 5, F, M, split) == Status::Ok);
+  CHECK(M == Approx(-I * 25 * 0.1));
+  CHECK(split.moment == Approx(M));
+  CHECK(std::abs(split.angle(0) - split.angle(1)) > 0.01);  // opposite tilts on the common one
+  const Eigen::Vector3d side_turned = (d.R[std::size_t(map.torso)] * map.torso_in_body).col(1);
+  CHECK((split.unproduced - split.unproduced.dot(side_turned) * side_turned).norm() < 1e-9);
+  // A moment alone, by forces that cancel: made by the model's thrusters at the split's angles
+  // (the pitch joints do not move the torso).
+  forwardKinematics(h.m, d, h.q);
+  const Eigen::Matrix3d Rs = d.R[std::size_t(map.torso)] * map.torso_in_body;
+  REQUIRE(splitThrust(h.m, map, Rs, Eigen::Vector3d(0, 0, 20), split, 0.8) == Status::Ok);
+  Eigen::VectorXd qs = h.q;
+  for (int k = 0; k < 2; ++k) qs(map.thrusters[std::size_t(k)].joint) = split.angle(k);
+  forwardKinematics(h.m, d, qs);
+  Eigen::Vector3d f = Eigen::Vector3d::Zero(), at = Eigen::Vector3d::Zero();
+  double mz = 0;
+  for (int k = 0; k < 2; ++k) at += pointPosition(d, h.m.thrusters[std::size_t(k)].at) / 2;
+  for (int k = 0; k < 2; ++k) {
+    const Thruster& th = h.m.thrusters[std::size_t(map.thrusters[std::size_t(k)].thruster)];
+    const Eigen::Vector3d fk = split.thrust(k) * (d.R[std::size_t(th.at.body)] * th.direction);
+    f += fk;
+    mz += (pointPosition(d, th.at) - at).cross(fk).z();
+  }
+  CHECK((f - Eigen::Vector3d(0, 0, 20)).norm() < 1e-9);
+  CHECK(mz == Approx(0.8));
+  CHECK(split.moment == Approx(0.8));
 }
 
 TEST_CASE("Template walker: the speed loop walks on the pinned foot at mu 0.5; without it the walk slips, and says so",
@@ -439,13 +476,21 @@ TEST_CASE("Template walker: the speed loop walks on the pinned foot at mu 0.5; w
   CHECK(int(r.step_times.size()) == r.steps);
   CHECK(r.max_friction_ratio < cfg.mu);
   CHECK(r.min_normal_force > 0);
+  // The template's ratio on its orbit: |c − p|_xy / z, at most the LIP's at the step's ends,
+  // √((v/ω sinh(ωT/2))² + (w cosh(ωT/2))²) / z (2 mm of the Bezier fit and the output errors
+  // aside); the full robot asks for more, which is the gap.
+  const VlipGaitSpec& v = h.g.spec.vlip;
+  const double a = h.g.lip_omega * v.duration / 2;
+  CHECK(r.max_template_friction_ratio <
+        std::hypot(v.speed / h.g.lip_omega * std::sinh(a), v.lateral * std::cosh(a)) / v.height + 0.03);
+  CHECK(r.max_friction_ratio_gap > 0);
   // The steps settle: the last two last as long within 5 ms (a walk that speeds up shortens them).
   REQUIRE(r.steps >= 3);
   const std::size_t k = r.step_times.size() - 1;
   CHECK(std::abs((r.step_times[k] - r.step_times[k - 1]) - (r.step_times[k - 1] - r.step_times[k - 2])) < 5e-3);
   // Without the speed loop the full robot's zero dynamics leave the template's orbit: the steps
   // shorten and the friction demand grows until the foot slips (docs/harpy.md).
-  cfg.speed_share = 0;
+  cfg.speed_share = cfg.heading_share = 0;
   cfg.mu = 0.7;
   const TemplateWalkResult slip = walkTemplate(h.m, h.e, h.g, h.rl, cfg, h.q, h.qd);
   CHECK(slip.fell());
@@ -502,4 +547,55 @@ TEST_CASE("Task-space law with a spare input: the outputs' law holds, u nearest 
   row.input_values(0) = 17.0;
   CHECK(lawResidual(h, row, u) < 1e-8);
   CHECK(u(8) + u(9) == Approx(17.0).epsilon(1e-12));
+}
+
+TEST_CASE("Template Poincaré map: the walk's orbit is a fixed point, its Jacobian predicts the steps, stable "
+          "with the heading loop",
+          "[embedding][poincare]") {
+  HarpyWalk h;
+  TemplateWalkConfig cfg;
+  cfg.t_end = 1e9;
+  const auto settled = [&](const TemplateWalkConfig& c, Eigen::VectorXd& q, Eigen::VectorXd& qd) {
+    q = h.q;
+    qd = h.qd;
+    TemplateWalker walker(h.m, h.e, h.g, h.rl, c);
+    TemplateWalkResult res;
+    double t = 0;
+    for (int k = 0; k < 12; ++k) REQUIRE(walker.step(q, qd, t, res) == Status::Ok);
+  };
+  Eigen::VectorXd q, qd;
+  settled(cfg, q, qd);
+  TemplatePoincare P(h.m, h.e, h.g, h.rl, cfg);
+  Eigen::VectorXd z = P.fromState(q, qd);
+  REQUIRE(P.fixedPoint(z, 4) == Status::Ok);
+  CHECK(P.residual < 1e-9);
+  Eigen::MatrixXd J;
+  REQUIRE(P.jacobian(z, J) == Status::Ok);
+  double largest = 0;
+  const Eigen::VectorXcd ev = eigenvaluesOf(J);
+  for (Eigen::Index k = 0; k < ev.size(); ++k) largest = std::max(largest, std::abs(ev(k)));
+  CHECK(largest < 1);
+  // Five steps from a small perturbation against J⁵ times it: the Jacobian is the steps' linearisation.
+  std::mt19937 rng(4);
+  const Eigen::VectorXd dz = 1e-5 * test::randomVector(P.size(), rng, 1.0);
+  Eigen::VectorXd zk = z + dz, next, lin = dz;
+  for (int k = 0; k < 5; ++k) {
+    REQUIRE(P.map(zk, next) == Status::Ok);
+    zk = next;
+    lin = J * lin;
+  }
+  CHECK(((zk - z) - lin).norm() < 0.05 * lin.norm() + 1e-9);
+  // Without the heading loop the orbit's yaw mode is not damped (docs/harpy.md): an eigenvalue
+  // on or outside the unit circle.
+  TemplateWalkConfig speed_only = cfg;
+  speed_only.heading_share = 0;
+  settled(speed_only, q, qd);
+  TemplatePoincare Ps(h.m, h.e, h.g, h.rl, speed_only);
+  Eigen::VectorXd zs = Ps.fromState(q, qd);
+  REQUIRE(Ps.fixedPoint(zs, 4) == Status::Ok);
+  REQUIRE(Ps.jacobian(zs, J) == Status::Ok);
+  double largest_speed_only = 0;
+  const Eigen::VectorXcd evs = eigenvaluesOf(J);
+  for (Eigen::Index k = 0; k < evs.size(); ++k) largest_speed_only = std::max(largest_speed_only, std::abs(evs(k)));
+  CHECK(largest_speed_only > 0.99);
 }

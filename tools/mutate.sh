@@ -89,13 +89,13 @@ com_bias_dropped|include/primer/model/kinematics.hpp|  return a / S(m.totalMass(
 theta_curvature_dropped|include/primer/hzd/template_embedding.hpp|  ed.bias(0) = gth * br + z * rho_quad / L2 - 2 * dth * dL / L;|  ed.bias(0) = gth * br + 0 * z * rho_quad / L2 - 2 * dth * dL / L;|test_loops|[embedding]
 euler_rate_coupling_dropped|include/primer/hzd/template_embedding.hpp|    const Eigen::Vector3d bias = Einv * (dw - Edot_eta);|    const Eigen::Vector3d bias = Einv * (dw - 0 * Edot_eta);|test_loops|[embedding]
 phase_chain_dropped|include/primer/hzd/task_space_law.hpp|  w.b = o.bias - ref.dyd * o.phi_bias - ref.ddyd * (o.dphi * o.dphi);|  w.b = o.bias - ref.dyd * o.phi_bias;|test_loops|[embedding]
-thrust_not_projected|include/primer/hzd/thrust_map.hpp|    const double want = Fp.dot(dir) / n, lower|    const double want = Fp.norm() / n, lower|test_loops|[embedding]
+thrust_not_projected|include/primer/hzd/thrust_map.hpp|    const double want = Fk.dot(dir), lower|    const double want = Fk.norm(), lower|test_loops|[embedding]
 zero_pivot_missed|include/primer/model/condition_number.hpp|    if (!(std::abs(lu.matrixLU()(i, i)) > 0)|    if (false && !(std::abs(lu.matrixLU()(i, i)) > 0)|test_hzd|[rcond]
 input_row_ignored|include/primer/hzd/task_space_law.hpp|  w.v.tail(k) = w.input_values;|  w.v.tail(k).setZero();|test_loops|[embedding]
 transition_slope_reversed|include/primer/hzd/virtual_constraints.hpp|      coeffs(i, 1) = de_ds(i);|      coeffs(i, 1) = -de_ds(i);|test_loops|[embedding]
 speed_loop_reversed|include/primer/hzd/template_thrust.hpp|  const Eigen::Vector3d dv = templateVelocity(g, ed.phi) - ed.dr;|  const Eigen::Vector3d dv = ed.dr - templateVelocity(g, ed.phi);|test_loops|[embedding]
 lip_time_sign_lost|include/primer/hzd/template_gait.hpp|  return Eigen::Vector3d(sp.speed * std::cosh(ot), -sp.lateral * om * std::sinh(ot), 0);|  return Eigen::Vector3d(sp.speed * std::cosh(ot), sp.lateral * om * std::sinh(ot), 0);|test_loops|[embedding]
-pitch_reference_dropped|include/primer/sim/template_walker.hpp|        ref.yd(pitch_rows[k]) = split.angle(int(k));|        ref.yd(pitch_rows[k]) = 0 * split.angle(int(k));|test_loops|[embedding]
+pitch_reference_dropped|include/primer/sim/template_walker.hpp|      ref_.yd(pitch_rows_[k]) = split_.angle(int(k));|      ref_.yd(pitch_rows_[k]) = 0 * split_.angle(int(k));|test_loops|[embedding]
 EOF
 
 # Multi-line replacements are written with a literal newline inside the field; join them back.

@@ -1,8 +1,9 @@
 // primer's full spatial biped through its template (docs/harpy.md): the embedding, the template's
-// gait on the full robot, its first state, the relabelling of a spatial biped and the walk on the
-// pinned foot.
+// gait on the full robot, its first state, the relabelling of a spatial biped, the walk on the
+// pinned foot and its orbit's Poincaré map.
 #include "bindings.hpp"
 
+#include "primer/sim/template_poincare.hpp"
 #include "primer/sim/template_walker.hpp"
 
 namespace primer::python {
@@ -62,7 +63,9 @@ void bindTemplate(py::module_& m) {
       .def_readwrite("omega", &TemplateWalkConfig::omega, "the outputs' bandwidth, rad/s")
       .def_readwrite("transition", &TemplateWalkConfig::transition, "the post-impact transition's length in s")
       .def_readwrite("speed_share", &TemplateWalkConfig::speed_share,
-                     "the thrusters' speed loop's gain as a share of omega (0: thrust straight up, no speed loop)");
+                     "the thrusters' speed loop's rate as a share of omega (0: no speed loop)")
+      .def_readwrite("heading_share", &TemplateWalkConfig::heading_share,
+                     "the thrusters' heading loop's rate as a share of omega (0: no heading loop)");
   py::class_<TemplateWalkResult>(m, "TemplateWalkResult",
                                  "How a walk through the template ended: status Ok at t_end, else the kind of fall.")
       .def_readonly("steps", &TemplateWalkResult::steps)
@@ -72,6 +75,10 @@ void bindTemplate(py::module_& m) {
       .def_property_readonly("ended", [](const TemplateWalkResult& r) { return std::string(toString(r.status)); })
       .def_readonly("max_output_error", &TemplateWalkResult::max_output_error)
       .def_readonly("max_friction_ratio", &TemplateWalkResult::max_friction_ratio)
+      .def_readonly("max_template_friction_ratio", &TemplateWalkResult::max_template_friction_ratio,
+                    "the template's friction ratio (its GRF along the leg) at the robot's centre of mass, max")
+      .def_readonly("max_friction_ratio_gap", &TemplateWalkResult::max_friction_ratio_gap,
+                    "the full robot's friction ratio less the template's at the same instant, max")
       .def_readonly("min_normal_force", &TemplateWalkResult::min_normal_force)
       .def_readonly("saturated_fraction", &TemplateWalkResult::saturated_fraction)
       .def_readonly("step_times", &TemplateWalkResult::step_times)
@@ -91,6 +98,50 @@ void bindTemplate(py::module_& m) {
       },
       py::arg("model"), py::arg("embedding"), py::arg("gait"), py::arg("relabeling"), py::arg("config"), py::arg("q"),
       py::arg("qd"), "Walks the pinned-foot plant through the template from (q, qd) (sim/template_walker.hpp).");
+  m.def(
+      "template_poincare",
+      [](const Model& model, const TemplateEmbedding& e, const TemplateGait& g, const Relabeling& rl,
+         const TemplateWalkConfig& cfg, Eigen::VectorXd q, Eigen::VectorXd qd, int steps) {
+        checkVector(q, model.nq, "template_poincare", "q", "model.nq");
+        checkVector(qd, model.nq, "template_poincare", "qd", "model.nq");
+        if (int(rl.perm.size()) != model.nq)
+          throw py::value_error("template_poincare: the relabelling is for another model");
+        if (steps < 0) throw py::value_error("template_poincare: steps must be >= 0");
+        Eigen::VectorXd z, next;
+        Eigen::MatrixXd J;
+        double period = 0, residual = 0;
+        Status st = Status::Ok;
+        {
+          py::gil_scoped_release release;
+          TemplateWalkConfig c = cfg;
+          c.t_end = std::numeric_limits<double>::infinity();
+          TemplateWalker walker(model, e, g, rl, c);
+          TemplateWalkResult res;
+          double t = 0;
+          for (int k = 0; k < steps && st == Status::Ok; ++k) st = walker.step(q, qd, t, res);
+          TemplatePoincare P(model, e, g, rl, c);
+          z = P.fromState(q, qd);
+          if (st == Status::Ok) st = P.fixedPoint(z);
+          residual = P.residual;
+          if (st == Status::Ok) st = P.map(z, next, &period);
+          if (st == Status::Ok) st = P.jacobian(z, J);
+        }
+        if (st != Status::Ok)
+          throw std::runtime_error(std::string("template_poincare: ") + toString(st) + " (residual " +
+                                   std::to_string(residual) + ")");
+        py::dict out;
+        out["fixed_point"] = z;
+        out["residual"] = residual;
+        out["step_time"] = period;
+        out["jacobian"] = J;
+        out["eigenvalues"] = Eigen::VectorXcd(eigenvaluesOf(J));
+        return out;
+      },
+      py::arg("model"), py::arg("embedding"), py::arg("gait"), py::arg("relabeling"), py::arg("config"), py::arg("q"),
+      py::arg("qd"), py::arg("steps") = 12,
+      "The walk's Poincaré map (sim/template_poincare.hpp) after `steps` steps from (q, qd): its fixed point "
+      "(z = [q; qd] without the stance foot's coordinates), residual, step time, Jacobian and eigenvalues. "
+      "RuntimeError naming the status when the walk falls or Newton's method does not converge.");
 }
 
 }  // namespace primer::python

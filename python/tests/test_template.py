@@ -52,7 +52,7 @@ def test_walk_with_the_speed_loop_reaches_its_end():
 def test_walk_reports_how_it_ended():
     m, e, g, rl, q, qd = harpy_walk()
     cfg = primer.TemplateWalkConfig()
-    cfg.speed_share = 0  # without the thrusters' speed loop the walk slips within its first steps
+    cfg.speed_share = cfg.heading_share = 0  # without the thrusters' loops the walk slips in its first steps
     r = primer.walk_template(m, e, g, rl, cfg, q, qd)
     assert r.fell and r.status == primer.Status.Slip
     assert "slip" in r.ended and r.t < cfg.t_end
@@ -70,3 +70,14 @@ def test_bad_arguments_name_the_problem():
         primer.template_embedding(m, "torsoo")
     with pytest.raises(ValueError, match="q"):
         primer.walk_template(m, e, g, rl, primer.TemplateWalkConfig(), q[:-1], qd)
+
+
+def test_poincare_map_of_the_walk_is_stable():
+    m, e, g, rl, q, qd = harpy_walk()
+    p = primer.template_poincare(m, e, g, rl, primer.TemplateWalkConfig(), q, qd)
+    assert p["residual"] < 1e-9
+    assert p["jacobian"].shape == (len(p["fixed_point"]),) * 2 == (2 * (m.nq - 3),) * 2
+    assert 0.25 < p["step_time"] < 0.4
+    assert np.max(np.abs(p["eigenvalues"])) < 1
+    # The eigenvalues are the Jacobian's (numpy's own solver).
+    assert np.allclose(np.sort(np.abs(np.linalg.eigvals(p["jacobian"]))), np.sort(np.abs(p["eigenvalues"])), atol=1e-8)

@@ -21,6 +21,48 @@ namespace primer {
 /// Householder product that GCC 12 flags with a false -Wmaybe-uninitialized (fatal under -Werror).
 PRIMER_INLINE Eigen::VectorXcd eigenvaluesOf(const Eigen::MatrixXd& J);
 
+/// Central differences of a map z -> z' at z: `map(z, out)` returns a Status (the first not Ok
+/// is returned).
+template <class Map>
+Status mapJacobian(Map&& map, const Eigen::VectorXd& z, Eigen::MatrixXd& J, double eps) {
+  const Eigen::Index n = z.size();
+  J.resize(n, n);
+  Eigen::VectorXd a = z, b = z, fa, fb;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    a(i) = z(i) + eps;
+    b(i) = z(i) - eps;
+    Status st = map(a, fa);
+    if (st == Status::Ok) st = map(b, fb);
+    if (st != Status::Ok) return st;
+    J.col(i) = (fa - fb) / (2 * eps);
+    a(i) = b(i) = z(i);
+  }
+  return Status::Ok;
+}
+
+/// Newton's method on P(z) − z = 0 from z, with P's Jacobian by `jacobian(z, J)`; residual is
+/// |P(z) − z| at the last iterate. Diverged when it ends above 1e3 tol.
+template <class Map, class Jacobian>
+Status mapFixedPoint(Map&& map, Jacobian&& jacobian, Eigen::VectorXd& z, int iterations, double tol,
+                     double& residual) {
+  Eigen::VectorXd pz;
+  Eigen::MatrixXd J;
+  for (int it = 0; it < iterations; ++it) {
+    Status st = map(z, pz);
+    if (st != Status::Ok) return st;
+    const Eigen::VectorXd res = pz - z;
+    residual = res.norm();
+    if (residual < tol) return Status::Ok;
+    st = jacobian(z, J);
+    if (st != Status::Ok) return st;
+    z -= (J - Eigen::MatrixXd::Identity(z.size(), z.size())).fullPivLu().solve(res);
+  }
+  Status st = map(z, pz);
+  if (st != Status::Ok) return st;
+  residual = (pz - z).norm();
+  return residual < 1e3 * tol ? Status::Ok : Status::Diverged;
+}
+
 /// The closed loop's Poincaré map on the post-impact section, in the coordinates
 /// z = [q_P; q̇_P] of the pinned coordinates (p_1 only translates the robot and ṗ_1 = 0).
 class FullStatePoincare {
@@ -135,39 +177,13 @@ PRIMER_INLINE Status FullStatePoincare::map(const Eigen::VectorXd& z, Eigen::Vec
 }
 
 PRIMER_INLINE Status FullStatePoincare::jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, double eps) {
-  const int n = size();
-  J.resize(n, n);
-  Eigen::VectorXd zp, zm;
-  for (int i = 0; i < n; ++i) {
-    Eigen::VectorXd a = z, b = z;
-    a(i) += eps;
-    b(i) -= eps;
-    Status st = map(a, zp);
-    if (st != Status::Ok) return st;
-    st = map(b, zm);
-    if (st != Status::Ok) return st;
-    J.col(i) = (zp - zm) / (2 * eps);
-  }
-  return Status::Ok;
+  return mapJacobian([&](const Eigen::VectorXd& a, Eigen::VectorXd& out) { return map(a, out); }, z, J, eps);
 }
 
 PRIMER_INLINE Status FullStatePoincare::fixedPoint(Eigen::VectorXd& z, int iterations, double tol) {
-  Eigen::VectorXd pz;
-  Eigen::MatrixXd J;
-  for (int it = 0; it < iterations; ++it) {
-    Status st = map(z, pz);
-    if (st != Status::Ok) return st;
-    const Eigen::VectorXd res = pz - z;
-    residual = res.norm();
-    if (residual < tol) return Status::Ok;
-    st = jacobian(z, J);
-    if (st != Status::Ok) return st;
-    z -= (J - Eigen::MatrixXd::Identity(size(), size())).fullPivLu().solve(res);
-  }
-  Status st = map(z, pz);
-  if (st != Status::Ok) return st;
-  residual = (pz - z).norm();
-  return residual < 1e3 * tol ? Status::Ok : Status::Diverged;
+  return mapFixedPoint([&](const Eigen::VectorXd& a, Eigen::VectorXd& out) { return map(a, out); },
+                       [&](const Eigen::VectorXd& a, Eigen::MatrixXd& J) { return jacobian(a, J); }, z, iterations,
+                       tol, residual);
 }
 
 #endif  // PRIMER_DEFINITIONS

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "primer/hzd/task_space_law.hpp"
 #include "primer/hzd/template_embedding.hpp"
 #include "primer/hzd/virtual_constraints.hpp"
 #include "primer/hzd/vlip_gait.hpp"
