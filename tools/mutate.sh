@@ -96,6 +96,10 @@ transition_slope_reversed|include/primer/hzd/virtual_constraints.hpp|      coeff
 speed_loop_reversed|include/primer/hzd/template_thrust.hpp|  const Eigen::Vector3d dv = templateVelocity(g, ed.phi) - ed.dr;|  const Eigen::Vector3d dv = ed.dr - templateVelocity(g, ed.phi);|test_loops|[embedding]
 lip_time_sign_lost|include/primer/hzd/template_gait.hpp|  return Eigen::Vector3d(sp.speed * std::cosh(ot), -sp.lateral * om * std::sinh(ot), 0);|  return Eigen::Vector3d(sp.speed * std::cosh(ot), sp.lateral * om * std::sinh(ot), 0);|test_loops|[embedding]
 pitch_reference_dropped|include/primer/sim/template_walker.hpp|      ref_.yd(pitch_rows_[k]) = split_.angle(int(k));|      ref_.yd(pitch_rows_[k]) = 0 * split_.angle(int(k));|test_loops|[embedding]
+heading_moment_reversed|include/primer/hzd/template_thrust.hpp|  moment = -yawInertia(m, d, pointPosition(d, m.contact)) * k|  moment = yawInertia(m, d, pointPosition(d, m.contact)) * k|test_loops|[embedding]
+yaw_forces_dropped|include/primer/hzd/thrust_map.hpp|Fk = Fp + c * inPlane(up.cross(rho));|Fk = Fp + 0 * c * inPlane(up.cross(rho));|test_loops|[embedding]
+touchdown_not_located|include/primer/sim/template_walker.hpp|    x_ = rk4Step(flow, t, x0_, hi);\n    t += hi;|    x_ = rk4Step(flow, t, x0_, dt);\n    t += dt;|test_loops|[embedding]
+newton_step_reversed|include/primer/hzd/poincare.hpp|    z -= (J - Eigen::MatrixXd::Identity(z.size(), z.size())).fullPivLu().solve(res);|    z += (J - Eigen::MatrixXd::Identity(z.size(), z.size())).fullPivLu().solve(res);|test_loops|[poincare]
 EOF
 
 # Multi-line replacements are written with a literal newline inside the field; join them back.
