@@ -16,7 +16,8 @@
 //     loop closures); prints the calls counted.
 //   valgrind --tool=callgrind --instr-atstart=no primer_instructions template harpy
 //     the Harpy-class biped's law through the VLIP template (docs/harpy.md): taskSpaceOutputs,
-//     templateReference and taskSpaceInput with the thrusters' sum as an input row, on the first
+//     templateReference, templateThrust (the speed and heading loops: the thrusters' pitch
+//     references and their sum as an input row) and taskSpaceInput, on the first
 //     state of the walk and 63 nearby closed states, 10 passes counted; prints the calls counted.
 //
 // Run natively it prints the wall time as well (and callgrind's macros do nothing).
@@ -26,6 +27,7 @@
 
 #include "controller_setups.hpp"
 #include "primer/hzd/template_gait.hpp"
+#include "primer/hzd/template_thrust.hpp"
 #include "primer/model/robots.hpp"
 #include "spatial_states.hpp"
 
@@ -147,6 +149,10 @@ void templateLaw() {
   const Eigen::MatrixXd Kp = 400 * Eigen::MatrixXd::Identity(n, n), Kd = 40 * Eigen::MatrixXd::Identity(n, n);
   Eigen::VectorXd u(m.nu());
   const Eigen::Vector3d foot = Eigen::Vector3d::Zero(), start(-g.foothold.x(), g.foothold.y(), 0);
+  const ThrustMap map = makeThrustMap(m, "torso");
+  ThrustSplit split(2);
+  Eigen::Vector3d force;
+  double moment = 0;
   const auto t0 = std::chrono::steady_clock::now();
   CALLGRIND_START_INSTRUMENTATION;
   for (int p = 0; p < 10; ++p)
@@ -154,7 +160,10 @@ void templateLaw() {
       Status st = taskSpaceOutputs(m, e, w, x.first, x.second);
       if (st == Status::Ok) {
         templateReference(g, e, w.outputs, foot, start, ref);
-        st = taskSpaceInput(e, w, ref, Kp, Kd, x.second, u);
+        st = templateThrust(m, g, map, w.model, w.outputs, 5, 5, force, moment, split);
+        for (std::size_t k = 0; k < map.thrusters.size(); ++k) ref.yd(n - 2 + int(k)) = split.angle(int(k));
+        w.input_values(0) = split.thrust.sum();
+        if (st == Status::Ok) st = taskSpaceInput(e, w, ref, Kp, Kd, x.second, u);
       }
       if (st != Status::Ok) fail(std::string("template law failed: ") + toString(st));
     }

@@ -99,7 +99,7 @@ if [ "$instructions" -eq 1 ]; then
   primer_log "callgrind: the law through the template, harpy"
   count "template.harpy" template harpy
   read -r _ _ calls _ <<<"$out"
-  echo "| harpy through the VLIP template (outputs, reference, law; docs/harpy.md) | $calls | $((ir / calls)) |"
+  echo "| harpy through the VLIP template (outputs, reference, thrusters' loops, law; docs/harpy.md) | $calls | $((ir / calls)) |"
   exit 0
 fi
 
