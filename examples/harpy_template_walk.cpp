@@ -1,9 +1,12 @@
-// harpy_template_walk [--help] [--family [--seed N] [--seconds S]]: the Harpy-class biped on its
-// pinned foot through the VLIP template (docs/harpy.md): the decoupling matrix with the torso's yaw
-// held and left free, the walks with and without the thrusters' loops (how many steps, how and
-// when each ended) and the walking orbit's Poincaré map; --family: the loops' paired ablation on
-// random gaits. Prints the numbers docs/harpy.md quotes.
+// harpy_template_walk [--help] [--family [--seed N] [--seconds S] [--inertia-error E] [--sensor Q,DQ,D]]:
+// the Harpy-class biped on its pinned foot through the VLIP template (docs/harpy.md): the decoupling
+// matrix with the torso's yaw held and left free, the walks with and without the thrusters' loops
+// (how many steps, how and when each ended) and the walking orbit's Poincaré map; --family: the
+// loops' paired ablation on random gaits, on a plant with inertia error and a noisy, late sensor if
+// asked. Prints the numbers docs/harpy.md quotes.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <algorithm>
 #include <random>
@@ -62,7 +65,7 @@ struct Loops {
   const char* name;
   double speed, heading;
 };
-const Loops kBoth{"speed + heading", 0.25, 0.25}, kSpeed{"speed only", 0.25, 0}, kNone{"no loops", 0, 0};
+const Loops kBoth{"speed + heading", 0.25, 0.125}, kSpeed{"speed only", 0.25, 0}, kNone{"no loops", 0, 0};
 
 TemplateWalkConfig config(const Loops& l, double mu) {
   TemplateWalkConfig cfg;
@@ -125,9 +128,18 @@ void poincare(const Model& m, const Relabeling& rl, const TemplateGait& g, const
 
 /// Random gaits (height, lateral distance, speed, step time, thrust share drawn from the ranges
 /// printed) at μ 0.6, with each set of the thrusters' loops: the falls of each by kind.
-void family(const Model& m, const Model& v, const Relabeling& rl, unsigned seed, int count, double seconds) {
+/// How the family's plant differs from the controller's model and measurement.
+struct PlantError {
+  double inertia = 0;  ///< perturbInertia's fraction, a seed per gait
+  SensorSpec sensor;
+};
+
+void family(const Model& m, const Model& v, const Relabeling& rl, unsigned seed, int count, double seconds,
+            const PlantError& plant) {
   std::printf("family  seed %u, %d gaits: height [0.45, 0.52] m, lateral [0.03, 0.08] m, speed [0.1, 0.4] m/s, "
-              "step time [0.28, 0.42] s, thrust share [0.25, 0.4]; mu 0.6, %g s\n", seed, count, seconds);
+              "step time [0.28, 0.42] s, thrust share [0.25, 0.4]; mu 0.6, %g s; inertia error %g, sensor noise %g rad, "
+              "%g rad/s, delay %g s\n", seed, count, seconds, plant.inertia, plant.sensor.noise_q, plant.sensor.noise_dq,
+              plant.sensor.delay);
   for (const Loops& l : {kBoth, kSpeed, kNone}) {
     std::map<std::string, int> falls;
     int fell = 0;
@@ -140,6 +152,10 @@ void family(const Model& m, const Model& v, const Relabeling& rl, unsigned seed,
       spec.thrust_share = pick(0.25, 0.4);
       TemplateWalkConfig cfg = config(l, 0.6);
       cfg.t_end = seconds;
+      cfg.inertia_error = plant.inertia;
+      cfg.inertia_seed = 1000u * seed + unsigned(k);
+      cfg.sensor = plant.sensor;
+      cfg.sensor.seed = 1000u * seed + unsigned(k);
       const TemplateWalkResult r = walk(m, rl, designTemplateGait(v, m, spec), false, cfg);
       if (r.fell()) {
         ++fell;
@@ -158,30 +174,50 @@ void family(const Model& m, const Model& v, const Relabeling& rl, unsigned seed,
 
 int main(int argc, char** argv) {
   if (argc > 1 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) {
-    std::printf("harpy_template_walk [--family [--seed N] [--seconds S]]: Harpy through the VLIP template on the\n"
-                "pinned foot (docs/harpy.md); --family walks 40 random gaits for S s (6) with each set of the\n"
-                "thrusters' loops\n");
+    std::printf("harpy_template_walk [--family [--seed N] [--seconds S] [--inertia-error E]\n"
+                "  [--sensor NOISE_Q,NOISE_DQ,DELAY]]: Harpy through the VLIP template on the pinned foot\n"
+                "(docs/harpy.md); --family walks 40 random gaits for S s (6) with each set of the thrusters' loops,\n"
+                "the plant's inertias perturbed by up to E and the state measured with that noise and delay\n");
     return 0;
   }
-  // --family [--seed N] [--seconds S]
+  // --family [--seed N] [--seconds S] [--inertia-error E] [--sensor NOISE_Q,NOISE_DQ,DELAY]
   const bool family_run = argc > 1 && !std::strcmp(argv[1], "--family");
   unsigned seed = 1;
   double seconds = 6;
+  PlantError plant;
   bool ok = argc == 1 || family_run;
+  const auto number = [](const char* a, double& x) {
+    char* end = nullptr;
+    x = std::strtod(a, &end);
+    return end != a && *end == 0 && std::isfinite(x) && x >= 0;
+  };
   for (int i = 2; ok && i < argc; i += 2) {
-    const bool number = i + 1 < argc && *argv[i + 1] && std::strspn(argv[i + 1], "0123456789.") == std::strlen(argv[i + 1]);
-    if (number && !std::strcmp(argv[i], "--seed")) seed = unsigned(std::stoul(argv[i + 1]));
-    else if (number && !std::strcmp(argv[i], "--seconds") && std::stod(argv[i + 1]) > 0) seconds = std::stod(argv[i + 1]);
-    else ok = false;
+    double x = 0;
+    const char* a = i + 1 < argc ? argv[i + 1] : "";
+    if (!std::strcmp(argv[i], "--seed") && number(a, x) && x == std::floor(x)) seed = unsigned(x);
+    else if (!std::strcmp(argv[i], "--seconds") && number(a, x) && x > 0) seconds = x;
+    else if (!std::strcmp(argv[i], "--inertia-error") && number(a, x) && x < 1) plant.inertia = x;
+    else if (!std::strcmp(argv[i], "--sensor")) {
+      double v3[3];
+      std::string rest = a;
+      for (int k = 0; k < 3 && ok; ++k) {
+        const std::size_t comma = rest.find(',');
+        ok = (k < 2) == (comma != std::string::npos) && number(rest.substr(0, comma).c_str(), v3[k]);
+        rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+      }
+      plant.sensor.noise_q = v3[0];
+      plant.sensor.noise_dq = v3[1];
+      plant.sensor.delay = v3[2];
+    } else ok = false;
   }
   if (!ok) {
-    std::fprintf(stderr, "harpy_template_walk: unknown arguments; usage: harpy_template_walk [--family [--seed N] "
-                         "[--seconds S]]\n");
+    std::fprintf(stderr, "harpy_template_walk: bad arguments; usage: harpy_template_walk [--family [--seed N] "
+                         "[--seconds S] [--inertia-error E] [--sensor NOISE_Q,NOISE_DQ,DELAY]]\n");
     return 2;
   }
   const Model m = harpy(), v = vlip();
   if (family_run) {
-    family(m, v, relabeling(m), seed, 40, seconds);
+    family(m, v, relabeling(m), seed, 40, seconds, plant);
     return 0;
   }
   for (const bool yaw : {true, false})

@@ -488,6 +488,19 @@ TEST_CASE("Template walker: the speed loop walks on the pinned foot at mu 0.5; w
   REQUIRE(r.steps >= 3);
   const std::size_t k = r.step_times.size() - 1;
   CHECK(std::abs((r.step_times[k] - r.step_times[k - 1]) - (r.step_times[k - 1] - r.step_times[k - 2])) < 5e-3);
+  // On a plant whose inertias are off by up to 10 %, seen through a noisy sensor 1 ms late, it
+  // still walks; its steps are not the exact walk's (the plant and the sensor are in the loop).
+  TemplateWalkConfig off = cfg;
+  off.inertia_error = 0.1;
+  off.inertia_seed = 3;
+  off.sensor.noise_q = 1e-3;
+  off.sensor.noise_dq = 1e-2;
+  off.sensor.delay = 1e-3;
+  const TemplateWalkResult r_off = walkTemplate(h.m, h.e, h.g, h.rl, off, h.q, h.qd);
+  INFO(toString(r_off.status) << " at " << r_off.t);
+  CHECK(!r_off.fell());
+  REQUIRE(r_off.steps >= 3);
+  CHECK(std::abs(r_off.step_times[2] - r.step_times[2]) > 1e-4);
   // Without the speed loop the full robot's zero dynamics leave the template's orbit: the steps
   // shorten and the friction demand grows until the foot slips (docs/harpy.md).
   cfg.speed_share = cfg.heading_share = 0;

@@ -65,7 +65,11 @@ void bindTemplate(py::module_& m) {
       .def_readwrite("speed_share", &TemplateWalkConfig::speed_share,
                      "the thrusters' speed loop's rate as a share of omega (0: no speed loop)")
       .def_readwrite("heading_share", &TemplateWalkConfig::heading_share,
-                     "the thrusters' heading loop's rate as a share of omega (0: no heading loop)");
+                     "the thrusters' heading loop's rate as a share of omega (0: no heading loop)")
+      .def_readwrite("inertia_error", &TemplateWalkConfig::inertia_error,
+                     "the plant's masses, centres of mass and inertias scaled by up to this fraction (perturbInertia)")
+      .def_readwrite("inertia_seed", &TemplateWalkConfig::inertia_seed)
+      .def_readwrite("sensor", &TemplateWalkConfig::sensor, "the controller's measurement of the state (SensorSpec)");
   py::class_<TemplateWalkResult>(m, "TemplateWalkResult",
                                  "How a walk through the template ended: status Ok at t_end, else the kind of fall.")
       .def_readonly("steps", &TemplateWalkResult::steps)

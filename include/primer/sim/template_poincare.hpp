@@ -4,7 +4,8 @@
 // coordinates p_1 (they only translate the robot; ṗ_1 = 0 on the pinned foot). Its
 // finite-difference Jacobian, a fixed point by Newton's method and the Jacobian's eigenvalues
 // (eigenvaluesOf, poincare.hpp) say whether the walk's orbit is stable. The gait's geometry is
-// fixed in the world, so the stance yaw stays in z (a turned robot is another state).
+// fixed in the world, so the stance yaw stays in z (a turned robot is another state). The map is
+// the plant's (cfg's inertia error) with the controller seeing the state exactly.
 #include <limits>
 #include <vector>
 
@@ -48,6 +49,7 @@ PRIMER_INLINE TemplatePoincare::TemplatePoincare(const Model& m, const TemplateE
                                                  const Relabeling& rl, const TemplateWalkConfig& cfg)
     : m_(m), e_(e), g_(g), rl_(rl), cfg_(cfg), d_(m) {
   cfg_.t_end = std::numeric_limits<double>::infinity();
+  cfg_.sensor = SensorSpec{};  // a map of the state: the controller sees it exactly
   for (int i = 0; i < m.nq; ++i)
     if (i != m.p1[0] && i != m.p1[1] && i != m.p1[2]) free_.push_back(i);
 }

@@ -10,8 +10,9 @@
 // holds the torso's heading. The walk ends in a fall on a lift-off or a slip
 // of the stance foot (its GRF against μ and the circular cone), an impact the ground cannot give
 // (a pulling or sliding impulse), a law that gives up (its Status) or a state that leaves its
-// finite range; the result says which and when. The plant is the controller's model (the pinned
-// plant is the model's own check; DART judges the contact).
+// finite range; the result says which and when. The plant is the controller's model, or that model
+// with its inertias perturbed, its state seen through a sensor (noise, delay) (the pinned plant is
+// the model's own check; DART judges the contact).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -23,6 +24,7 @@
 #include "primer/hzd/template_thrust.hpp"
 #include "primer/integrate/rk4.hpp"
 #include "primer/model/input_limits.hpp"
+#include "primer/sim/plant.hpp"
 
 namespace primer {
 
@@ -32,11 +34,17 @@ struct TemplateWalkConfig {
   double mu = 0.7;           ///< the ground's friction coefficient
   double omega = 20;         ///< the outputs' bandwidth: K_p = ω² I, K_d = 2 ω I (critically damped)
   double transition = 0.35;  ///< the post-impact transition's length in s (0: none)
-  /// The thrusters' loops (template_thrust.hpp): k_v = speed_share ω, k_ψ = heading_share ω, a
-  /// quarter of the outputs' bandwidth, so that the thrusters' pitch (an output at ω) follows
-  /// them; 0: no speed loop, no heading loop.
+  /// The thrusters' loops (template_thrust.hpp): k_v = speed_share ω, a quarter of the outputs'
+  /// bandwidth, so that the thrusters' pitch (an output at ω) follows it; k_ψ = heading_share ω,
+  /// half of k_v, so that the heading's differential pitch leaves the pitch outputs to the speed
+  /// loop (docs/harpy.md); 0: no speed loop, no heading loop.
   double speed_share = 0.25;
-  double heading_share = 0.25;
+  double heading_share = 0.125;
+  /// The plant: the model with perturbInertia(inertia_error, inertia_seed) (sim/plant.hpp), and the
+  /// controller's measurement of its state.
+  double inertia_error = 0;
+  std::uint64_t inertia_seed = 1;
+  SensorSpec sensor;
 };
 
 struct TemplateWalkResult {
@@ -59,7 +67,7 @@ struct TemplateWalkResult {
 class TemplateWalker {
  public:
   /// ModelError when the speed loop cannot run (no torso in the embedding, or a vectored
-  /// thruster's pitch joint not among its rows).
+  /// thruster's pitch joint not among its rows); InputError for a bad inertia error or sensor.
   PRIMER_INLINE TemplateWalker(const Model& m, const TemplateEmbedding& e, const TemplateGait& g, const Relabeling& rl,
                                const TemplateWalkConfig& cfg);
 
@@ -71,10 +79,12 @@ class TemplateWalker {
   PRIMER_INLINE Status step(Eigen::VectorXd& q, Eigen::VectorXd& qd, double& t, TemplateWalkResult& res);
 
  private:
-  PRIMER_INLINE Status control(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, TemplateWalkResult& res);
+  PRIMER_INLINE Status control(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                               TemplateWalkResult& res);
   PRIMER_INLINE Status contact(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, TemplateWalkResult& res);
 
   const Model& m_;
+  Model plant_;  // m with cfg's inertia error
   const TemplateEmbedding& e_;
   const TemplateGait& g_;
   const Relabeling& rl_;
@@ -89,7 +99,8 @@ class TemplateWalker {
   OutputReference ref_;
   OutputTransition tr_;
   Eigen::MatrixXd Kp_, Kd_;
-  Data<double> d_;
+  Data<double> d_;  // the plant's
+  Sensor sensor_;
   Eigen::VectorXd u_, us_, x_, x0_, dx_;
   int ticks_ = 0, saturated_ = 0;
 };
@@ -104,6 +115,11 @@ PRIMER_INLINE TemplateWalkResult walkTemplate(const Model& m, const TemplateEmbe
 PRIMER_INLINE TemplateWalker::TemplateWalker(const Model& m, const TemplateEmbedding& e, const TemplateGait& g,
                                              const Relabeling& rl, const TemplateWalkConfig& cfg)
     : m_(m),
+      plant_([&] {
+        Model p = m;  // before d_ (Data keeps the bodies' constant inertial terms)
+        if (cfg.inertia_error > 0) perturbInertia(p, cfg.inertia_error, cfg.inertia_seed);
+        return p;
+      }()),
       e_(e),
       g_(g),
       rl_(rl),
@@ -113,7 +129,8 @@ PRIMER_INLINE TemplateWalker::TemplateWalker(const Model& m, const TemplateEmbed
       ref_(e.size()),
       Kp_(cfg.omega * cfg.omega * Eigen::MatrixXd::Identity(e.size(), e.size())),
       Kd_(2 * cfg.omega * Eigen::MatrixXd::Identity(e.size(), e.size())),
-      d_(m),
+      d_(plant_),
+      sensor_(m.nq, cfg.sensor, cfg.control_dt),
       u_(m.nu()),
       us_(m.nu()),
       x_(2 * m.nq),
@@ -147,8 +164,8 @@ PRIMER_INLINE TemplateWalker::TemplateWalker(const Model& m, const TemplateEmbed
   us_.setZero();
 }
 
-PRIMER_INLINE Status TemplateWalker::control(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                             TemplateWalkResult& res) {
+PRIMER_INLINE Status TemplateWalker::control(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                             const Eigen::Ref<const Eigen::VectorXd>& qd, TemplateWalkResult& res) {
   Status st = taskSpaceOutputs(m_, e_, w_, q, qd);
   if (st != Status::Ok) return st;
   templateReference(g_, e_, w_.outputs, foot_, swing_start_, ref_, &tr_);
@@ -178,12 +195,12 @@ PRIMER_INLINE Status TemplateWalker::control(const Eigen::VectorXd& q, const Eig
 
 PRIMER_INLINE Status TemplateWalker::contact(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                              TemplateWalkResult& res) {
-  if (stanceAcceleration(m_, d_, q, qd, us_) != Status::Ok) return Status::SingularMassMatrix;
+  if (stanceAcceleration(plant_, d_, q, qd, us_) != Status::Ok) return Status::SingularMassMatrix;
   const double fn = d_.F(2), ratio = std::hypot(d_.F(0), d_.F(1)) / fn;
   res.min_normal_force = std::min(res.min_normal_force, fn);
   if (!(fn > 0)) return Status::LiftOff;
   res.max_friction_ratio = std::max(res.max_friction_ratio, ratio);
-  const Eigen::Vector3d r = centerOfMass(m_, d_) - pointPosition(d_, m_.contact);
+  const Eigen::Vector3d r = centerOfMass(plant_, d_) - pointPosition(d_, plant_.contact);
   const double templ = r.head<2>().norm() / r.z();
   res.max_template_friction_ratio = std::max(res.max_template_friction_ratio, templ);
   res.max_friction_ratio_gap = std::max(res.max_friction_ratio_gap, ratio - templ);
@@ -192,10 +209,10 @@ PRIMER_INLINE Status TemplateWalker::contact(const Eigen::VectorXd& q, const Eig
 
 PRIMER_INLINE Status TemplateWalker::step(Eigen::VectorXd& q, Eigen::VectorXd& qd, double& t,
                                           TemplateWalkResult& res) {
-  const int nq = m_.nq;
+  const int nq = plant_.nq;
   const auto flow = [&](double, const Eigen::VectorXd& xs) {
     dx_.head(nq) = xs.tail(nq);
-    if (stanceAcceleration(m_, d_, xs.head(nq), xs.tail(nq), us_) == Status::Ok) dx_.tail(nq) = d_.qdd;
+    if (stanceAcceleration(plant_, d_, xs.head(nq), xs.tail(nq), us_) == Status::Ok) dx_.tail(nq) = d_.qdd;
     else dx_.tail(nq).setConstant(std::numeric_limits<double>::quiet_NaN());  // ends the walk: Diverged
     return dx_;
   };
@@ -206,9 +223,9 @@ PRIMER_INLINE Status TemplateWalker::step(Eigen::VectorXd& q, Eigen::VectorXd& q
   };
   // The step's start: where the swing foot leaves from, and the transition that cancels the
   // output error there (against the reference without it).
-  forwardKinematics(m_, d_, q);
+  forwardKinematics(plant_, d_, q);
   swing_start_ = pointPosition(d_, rl_.swing);
-  foot_ = pointPosition(d_, m_.contact);
+  foot_ = pointPosition(d_, plant_.contact);
   tr_.end = -1;
   Status st = taskSpaceOutputs(m_, e_, w_, q, qd);
   if (st != Status::Ok) return finish(st);
@@ -217,22 +234,23 @@ PRIMER_INLINE Status TemplateWalker::step(Eigen::VectorXd& q, Eigen::VectorXd& q
   w_.dy = w_.outputs.dh - ref_.dyd * w_.outputs.dphi;
   beginTemplateTransition(g_, w_.outputs, w_.y, w_.dy, cfg_.transition, tr_);
   while (t < cfg_.t_end - 1e-12) {
-    if ((st = control(q, qd, res)) != Status::Ok) return finish(st);
     x0_ << q, qd;
+    const Eigen::VectorXd& seen = cfg_.sensor.exact() ? x0_ : sensor_.measure(x0_);
+    if ((st = control(seen.head(nq), seen.tail(nq), res)) != Status::Ok) return finish(st);
     const double dt = std::min(cfg_.control_dt, cfg_.t_end - t);  // the last period ends at t_end
     x_ = rk4Step(flow, t, x0_, dt);
     const auto state = [&](const Eigen::VectorXd& x) {
       q = x.head(nq);
       qd = x.tail(nq);
       if (!q.allFinite() || !qd.allFinite()) return Status::Diverged;
-      projectOntoLoops(m_, d_, q, qd);
+      projectOntoLoops(plant_, d_, q, qd);
       return contact(q, qd, res);
     };
     if ((st = state(x_)) != Status::Ok) {
       t += dt;
       return finish(st);
     }
-    forwardKinematics(m_, d_, q);
+    forwardKinematics(plant_, d_, q);
     if (!(pointPosition(d_, rl_.swing).z() <= 0 && templatePhase(g_, w_.outputs.phi) > 0.5)) {
       t += dt;
       continue;
@@ -243,22 +261,23 @@ PRIMER_INLINE Status TemplateWalker::step(Eigen::VectorXd& q, Eigen::VectorXd& q
       const double mid = (lo + hi) / 2;
       x_ = rk4Step(flow, t, x0_, mid);
       q = x_.head(nq);
-      forwardKinematics(m_, d_, q);
+      forwardKinematics(plant_, d_, q);
       (pointPosition(d_, rl_.swing).z() > 0 ? lo : hi) = mid;
     }
     x_ = rk4Step(flow, t, x0_, hi);
     t += hi;
     if ((st = state(x_)) != Status::Ok) return finish(st);
-    const ImpactResult imp = impactMap(m_, d_, rl_, q, qd);
+    const ImpactResult imp = impactMap(plant_, d_, rl_, q, qd);
     if (imp.status != Status::Ok) return finish(imp.status);
     if (!(imp.impulse(2) > 0) || std::hypot(imp.impulse(0), imp.impulse(1)) > cfg_.mu * imp.impulse(2))
       return finish(imp.impulse(2) > 0 ? Status::Slip : Status::LiftOff);
     Eigen::VectorXd qn, dqn;
-    relabel(m_, d_, rl_, q, imp.dq_plus, qn, dqn);
+    relabel(plant_, d_, rl_, q, imp.dq_plus, qn, dqn);
     q = qn;
     qd = dqn;
     ++res.steps;
     res.step_times.push_back(t);
+    sensor_.restart();
     return finish(Status::Ok);
   }
   return finish(Status::Ok);
