@@ -1,4 +1,5 @@
-// harpy_template_walk [--help] [--family [--seed N] [--seconds S] [--inertia-error E] [--sensor Q,DQ,D]]:
+// harpy_template_walk [--help] [--family [--seed N] [--seconds S] [--inertia-error E] [--sensor Q,DQ,D]
+//   [--heading-share H]]:
 // the Harpy-class biped on its pinned foot through the VLIP template (docs/harpy.md): the decoupling
 // matrix with the torso's yaw held and left free, the walks with and without the thrusters' loops
 // (how many steps, how and when each ended) and the walking orbit's Poincaré map; --family: the
@@ -135,12 +136,13 @@ struct PlantError {
 };
 
 void family(const Model& m, const Model& v, const Relabeling& rl, unsigned seed, int count, double seconds,
-            const PlantError& plant) {
+            const PlantError& plant, double heading_share) {
   std::printf("family  seed %u, %d gaits: height [0.45, 0.52] m, lateral [0.03, 0.08] m, speed [0.1, 0.4] m/s, "
               "step time [0.28, 0.42] s, thrust share [0.25, 0.4]; mu 0.6, %g s; inertia error %g, sensor noise %g rad, "
-              "%g rad/s, delay %g s\n", seed, count, seconds, plant.inertia, plant.sensor.noise_q, plant.sensor.noise_dq,
-              plant.sensor.delay);
-  for (const Loops& l : {kBoth, kSpeed, kNone}) {
+              "%g rad/s, delay %g s; heading share %g\n", seed, count, seconds, plant.inertia, plant.sensor.noise_q,
+              plant.sensor.noise_dq, plant.sensor.delay, heading_share);
+  const Loops both{kBoth.name, kBoth.speed, heading_share};
+  for (const Loops& l : {both, kSpeed, kNone}) {
     std::map<std::string, int> falls;
     int fell = 0;
     double worst_ratio = 0;
@@ -175,9 +177,10 @@ void family(const Model& m, const Model& v, const Relabeling& rl, unsigned seed,
 int main(int argc, char** argv) {
   if (argc > 1 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) {
     std::printf("harpy_template_walk [--family [--seed N] [--seconds S] [--inertia-error E]\n"
-                "  [--sensor NOISE_Q,NOISE_DQ,DELAY]]: Harpy through the VLIP template on the pinned foot\n"
-                "(docs/harpy.md); --family walks 40 random gaits for S s (6) with each set of the thrusters' loops,\n"
-                "the plant's inertias perturbed by up to E and the state measured with that noise and delay\n");
+                "  [--sensor NOISE_Q,NOISE_DQ,DELAY] [--heading-share H]]: Harpy through the VLIP template on the\n"
+                "pinned foot (docs/harpy.md); --family walks 40 random gaits for S s (6) with each set of the\n"
+                "thrusters' loops (the heading's at H of omega), the plant's inertias perturbed by up to E and the\n"
+                "state measured with that noise and delay\n");
     return 0;
   }
   // --family [--seed N] [--seconds S] [--inertia-error E] [--sensor NOISE_Q,NOISE_DQ,DELAY]
@@ -185,6 +188,7 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   double seconds = 6;
   PlantError plant;
+  double heading_share = kBoth.heading;
   bool ok = argc == 1 || family_run;
   const auto number = [](const char* a, double& x) {
     char* end = nullptr;
@@ -197,6 +201,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--seed") && number(a, x) && x == std::floor(x)) seed = unsigned(x);
     else if (!std::strcmp(argv[i], "--seconds") && number(a, x) && x > 0) seconds = x;
     else if (!std::strcmp(argv[i], "--inertia-error") && number(a, x) && x < 1) plant.inertia = x;
+    else if (!std::strcmp(argv[i], "--heading-share") && number(a, x)) heading_share = x;
     else if (!std::strcmp(argv[i], "--sensor")) {
       double v3[3];
       std::string rest = a;
@@ -212,12 +217,12 @@ int main(int argc, char** argv) {
   }
   if (!ok) {
     std::fprintf(stderr, "harpy_template_walk: bad arguments; usage: harpy_template_walk [--family [--seed N] "
-                         "[--seconds S] [--inertia-error E] [--sensor NOISE_Q,NOISE_DQ,DELAY]]\n");
+                         "[--seconds S] [--inertia-error E] [--sensor NOISE_Q,NOISE_DQ,DELAY] [--heading-share H]]\n");
     return 2;
   }
   const Model m = harpy(), v = vlip();
   if (family_run) {
-    family(m, v, relabeling(m), seed, 40, seconds, plant);
+    family(m, v, relabeling(m), seed, 40, seconds, plant, heading_share);
     return 0;
   }
   for (const bool yaw : {true, false})
