@@ -47,6 +47,15 @@ def test_walk_with_the_speed_loop_reaches_its_end():
     assert not r.fell, r.ended
     assert r.steps >= 5 and len(r.step_times) == r.steps
     assert r.max_friction_ratio < cfg.mu
+    assert 0 < r.max_template_friction_ratio < r.max_friction_ratio
+    # A plant with inertia error seen through a noisy, late sensor: another walk, still standing.
+    cfg.inertia_error, cfg.inertia_seed = 0.1, 3
+    sensor = primer.SensorSpec()
+    sensor.noise_q, sensor.noise_dq, sensor.delay = 1e-3, 1e-2, 1e-3
+    cfg.sensor = sensor
+    off = primer.walk_template(m, e, g, rl, cfg, q, qd)
+    assert not off.fell, off.ended
+    assert abs(off.step_times[2] - r.step_times[2]) > 1e-4
 
 
 def test_walk_reports_how_it_ended():
