@@ -2,7 +2,7 @@
 // The template's thrust on the full robot: the thrusters carry κ m g straight up (the template
 // walks in gravity (1 − κ) g, template_gait.hpp), add a horizontal force that pulls the centre of
 // mass's velocity to the template orbit's at the current heading and a yaw moment that holds the
-// torso's heading (yaw ψ) at the gait's, x:
+// torso's heading (yaw ψ) at the gait's (along x):
 //   F = m k_v (v*(φ) − ċ)_xy + κ m g ẑ,   v*(φ) = templateVelocity,
 //   M = −I_ψ (k_ψ² ψ + 2 k_ψ ψ̇),          I_ψ the robot's yaw inertia about the stance foot
 // (a critically damped heading at rate k_ψ), split onto the vectored thrusters
@@ -44,7 +44,8 @@ PRIMER_INLINE Status templateThrust(const Model& m, const TemplateGait& g, const
                                     Eigen::Vector3d& force, double& moment, ThrustSplit& split) {
   const double mass = m.totalMass();
   const Eigen::Vector3d dv = templateVelocity(g, ed.phi) - ed.dr;  // the stance foot is pinned: ċ = d(c − p)/dt
-  force = Eigen::Vector3d(mass * speed_gain * dv.x(), mass * speed_gain * dv.y(), -g.spec.thrust_share * mass * m.gravity.z());
+  force = Eigen::Vector3d(mass * speed_gain * dv.x(), mass * speed_gain * dv.y(),
+                          -g.spec.thrust_share * mass * m.gravity.z());
   const std::size_t t = std::size_t(map.torso);
   const Eigen::Matrix3d R = d.R[t] * map.torso_in_body;
   const Eigen::Vector3d angles = zyxAngles(R), w = d.R[t] * d.v[t].head<3>();
