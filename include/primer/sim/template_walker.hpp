@@ -222,7 +222,8 @@ PRIMER_INLINE Status TemplateWalker::step(Eigen::VectorXd& q, Eigen::VectorXd& q
     return st;
   };
   // The step's start: where the swing foot leaves from, and the transition that cancels the
-  // output error there (against the reference without it).
+  // output error there (against the reference without it), from the state the impact map gave
+  // (the sensor's view starts at the step's first control period).
   forwardKinematics(plant_, d_, q);
   swing_start_ = pointPosition(d_, rl_.swing);
   foot_ = pointPosition(d_, plant_.contact);
