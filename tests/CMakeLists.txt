@@ -10,7 +10,9 @@ function(primer_add_test name)
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE primer::primer primer_catch_main primer_warnings ${T_LIBS})
   target_compile_definitions(${name} PRIVATE PRIMER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+  # --warn NoTests: a ctest whose name matches no case fails (catch_discover_tests splits a case's
+  # name at ';', and Catch2 passes a filter that matches nothing).
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS --warn NoTests)
 endfunction()
 
 # The layers include only downward (docs/architecture.md): cmake/check_layers.cmake.

@@ -359,7 +359,7 @@ TEST_CASE("DART ground: the default detector is analytic, one contact at the sph
   CHECK(settledBall(fcl, 0.0).getNumContacts() >= 1);
 }
 
-TEST_CASE("DART ground: a leaning leg's contact holds its static ratio with PGS; Dantzig caps it", "[dart]") {
+TEST_CASE("DART ground: a leaning leg's contact holds its static ratio with PGS, Dantzig caps it", "[dart]") {
   // A 2 kg, 1 m rod on a 1 mm foot sphere, 30° from vertical, pushed into the ground along its
   // axis with 2 m g (gravity off): static friction needs tan 30° = 0.577 of μ = 0.7. PGS holds it.
   // DART's Dantzig solver (ODE's) sets each friction bound once per step from the normal impulse

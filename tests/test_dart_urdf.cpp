@@ -156,7 +156,7 @@ TEST_CASE("loadUrdf: a mesh file that does not exist is named, resolved as DART 
   CHECK_THROWS_WITH(loadUrdf(http.string()), Contains("not http://"));
 }
 
-TEST_CASE("loadUrdf: a relative path is read from the current folder; a missing, unreadable or non-XML file is named",
+TEST_CASE("loadUrdf: a relative path is read from the current folder, a missing, unreadable or non-XML file is named",
           "[dart]") {
   const fs::path d = scratch("files");
   write(d / "leg.urdf", leg(""));

@@ -211,7 +211,7 @@ TEST_CASE("Task-space law: sizes and a rank-deficient decoupling are statuses, u
                     Catch::Matchers::Contains("spatial"));
 }
 
-TEST_CASE("Thrust map: the thrusters' force at the map's angles, by the model's kinematics; what it cannot make",
+TEST_CASE("Thrust map: the thrusters' force at the map's angles, by the model's kinematics, what it cannot make",
           "[embedding]") {
   const Model m = harpy();
   const ThrustMap map = makeThrustMap(m, "torso");
@@ -393,7 +393,7 @@ TEST_CASE("Template gait: the orbit's velocity at a heading is the LIP's at the 
             .norm() < 1e-9);
 }
 
-TEST_CASE("Template thrust: κ m g up on the orbit, m k_v times the velocity error across; the split makes it",
+TEST_CASE("Template thrust: κ m g up on the orbit, m k_v times the velocity error across, the split makes it",
           "[embedding]") {
   const HarpyWalk h;
   const ThrustMap map = makeThrustMap(h.m, "torso");
@@ -462,7 +462,7 @@ TEST_CASE("Template thrust: κ m g up on the orbit, m k_v times the velocity err
   CHECK(split.moment == Approx(0.8));
 }
 
-TEST_CASE("Template walker: the speed loop walks on the pinned foot at mu 0.5; without it the walk slips, and says so",
+TEST_CASE("Template walker: the speed loop walks on the pinned foot at mu 0.5, without it the walk slips, and says so",
           "[embedding]") {
   HarpyWalk h;
   TemplateWalkConfig cfg;

@@ -83,7 +83,7 @@ bool sameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 }  // namespace
 
-TEST_CASE("Faults: NaN or Inf in the state, dt or the primer state gives NonFiniteInput; the input stays the last valid one",
+TEST_CASE("Faults: NaN or Inf in the state, dt or the primer state gives NonFiniteInput, the input stays the last valid one",
           "[faults][nan]") {
   VlipSetup v;
   PrimedControllerData d(*v.c);
@@ -466,7 +466,7 @@ TEST_CASE("Faults: a controller fault at the measured state is this tick's Prime
   CHECK(sameBits(d.ctrl.u, u_good));
 }
 
-TEST_CASE("Faults: an infeasible constraint stack is reported through controlTick; σ and the input stay bounded",
+TEST_CASE("Faults: an infeasible constraint stack is reported through controlTick, σ and the input stay bounded",
           "[faults][infeasible]") {
   VlipSetup base;
   ConstraintStack cs(base.m);

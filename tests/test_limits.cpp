@@ -203,7 +203,7 @@ TEST_CASE("The tick's command is inside the limits, with a count of the clamped 
   CHECK(std::abs(d.u(1)) == 40.0);
 }
 
-TEST_CASE("Infeasible: u finite and inside the limits; a violation σ cannot move is Unreachable and named",
+TEST_CASE("Infeasible: u finite and inside the limits, a violation σ cannot move is Unreachable and named",
           "[limits][status]") {
   {
     Vlip v;

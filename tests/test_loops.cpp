@@ -224,7 +224,7 @@ TEST_CASE("Constrained stance: D q̈ + H = B u + [F on p_1] + Jᵀλ and J q̈ +
   }
 }
 
-TEST_CASE("Vectored thrust: a thruster on a pitch joint turns with it; its column is the thrust's virtual work",
+TEST_CASE("Vectored thrust: a thruster on a pitch joint turns with it, its column is the thrust's virtual work",
           "[loops]") {
   const Model m = rodBiped();
   Data<double> d(m);
@@ -257,7 +257,7 @@ TEST_CASE("Vectored thrust: a thruster on a pitch joint turns with it; its colum
   }
 }
 
-TEST_CASE("Loop closures: a passive fall drifts off the manifold under RK4; the projection holds it", "[loops]") {
+TEST_CASE("Loop closures: a passive fall drifts off the manifold under RK4, the projection holds it", "[loops]") {
   // Stance on the pinned foot with u = 0, 0.4 s at h = 1 ms: the loops' residual grows with the
   // integration error; projectOntoLoops after every step keeps it at rounding.
   const Model m = rodBiped();
@@ -327,7 +327,7 @@ std::string mirrorName(const std::string& link) {
 
 }  // namespace
 
-TEST_CASE("Spatial relabelling: the robot seen in the mirror, left and right swapped; twice is the identity",
+TEST_CASE("Spatial relabelling: the robot seen in the mirror, left and right swapped, twice is the identity",
           "[loops][harpy]") {
   const Model m = harpy();
   const Relabeling rl = harpyRelabeling(m);
@@ -395,7 +395,7 @@ TEST_CASE("Impact with loop closures: the foot stops, the rods keep their length
   CHECK(impactImpulse(m, d, rl.swing, q, Eigen::VectorXd::Zero(m.nq), w) == Status::InvalidArgument);
 }
 
-TEST_CASE("Spatial relabelling check: the right one passes; a roll not negated is found and its fix named",
+TEST_CASE("Spatial relabelling check: the right one passes, a roll not negated is found and its fix named",
           "[loops][harpy]") {
   const Model m = harpy();
   const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(m.closed_configuration.data(), m.nq);
