@@ -251,9 +251,10 @@ int main(int argc, char** argv) {
         steps += (k > 4 && k + 1 == ns ? " ..." : "") + std::string(one);
       }
     std::printf("walk  %-24s steps %2d, %s at t = %.3f s; max |y| %.4f, max friction ratio %.3f (the template's %.3f, "
-                "the gap up to %.3f), min normal force %.1f N, inputs at a limit in %.0f %% of periods; step times%s s\n",
+                "the gap up to %.3f; 0 before any period), min normal force %.1f N, inputs at a limit in %.0f %% of periods; step times%s s\n",
                 c.name, r.steps, r.fell() ? toString(r.status) : "t_end reached", r.t, r.max_output_error,
-                r.max_friction_ratio, r.max_template_friction_ratio, r.max_friction_ratio_gap, r.min_normal_force,
+                r.max_friction_ratio, r.max_template_friction_ratio,
+                std::isfinite(r.max_friction_ratio_gap) ? r.max_friction_ratio_gap : 0.0, r.min_normal_force,
                 100 * r.saturated_fraction, steps.c_str());
   }
   for (const Loops& l : {kBoth, kSpeed}) poincare(m, rl, g, l);
