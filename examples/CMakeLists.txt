@@ -88,7 +88,10 @@ if(PRIMER_WITH_DART)
   target_link_libraries(dart_five_link_primer PRIVATE primer::dart primer::compiled primer_warnings)
   add_executable(dart_vlip_primer dart_vlip_primer.cpp)
   target_link_libraries(dart_vlip_primer PRIVATE primer::dart primer::compiled primer_warnings)
-  install(TARGETS dart_five_link_primer dart_vlip_primer)
+  # dart_harpy_walk [DART's flags] [--family]: the Harpy-class biped through the VLIP template in DART.
+  add_executable(dart_harpy_walk dart_harpy_walk.cpp)
+  target_link_libraries(dart_harpy_walk PRIVATE primer::dart primer::compiled primer_warnings)
+  install(TARGETS dart_five_link_primer dart_vlip_primer dart_harpy_walk)
   if(PRIMER_BUILD_TESTS)
     add_test(NAME example_dart_five_link_primer COMMAND dart_five_link_primer ${CMAKE_CURRENT_BINARY_DIR}/out)
     set_tests_properties(example_dart_five_link_primer PROPERTIES
@@ -96,6 +99,11 @@ if(PRIMER_WITH_DART)
     add_test(NAME example_dart_vlip_primer COMMAND dart_vlip_primer ${CMAKE_CURRENT_BINARY_DIR}/out)
     set_tests_properties(example_dart_vlip_primer PROPERTIES
       PASS_REGULAR_EXPRESSION "dart_vlip_primer: unprimed_slip_mm=[0-9.]+ primed_slip_mm=[0-9.]+ unprimed_falls=[01] primed_falls=0")
+    add_test(NAME example_dart_harpy_walk COMMAND dart_harpy_walk)
+    set_tests_properties(example_dart_harpy_walk PROPERTIES
+      PASS_REGULAR_EXPRESSION "dart_harpy_walk: falls=0 steps=[0-9]+ slide_mm=[0-9.]+ max_friction_ratio=[0-9.]+ patch_0.3_falls=0 ")
+    add_test(NAME example_dart_harpy_bad_flag COMMAND dart_harpy_walk --detector ode)
+    set_tests_properties(example_dart_harpy_bad_flag PROPERTIES WILL_FAIL TRUE TIMEOUT 5)
     add_test(NAME example_dart_bad_solver COMMAND dart_five_link_primer --solver lemke)
     set_tests_properties(example_dart_bad_solver PROPERTIES WILL_FAIL TRUE TIMEOUT 5)
   endif()

@@ -14,6 +14,7 @@
 #include <map>
 #include <string>
 
+#include "primer/hzd/harpy_template.hpp"
 #include "primer/hzd/task_space_law.hpp"
 #include "primer/hzd/template_gait.hpp"
 #include "primer/model/robots.hpp"
@@ -24,22 +25,10 @@ using namespace primer;
 
 namespace {
 
-TemplateEmbedding embedding(const Model& m, bool yaw) {
-  return makeTemplateEmbedding(m, EmbeddingOptions{"torso", yaw, {{"right_foot", Eigen::Vector3d(0, 0, -0.027)}},
-                                                   {"left_thruster_pitch", "right_thruster_pitch"}});
-}
-
-Relabeling relabeling(const Model& m) {
-  std::vector<std::pair<std::string, std::string>> swaps;
-  for (const char* j : {"hip_roll", "hip_pitch", "knee", "tarsus", "thruster_pitch"})
-    swaps.push_back({std::string("left_") + j, std::string("right_") + j});
-  return Relabeling::make(m, swaps, {"left_hip_roll", "right_hip_roll"}, "right_foot", {0, 0, -0.027});
-}
-
 /// The decoupling matrix's smallest singular value and the output row that dominates its
 /// direction, at a pose with the swing foot lifted and the thrusters at `pitch`.
 void decoupling(const Model& m, bool yaw, double pitch) {
-  const TemplateEmbedding e = embedding(m, yaw);
+  const TemplateEmbedding e = harpyEmbedding(m, yaw);
   TaskLawData w(m, e);
   Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(m.closed_configuration.data(), m.nq);
   q(m.coordinate("right_hip_pitch")) = 0.3;
@@ -71,36 +60,28 @@ const Loops kBoth{"speed + heading", 0.25, 0.125}, kSpeed{"speed only", 0.25, 0}
 TemplateWalkConfig config(const Loops& l, double mu) {
   TemplateWalkConfig cfg;
   cfg.mu = mu;
-  cfg.speed_share = l.speed;
-  cfg.heading_share = l.heading;
+  cfg.control.speed_share = l.speed;
+  cfg.control.heading_share = l.heading;
   cfg.t_end = 6;
   return cfg;
 }
 
-/// The gait's first state for the embedding with (yaw) or without the torso's yaw.
-void firstState(const Model& m, const TemplateEmbedding& e, const TemplateGait& g, Eigen::VectorXd& q,
-                Eigen::VectorXd& qd) {
-  Eigen::VectorXd guess = Eigen::Map<const Eigen::VectorXd>(m.closed_configuration.data(), m.nq);
-  guess(m.coordinate("left_knee")) = guess(m.coordinate("right_knee")) = 0.3;
-  templateInitialState(m, e, g, guess, q, qd);
-}
-
 TemplateWalkResult walk(const Model& m, const Relabeling& rl, const TemplateGait& g, bool yaw,
                         const TemplateWalkConfig& cfg) {
-  const TemplateEmbedding e = embedding(m, yaw);
+  const TemplateEmbedding e = harpyEmbedding(m, yaw);
   Eigen::VectorXd q, qd;
-  firstState(m, e, g, q, qd);
+  harpyFirstState(m, e, g, q, qd);
   return walkTemplate(m, e, g, rl, cfg, q, qd);
 }
 
 /// The walk's Poincaré map (template_poincare.hpp): its fixed point from the state after 12 steps,
 /// the step time there and the largest eigenvalues' moduli of its Jacobian.
 void poincare(const Model& m, const Relabeling& rl, const TemplateGait& g, const Loops& l) {
-  const TemplateEmbedding e = embedding(m, false);
+  const TemplateEmbedding e = harpyEmbedding(m, false);
   TemplateWalkConfig cfg = config(l, 1e9);
   cfg.t_end = 1e9;
   Eigen::VectorXd q, qd;
-  firstState(m, e, g, q, qd);
+  harpyFirstState(m, e, g, q, qd);
   TemplateWalker walker(m, e, g, rl, cfg);
   TemplateWalkResult res;
   double t = 0;
@@ -222,13 +203,13 @@ int main(int argc, char** argv) {
   }
   const Model m = harpy(), v = vlip();
   if (family_run) {
-    family(m, v, relabeling(m), seed, 40, seconds, plant, heading_share);
+    family(m, v, harpyRelabeling(m), seed, 40, seconds, plant, heading_share);
     return 0;
   }
   for (const bool yaw : {true, false})
     for (const double pitch : {0.0, 0.5}) decoupling(m, yaw, pitch);
 
-  const Relabeling rl = relabeling(m);
+  const Relabeling rl = harpyRelabeling(m);
   TemplateGaitSpec spec;
   spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};  // height, lateral, speed, step time, Bezier degree
   const TemplateGait g = designTemplateGait(v, m, spec);

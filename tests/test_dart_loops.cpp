@@ -14,7 +14,10 @@
 #include <dart/dynamics/BallJoint.hpp>
 #include <dart/simulation/World.hpp>
 
+#include "primer/dart/template_walker.hpp"
+#include "primer/hzd/harpy_template.hpp"
 #include "primer/hzd/impact.hpp"
+#include "primer/sim/template_walker.hpp"
 #include "primer/model/loop_closure.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/model/stance.hpp"
@@ -166,10 +169,7 @@ TEST_CASE("DART loops: the spatial impact with the loops held, in DART's mass ma
   std::mt19937 rng(23);
   const Model m = harpy();
   const std::string urdf = modelPath("harpy.urdf");
-  std::vector<std::pair<std::string, std::string>> swaps;
-  for (const char* j : {"hip_roll", "hip_pitch", "knee", "tarsus", "thruster_pitch"})
-    swaps.push_back({std::string("left_") + j, std::string("right_") + j});
-  const Relabeling rl = Relabeling::make(m, swaps, {"left_hip_roll", "right_hip_roll"}, "right_foot", {0, 0, -0.027});
+  const Relabeling rl = harpyRelabeling(m);
   Data<double> d(m);
   test::DartTree dart(m, urdf);
   auto skel = dart.skeleton();
@@ -282,4 +282,91 @@ TEST_CASE("DART loops: a passive fall on the pinned foot, DART's rods against pr
     moved = std::max(moved, std::abs(q(i) - q0(i)));
   }
   CHECK(moved > 0.05);  // it did fall
+}
+
+TEST_CASE("DART spatial plant: the controller's state round trips through DART in both frames, and DART's robot is the mirrored one", "[dart][loops][harpy]") {
+  // DartSpatialPlant poses DART from the stance model's (q, q̇) and measures it back; in the
+  // mirrored frame (after a touchdown) DART's robot is the model's mirrored in y with its legs
+  // swapped. Independent of the mapping: DART's centre of mass, its velocity, the kinetic energy
+  // and the stance foot's contact point against primer's, mirrored.
+  std::mt19937 rng(29);
+  const Model m = harpy();
+  const Relabeling rl = harpyRelabeling(m);
+  Data<double> d(m);
+  DartSpatialPlant plant(m, modelPath("harpy.urdf"), rl);
+  for (int trial = 0; trial < 40; ++trial) {
+    if (trial == 20) plant.switchStance();
+    const double parity = plant.parity();
+    const Eigen::Matrix3d M = Eigen::Vector3d(1, parity, 1).asDiagonal();
+    Eigen::VectorXd q, qd, q2, qd2;
+    test::randomClosedState(m, rng, q, qd);
+    projectOntoLoops(m, d, q, qd);
+    plant.setState(q, qd);
+    plant.measure(q2, qd2);
+    CHECK((q2 - q).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK((qd2 - qd).cwiseAbs().maxCoeff() < 1e-12 * test::scaleOf(qd));
+    CHECK(plant.rodError() < 1e-12);
+    forwardKinematics(m, d, q);
+    forwardVelocities(m, d, qd);
+    Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, m.nq);
+    comJacobian(m, d, J);
+    const auto& skel = plant.skeleton();
+    const double rods = 2 * plant.rod_mass;  // DART's rods are not in the model
+    CHECK(std::abs(skel->getMass() - rods - m.totalMass()) < 1e-12);
+    INFO("parity " << parity);
+    // DART's centre of mass is the model's and its rods' (each a rigid rod from a to b: its centre
+    // of mass at the midpoint, moving at the mean of its ends' velocities).
+    Eigen::Vector3d c = m.totalMass() * centerOfMass(m, d), v = m.totalMass() * (J * qd);
+    for (const LoopClosure& l : m.loops) {
+      c += plant.rod_mass * (pointPosition(d, l.a) + pointPosition(d, l.b)) / 2;
+      v += plant.rod_mass * (pointVelocity(d, l.a) + pointVelocity(d, l.b)) / 2;
+    }
+    c /= skel->getMass();
+    v /= skel->getMass();
+    CHECK((skel->getCOM() - M * c).norm() < 1e-12);
+    CHECK((skel->getCOMLinearVelocity() - M * v).norm() < 1e-12 * test::scaleOf(qd));
+    CHECK((plant.footPoint() - M * pointPosition(d, m.contact)).norm() < 1e-12);
+    CHECK((plant.footPoint(false) - M * pointPosition(d, rl.swing)).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("DART spatial plant: Harpy walks through the template in DART as on the pinned plant, and falls without the thrusters' loops", "[dart][loops][harpy]") {
+  const Model m = harpy();
+  const Relabeling rl = harpyRelabeling(m);
+  const TemplateEmbedding e = harpyEmbedding(m);
+  TemplateGaitSpec spec;
+  spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};
+  const TemplateGait g = designTemplateGait(vlip(), m, spec);
+  Eigen::VectorXd q, qd;
+  harpyFirstState(m, e, g, q, qd);
+  // The pinned plant's walk: its step time after 3 s.
+  TemplateWalkConfig pinned;
+  pinned.t_end = 3;
+  const TemplateWalkResult p = walkTemplate(m, e, g, rl, pinned, q, qd);
+  REQUIRE_FALSE(p.fell());
+  const std::size_t np = p.step_times.size();
+  const double pinned_step = p.step_times[np - 1] - p.step_times[np - 2];
+
+  DartTemplateWalkConfig cfg;
+  cfg.t_end = 3;
+  DartSpatialPlant plant(m, modelPath("harpy.urdf"), rl);
+  const DartTemplateWalkResult w = walkTemplateDart(plant, e, g, rl, cfg, q, qd);
+  INFO("DART: " << w.steps << " steps, " << toString(w.fall) << " at " << w.t << " s, slide " << w.slide
+                << " m, max ratio " << w.max_friction_ratio);
+  CHECK_FALSE(w.fell());
+  CHECK(w.steps >= 8);
+  CHECK(w.slide < 5e-3);
+  CHECK(w.max_rod_error < 1e-5);
+  const std::size_t n = w.step_times.size();
+  REQUIRE(n >= 2);
+  const double step = w.step_times[n - 1] - w.step_times[n - 2];
+  INFO("step time: DART " << step << " s, pinned " << pinned_step << " s");
+  CHECK(std::abs(step - pinned_step) < 0.03 * pinned_step);
+  CHECK(plant.parity() == (n % 2 ? -1 : 1));
+
+  DartTemplateWalkConfig off = cfg;
+  off.control.speed_share = off.control.heading_share = 0;
+  DartSpatialPlant plant_off(m, modelPath("harpy.urdf"), rl);
+  const DartTemplateWalkResult f = walkTemplateDart(plant_off, e, g, rl, off, q, qd);
+  CHECK(f.fell());
 }

@@ -14,6 +14,7 @@
 #include "primer/integrate/rk4.hpp"
 #include "primer/model/robots.hpp"
 #include "primer/sim/template_poincare.hpp"
+#include "primer/hzd/harpy_template.hpp"
 #include "primer/sim/template_walker.hpp"
 #include "random_states.hpp"
 
@@ -24,8 +25,6 @@ namespace {
 EmbeddingOptions harpyOptions() {
   return {"torso", true, {{"right_foot", Eigen::Vector3d(0, 0, -0.027)}}, {"left_thruster_pitch", "right_thruster_pitch"}};
 }
-
-TemplateEmbedding harpyEmbedding(const Model& m) { return makeTemplateEmbedding(m, harpyOptions()); }
 
 Eigen::VectorXd outputsAt(const Model& m, const TemplateEmbedding& e, Data<double>& d, EmbeddingData& ed,
                           const Eigen::VectorXd& q) {
@@ -61,7 +60,7 @@ void walkingState(const Model& m, std::mt19937& rng, Eigen::VectorXd& q, Eigen::
 TEST_CASE("Template embedding: the VLIP's coordinates of the centre of mass, the torso's angles, the swing foot",
           "[embedding]") {
   const Model m = harpy();
-  const TemplateEmbedding e = harpyEmbedding(m);
+  const TemplateEmbedding e = harpyEmbedding(m, true);
   REQUIRE(e.size() == m.nu());  // 10 outputs for 8 motors and 2 thrusts
   Data<double> d(m);
   EmbeddingData ed(m, e);
@@ -98,7 +97,7 @@ TEST_CASE("Template embedding: J and J̇q̇ are the first and second derivatives
   // Along the curve q(t) = q + t q̇ + t² q̈ / 2: dh/dt = J q̇ and d²h/dt² = J q̈ + J̇q̇ at t = 0, for
   // every output and the phase φ.
   const Model m = harpy();
-  const TemplateEmbedding e = harpyEmbedding(m);
+  const TemplateEmbedding e = harpyEmbedding(m, true);
   Data<double> d(m);
   EmbeddingData ed(m, e);
   std::mt19937 rng(11);
@@ -128,7 +127,7 @@ TEST_CASE("Task-space law on the closed-chain stance: the outputs obey ÿ + K_d 
   // foot's x move with φ), so the chain rule through φ is in the loop too. Inputs are not
   // saturated here: this checks the law, not the walker.
   const Model m = harpy();
-  const TemplateEmbedding e = harpyEmbedding(m);
+  const TemplateEmbedding e = harpyEmbedding(m, true);
   const int n = e.size();
   TaskLawData w(m, e);
   std::mt19937 rng(3);
@@ -185,7 +184,7 @@ TEST_CASE("Task-space law on the closed-chain stance: the outputs obey ÿ + K_d 
 
 TEST_CASE("Task-space law: sizes and a rank-deficient decoupling are statuses, u untouched", "[embedding]") {
   const Model m = harpy();
-  const TemplateEmbedding e = harpyEmbedding(m);
+  const TemplateEmbedding e = harpyEmbedding(m, true);
   TaskLawData w(m, e);
   const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(m.closed_configuration.data(), m.nq);
   const Eigen::VectorXd qd = Eigen::VectorXd::Zero(m.nq);
@@ -280,19 +279,12 @@ struct HarpyWalk {
   Relabeling rl;
   Eigen::VectorXd q, qd;
   HarpyWalk() {
-    EmbeddingOptions o = harpyOptions();
-    o.torso_yaw = false;
-    e = makeTemplateEmbedding(m, o);
+    e = harpyEmbedding(m);
     TemplateGaitSpec spec;
     spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};  // height, lateral, speed, step time, Bezier degree
     g = designTemplateGait(vlip(), m, spec);
-    std::vector<std::pair<std::string, std::string>> swaps;
-    for (const char* j : {"hip_roll", "hip_pitch", "knee", "tarsus", "thruster_pitch"})
-      swaps.push_back({std::string("left_") + j, std::string("right_") + j});
-    rl = Relabeling::make(m, swaps, {"left_hip_roll", "right_hip_roll"}, "right_foot", {0, 0, -0.027});
-    Eigen::VectorXd guess = Eigen::Map<const Eigen::VectorXd>(m.closed_configuration.data(), m.nq);
-    guess(m.coordinate("left_knee")) = guess(m.coordinate("right_knee")) = 0.3;
-    templateInitialState(m, e, g, guess, q, qd);
+    rl = harpyRelabeling(m);
+    harpyFirstState(m, e, g, q, qd);
   }
 };
 
@@ -503,7 +495,7 @@ TEST_CASE("Template walker: the speed loop walks on the pinned foot at mu 0.5, w
   CHECK(std::abs(r_off.step_times[2] - r.step_times[2]) > 1e-4);
   // Without the speed loop the full robot's zero dynamics leave the template's orbit: the steps
   // shorten and the friction demand grows until the foot slips (docs/harpy.md).
-  cfg.speed_share = cfg.heading_share = 0;
+  cfg.control.speed_share = cfg.control.heading_share = 0;
   cfg.mu = 0.7;
   const TemplateWalkResult slip = walkTemplate(h.m, h.e, h.g, h.rl, cfg, h.q, h.qd);
   CHECK(slip.fell());
@@ -601,7 +593,7 @@ TEST_CASE("Template Poincaré map: the walk's orbit is a fixed point, its Jacobi
   // Without the heading loop the orbit's yaw mode is not damped (docs/harpy.md): an eigenvalue
   // on or outside the unit circle.
   TemplateWalkConfig speed_only = cfg;
-  speed_only.heading_share = 0;
+  speed_only.control.heading_share = 0;
   settled(speed_only, q, qd);
   TemplatePoincare Ps(h.m, h.e, h.g, h.rl, speed_only);
   Eigen::VectorXd zs = Ps.fromState(q, qd);

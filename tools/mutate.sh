@@ -100,6 +100,10 @@ heading_moment_reversed|include/primer/hzd/template_thrust.hpp|  moment = -yawIn
 yaw_forces_dropped|include/primer/hzd/thrust_map.hpp|Fk = Fp + c * inPlane(up.cross(rho));|Fk = Fp + 0 * c * inPlane(up.cross(rho));|test_loops|[embedding]
 touchdown_not_located|include/primer/sim/template_walker.hpp|    x_ = rk4Step(flow, t, x0_, hi);\n    t += hi;|    x_ = rk4Step(flow, t, x0_, dt);\n    t += dt;|test_loops|[embedding]
 newton_step_reversed|include/primer/hzd/poincare.hpp|    z -= (J - Eigen::MatrixXd::Identity(z.size(), z.size())).fullPivLu().solve(res);|    z += (J - Eigen::MatrixXd::Identity(z.size(), z.size())).fullPivLu().solve(res);|test_loops|[poincare]
+dart_pseudovector_lost|include/primer/dart/spatial_plant.hpp|    const Eigen::Vector3d w = parity_ * (M * f->getAngularVelocity());|    const Eigen::Vector3d w = M * f->getAngularVelocity();|test_dart_loops|[harpy]
+dart_motor_sign_lost|include/primer/dart/spatial_plant.hpp|(s ? motor_sign_[k] : 1.0) * u_|1.0 * u_|test_dart_loops|[harpy]
+dart_thrusters_not_swapped|include/primer/dart/spatial_plant.hpp|    const std::size_t a = s ? std::size_t(thruster_mirror_[t]) : t;|    const std::size_t a = t;|test_dart_loops|[harpy]
+dart_touchdown_ignored|include/primer/dart/template_walker.hpp|        plant.switchStance();|        continue;|test_dart_loops|[harpy]
 EOF
 
 # Multi-line replacements are written with a literal newline inside the field; join them back.

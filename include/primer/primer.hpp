@@ -28,6 +28,7 @@
 #include "primer/hzd/relabel_check.hpp"
 #include "primer/hzd/task_space_law.hpp"
 #include "primer/hzd/template_gait.hpp"
+#include "primer/hzd/harpy_template.hpp"
 #include "primer/hzd/thrust_map.hpp"
 #include "primer/hzd/template_thrust.hpp"
 #include "primer/hzd/template_embedding.hpp"
@@ -47,6 +48,7 @@
 #include "primer/filters/thruster_window.hpp"
 #include "primer/control/controller_builder.hpp"
 #include "primer/control/primed_controller.hpp"
+#include "primer/control/template_controller.hpp"
 
 // Comparators (compare/optim_filters.hpp needs NLopt and is not included here).
 #include "primer/compare/scalar_reference_governor.hpp"

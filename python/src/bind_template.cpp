@@ -60,12 +60,21 @@ void bindTemplate(py::module_& m) {
       .def_readwrite("t_end", &TemplateWalkConfig::t_end)
       .def_readwrite("control_dt", &TemplateWalkConfig::control_dt)
       .def_readwrite("mu", &TemplateWalkConfig::mu)
-      .def_readwrite("omega", &TemplateWalkConfig::omega, "the outputs' bandwidth, rad/s")
-      .def_readwrite("transition", &TemplateWalkConfig::transition, "the post-impact transition's length in s")
-      .def_readwrite("speed_share", &TemplateWalkConfig::speed_share,
-                     "the thrusters' speed loop's rate as a share of omega (0: no speed loop)")
-      .def_readwrite("heading_share", &TemplateWalkConfig::heading_share,
-                     "the thrusters' heading loop's rate as a share of omega (0: no heading loop)")
+      // The controller's options (TemplateControlOptions), flat on the config.
+      .def_property(
+          "omega", [](const TemplateWalkConfig& c) { return c.control.omega; },
+          [](TemplateWalkConfig& c, double v) { c.control.omega = v; }, "the outputs' bandwidth, rad/s")
+      .def_property(
+          "transition", [](const TemplateWalkConfig& c) { return c.control.transition; },
+          [](TemplateWalkConfig& c, double v) { c.control.transition = v; }, "the post-impact transition's length in s")
+      .def_property(
+          "speed_share", [](const TemplateWalkConfig& c) { return c.control.speed_share; },
+          [](TemplateWalkConfig& c, double v) { c.control.speed_share = v; },
+          "the thrusters' speed loop's rate as a share of omega (0: no speed loop)")
+      .def_property(
+          "heading_share", [](const TemplateWalkConfig& c) { return c.control.heading_share; },
+          [](TemplateWalkConfig& c, double v) { c.control.heading_share = v; },
+          "the thrusters' heading loop's rate as a share of omega (0: no heading loop)")
       .def_readwrite("inertia_error", &TemplateWalkConfig::inertia_error,
                      "the plant's masses, centres of mass and inertias scaled by up to this fraction (perturbInertia)")
       .def_readwrite("inertia_seed", &TemplateWalkConfig::inertia_seed)

@@ -1,0 +1,179 @@
+// dart_harpy_walk [--help] [DART's flags (dart/options.hpp)] [--family [--seed N] [--seconds S]]:
+// the Harpy-class biped through the VLIP template in DART (dart/template_walker.hpp; docs/harpy.md,
+// "In DART"): real Coulomb contact, the four-bar rods held by DART's constraints, the thrust as
+// external forces. Prints the walks on good ground with each set of the thrusters' loops, onto
+// low-friction patches, under other DART settings (the verdicts must not move with them), and one
+// summary line; --family: the loops' paired ablation on the pinned family's random gaits.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <random>
+#include <string>
+
+#include "primer/dart/template_walker.hpp"
+#include "primer/hzd/harpy_template.hpp"
+#include "primer/model/robots.hpp"
+
+using namespace primer;
+
+namespace {
+
+struct Loops {
+  const char* name;
+  double speed, heading;  // TemplateControlOptions' shares; 0: off
+};
+const Loops kBoth{"speed + heading", 0.25, 0.125}, kSpeed{"speed only", 0.25, 0}, kNone{"no loops", 0, 0};
+
+struct Robot {
+  Model m = harpy(), v = vlip();
+  Relabeling rl = harpyRelabeling(m);
+  TemplateEmbedding e = harpyEmbedding(m);
+};
+
+DartTemplateWalkResult walk(const Robot& r, const TemplateGait& g, const Loops& l, DartTemplateWalkConfig cfg,
+                            const DartOptions& o) {
+  cfg.control.speed_share = l.speed;
+  cfg.control.heading_share = l.heading;
+  Eigen::VectorXd q, qd;
+  harpyFirstState(r.m, r.e, g, q, qd);
+  DartSpatialPlant plant(r.m, modelPath("harpy.urdf"), r.rl, o);
+  return walkTemplateDart(plant, r.e, g, r.rl, cfg, q, qd);
+}
+
+std::string ended(const DartTemplateWalkResult& w) {
+  if (!w.fell()) return "no fall";
+  char t[32];
+  std::snprintf(t, sizeof t, "%.3f", w.t);
+  return std::string("fell at t = ") + t + " s: " + toString(w.fall) +
+         (w.fall == DartFall::Fault ? std::string(", ") + toString(w.fault) : std::string());
+}
+
+void print(const char* what, const DartTemplateWalkResult& w) {
+  const std::size_t n = w.step_times.size();
+  const double last = n > 1 ? w.step_times[n - 1] - w.step_times[n - 2] : 0;
+  std::printf("%-40s steps %2d, %s; slide %.1f mm (one step's max %.2f mm), max friction ratio %.3f, last step %.3f s, "
+              "max |y| %.3f, inputs at a limit in %.0f %% of periods, rods' length error %.1e m\n",
+              what, w.steps, ended(w).c_str(), 1000 * w.slide, 1000 * w.max_step_slide, w.max_friction_ratio, last,
+              w.max_output_error, 100 * w.saturated_fraction, w.max_rod_error);
+}
+
+/// The pinned family's random gaits (harpy_template_walk --family: the same ranges and draws) at
+/// μ 0.6 in DART, with each set of loops: the falls by kind.
+void family(const Robot& r, unsigned seed, int count, double seconds, const DartOptions& o) {
+  std::printf("family  seed %u, %d gaits: height [0.45, 0.52] m, lateral [0.03, 0.08] m, speed [0.1, 0.4] m/s, "
+              "step time [0.28, 0.42] s, thrust share [0.25, 0.4]; mu 0.6, %g s in DART (%s)\n",
+              seed, count, seconds, describe(o).c_str());
+  for (const Loops& l : {kBoth, kSpeed, kNone}) {
+    std::map<std::string, int> falls;
+    int fell = 0;
+    double slide = 0;
+    std::mt19937 rng(seed);
+    for (int k = 0; k < count; ++k) {
+      auto pick = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+      TemplateGaitSpec spec;
+      spec.vlip = {pick(0.45, 0.52), pick(0.03, 0.08), pick(0.1, 0.4), pick(0.28, 0.42), 10};
+      spec.thrust_share = pick(0.25, 0.4);
+      DartTemplateWalkConfig cfg;
+      cfg.mu = 0.6;
+      cfg.t_end = seconds;
+      const DartTemplateWalkResult w = walk(r, designTemplateGait(r.v, r.m, spec), l, cfg, o);
+      if (w.fell()) {
+        ++fell;
+        ++falls[w.fall == DartFall::Fault ? std::string("fault: ") + toString(w.fault) : toString(w.fall)];
+      } else {
+        slide = std::max(slide, w.slide);
+      }
+    }
+    std::printf("family  %-15s falls %2d of %d", l.name, fell, count);
+    for (const auto& [kind, n] : falls) std::printf("; %s %d", kind.c_str(), n);
+    std::printf("; the walks' largest slide %.1f mm\n", 1000 * slide);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    DartOptions o;
+    bool family_run = false;
+    unsigned seed = 1;
+    double seconds = 6;
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i], value = i + 1 < argc ? argv[i + 1] : "";
+      if (a == "--help" || a == "-h") {
+        std::printf("dart_harpy_walk [DART's flags] [--family [--seed N] [--seconds S]]: Harpy through the VLIP "
+                    "template in DART (docs/harpy.md); --family walks 40 random gaits at mu 0.6 for S s (6) with "
+                    "each set of the thrusters' loops\n%s", dartFlagsHelp());
+        return 0;
+      }
+      if (a == "--family") {
+        family_run = true;
+      } else if ((a == "--seed" || a == "--seconds") && i + 1 < argc) {
+        char* end = nullptr;
+        const double x = std::strtod(value.c_str(), &end);
+        if (value.empty() || *end || !std::isfinite(x) || x <= 0 || !family_run)
+          throw InputError(a + ": '" + value + "' is not a positive number after --family");
+        if (a == "--seed") seed = unsigned(x);
+        else seconds = x;
+        ++i;
+      } else if (i + 1 < argc && parseDartFlag(a, value, o)) {
+        ++i;
+      } else {
+        throw InputError("unknown or incomplete argument '" + a + "' (see --help)");
+      }
+    }
+    const Robot r;
+    if (family_run) {
+      family(r, seed, 40, seconds, o);
+      return 0;
+    }
+    TemplateGaitSpec spec;
+    spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};  // height, lateral, speed, step time, Bezier degree
+    const TemplateGait g = designTemplateGait(r.v, r.m, spec);
+    DartTemplateWalkConfig good;
+    good.t_end = 20;
+    const DartTemplateWalkResult both = walk(r, g, kBoth, good, o);
+    print("good ground (mu 0.7), 20 s, speed + heading", both);
+    print("good ground (mu 0.7), 20 s, speed only", walk(r, g, kSpeed, good, o));
+    print("good ground (mu 0.7), 20 s, no loops", walk(r, g, kNone, good, o));
+    int patch_falls = 0;
+    double patch_slide = 0;
+    for (const double mu : {0.3, 0.2, 0.15, 0.1}) {
+      DartTemplateWalkConfig cfg;
+      cfg.t_end = 12;
+      cfg.patch_mu = mu;
+      cfg.patch_start = 4;
+      cfg.patch_end = 8;
+      const DartTemplateWalkResult w = walk(r, g, kBoth, cfg, o);
+      char what[64];
+      std::snprintf(what, sizeof what, "patch mu %.2f from 4 to 8 s, 12 s", mu);
+      print(what, w);
+      if (mu == 0.3) {
+        patch_falls = w.fell();
+        patch_slide = w.slide;
+      }
+    }
+    // DART's incidental settings must not decide the verdict (docs/dart.md).
+    for (int k = 0; k < 3; ++k) {
+      DartOptions other = o;
+      const char* what = k == 0 ? "FCL's detector" : k == 1 ? "DART's step 1e-4 s" : "DART's step 5e-4 s";
+      if (k == 0) other.detector = other.detector == DartDetector::Dart ? DartDetector::Fcl : DartDetector::Dart;
+      if (k == 1) other.time_step = 1e-4;
+      if (k == 2) other.time_step = 5e-4;
+      DartTemplateWalkConfig cfg;
+      cfg.t_end = 6;
+      print((std::string("good ground, 6 s, ") + what).c_str(), walk(r, g, kBoth, cfg, other));
+    }
+    std::printf("dart_harpy_walk: falls=%d steps=%d slide_mm=%.1f max_friction_ratio=%.3f patch_0.3_falls=%d "
+                "patch_0.3_slide_mm=%.1f %s\n",
+                int(both.fell()), both.steps, 1000 * both.slide, both.max_friction_ratio, patch_falls, 1000 * patch_slide,
+                describe(o).c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "dart_harpy_walk: " << e.what() << "\n";
+    return 2;
+  }
+}
