@@ -1,9 +1,11 @@
-// dart_harpy_walk [--help] [DART's flags (dart/options.hpp)] [--family [--seed N] [--seconds S]]:
+// dart_harpy_walk [--help] [DART's flags (dart/options.hpp)] [--family [--seed N] [--seconds S]
+//   [--inertia-error E] [--sensor NOISE_Q,NOISE_DQ,DELAY]]:
 // the Harpy-class biped through the VLIP template in DART (dart/template_walker.hpp; docs/harpy.md,
 // "In DART"): real Coulomb contact, the four-bar rods held by DART's constraints, the thrust as
 // external forces. Prints the walks on good ground with each set of the thrusters' loops, onto
 // low-friction patches, under other DART settings (the verdicts must not move with them), and one
-// summary line; --family: the loops' paired ablation on the pinned family's random gaits.
+// summary line; --family: the loops' paired ablation on the pinned family's random gaits, the
+// controller's model's inertias perturbed by up to E and DART's state measured with that noise and delay.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -62,10 +64,18 @@ void print(const char* what, const DartTemplateWalkResult& w) {
 
 /// The pinned family's random gaits (harpy_template_walk --family: the same ranges and draws) at
 /// μ 0.6 in DART, with each set of loops: the falls by kind.
-void family(const Robot& r, unsigned seed, int count, double seconds, const DartOptions& o) {
+/// What the controller does not know (DartTemplateWalkConfig's inertia error and sensor).
+struct Unknown {
+  double inertia = 0;
+  SensorSpec sensor;
+};
+
+void family(const Robot& r, unsigned seed, int count, double seconds, const Unknown& unknown, const DartOptions& o) {
   std::printf("family  seed %u, %d gaits: height [0.45, 0.52] m, lateral [0.03, 0.08] m, speed [0.1, 0.4] m/s, "
-              "step time [0.28, 0.42] s, thrust share [0.25, 0.4]; mu 0.6, %g s in DART (%s)\n",
-              seed, count, seconds, describe(o).c_str());
+              "step time [0.28, 0.42] s, thrust share [0.25, 0.4]; mu 0.6, %g s in DART (%s); inertia error %g, "
+              "sensor noise %g rad, %g rad/s, delay %g s\n",
+              seed, count, seconds, describe(o).c_str(), unknown.inertia, unknown.sensor.noise_q,
+              unknown.sensor.noise_dq, unknown.sensor.delay);
   for (const Loops& l : {kBoth, kSpeed, kNone}) {
     std::map<std::string, int> falls;
     int fell = 0;
@@ -79,6 +89,10 @@ void family(const Robot& r, unsigned seed, int count, double seconds, const Dart
       DartTemplateWalkConfig cfg;
       cfg.mu = 0.6;
       cfg.t_end = seconds;
+      cfg.inertia_error = unknown.inertia;
+      cfg.inertia_seed = 1000u * seed + unsigned(k);  // harpy_template_walk --family's
+      cfg.sensor = unknown.sensor;
+      cfg.sensor.seed = 1000u * seed + unsigned(k);
       const DartTemplateWalkResult w = walk(r, designTemplateGait(r.v, r.m, spec), l, cfg, o);
       if (w.fell()) {
         ++fell;
@@ -101,23 +115,36 @@ int main(int argc, char** argv) {
     bool family_run = false;
     unsigned seed = 1;
     double seconds = 6;
+    Unknown unknown;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i], value = i + 1 < argc ? argv[i + 1] : "";
       if (a == "--help" || a == "-h") {
-        std::printf("dart_harpy_walk [DART's flags] [--family [--seed N] [--seconds S]]: Harpy through the VLIP "
+        std::printf("dart_harpy_walk [DART's flags] [--family [--seed N] [--seconds S] [--inertia-error E] [--sensor Q,DQ,D]]: Harpy through the VLIP "
                     "template in DART (docs/harpy.md); --family walks 40 random gaits at mu 0.6 for S s (6) with "
-                    "each set of the thrusters' loops\n%s", dartFlagsHelp());
+                    "each set of the thrusters' loops, the controller's inertias perturbed by up to E and DART's "
+                    "state measured with that noise (rad, rad/s) and delay (s)\n%s", dartFlagsHelp());
         return 0;
       }
       if (a == "--family") {
         family_run = true;
-      } else if ((a == "--seed" || a == "--seconds") && i + 1 < argc) {
-        char* end = nullptr;
-        const double x = std::strtod(value.c_str(), &end);
-        if (value.empty() || *end || !std::isfinite(x) || x <= 0 || !family_run)
-          throw InputError(a + ": '" + value + "' is not a positive number after --family");
-        if (a == "--seed") seed = unsigned(x);
-        else seconds = x;
+      } else if ((a == "--seed" || a == "--seconds" || a == "--inertia-error" || a == "--sensor") && i + 1 < argc) {
+        if (!family_run) throw InputError(a + " goes after --family");
+        double x[3] = {0, 0, 0};
+        std::string rest = value;
+        const int n = a == "--sensor" ? 3 : 1;
+        for (int k = 0; k < n; ++k) {
+          const std::size_t comma = rest.find(',');
+          const std::string one = rest.substr(0, comma);
+          char* end = nullptr;
+          x[k] = std::strtod(one.c_str(), &end);
+          if (one.empty() || *end || !std::isfinite(x[k]) || x[k] < 0 || (k + 1 < n) != (comma != std::string::npos))
+            throw InputError(a + ": '" + value + "' is not " + (n == 3 ? "three numbers >= 0, a,b,c" : "a number >= 0"));
+          rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+        }
+        if (a == "--seed") seed = unsigned(x[0]);
+        else if (a == "--seconds") seconds = x[0];
+        else if (a == "--inertia-error") unknown.inertia = x[0];
+        else unknown.sensor = SensorSpec{x[0], x[1], x[2], 1};
         ++i;
       } else if (i + 1 < argc && parseDartFlag(a, value, o)) {
         ++i;
@@ -127,7 +154,7 @@ int main(int argc, char** argv) {
     }
     const Robot r;
     if (family_run) {
-      family(r, seed, 40, seconds, o);
+      family(r, seed, 40, seconds, unknown, o);
       return 0;
     }
     TemplateGaitSpec spec;

@@ -1,5 +1,6 @@
 // primer.dart_walk: a planar biped under the user's controller in DART, with real contact
-// (include/primer/dart/biped_walker.hpp; docs/dart.md). With the DART component only.
+// (include/primer/dart/biped_walker.hpp; docs/dart.md); primer.walk_template_dart: a spatial biped
+// through its template in DART (dart/template_walker.hpp; docs/harpy.md). With the DART component only.
 #include <exception>
 #include <optional>
 
@@ -7,6 +8,7 @@
 #include "controller.hpp"
 #include "primer/dart/biped_walker.hpp"
 #include "primer/dart/campaign.hpp"
+#include "primer/dart/template_walker.hpp"
 #include "walk_args.hpp"
 
 namespace primer::python {
@@ -166,6 +168,62 @@ void bindDart(py::module_& m) {
       py::arg("case"), py::arg("method"), py::arg("options") = DartOptions{},
       "Runs a campaign case in DART with one method (as run_case), as primer_campaign --plant dart "
       "does: falls and the stance foot's slide are DART's (the VLIP on two light legs, dart/vlip_plant.hpp).");
+
+  py::class_<DartTemplateWalkConfig>(m, "DartTemplateWalkConfig",
+                                     "A walk through the template in DART (include/primer/dart/template_walker.hpp).")
+      .def(py::init<>())
+      .def_readwrite("t_end", &DartTemplateWalkConfig::t_end)
+      .def_readwrite("control_dt", &DartTemplateWalkConfig::control_dt, "s, a multiple of DART's step")
+      .def_readwrite("mu", &DartTemplateWalkConfig::mu)
+      .def_readwrite("patch_mu", &DartTemplateWalkConfig::patch_mu)
+      .def_readwrite("patch_start", &DartTemplateWalkConfig::patch_start, "s (inf: no patch)")
+      .def_readwrite("patch_end", &DartTemplateWalkConfig::patch_end, "s")
+      .def_property(
+          "speed_share", [](const DartTemplateWalkConfig& c) { return c.control.speed_share; },
+          [](DartTemplateWalkConfig& c, double v) { c.control.speed_share = v; },
+          "the thrusters' speed loop's rate as a share of omega (0: no speed loop)")
+      .def_property(
+          "heading_share", [](const DartTemplateWalkConfig& c) { return c.control.heading_share; },
+          [](DartTemplateWalkConfig& c, double v) { c.control.heading_share = v; },
+          "the thrusters' heading loop's rate as a share of omega (0: no heading loop)")
+      .def_readwrite("inertia_error", &DartTemplateWalkConfig::inertia_error,
+                     "the controller's model's inertias perturbed by up to this fraction (DART's robot is the URDF's)")
+      .def_readwrite("inertia_seed", &DartTemplateWalkConfig::inertia_seed)
+      .def_readwrite("sensor", &DartTemplateWalkConfig::sensor, "the controller's measurement of DART's state")
+      .def_readwrite("fall_slide", &DartTemplateWalkConfig::fall_slide, "m: a stance foot sliding this far in one step is a fall");
+  py::class_<DartTemplateWalkResult>(m, "DartTemplateWalkResult",
+                                     "How a walk through the template in DART ended: fall 'none' at t_end, else its kind.")
+      .def_readonly("steps", &DartTemplateWalkResult::steps)
+      .def_readonly("t", &DartTemplateWalkResult::t)
+      .def_property_readonly("fell", &DartTemplateWalkResult::fell)
+      .def_property_readonly("fall", [](const DartTemplateWalkResult& r) { return std::string(toString(r.fall)); })
+      .def_property_readonly("fault", [](const DartTemplateWalkResult& r) { return std::string(toString(r.fault)); })
+      .def_readonly("max_output_error", &DartTemplateWalkResult::max_output_error)
+      .def_readonly("max_friction_ratio", &DartTemplateWalkResult::max_friction_ratio)
+      .def_readonly("slide", &DartTemplateWalkResult::slide, "m, the stance feet's horizontal path over the walk")
+      .def_readonly("max_step_slide", &DartTemplateWalkResult::max_step_slide)
+      .def_readonly("max_rod_error", &DartTemplateWalkResult::max_rod_error)
+      .def_readonly("saturated_fraction", &DartTemplateWalkResult::saturated_fraction)
+      .def_readonly("step_times", &DartTemplateWalkResult::step_times)
+      .def("__repr__", [](const DartTemplateWalkResult& r) {
+        return "DartTemplateWalkResult(steps=" + std::to_string(r.steps) + ", t=" + std::to_string(r.t) + ", fall='" +
+               toString(r.fall) + (r.fall == DartFall::Fault ? std::string(": ") + toString(r.fault) : "") + "')";
+      });
+  m.def(
+      "walk_template_dart",
+      [](const Model& model, const std::string& urdf, const TemplateEmbedding& e, const TemplateGait& g,
+         const Relabeling& rl, const DartTemplateWalkConfig& cfg, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+         const DartOptions& opt) {
+        checkVector(q, model.nq, "walk_template_dart", "q", "model.nq");
+        checkVector(qd, model.nq, "walk_template_dart", "qd", "model.nq");
+        py::gil_scoped_release release;
+        DartSpatialPlant plant(model, urdf, rl, opt);
+        return walkTemplateDart(plant, e, g, rl, cfg, q, qd);
+      },
+      py::arg("model"), py::arg("urdf"), py::arg("embedding"), py::arg("gait"), py::arg("relabeling"),
+      py::arg("config"), py::arg("q"), py::arg("qd"), py::arg("options") = DartOptions{},
+      "Walks a point-foot spatial biped (its stance model and URDF) through its template in DART from (q, qd), a "
+      "step's start: real contact, its loops as DART's rods, its thrust as external forces (dart/spatial_plant.hpp).");
 }
 
 }  // namespace primer::python

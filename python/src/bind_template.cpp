@@ -4,6 +4,7 @@
 #include "bindings.hpp"
 
 #include "primer/sim/template_poincare.hpp"
+#include "primer/hzd/harpy_template.hpp"
 #include "primer/sim/template_walker.hpp"
 
 namespace primer::python {
@@ -54,6 +55,20 @@ void bindTemplate(py::module_& m) {
         py::arg("swing_link"), py::arg("swing_point"),
         "The relabelling from joint-name pairs that swap, joints that change sign and the swing foot's point "
         "(for a spatial biped the world is mirrored y -> -y; ModelError when it is not an involution).");
+
+  m.def("harpy_relabeling", &harpyRelabeling, py::arg("model"),
+        "Harpy's left/right relabelling (hzd/harpy_template.hpp): legs and thrusters swap, hip rolls change sign.");
+  m.def("harpy_embedding", &harpyEmbedding, py::arg("model"), py::arg("yaw_held") = false,
+        "Harpy's embedding: the template's coordinates, the torso (its yaw held or left to the thrusters), the "
+        "right foot and the thrusters' pitch joints.");
+  m.def(
+      "harpy_first_state",
+      [](const Model& model, const TemplateEmbedding& e, const TemplateGait& g) {
+        Eigen::VectorXd q, qd;
+        harpyFirstState(model, e, g, q, qd);
+        return py::make_tuple(q, qd);
+      },
+      py::arg("model"), py::arg("embedding"), py::arg("gait"), "(q, qd) at the gait's first step's start for Harpy.");
 
   py::class_<TemplateWalkConfig>(m, "TemplateWalkConfig")
       .def(py::init<>())

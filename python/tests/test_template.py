@@ -90,3 +90,30 @@ def test_poincare_map_of_the_walk_is_stable():
     assert np.max(np.abs(p["eigenvalues"])) < 1
     # The eigenvalues are the Jacobian's (numpy's own solver).
     assert np.allclose(np.sort(np.abs(np.linalg.eigvals(p["jacobian"]))), np.sort(np.abs(p["eigenvalues"])), atol=1e-8)
+
+
+def test_harpy_helpers_are_the_hand_built_setup():
+    m, e, g, rl, q, qd = harpy_walk()
+    e2 = primer.harpy_embedding(m)
+    assert e2.names == e.names
+    q2, qd2 = primer.harpy_first_state(m, e2, g)
+    np.testing.assert_allclose(q2, q, atol=1e-12)
+    np.testing.assert_allclose(qd2, qd, atol=1e-12)
+    rl2 = primer.harpy_relabeling(m)
+    assert list(rl2.perm) == list(rl.perm) and list(rl2.sign) == list(rl.sign)
+
+
+@pytest.mark.skipif(not primer.has_dart, reason="built without the DART component")
+def test_harpy_walks_in_dart_and_falls_without_the_thrusters_loops():
+    m, e, g, rl, q, qd = harpy_walk()
+    cfg = primer.DartTemplateWalkConfig()
+    cfg.t_end = 2.0
+    urdf = primer.model_path("harpy.urdf")
+    r = primer.walk_template_dart(m, urdf, e, g, rl, cfg, q, qd)
+    assert not r.fell and r.fall == "none", r
+    assert r.steps >= 5 and r.slide < 5e-3
+    cfg.speed_share = cfg.heading_share = 0
+    off = primer.walk_template_dart(m, urdf, e, g, rl, cfg, q, qd)
+    assert off.fell and off.t < 2.0, off
+    with pytest.raises(ValueError, match="walk_template_dart"):
+        primer.walk_template_dart(m, urdf, e, g, rl, cfg, q[:-1], qd)

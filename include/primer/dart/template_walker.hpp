@@ -8,7 +8,8 @@
 // runs at once. Nothing pins the stance foot: the walker measures how far it slides, |F_t|/F_n of
 // DART's contact force against μ, and the falls: a body other than a foot on the ground, a stance
 // foot sliding more than fall_slide in one step, a state that is not finite, and a controller that
-// gives up (a fault is a fall, with its Status and time).
+// gives up (a fault is a fall, with its Status and time). The controller's model may have other
+// inertias than DART's robot, and it may see DART's state through a noisy, late sensor.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -28,6 +29,11 @@ struct DartTemplateWalkConfig {
   double patch_mu = 0.3, patch_start = HUGE_VAL, patch_end = HUGE_VAL;
   double friction(double t) const { return t >= patch_start && t < patch_end ? patch_mu : mu; }
   TemplateControlOptions control;
+  /// What the controller does not know: its model's inertias perturbed (perturbInertia, sim/plant.hpp;
+  /// DART's robot is the URDF's) and its measurement of DART's state (noise, delay).
+  double inertia_error = 0;
+  std::uint64_t inertia_seed = 1;
+  SensorSpec sensor;
   double arm_phase = 0.5;    ///< a swing foot's contact counts as its touchdown past this phase
   double fall_slide = 0.05;  ///< m: a stance foot sliding this far within one step is a fall
 };
@@ -59,11 +65,14 @@ inline DartTemplateWalkResult walkTemplateDart(DartSpatialPlant& plant, const Te
   if (sub < 1 || std::abs(sub * h - cfg.control_dt) > 1e-9 * cfg.control_dt)
     throw InputError("walkTemplateDart: control_dt " + std::to_string(cfg.control_dt) +
                      " s is not a multiple of DART's step " + std::to_string(h) + " s");
-  TemplateController c(m, e, g, rl, cfg.control);
+  Model believed = m;
+  if (cfg.inertia_error > 0) perturbInertia(believed, cfg.inertia_error, cfg.inertia_seed);
+  TemplateController c(believed, e, g, rl, cfg.control);
+  Sensor sensor(m.nq, cfg.sensor, cfg.control_dt);
   DartTemplateWalkResult res;
   plant.setFriction(cfg.friction(0));
   plant.setState(q0, qd0);
-  Eigen::VectorXd q(m.nq), qd(m.nq);
+  Eigen::VectorXd q(m.nq), qd(m.nq), x(2 * m.nq);
   plant.measure(q, qd);
   const double t0 = plant.time();
   const auto end = [&](DartFall f, Status st = Status::Ok) {
@@ -81,7 +90,9 @@ inline DartTemplateWalkResult walkTemplateDart(DartSpatialPlant& plant, const Te
     plant.setFriction(cfg.friction(plant.time() - t0));
     plant.measure(q, qd);
     if (!q.allFinite() || !qd.allFinite()) return end(DartFall::Diverged);
-    if ((st = c.tick(q, qd)) != Status::Ok) return end(DartFall::Fault, st);
+    x << q, qd;
+    const Eigen::VectorXd& seen = cfg.sensor.exact() ? x : sensor.measure(x);
+    if ((st = c.tick(seen.head(m.nq), seen.tail(m.nq))) != Status::Ok) return end(DartFall::Fault, st);
     res.max_output_error = std::max(res.max_output_error, c.outputError());
     saturated += c.saturated();
     res.saturated_fraction = double(saturated) / ++ticks;
@@ -107,6 +118,7 @@ inline DartTemplateWalkResult walkTemplateDart(DartSpatialPlant& plant, const Te
         res.step_times.push_back(plant.time() - t0);
         plant.measure(q, qd);
         if ((st = c.beginStep(q, qd)) != Status::Ok) return end(DartFall::Fault, st);
+        sensor.restart();  // its past states are in the frame before the mirror
         foot = plant.footPoint();
         step_slide = 0;
         break;  // the next tick at once
