@@ -99,7 +99,7 @@ if(PRIMER_WITH_DART)
     add_test(NAME example_dart_vlip_primer COMMAND dart_vlip_primer ${CMAKE_CURRENT_BINARY_DIR}/out)
     set_tests_properties(example_dart_vlip_primer PROPERTIES
       PASS_REGULAR_EXPRESSION "dart_vlip_primer: unprimed_slip_mm=[0-9.]+ primed_slip_mm=[0-9.]+ unprimed_falls=[01] primed_falls=0")
-    add_test(NAME example_dart_harpy_walk COMMAND dart_harpy_walk)
+    add_test(NAME example_dart_harpy_walk COMMAND dart_harpy_walk ${CMAKE_CURRENT_BINARY_DIR}/out)
     set_tests_properties(example_dart_harpy_walk PROPERTIES
       PASS_REGULAR_EXPRESSION "dart_harpy_walk: falls=0 steps=[0-9]+ slide_mm=[0-9.]+ max_friction_ratio=[0-9.]+ patch_0.3_falls=0 ")
     add_test(NAME example_dart_harpy_bad_flag COMMAND dart_harpy_walk --detector ode)

@@ -1,20 +1,27 @@
 // dart_harpy_walk [--help] [DART's flags (dart/options.hpp)] [--family [--seed N] [--seconds S]
-//   [--inertia-error E] [--sensor NOISE_Q,NOISE_DQ,DELAY]]:
+//   [--inertia-error E] [--sensor NOISE_Q,NOISE_DQ,DELAY]] [OUT_DIR]:
 // the Harpy-class biped through the VLIP template in DART (dart/template_walker.hpp; docs/harpy.md,
 // "In DART"): real Coulomb contact, the four-bar rods held by DART's constraints, the thrust as
 // external forces. Prints the walks on good ground with each set of the thrusters' loops, onto
 // low-friction patches, under other DART settings (the verdicts must not move with them), and one
 // summary line; --family: the loops' paired ablation on the pinned family's random gaits, the
 // controller's model's inertias perturbed by up to E and DART's state measured with that noise and delay.
+// Writes (default OUT_DIR: out)
+//   OUT/dart_harpy_walk_patch_{0.3,0.2}.csv  per control period: t, μ, phase, stance leg, DART's stance
+//                                            force, |F_t|/F_n, slide, max |y|, u
+//   OUT/dart_harpy_walk.png                  the two patch walks side by side (gnuplot)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <random>
 #include <string>
 
+#include "panels.hpp"
 #include "primer/dart/template_walker.hpp"
 #include "primer/hzd/harpy_template.hpp"
 #include "primer/model/robots.hpp"
@@ -36,13 +43,54 @@ struct Robot {
 };
 
 DartTemplateWalkResult walk(const Robot& r, const TemplateGait& g, const Loops& l, DartTemplateWalkConfig cfg,
-                            const DartOptions& o) {
+                            const DartOptions& o, const std::function<void(const DartTemplateSample&)>& each = {}) {
   cfg.control.speed_share = l.speed;
   cfg.control.heading_share = l.heading;
   Eigen::VectorXd q, qd;
   harpyFirstState(r.m, r.e, g, q, qd);
   DartSpatialPlant plant(r.m, modelPath("harpy.urdf"), r.rl, o);
-  return walkTemplateDart(plant, r.e, g, r.rl, cfg, q, qd);
+  return walkTemplateDart(plant, r.e, g, r.rl, cfg, q, qd, each);
+}
+
+/// The CSV header of the samples.
+std::vector<std::string> header(const Model& m) {
+  std::vector<std::string> h = {"t", "mu", "phase", "stance_leg", "F_x", "F_y", "F_n", "friction_ratio", "slide_mm",
+                                "output_error"};
+  for (const auto& a : m.actuators) h.push_back("u_" + a.name);
+  for (const auto& t : m.thrusters) h.push_back("u_" + t.name);
+  return h;
+}
+
+/// Writes each sample as a CSV row (a ratio without normal force left empty).
+std::function<void(const DartTemplateSample&)> csvWriter(std::ofstream& f, const Model& m) {
+  const std::vector<std::string> h = header(m);
+  for (std::size_t k = 0; k < h.size(); ++k) f << (k ? "," : "") << h[k];
+  f << "\n";
+  return [&f](const DartTemplateSample& s) {
+    f << s.t << "," << s.mu << "," << s.phase << "," << s.stance_leg << "," << s.force.x() << "," << s.force.y() << ","
+      << s.force.z() << ",";
+    if (std::isfinite(s.ratio)) f << s.ratio;
+    f << "," << 1000 * s.slide << "," << s.output_error;
+    for (Eigen::Index k = 0; k < s.u.size(); ++k) f << "," << s.u(k);
+    f << "\n";
+  };
+}
+
+void plot(const std::filesystem::path& out, const Model& m, double t_end) {
+  const std::vector<std::string> h = header(m);
+  using panels::column;
+  const auto c = [&](const std::string& name) { return std::to_string(column(h, name)); };
+  panels::Panel ratio{"|F_t|/F_n", {{"1:" + c("friction_ratio"), "DART stance force"}}, {{"1:" + c("mu"), "mu"}}};
+  panels::Panel slide{"slide (mm)", {{"1:" + c("slide_mm"), "stance feet, since the start"}}, {}};
+  panels::Panel thrust{"thrust (N)", {}, {}};
+  for (const auto& t : m.thrusters) {
+    thrust.curves.push_back({"1:" + c("u_" + t.name), t.name});
+    thrust.bounds = {{"1:(" + std::to_string(t.max_thrust) + ")", "max thrust"}};
+  }
+  panels::Panel error{"max |y| (rad or m)", {{"1:" + c("output_error"), "output error"}}, {}};
+  panels::sideBySide(out / "dart_harpy_walk.png", "Harpy through the VLIP template in DART: a patch from 4 to 8 s",
+                     (out / "dart_harpy_walk_patch_0.3.csv").string(), (out / "dart_harpy_walk_patch_0.2.csv").string(),
+                     {ratio, slide, thrust, error}, t_end, "patch mu 0.3", "patch mu 0.2");
 }
 
 std::string ended(const DartTemplateWalkResult& w) {
@@ -116,6 +164,7 @@ int main(int argc, char** argv) {
     unsigned seed = 1;
     double seconds = 6;
     Unknown unknown;
+    std::filesystem::path out = "out";
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i], value = i + 1 < argc ? argv[i + 1] : "";
       if (a == "--help" || a == "-h") {
@@ -148,9 +197,19 @@ int main(int argc, char** argv) {
         ++i;
       } else if (i + 1 < argc && parseDartFlag(a, value, o)) {
         ++i;
+      } else if (i + 1 == argc && !a.empty() && a[0] != '-') {
+        out = a;
       } else {
         throw InputError("unknown or incomplete argument '" + a + "' (see --help)");
       }
+    }
+    if (!family_run) {  // before any work: a folder that cannot be written fails at once
+      std::error_code ec;
+      std::filesystem::create_directories(out, ec);
+      std::ofstream probe(out / ".dart_harpy_walk_probe");
+      if (ec || !probe) throw InputError("cannot write to the output folder '" + out.string() + "'");
+      probe.close();
+      std::filesystem::remove(out / ".dart_harpy_walk_probe", ec);
     }
     const Robot r;
     if (family_run) {
@@ -174,7 +233,15 @@ int main(int argc, char** argv) {
       cfg.patch_mu = mu;
       cfg.patch_start = 4;
       cfg.patch_end = 8;
-      const DartTemplateWalkResult w = walk(r, g, kBoth, cfg, o);
+      std::ofstream csv;
+      std::function<void(const DartTemplateSample&)> each;
+      if (mu == 0.3 || mu == 0.2) {
+        char name[64];
+        std::snprintf(name, sizeof name, "dart_harpy_walk_patch_%.1f.csv", mu);
+        csv.open(out / name);
+        each = csvWriter(csv, r.m);
+      }
+      const DartTemplateWalkResult w = walk(r, g, kBoth, cfg, o, each);
       char what[64];
       std::snprintf(what, sizeof what, "patch mu %.2f from 4 to 8 s, 12 s", mu);
       print(what, w);
@@ -183,6 +250,7 @@ int main(int argc, char** argv) {
         patch_slide = w.slide;
       }
     }
+    plot(out, r.m, 12);
     // DART's incidental settings must not decide the verdict (docs/dart.md).
     for (int k = 0; k < 3; ++k) {
       DartOptions other = o;

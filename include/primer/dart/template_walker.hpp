@@ -12,6 +12,7 @@
 // inertias than DART's robot, and it may see DART's state through a noisy, late sensor.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -53,12 +54,24 @@ struct DartTemplateWalkResult {
   std::vector<double> step_times; ///< the touchdowns' times
 };
 
+/// One control period of a walk in DART, at its end.
+struct DartTemplateSample {
+  double t = 0, mu = 0, phase = 0;  ///< the template's phase at the period's tick
+  int stance_leg = 0;               ///< DART's foot link 0 (the model's contact link) or 1
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< DART's stance contact force, world, N
+  double ratio = 0;                 ///< its |F_t|/F_n (+inf without normal force)
+  double slide = 0;                 ///< m, the stance feet's path since the walk began
+  double output_error = 0;          ///< max |y| at the tick
+  Eigen::VectorXd u;                ///< the input applied (saturated), the controller's frame
+};
+
 /// Walks `plant` from the controller's (q0, q̇0) (a step's start in the plant's present frame, the
-/// loops closed) until cfg.t_end or a fall.
+/// loops closed) until cfg.t_end or a fall; `each` sees every control period.
 inline DartTemplateWalkResult walkTemplateDart(DartSpatialPlant& plant, const TemplateEmbedding& e,
                                                const TemplateGait& g, const Relabeling& rl,
                                                const DartTemplateWalkConfig& cfg, const Eigen::VectorXd& q0,
-                                               const Eigen::VectorXd& qd0) {
+                                               const Eigen::VectorXd& qd0,
+                                               const std::function<void(const DartTemplateSample&)>& each = {}) {
   const Model& m = plant.model();
   const double h = plant.options().time_step;
   const int sub = int(std::lround(cfg.control_dt / h));
@@ -97,6 +110,22 @@ inline DartTemplateWalkResult walkTemplateDart(DartSpatialPlant& plant, const Te
     saturated += c.saturated();
     res.saturated_fraction = double(saturated) / ++ticks;
     plant.setInput(c.input());
+    const double phase = c.phase();
+    const auto sample = [&] {
+      if (!each) return;
+      DartTemplateSample smp;
+      smp.t = plant.time() - t0;
+      smp.mu = plant.friction();
+      smp.phase = phase;
+      smp.stance_leg = plant.parity() > 0 ? 0 : 1;
+      const DartContact k = plant.contact(true);
+      smp.force = k.force;
+      smp.ratio = k.ratio();
+      smp.slide = res.slide;
+      smp.output_error = c.outputError();
+      smp.u = c.input();
+      each(smp);
+    };
     for (int k = 0; k < sub; ++k) {
       plant.step();
       if (!plant.skeleton()->getPositions().allFinite() || !plant.skeleton()->getVelocities().allFinite())
@@ -113,6 +142,7 @@ inline DartTemplateWalkResult walkTemplateDart(DartSpatialPlant& plant, const Te
       res.max_rod_error = std::max(res.max_rod_error, plant.rodError());
       if (step_slide > cfg.fall_slide) return end(DartFall::Slide);
       if (plant.contact(false).touching && c.phase() > cfg.arm_phase) {
+        sample();
         plant.switchStance();
         ++res.steps;
         res.step_times.push_back(plant.time() - t0);
@@ -123,6 +153,7 @@ inline DartTemplateWalkResult walkTemplateDart(DartSpatialPlant& plant, const Te
         step_slide = 0;
         break;  // the next tick at once
       }
+      if (k + 1 == sub) sample();
     }
   }
   return end(DartFall::None);
