@@ -26,8 +26,8 @@
 #include <iostream>
 
 #include "controller_setups.hpp"
-#include "primer/hzd/template_gait.hpp"
-#include "primer/hzd/template_thrust.hpp"
+#include "primer/control/template_controller.hpp"
+#include "primer/hzd/harpy_template.hpp"
 #include "primer/model/robots.hpp"
 #include "spatial_states.hpp"
 
@@ -119,15 +119,13 @@ void stance(const std::string& name) {
 void templateLaw() {
   using namespace primer;
   const Model m = harpy();
-  const TemplateEmbedding e = makeTemplateEmbedding(
-      m, EmbeddingOptions{"torso", false, {{"right_foot", Eigen::Vector3d(0, 0, -0.027)}},
-                          {"left_thruster_pitch", "right_thruster_pitch"}});
+  const TemplateEmbedding e = harpyEmbedding(m);
+  const Relabeling rl = harpyRelabeling(m);
   TemplateGaitSpec spec;
   spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};  // harpy_template_walk's gait
   const TemplateGait g = designTemplateGait(vlip(), m, spec);
-  Eigen::VectorXd guess = Eigen::Map<const Eigen::VectorXd>(m.closed_configuration.data(), m.nq), q0, qd0;
-  guess(m.coordinate("left_knee")) = guess(m.coordinate("right_knee")) = 0.3;
-  templateInitialState(m, e, g, guess, q0, qd0);
+  Eigen::VectorXd q0, qd0;
+  harpyFirstState(m, e, g, q0, qd0);
   std::vector<SpatialState> states;
   Data<double> d(m);
   for (int k = 0; k < 64; ++k) {  // deterministic nearby states, the loops closed
@@ -141,30 +139,13 @@ void templateLaw() {
     projectOntoLoops(m, d, q, qd);
     states.emplace_back(q, qd);
   }
-  TaskLawData w(m, e, 1);
-  const int n = e.size();
-  for (std::size_t k = 0; k < m.thrusters.size(); ++k) w.input_rows(0, int(m.actuators.size() + k)) = 1;
-  w.input_values(0) = 0.3 * m.totalMass() * 9.81;
-  OutputReference ref(n);
-  const Eigen::MatrixXd Kp = 400 * Eigen::MatrixXd::Identity(n, n), Kd = 40 * Eigen::MatrixXd::Identity(n, n);
-  Eigen::VectorXd u(m.nu());
-  const Eigen::Vector3d foot = Eigen::Vector3d::Zero(), start(-g.foothold.x(), g.foothold.y(), 0);
-  const ThrustMap map = makeThrustMap(m, "torso");
-  ThrustSplit split(2);
-  Eigen::Vector3d force;
-  double moment = 0;
+  TemplateController c(m, e, g, rl);  // the tick of both walkers, pinned and DART
+  if (c.beginStep(q0, qd0) != Status::Ok) fail("template controller: no step start");
   const auto t0 = std::chrono::steady_clock::now();
   CALLGRIND_START_INSTRUMENTATION;
   for (int p = 0; p < 10; ++p)
     for (const SpatialState& x : states) {
-      Status st = taskSpaceOutputs(m, e, w, x.first, x.second);
-      if (st == Status::Ok) {
-        templateReference(g, e, w.outputs, foot, start, ref);
-        st = templateThrust(m, g, map, w.model, w.outputs, 5, 5, force, moment, split);
-        for (std::size_t k = 0; k < map.thrusters.size(); ++k) ref.yd(n - 2 + int(k)) = split.angle(int(k));
-        w.input_values(0) = split.thrust.sum();
-        if (st == Status::Ok) st = taskSpaceInput(e, w, ref, Kp, Kd, x.second, u);
-      }
+      const Status st = c.tick(x.first, x.second);
       if (st != Status::Ok) fail(std::string("template law failed: ") + toString(st));
     }
   CALLGRIND_STOP_INSTRUMENTATION;

@@ -78,34 +78,20 @@ TemplateWalkResult walk(const Model& m, const Relabeling& rl, const TemplateGait
 /// the step time there and the largest eigenvalues' moduli of its Jacobian.
 void poincare(const Model& m, const Relabeling& rl, const TemplateGait& g, const Loops& l) {
   const TemplateEmbedding e = harpyEmbedding(m, false);
-  TemplateWalkConfig cfg = config(l, 1e9);
-  cfg.t_end = 1e9;
   Eigen::VectorXd q, qd;
   harpyFirstState(m, e, g, q, qd);
-  TemplateWalker walker(m, e, g, rl, cfg);
-  TemplateWalkResult res;
-  double t = 0;
-  for (int k = 0; k < 12; ++k)
-    if (walker.step(q, qd, t, res) != Status::Ok) {
-      std::printf("poincare  %-15s the walk fell (%s at %.3f s)\n", l.name, toString(res.status), t);
-      return;
-    }
-  TemplatePoincare P(m, e, g, rl, cfg);
-  Eigen::VectorXd z = P.fromState(q, qd), next;
-  Eigen::MatrixXd J;
-  double period = 0;
-  const Status st = P.fixedPoint(z, 4);
-  if (st != Status::Ok || P.map(z, next, &period) != Status::Ok || P.jacobian(z, J) != Status::Ok) {
-    std::printf("poincare  %-15s no fixed point (%s, residual %.2g)\n", l.name, toString(st), P.residual);
+  const TemplateOrbit o = templateOrbit(m, e, g, rl, config(l, 1e9), q, qd, 12, 4);
+  if (o.status != Status::Ok) {
+    std::printf("poincare  %-15s no orbit (%s, residual %.2g)\n", l.name, toString(o.status), o.residual);
     return;
   }
-  const Eigen::VectorXcd ev = eigenvaluesOf(J);
+  const Eigen::VectorXcd& ev = o.eigenvalues;
   std::vector<double> mod;
   for (Eigen::Index k = 0; k < ev.size(); ++k) mod.push_back(std::abs(ev(k)));
   std::sort(mod.rbegin(), mod.rend());
   std::printf("poincare  %-15s fixed point (residual %.1e), step time %.4f s, largest |eigenvalues| %.3f %.3f %.3f "
               "(%d of them): %s\n",
-              l.name, P.residual, period, mod[0], mod[1], mod[2], int(mod.size()), mod[0] < 1 ? "stable" : "unstable");
+              l.name, o.residual, o.step_time, mod[0], mod[1], mod[2], int(mod.size()), mod[0] < 1 ? "stable" : "unstable");
 }
 
 /// Random gaits (height, lateral distance, speed, step time, thrust share drawn from the ranges

@@ -28,8 +28,11 @@ struct EigenAssertion : std::logic_error {
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <limits>
 
 #include "controller_setups.hpp"
+#include "primer/control/template_controller.hpp"
+#include "primer/hzd/harpy_template.hpp"
 #include "primer/hzd/task_space_law.hpp"
 #include "primer/hzd/thrust_map.hpp"
 #include "primer/model/robots.hpp"
@@ -242,5 +245,34 @@ TEST_CASE("The template embedding, the task-space law and the thrust map do not 
   }
   CHECK(a == Status::Ok);
   CHECK(b == Status::Ok);
+  CHECK(allocations == 0);
+}
+
+TEST_CASE("The template controller's tick does not allocate: Harpy, the thrusters' loops on", "[no_malloc]") {
+  using namespace primer;
+  const Model m = harpy();
+  const TemplateEmbedding e = harpyEmbedding(m);
+  const Relabeling rl = harpyRelabeling(m);
+  TemplateGaitSpec spec;
+  spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};
+  const TemplateGait g = designTemplateGait(vlip(), m, spec);
+  Eigen::VectorXd q, qd;
+  harpyFirstState(m, e, g, q, qd);
+  TemplateController c(m, e, g, rl);
+  Status a = Status::Ok, b = Status::Ok, bad = Status::Ok;
+  Eigen::VectorXd nan = qd;
+  nan(0) = std::numeric_limits<double>::quiet_NaN();
+  long allocations = 0;
+  {
+    NoMalloc guard;
+    a = c.beginStep(q, qd);
+    b = c.tick(q, qd);
+    bad = c.tick(q, nan);
+    allocations = g_allocations;
+  }
+  CHECK(a == Status::Ok);
+  CHECK(b == Status::Ok);
+  CHECK(bad != Status::Ok);
+  CHECK(c.input().allFinite());  // a fault keeps the last valid input
   CHECK(allocations == 0);
 }

@@ -129,40 +129,26 @@ void bindTemplate(py::module_& m) {
   m.def(
       "template_poincare",
       [](const Model& model, const TemplateEmbedding& e, const TemplateGait& g, const Relabeling& rl,
-         const TemplateWalkConfig& cfg, Eigen::VectorXd q, Eigen::VectorXd qd, int steps) {
+         const TemplateWalkConfig& cfg, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int steps) {
         checkVector(q, model.nq, "template_poincare", "q", "model.nq");
         checkVector(qd, model.nq, "template_poincare", "qd", "model.nq");
         if (int(rl.perm.size()) != model.nq)
           throw py::value_error("template_poincare: the relabelling is for another model");
         if (steps < 0) throw py::value_error("template_poincare: steps must be >= 0");
-        Eigen::VectorXd z, next;
-        Eigen::MatrixXd J;
-        double period = 0, residual = 0;
-        Status st = Status::Ok;
+        TemplateOrbit o;
         {
           py::gil_scoped_release release;
-          TemplateWalkConfig c = cfg;
-          c.t_end = std::numeric_limits<double>::infinity();
-          TemplateWalker walker(model, e, g, rl, c);
-          TemplateWalkResult res;
-          double t = 0;
-          for (int k = 0; k < steps && st == Status::Ok; ++k) st = walker.step(q, qd, t, res);
-          TemplatePoincare P(model, e, g, rl, c);
-          z = P.fromState(q, qd);
-          if (st == Status::Ok) st = P.fixedPoint(z);
-          residual = P.residual;
-          if (st == Status::Ok) st = P.map(z, next, &period);
-          if (st == Status::Ok) st = P.jacobian(z, J);
+          o = templateOrbit(model, e, g, rl, cfg, q, qd, steps);
         }
-        if (st != Status::Ok)
-          throw std::runtime_error(std::string("template_poincare: ") + toString(st) + " (residual " +
-                                   std::to_string(residual) + ")");
+        if (o.status != Status::Ok)
+          throw std::runtime_error(std::string("template_poincare: ") + toString(o.status) + " (residual " +
+                                   std::to_string(o.residual) + ")");
         py::dict out;
-        out["fixed_point"] = z;
-        out["residual"] = residual;
-        out["step_time"] = period;
-        out["jacobian"] = J;
-        out["eigenvalues"] = Eigen::VectorXcd(eigenvaluesOf(J));
+        out["fixed_point"] = o.z;
+        out["residual"] = o.residual;
+        out["step_time"] = o.step_time;
+        out["jacobian"] = o.jacobian;
+        out["eigenvalues"] = o.eigenvalues;
         return out;
       },
       py::arg("model"), py::arg("embedding"), py::arg("gait"), py::arg("relabeling"), py::arg("config"), py::arg("q"),

@@ -39,8 +39,8 @@ class TemplateController {
   /// A step's start at the stance state (q, q̇): where the swing foot leaves from, the stance
   /// foot, and the transition that cancels the output error there (against the reference without it).
   PRIMER_INLINE Status beginStep(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd);
-  /// The input at (q, q̇): input() (saturated) and demand() (the law's). On a fault both keep
-  /// their last values.
+  /// The input at (q, q̇): input() (saturated) and demand() (the law's). On a fault (a wrong size,
+  /// a non-finite state or input, the law's Status) both keep their last values.
   PRIMER_INLINE Status tick(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd);
 
   const Eigen::VectorXd& input() const { return us_; }
@@ -120,6 +120,8 @@ PRIMER_INLINE TemplateController::TemplateController(const Model& m, const Templ
 
 PRIMER_INLINE Status TemplateController::beginStep(const Eigen::Ref<const Eigen::VectorXd>& q,
                                                    const Eigen::Ref<const Eigen::VectorXd>& qd) {
+  if (q.size() != m_.nq || qd.size() != m_.nq) return Status::InvalidArgument;
+  if (!q.allFinite() || !qd.allFinite()) return Status::NonFiniteInput;
   forwardKinematics(m_, w_.model, q);
   swing_start_ = pointPosition(w_.model, rl_.swing);
   foot_ = pointPosition(w_.model, m_.contact);
@@ -135,6 +137,8 @@ PRIMER_INLINE Status TemplateController::beginStep(const Eigen::Ref<const Eigen:
 
 PRIMER_INLINE Status TemplateController::tick(const Eigen::Ref<const Eigen::VectorXd>& q,
                                               const Eigen::Ref<const Eigen::VectorXd>& qd) {
+  if (q.size() != m_.nq || qd.size() != m_.nq) return Status::InvalidArgument;
+  if (!q.allFinite() || !qd.allFinite()) return Status::NonFiniteInput;
   Status st = taskSpaceOutputs(m_, e_, w_, q, qd);
   if (st != Status::Ok) return st;
   templateReference(g_, e_, w_.outputs, foot_, swing_start_, ref_, &tr_);
@@ -150,6 +154,7 @@ PRIMER_INLINE Status TemplateController::tick(const Eigen::Ref<const Eigen::Vect
   }
   u_last_ = u_;
   st = taskSpaceInput(e_, w_, ref_, Kp_, Kd_, qd, u_);
+  if (st == Status::Ok && !u_.allFinite()) st = Status::NonFiniteInput;
   if (st != Status::Ok) {
     u_ = u_last_;
     return st;

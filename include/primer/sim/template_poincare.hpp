@@ -43,7 +43,46 @@ class TemplatePoincare {
   Data<double> d_;
 };
 
+/// A walk's periodic orbit: its fixed point z, |P(z) − z|, the step's duration there, the map's
+/// Jacobian and its eigenvalues; status Ok, or the fall or Newton's failure that stopped it.
+struct TemplateOrbit {
+  Status status = Status::Ok;
+  Eigen::VectorXd z;
+  double residual = 0, step_time = 0;
+  Eigen::MatrixXd jacobian;
+  Eigen::VectorXcd eigenvalues;
+};
+
+/// The orbit the walk from (q, q̇) (a step's start) settles on: `steps` steps walked, then Newton's
+/// method (`iterations`) on the Poincaré map from there.
+PRIMER_INLINE TemplateOrbit templateOrbit(const Model& m, const TemplateEmbedding& e, const TemplateGait& g,
+                                          const Relabeling& rl, const TemplateWalkConfig& cfg, Eigen::VectorXd q,
+                                          Eigen::VectorXd qd, int steps = 12, int iterations = 6);
+
 #if PRIMER_DEFINITIONS
+
+PRIMER_INLINE TemplateOrbit templateOrbit(const Model& m, const TemplateEmbedding& e, const TemplateGait& g,
+                                          const Relabeling& rl, const TemplateWalkConfig& cfg, Eigen::VectorXd q,
+                                          Eigen::VectorXd qd, int steps, int iterations) {
+  TemplateOrbit o;
+  TemplateWalkConfig c = cfg;
+  c.t_end = std::numeric_limits<double>::infinity();
+  c.sensor = SensorSpec{};
+  TemplateWalker walker(m, e, g, rl, c);
+  TemplateWalkResult res;
+  double t = 0;
+  for (int k = 0; k < steps && o.status == Status::Ok; ++k) o.status = walker.step(q, qd, t, res);
+  TemplatePoincare P(m, e, g, rl, c);
+  o.z = P.fromState(q, qd);
+  if (o.status != Status::Ok) return o;
+  o.status = P.fixedPoint(o.z, iterations);
+  o.residual = P.residual;
+  Eigen::VectorXd next;
+  if (o.status == Status::Ok) o.status = P.map(o.z, next, &o.step_time);
+  if (o.status == Status::Ok) o.status = P.jacobian(o.z, o.jacobian);
+  if (o.status == Status::Ok) o.eigenvalues = eigenvaluesOf(o.jacobian);
+  return o;
+}
 
 PRIMER_INLINE TemplatePoincare::TemplatePoincare(const Model& m, const TemplateEmbedding& e, const TemplateGait& g,
                                                  const Relabeling& rl, const TemplateWalkConfig& cfg)
