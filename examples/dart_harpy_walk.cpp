@@ -1,5 +1,5 @@
 // dart_harpy_walk [--help] [DART's flags (dart/options.hpp)] [--family [--seed N] [--seconds S]
-//   [--inertia-error E] [--sensor NOISE_Q,NOISE_DQ,DELAY]] [OUT_DIR]:
+//   [--inertia-error E] [--sensor NOISE_Q,NOISE_DQ,DELAY]] [--animate[=gif|mp4|html]] [OUT_DIR]:
 // the Harpy-class biped through the VLIP template in DART (dart/template_walker.hpp; docs/harpy.md,
 // "In DART"): real Coulomb contact, the four-bar rods held by DART's constraints, the thrust as
 // external forces. Prints the walks on good ground with each set of the thrusters' loops, onto
@@ -10,6 +10,8 @@
 //   OUT/dart_harpy_walk_patch_{0.3,0.2}.csv  per control period: t, μ, phase, stance leg, DART's stance
 //                                            force, |F_t|/F_n, slide, max |y|, u
 //   OUT/dart_harpy_walk.png                  the two patch walks side by side (gnuplot)
+//   OUT/dart_harpy_walk_patch_{0.3,0.2}.gif  with --animate (.mp4 with --animate=mp4): the walks in DART
+//   OUT/dart_harpy_walk.html                 with --animate=html: both walks side by side in a 3D viewer
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +23,7 @@
 #include <random>
 #include <string>
 
+#include "animation.hpp"
 #include "panels.hpp"
 #include "primer/dart/template_walker.hpp"
 #include "primer/hzd/harpy_template.hpp"
@@ -165,10 +168,12 @@ int main(int argc, char** argv) {
     double seconds = 6;
     Unknown unknown;
     std::filesystem::path out = "out";
+    std::string animated;  // the animation's extension (example_cli.hpp's --animate)
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i], value = i + 1 < argc ? argv[i + 1] : "";
       if (a == "--help" || a == "-h") {
-        std::printf("dart_harpy_walk [DART's flags] [--family [--seed N] [--seconds S] [--inertia-error E] [--sensor Q,DQ,D]]: Harpy through the VLIP "
+        std::printf("dart_harpy_walk [DART's flags] [--family [--seed N] [--seconds S] [--inertia-error E] [--sensor Q,DQ,D]]\n"
+                    "  [--animate[=gif|mp4|html]] [OUT_DIR]: Harpy through the VLIP "
                     "template in DART (docs/harpy.md); --family walks 40 random gaits at mu 0.6 for S s (6) with "
                     "each set of the thrusters' loops, the controller's inertias perturbed by up to E and DART's "
                     "state measured with that noise (rad, rad/s) and delay (s)\n%s", dartFlagsHelp());
@@ -176,6 +181,8 @@ int main(int argc, char** argv) {
       }
       if (a == "--family") {
         family_run = true;
+      } else if (a == "--animate" || a == "--animate=gif" || a == "--animate=mp4" || a == "--animate=html") {
+        animated = a == "--animate=mp4" ? ".mp4" : a == "--animate=html" ? ".html" : ".gif";
       } else if ((a == "--seed" || a == "--seconds" || a == "--inertia-error" || a == "--sensor") && i + 1 < argc) {
         if (!family_run) throw InputError(a + " goes after --family");
         double x[3] = {0, 0, 0};
@@ -227,6 +234,7 @@ int main(int argc, char** argv) {
     print("good ground (mu 0.7), 20 s, no loops", walk(r, g, kNone, good, o));
     int patch_falls = 0;
     double patch_slide = 0;
+    std::vector<std::pair<std::string, animation::Run>> runs;
     for (const double mu : {0.3, 0.2, 0.15, 0.1}) {
       DartTemplateWalkConfig cfg;
       cfg.t_end = 12;
@@ -235,13 +243,29 @@ int main(int argc, char** argv) {
       cfg.patch_end = 8;
       std::ofstream csv;
       std::function<void(const DartTemplateSample&)> each;
-      if (mu == 0.3 || mu == 0.2) {
-        char name[64];
-        std::snprintf(name, sizeof name, "dart_harpy_walk_patch_%.1f.csv", mu);
-        csv.open(out / name);
-        each = csvWriter(csv, r.m);
+      animation::Recorder rec(r.m, viewer::harpyFigure());
+      const bool kept = mu == 0.3 || mu == 0.2;
+      char name[64];
+      std::snprintf(name, sizeof name, "patch_%.1f", mu);
+      if (kept) {
+        csv.open(out / (std::string("dart_harpy_walk_") + name + ".csv"));
+        each = [&, write = csvWriter(csv, r.m)](const DartTemplateSample& smp) {
+          write(smp);
+          if (animated.empty()) return;
+          const Eigen::Vector3d F(smp.force.x(), smp.parity * smp.force.y(), smp.force.z());  // the controller's frame
+          rec.add(smp.t, smp.q, F, smp.u, smp.mu, smp.mu != cfg.mu, Eigen::VectorXd(), &smp.foot, smp.parity < 0);
+        };
       }
       const DartTemplateWalkResult w = walk(r, g, kBoth, cfg, o, each);
+      if (kept && !animated.empty()) {
+        animation::Style st;
+        char title[64];
+        std::snprintf(title, sizeof title, "Harpy in DART, patch mu %.1f", mu);
+        st.title = title;
+        st.weight = r.m.totalMass() * -r.m.gravity.z();
+        st.max_thrust = r.m.thrusters.front().max_thrust;
+        runs.push_back({name, rec.run(st)});
+      }
       char what[64];
       std::snprintf(what, sizeof what, "patch mu %.2f from 4 to 8 s, 12 s", mu);
       print(what, w);
@@ -251,6 +275,7 @@ int main(int argc, char** argv) {
       }
     }
     plot(out, r.m, 12);
+    if (!animated.empty()) animation::writeRuns(out, "dart_harpy_walk", animated, runs);
     // DART's incidental settings must not decide the verdict (docs/dart.md).
     for (int k = 0; k < 3; ++k) {
       DartOptions other = o;

@@ -1,4 +1,5 @@
-"""The 3D HTML viewer (include/primer/viewer/html_viewer.hpp): `five_link_primer --animate=html` writes one
+"""The 3D HTML viewer (include/primer/viewer/html_viewer.hpp): `five_link_primer --animate=html` (and
+`dart_harpy_walk --animate=html`, the spatial biped in DART) writes one
 self-contained file with the unprimed and primed runs side by side; headless Chromium (Debian's chromium,
 software WebGL) loads it from file:// with the network unreachable, at #t=0.5 and #t=2.5 (the fragment sets the
 time slider through its input event), takes a screenshot and dumps the DOM. The page's <pre id="state"> says
@@ -133,3 +134,32 @@ def test_write_viewer_from_python(tmp_path, monkeypatch):
     monkeypatch.setenv("PRIMER_THREE_JS", str(tmp_path / "missing.js"))
     with pytest.raises(RuntimeError, match="libjs-three"):
         primer.write_viewer(str(tmp_path / "none.html"), primer.five_link_biped(), [("primed", walk)])
+
+
+def test_harpy_dart_viewer(tmp_path):
+    """dart_harpy_walk --animate=html: Harpy in DART (the spatial figure: legs with their rods, torso, thrusters)
+    across the μ 0.3 patch and off the μ 0.2 one, side by side; at 2 s both walk on good ground, at 6 s the first
+    is on the patch still walking and the second's run ended when it slid off (4.75 s)."""
+    exe = chromium()
+    d = os.environ.get("PRIMER_EXAMPLES_DIR")
+    if not d:
+        pytest.skip("PRIMER_EXAMPLES_DIR is not set (ctest sets it)")
+    binary = os.path.join(d, "dart_harpy_walk")
+    if not os.path.exists(binary):
+        pytest.skip("built without the DART component")
+    out = subprocess.run([binary, "--animate=html", str(tmp_path)], capture_output=True, text=True, check=True).stdout
+    files = [l.split(": ", 1)[1] for l in out.splitlines() if l.startswith("animation: ")]
+    assert [os.path.basename(f) for f in files] == ["dart_harpy_walk.html"]
+    (early, im_early), (late, im_late) = load(exe, files[0], (2.0, 6.0), tmp_path)
+    for state, t in ((early, 2.0), (late, 6.0)):
+        assert state["rendered"] and state["webgl"], state
+        assert state["t"] == state["slider"] == t
+        assert [r["name"] for r in state["runs"]] == ["Harpy in DART, patch mu 0.3", "Harpy in DART, patch mu 0.2"]
+    across, off = late["runs"]
+    assert across["frame"] < across["frames"] - 1 and abs(across["t"] - 6.0) <= 0.026 and across["patch"]
+    assert off["frame"] == off["frames"] - 1 and 4.0 < off["t"] < 5.0
+    assert not early["runs"][0]["patch"] and not early["runs"][1]["patch"]
+    half = WIDTH // 2
+    for box in ((0, 0, half, HEIGHT), (half, 0, WIDTH, HEIGHT)):
+        for colour in (STANCE, SWING, BODY):
+            assert count(im_early, colour, box) > 150, (colour, box)

@@ -63,6 +63,9 @@ struct DartTemplateSample {
   double slide = 0;                 ///< m, the stance feet's path since the walk began
   double output_error = 0;          ///< max |y| at the tick
   Eigen::VectorXd u;                ///< the input applied (saturated), the controller's frame
+  Eigen::VectorXd q;                ///< DART's state measured in the controller's stance coordinates
+  int parity = 1;                   ///< of the controller's frame (−1: the world mirrored y -> −y)
+  Eigen::Vector3d foot = Eigen::Vector3d::Zero();  ///< the stance foot's contact point, world
 };
 
 /// Walks `plant` from the controller's (q0, q̇0) (a step's start in the plant's present frame, the
@@ -124,6 +127,10 @@ inline DartTemplateWalkResult walkTemplateDart(DartSpatialPlant& plant, const Te
       smp.slide = res.slide;
       smp.output_error = c.outputError();
       smp.u = c.input();
+      Eigen::VectorXd dq;
+      plant.measure(smp.q, dq);
+      smp.parity = plant.parity();
+      smp.foot = plant.footPoint();
       each(smp);
     };
     for (int k = 0; k < sub; ++k) {

@@ -48,6 +48,24 @@ inline Figure vlipFigure() {
   return f;
 }
 
+/// The Harpy-class biped (models/harpy.urdf): each leg from its hip through the femur, tibia and
+/// tarsus to the foot's sole, its four-bar rod from the femur to the tarsus; the torso between the
+/// hips up to its centre of mass, and out to each thruster.
+inline Figure harpyFigure() {
+  const Eigen::Vector3d o = Eigen::Vector3d::Zero(), sole(0, 0, -0.027);
+  const auto leg = [&](const std::string& side, double y) {  // the rod's ends: the URDF's <loop> points
+    return std::vector<Polyline>{{{side + "_hip", o}, {side + "_femur", o}, {side + "_tibia", o}, {side + "_tarsus", o},
+                                  {side + "_foot", sole}},
+                                 {{side + "_femur", {0.04513, y, -0.07817}}, {side + "_tarsus", {-0.03, 0, 0.05196}}}};
+  };
+  Figure f{leg("left", -0.035), leg("right", 0.035),
+           {{{"left_hip", o}, {"torso", o}, {"right_hip", o}},
+            {{"torso", o}, {"torso", {0, 0, 0.12}}},
+            {{"left_thruster_link", o}, {"torso", {-0.028, 0, 0.16}}, {"right_thruster_link", o}}}};
+  f.spatial = true;
+  return f;
+}
+
 /// A figure for any robot: the five- or three-link one when the model has their links, else one
 /// segment from each URDF link's origin to its parent link's, in the body's colour, and the stance
 /// contact joined to its link's origin in the stance leg's (a generic tree does not say which
@@ -63,6 +81,7 @@ inline Figure figureFor(const Model& m) {
   };
   if (has("left_tibia") && has("right_tibia") && has("left_femur") && has("torso")) return fiveLinkFigure();
   if (has("left_leg") && has("right_leg") && has("torso")) return threeLinkFigure();
+  if (has("left_tarsus") && has("right_tarsus") && has("left_thruster_link") && has("torso")) return harpyFigure();
   const Eigen::Vector3d o = Eigen::Vector3d::Zero();
   Figure fig;
   fig.spatial = m.stance != StanceKind::Planar;
