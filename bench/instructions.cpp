@@ -121,9 +121,7 @@ void templateLaw() {
   const Model m = harpy();
   const TemplateEmbedding e = harpyEmbedding(m);
   const Relabeling rl = harpyRelabeling(m);
-  TemplateGaitSpec spec;
-  spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};  // harpy_template_walk's gait
-  const TemplateGait g = designTemplateGait(vlip(), m, spec);
+  const TemplateGait g = harpyGait(m, vlip());
   Eigen::VectorXd q0, qd0;
   harpyFirstState(m, e, g, q0, qd0);
   std::vector<SpatialState> states;

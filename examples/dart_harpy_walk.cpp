@@ -223,9 +223,7 @@ int main(int argc, char** argv) {
       family(r, seed, 40, seconds, unknown, o);
       return 0;
     }
-    TemplateGaitSpec spec;
-    spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};  // height, lateral, speed, step time, Bezier degree
-    const TemplateGait g = designTemplateGait(r.v, r.m, spec);
+    const TemplateGait g = harpyGait(r.m, r.v);
     DartTemplateWalkConfig good;
     good.t_end = 20;
     const DartTemplateWalkResult both = walk(r, g, kBoth, good, o);

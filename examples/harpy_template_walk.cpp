@@ -196,9 +196,7 @@ int main(int argc, char** argv) {
     for (const double pitch : {0.0, 0.5}) decoupling(m, yaw, pitch);
 
   const Relabeling rl = harpyRelabeling(m);
-  TemplateGaitSpec spec;
-  spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};  // height, lateral, speed, step time, Bezier degree
-  const TemplateGait g = designTemplateGait(v, m, spec);
+  const TemplateGait g = harpyGait(m, v);
   struct Case {
     const char* name;
     Loops loops;

@@ -334,9 +334,7 @@ TEST_CASE("DART spatial plant: Harpy walks through the template in DART as on th
   const Model m = harpy();
   const Relabeling rl = harpyRelabeling(m);
   const TemplateEmbedding e = harpyEmbedding(m);
-  TemplateGaitSpec spec;
-  spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};
-  const TemplateGait g = designTemplateGait(vlip(), m, spec);
+  const TemplateGait g = harpyGait(m, vlip());
   Eigen::VectorXd q, qd;
   harpyFirstState(m, e, g, q, qd);
   // The pinned plant's walk: its step time after 3 s.

@@ -280,9 +280,7 @@ struct HarpyWalk {
   Eigen::VectorXd q, qd;
   HarpyWalk() {
     e = harpyEmbedding(m);
-    TemplateGaitSpec spec;
-    spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};  // height, lateral, speed, step time, Bezier degree
-    g = designTemplateGait(vlip(), m, spec);
+    g = harpyGait(m, vlip());
     rl = harpyRelabeling(m);
     harpyFirstState(m, e, g, q, qd);
   }

@@ -253,9 +253,7 @@ TEST_CASE("The template controller's tick does not allocate: Harpy, the thruster
   const Model m = harpy();
   const TemplateEmbedding e = harpyEmbedding(m);
   const Relabeling rl = harpyRelabeling(m);
-  TemplateGaitSpec spec;
-  spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};
-  const TemplateGait g = designTemplateGait(vlip(), m, spec);
+  const TemplateGait g = harpyGait(m, vlip());
   Eigen::VectorXd q, qd;
   harpyFirstState(m, e, g, q, qd);
   TemplateController c(m, e, g, rl);

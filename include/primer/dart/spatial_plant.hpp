@@ -164,18 +164,7 @@ class DartSpatialPlant {
     const Eigen::Vector3d v = M * f->getLinearVelocity(point);
     const Eigen::Matrix3d R = M * f->getWorldTransform().linear() * M;
     const Eigen::Vector3d w = parity_ * (M * f->getAngularVelocity());
-    const Eigen::Vector3d angles = zyxAngles(R), rates = zyxRateMatrix(angles).partialPivLu().solve(w);
-    for (int k = 0; k < 3; ++k) {
-      q(m_.p1[std::size_t(k)]) = p(k);
-      qd(m_.p1[std::size_t(k)]) = v(k);
-    }
-    const int iy = m_.coordinate("stance_yaw"), ir = m_.coordinate("stance_roll");
-    q(ir) = angles(0);
-    q(m_.qn) = angles(1);
-    q(iy) = angles(2);
-    qd(ir) = rates(0);
-    qd(m_.qn) = rates(1);
-    qd(iy) = rates(2);
+    setPointFootStance(m_, p, v, R, w, q, qd);
   }
 
   /// The input held until the next call: motors and thrusts in the model's order, in the

@@ -1,7 +1,7 @@
 #pragma once
 // The Harpy-class robot's (model/robots.hpp, harpy()) pieces for walking through the template,
 // one definition for the examples, tests, benchmarks and Python: its left/right relabelling, its
-// embedding (template_embedding.hpp) and a first state on a template gait.
+// embedding (template_embedding.hpp), the gait its documents walk and a first state on a gait.
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,6 +28,14 @@ inline Relabeling harpyRelabeling(const Model& m) {
 inline TemplateEmbedding harpyEmbedding(const Model& m, bool yaw_held = false) {
   return makeTemplateEmbedding(m, EmbeddingOptions{"torso", yaw_held, {{"right_foot", harpySole()}},
                                                    {"left_thruster_pitch", "right_thruster_pitch"}});
+}
+
+/// The gait docs/harpy.md walks: height 0.5 m, lateral distance 0.05 m, 0.25 m/s, 0.35 s steps,
+/// Bezier degree 10, the thrusters carrying 30 % of the weight.
+inline TemplateGait harpyGait(const Model& m, const Model& vlip) {
+  TemplateGaitSpec spec;
+  spec.vlip = {0.5, 0.05, 0.25, 0.35, 10};  // height, lateral, speed, step time, Bezier degree
+  return designTemplateGait(vlip, m, spec);
 }
 
 /// The gait's first state (templateInitialState) from the closed configuration with both knees at 0.3 rad.

@@ -82,6 +82,13 @@ PRIMER_INLINE Status impactImpulse(const Model& m, Data<double>& d, const BodyPo
 PRIMER_INLINE void relabel(const Model& m, Data<double>& d, const Relabeling& rl, const Eigen::VectorXd& q,
                            const Eigen::VectorXd& dq, Eigen::VectorXd& q_new, Eigen::VectorXd& dq_new);
 
+/// A point-foot spatial model's stance coordinates from its stance foot: p_1 and ṗ_1 the contact
+/// point's position and velocity, the stance rotations the Z-Y-X angles of the foot link's world
+/// rotation R = Rz(yaw) Ry(pitch) Rx(roll) and their rates E⁻¹ ω (ω world); other entries unchanged.
+PRIMER_INLINE void setPointFootStance(const Model& m, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+                                      const Eigen::Matrix3d& R, const Eigen::Vector3d& w, Eigen::VectorXd& q,
+                                      Eigen::VectorXd& dq);
+
 /// VLIP touchdown: the massless leg is placed at a new foot point; the point mass keeps its
 /// position and velocity (a massless leg carries no momentum), so the new (θ, L, φ) and their
 /// rates follow from spherical coordinates of the mass about the new foot. Coordinates are the
@@ -222,21 +229,7 @@ PRIMER_INLINE void relabel(const Model& m, Data<double>& d, const Relabeling& rl
     // The mirrored world: the new stance link's pose and velocity seen in a mirror y -> −y.
     const Eigen::Matrix3d M = Eigen::Vector3d(1, -1, 1).asDiagonal();
     const Eigen::Matrix3d R = M * R2 * M;
-    const Eigen::Vector3d w = -(M * w2), p = M * p2, v = M * v2;
-    for (int k = 0; k < 3; ++k) {
-      q_new(m.p1[k]) = p(k);
-      dq_new(m.p1[k]) = v(k);
-    }
-    // The stance rotations are the Z-Y-X angles of R = Rz(yaw) Ry(pitch) Rx(roll), their rates
-    // E⁻¹ ω.
-    const Eigen::Vector3d angles = zyxAngles(R), rates = zyxRateMatrix(angles).partialPivLu().solve(w);
-    const int iy = m.coordinate("stance_yaw"), ir = m.coordinate("stance_roll");
-    q_new(ir) = angles(0);
-    q_new(m.qn) = angles(1);
-    q_new(iy) = angles(2);
-    dq_new(ir) = rates(0);
-    dq_new(m.qn) = rates(1);
-    dq_new(iy) = rates(2);
+    setPointFootStance(m, M * p2, M * v2, R, -(M * w2), q_new, dq_new);
     return;
   }
   q_new(m.p1[0]) = p2.x();
@@ -246,6 +239,23 @@ PRIMER_INLINE void relabel(const Model& m, Data<double>& d, const Relabeling& rl
   // The stance body's world rotation is Rot_y(q_n); the new stance link is the old swing link.
   q_new(m.qn) = std::atan2(R2(0, 2), R2(0, 0));
   dq_new(m.qn) = w2.y();
+}
+
+PRIMER_INLINE void setPointFootStance(const Model& m, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+                                      const Eigen::Matrix3d& R, const Eigen::Vector3d& w, Eigen::VectorXd& q,
+                                      Eigen::VectorXd& dq) {
+  for (int k = 0; k < 3; ++k) {
+    q(m.p1[std::size_t(k)]) = p(k);
+    dq(m.p1[std::size_t(k)]) = v(k);
+  }
+  const Eigen::Vector3d angles = zyxAngles(R), rates = zyxRateMatrix(angles).partialPivLu().solve(w);
+  const int iy = m.coordinate("stance_yaw"), ir = m.coordinate("stance_roll");
+  q(ir) = angles(0);
+  q(m.qn) = angles(1);
+  q(iy) = angles(2);
+  dq(ir) = rates(0);
+  dq(m.qn) = rates(1);
+  dq(iy) = rates(2);
 }
 
 namespace detail {
