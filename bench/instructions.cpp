@@ -118,12 +118,9 @@ void stance(const std::string& name) {
 
 void templateLaw() {
   using namespace primer;
-  const Model m = harpy();
-  const TemplateEmbedding e = harpyEmbedding(m);
-  const Relabeling rl = harpyRelabeling(m);
-  const TemplateGait g = harpyGait(m, vlip());
-  Eigen::VectorXd q0, qd0;
-  harpyFirstState(m, e, g, q0, qd0);
+  const HarpyTemplate h;  // harpy_template_walk's gait
+  const Model& m = h.model;
+  const Eigen::VectorXd &q0 = h.q, &qd0 = h.qd;
   std::vector<SpatialState> states;
   Data<double> d(m);
   for (int k = 0; k < 64; ++k) {  // deterministic nearby states, the loops closed
@@ -137,7 +134,7 @@ void templateLaw() {
     projectOntoLoops(m, d, q, qd);
     states.emplace_back(q, qd);
   }
-  TemplateController c(m, e, g, rl);  // the tick of both walkers, pinned and DART
+  TemplateController c(m, h.embedding, h.gait, h.relabeling);  // the tick of both walkers, pinned and DART
   if (c.beginStep(q0, qd0) != Status::Ok) fail("template controller: no step start");
   const auto t0 = std::chrono::steady_clock::now();
   CALLGRIND_START_INSTRUMENTATION;

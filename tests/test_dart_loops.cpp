@@ -331,16 +331,15 @@ TEST_CASE("DART spatial plant: the controller's state round trips through DART i
 }
 
 TEST_CASE("DART spatial plant: Harpy walks through the template in DART as on the pinned plant, and falls without the thrusters' loops", "[dart][loops][harpy]") {
-  const Model m = harpy();
-  const Relabeling rl = harpyRelabeling(m);
-  const TemplateEmbedding e = harpyEmbedding(m);
-  const TemplateGait g = harpyGait(m, vlip());
-  Eigen::VectorXd q, qd;
-  harpyFirstState(m, e, g, q, qd);
+  const HarpyTemplate h;
+  const Model& m = h.model;
+  const Relabeling& rl = h.relabeling;
+  const TemplateEmbedding& e = h.embedding;
+  const TemplateGait& g = h.gait;
   // The pinned plant's walk: its step time after 3 s.
   TemplateWalkConfig pinned;
   pinned.t_end = 3;
-  const TemplateWalkResult p = walkTemplate(m, e, g, rl, pinned, q, qd);
+  const TemplateWalkResult p = walkTemplate(m, e, g, rl, pinned, h.q, h.qd);
   REQUIRE_FALSE(p.fell());
   const std::size_t np = p.step_times.size();
   const double pinned_step = p.step_times[np - 1] - p.step_times[np - 2];
@@ -348,7 +347,7 @@ TEST_CASE("DART spatial plant: Harpy walks through the template in DART as on th
   DartTemplateWalkConfig cfg;
   cfg.t_end = 3;
   DartSpatialPlant plant(m, modelPath("harpy.urdf"), rl);
-  const DartTemplateWalkResult w = walkTemplateDart(plant, e, g, rl, cfg, q, qd);
+  const DartTemplateWalkResult w = walkTemplateDart(plant, e, g, rl, cfg, h.q, h.qd);
   INFO("DART: " << w.steps << " steps, " << toString(w.fall) << " at " << w.t << " s, slide " << w.slide
                 << " m, max ratio " << w.max_friction_ratio);
   CHECK_FALSE(w.fell());
@@ -365,6 +364,6 @@ TEST_CASE("DART spatial plant: Harpy walks through the template in DART as on th
   DartTemplateWalkConfig off = cfg;
   off.control.speed_share = off.control.heading_share = 0;
   DartSpatialPlant plant_off(m, modelPath("harpy.urdf"), rl);
-  const DartTemplateWalkResult f = walkTemplateDart(plant_off, e, g, rl, off, q, qd);
+  const DartTemplateWalkResult f = walkTemplateDart(plant_off, e, g, rl, off, h.q, h.qd);
   CHECK(f.fell());
 }

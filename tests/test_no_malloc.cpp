@@ -250,13 +250,9 @@ TEST_CASE("The template embedding, the task-space law and the thrust map do not 
 
 TEST_CASE("The template controller's tick does not allocate: Harpy, the thrusters' loops on", "[no_malloc]") {
   using namespace primer;
-  const Model m = harpy();
-  const TemplateEmbedding e = harpyEmbedding(m);
-  const Relabeling rl = harpyRelabeling(m);
-  const TemplateGait g = harpyGait(m, vlip());
-  Eigen::VectorXd q, qd;
-  harpyFirstState(m, e, g, q, qd);
-  TemplateController c(m, e, g, rl);
+  const HarpyTemplate h;
+  const Eigen::VectorXd &q = h.q, &qd = h.qd;
+  TemplateController c(h.model, h.embedding, h.gait, h.relabeling);
   Status a = Status::Ok, b = Status::Ok, bad = Status::Ok;
   Eigen::VectorXd nan = qd;
   nan(0) = std::numeric_limits<double>::quiet_NaN();

@@ -8,6 +8,7 @@
 
 #include "primer/hzd/impact.hpp"
 #include "primer/hzd/template_gait.hpp"
+#include "primer/model/robots.hpp"
 
 namespace primer {
 
@@ -45,5 +46,17 @@ inline void harpyFirstState(const Model& m, const TemplateEmbedding& e, const Te
   guess(m.coordinate("left_knee")) = guess(m.coordinate("right_knee")) = 0.3;
   templateInitialState(m, e, g, guess, q, qd);
 }
+
+/// What a walk of harpy() through its template starts from: the model, its relabelling and
+/// embedding (the torso's yaw left to the thrusters), harpyGait and its first state. A controller
+/// keeps references to its members: keep it where it was built.
+struct HarpyTemplate {
+  Model model = harpy();
+  Relabeling relabeling = harpyRelabeling(model);
+  TemplateEmbedding embedding = harpyEmbedding(model);
+  TemplateGait gait = harpyGait(model, vlip());
+  Eigen::VectorXd q, qd;
+  HarpyTemplate() { harpyFirstState(model, embedding, gait, q, qd); }
+};
 
 }  // namespace primer
